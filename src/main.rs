@@ -1,1 +1,44 @@
-fn main(){}
+//! `stiction`: the command-line program. See `stiction --help`.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod error;
+mod film_cmd;
+mod validate_cmd;
+
+pub use error::CliError;
+
+/// Suction-valve stiction with the oil film resolved as a radial
+/// finite-element Reynolds problem (SI units throughout, pressures absolute).
+#[derive(Debug, Parser)]
+#[command(name = "stiction", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// One quasi-static full-film solve: pressures, forces, damping.
+    Film(film_cmd::FilmArgs),
+    /// Runs the validation suite and prints the convergence table; exits 1
+    /// if any case misses its tolerance or order.
+    Validate(validate_cmd::ValidateArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Film(args) => film_cmd::run(&args),
+        Command::Validate(args) => validate_cmd::run(&args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -4,8 +4,8 @@
 //! diagonal and first super-diagonal, the form both faer's sparse Cholesky
 //! (through the solver crate) and a Thomas sweep consume.
 
-use crate::RadialMesh;
 use crate::element::{stiffness_entry, weighted_shape_integrals};
+use crate::RadialMesh;
 
 /// A symmetric tridiagonal matrix over all `N + 1` mesh nodes:
 /// `A[i][i] = diag[i]`, `A[i][i+1] = A[i+1][i] = upper[i]`.
@@ -18,7 +18,10 @@ pub struct Tridiagonal {
 impl Tridiagonal {
     /// The zero matrix of order `n`.
     pub fn zeros(n: usize) -> Self {
-        Self { diag: vec![0.0; n], upper: vec![0.0; n.saturating_sub(1)] }
+        Self {
+            diag: vec![0.0; n],
+            upper: vec![0.0; n.saturating_sub(1)],
+        }
     }
 
     /// Order of the matrix.
@@ -101,7 +104,7 @@ mod tests {
         let w = weighted_load(&m);
         let total: f64 = w.iter().sum();
         assert!((total - 4.0).abs() < 1e-14); // integral_1^3 r dr
-        // a linear field r is integrated exactly: integral_1^3 r^2 dr = 26/3
+                                              // a linear field r is integrated exactly: integral_1^3 r^2 dr = 26/3
         let lin: f64 = w.iter().zip(m.nodes()).map(|(w, r)| w * r).sum();
         assert!((lin - 26.0 / 3.0).abs() < 1e-13);
     }

@@ -16,6 +16,6 @@ mod error;
 pub mod quadrature;
 pub mod radial;
 
-pub use assembly::{Tridiagonal, assemble_stiffness, weighted_load};
+pub use assembly::{assemble_stiffness, weighted_load, Tridiagonal};
 pub use error::MeshError;
 pub use radial::RadialMesh;

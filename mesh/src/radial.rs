@@ -34,7 +34,11 @@ impl RadialMesh {
         }
         // Distance (in elements) from the nearer rim: 0 at both rims.
         let m = n.div_ceil(2);
-        let q = if m > 1 { grading.powf(1.0 / (m - 1) as f64) } else { 1.0 };
+        let q = if m > 1 {
+            grading.powf(1.0 / (m - 1) as f64)
+        } else {
+            1.0
+        };
         let sizes: Vec<f64> = (0..n).map(|k| q.powi(k.min(n - 1 - k) as i32)).collect();
         let total: f64 = sizes.iter().sum();
         let len = r_outer - r_inner;
@@ -56,9 +60,13 @@ impl RadialMesh {
             return Err(MeshError::TooFewElements(nodes.len().saturating_sub(1)));
         }
         let (a, b) = (nodes[0], nodes[nodes.len() - 1]);
-        let ok = nodes.iter().all(|r| r.is_finite()) && a > 0.0 && nodes.windows(2).all(|w| w[1] > w[0]);
+        let ok =
+            nodes.iter().all(|r| r.is_finite()) && a > 0.0 && nodes.windows(2).all(|w| w[1] > w[0]);
         if !ok {
-            return Err(MeshError::BadInterval { r_inner: a, r_outer: b });
+            return Err(MeshError::BadInterval {
+                r_inner: a,
+                r_outer: b,
+            });
         }
         Ok(Self { nodes })
     }
@@ -72,16 +80,27 @@ impl RadialMesh {
         let mut claimed = vec![false; self.nodes.len()];
         for &r in points {
             if !(r.is_finite() && r > a && r < b) {
-                return Err(MeshError::BreakpointOutside { r, r_inner: a, r_outer: b });
+                return Err(MeshError::BreakpointOutside {
+                    r,
+                    r_inner: a,
+                    r_outer: b,
+                });
             }
             let n = self.nodes.len() - 1;
             let k = (1..n)
-                .min_by(|&i, &j| (self.nodes[i] - r).abs().total_cmp(&(self.nodes[j] - r).abs()))
+                .min_by(|&i, &j| {
+                    (self.nodes[i] - r)
+                        .abs()
+                        .total_cmp(&(self.nodes[j] - r).abs())
+                })
                 .unwrap_or(1);
             let left_ok = self.nodes[k - 1] < r;
             let right_ok = r < self.nodes[k + 1];
             if claimed[k] || !left_ok || !right_ok {
-                return Err(MeshError::BreakpointsUnresolved { elements: n, points: points.to_vec() });
+                return Err(MeshError::BreakpointsUnresolved {
+                    elements: n,
+                    points: points.to_vec(),
+                });
             }
             claimed[k] = true;
             self.nodes[k] = r;
@@ -116,7 +135,10 @@ impl RadialMesh {
 
     /// The largest element size, the `h` of convergence statements.
     pub fn max_size(&self) -> f64 {
-        self.nodes.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max)
+        self.nodes
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(0.0, f64::max)
     }
 }
 
@@ -150,10 +172,22 @@ mod tests {
 
     #[test]
     fn bad_input_is_an_error() {
-        assert_eq!(RadialMesh::uniform(1.0, 2.0, 1), Err(MeshError::TooFewElements(1)));
-        assert!(matches!(RadialMesh::uniform(2.0, 1.0, 4), Err(MeshError::BadInterval { .. })));
-        assert!(matches!(RadialMesh::uniform(f64::NAN, 1.0, 4), Err(MeshError::BadInterval { .. })));
-        assert_eq!(RadialMesh::graded(1.0, 2.0, 4, 0.5), Err(MeshError::BadGrading(0.5)));
+        assert_eq!(
+            RadialMesh::uniform(1.0, 2.0, 1),
+            Err(MeshError::TooFewElements(1))
+        );
+        assert!(matches!(
+            RadialMesh::uniform(2.0, 1.0, 4),
+            Err(MeshError::BadInterval { .. })
+        ));
+        assert!(matches!(
+            RadialMesh::uniform(f64::NAN, 1.0, 4),
+            Err(MeshError::BadInterval { .. })
+        ));
+        assert_eq!(
+            RadialMesh::graded(1.0, 2.0, 4, 0.5),
+            Err(MeshError::BadGrading(0.5))
+        );
         assert!(RadialMesh::graded(1.0, 2.0, 4, f64::INFINITY).is_err());
         let msg = RadialMesh::uniform(1.0, 2.0, 1).unwrap_err().to_string();
         assert!(msg.contains("at least 2 elements, got 1"), "{msg}");
@@ -161,15 +195,22 @@ mod tests {
 
     #[test]
     fn breakpoints_become_nodes() {
-        let m = RadialMesh::uniform(1.0, 2.0, 10).unwrap().fit_breakpoints(&[1.33, 1.71]).unwrap();
+        let m = RadialMesh::uniform(1.0, 2.0, 10)
+            .unwrap()
+            .fit_breakpoints(&[1.33, 1.71])
+            .unwrap();
         assert!(m.nodes().contains(&1.33) && m.nodes().contains(&1.71));
         assert!(m.nodes().windows(2).all(|w| w[1] > w[0]));
         assert!(matches!(
-            RadialMesh::uniform(1.0, 2.0, 2).unwrap().fit_breakpoints(&[1.3, 1.7]),
+            RadialMesh::uniform(1.0, 2.0, 2)
+                .unwrap()
+                .fit_breakpoints(&[1.3, 1.7]),
             Err(MeshError::BreakpointsUnresolved { .. })
         ));
         assert!(matches!(
-            RadialMesh::uniform(1.0, 2.0, 8).unwrap().fit_breakpoints(&[2.5]),
+            RadialMesh::uniform(1.0, 2.0, 8)
+                .unwrap()
+                .fit_breakpoints(&[2.5]),
             Err(MeshError::BreakpointOutside { .. })
         ));
     }

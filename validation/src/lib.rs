@@ -1,1 +1,13 @@
+//! Validation of the stiction film solver.
+//!
+//! * [`closed_form`]: SPEC section 3 (Eqs. 10, 13, 14, 15, 17, corrected)
+//!   evaluated without cancellation; Stefan and narrow-land limits.
+//! * [`reference`]: a semi-analytic solution of the radial Reynolds ODE for
+//!   any seat profile by one-dimensional quadrature (cones, grooves).
+//! * [`convergence`]: the mesh-refinement harness and its table.
+//! * [`suite`]: the cases run by `stiction validate`.
 
+pub mod closed_form;
+pub mod convergence;
+pub mod reference;
+pub mod suite;

@@ -1,0 +1,43 @@
+use stiction_mesh::MeshError;
+use thiserror::Error;
+
+/// Errors of the solver crate. Messages name the parameter, the value and
+/// the admissible range.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum SolverError {
+    /// A scalar parameter outside its admissible range (includes NaN/inf).
+    #[error("{name} must be {requirement}, got {value}")]
+    Parameter {
+        name: &'static str,
+        requirement: &'static str,
+        value: f64,
+    },
+    /// The seat profile is inconsistent with the land.
+    #[error("seat: {0}")]
+    Seat(String),
+    /// Mesh construction failed.
+    #[error("mesh: {0}")]
+    Mesh(#[from] MeshError),
+    /// The sparse Cholesky factorisation failed (the stiffness is not
+    /// positive definite: a degenerate mesh or gap).
+    #[error("sparse Cholesky failed: {0}")]
+    Factorization(String),
+}
+
+/// Checks `value` is finite and satisfies `ok`, else a [`SolverError::Parameter`].
+pub(crate) fn check(
+    name: &'static str,
+    value: f64,
+    requirement: &'static str,
+    ok: impl Fn(f64) -> bool,
+) -> Result<f64, SolverError> {
+    if value.is_finite() && ok(value) {
+        Ok(value)
+    } else {
+        Err(SolverError::Parameter {
+            name,
+            requirement,
+            value,
+        })
+    }
+}

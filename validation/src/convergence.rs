@@ -1,0 +1,266 @@
+//! Mesh-refinement studies and their table, in the style of deal.II's
+//! convergence tables: for each quantity, the error on each mesh and the
+//! observed order `ln(e_{k-1}/e_k) / ln(h_{k-1}/h_k)` (log2 of the error
+//! ratio when the mesh is halved).
+
+use serde::Serialize;
+
+/// One mesh of a study.
+#[derive(Debug, Clone, Serialize)]
+pub struct Row {
+    /// Number of elements.
+    pub elements: usize,
+    /// Largest element size, m (the `h` of the order).
+    pub h: f64,
+    /// The error measure of the series (relative unless stated).
+    pub error: f64,
+    /// Observed order against the previous row (None on the first).
+    pub order: Option<f64>,
+}
+
+/// What a series must show to pass.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Criteria {
+    /// Expected asymptotic order (None: no order is claimed, e.g. an exact case).
+    pub expected_order: Option<f64>,
+    /// Every observed order between two errors above `floor` must be at
+    /// least this.
+    pub min_order: f64,
+    /// Errors at or below this are round-off, not discretisation error, and
+    /// take no part in the order check.
+    pub floor: f64,
+    /// `(N, tol)`: the error at `N` elements must be `<= tol`.
+    pub tolerance_at: Option<(usize, f64)>,
+    /// Every error must be `<= this` (exact cases).
+    pub max_error: Option<f64>,
+}
+
+impl Criteria {
+    /// Order `p` expected, asymptotically; the measured order may dip at
+    /// most `slack` below it; errors below `floor` are round-off.
+    pub fn order(p: f64, slack: f64, floor: f64) -> Self {
+        Self {
+            expected_order: Some(p),
+            min_order: p - slack,
+            floor,
+            tolerance_at: None,
+            max_error: None,
+        }
+    }
+
+    /// An exact case: every error below `tol`.
+    pub fn exact(tol: f64) -> Self {
+        Self {
+            expected_order: None,
+            min_order: 0.0,
+            floor: 0.0,
+            tolerance_at: None,
+            max_error: Some(tol),
+        }
+    }
+
+    /// Adds a tolerance at a given mesh.
+    pub fn with_tolerance_at(mut self, n: usize, tol: f64) -> Self {
+        self.tolerance_at = Some((n, tol));
+        self
+    }
+}
+
+/// One quantity of one case over the mesh sequence.
+#[derive(Debug, Clone, Serialize)]
+pub struct Series {
+    pub case: String,
+    pub quantity: String,
+    pub rows: Vec<Row>,
+    pub criteria: Criteria,
+    /// The order fitted over the rows above the floor (least squares in log-log).
+    pub fitted_order: Option<f64>,
+    pub passed: bool,
+    /// Why it failed, empty when it passed.
+    pub detail: String,
+}
+
+impl Series {
+    /// Builds a series from `(elements, h, error)` triples and checks it.
+    pub fn new(case: &str, quantity: &str, data: &[(usize, f64, f64)], criteria: Criteria) -> Self {
+        let mut rows: Vec<Row> = data
+            .iter()
+            .map(|&(elements, h, error)| Row {
+                elements,
+                h,
+                error,
+                order: None,
+            })
+            .collect();
+        for k in 1..rows.len() {
+            let (a, b) = (&rows[k - 1], &rows[k]);
+            if a.error > 0.0 && b.error > 0.0 {
+                rows[k].order = Some((a.error / b.error).ln() / (a.h / b.h).ln());
+            }
+        }
+        let mut s = Self {
+            case: case.into(),
+            quantity: quantity.into(),
+            rows,
+            criteria,
+            fitted_order: None,
+            passed: true,
+            detail: String::new(),
+        };
+        s.check();
+        s
+    }
+
+    fn check(&mut self) {
+        let c = self.criteria;
+        let mut why = Vec::new();
+        for r in &self.rows {
+            if !r.error.is_finite() {
+                why.push(format!("error at N = {} is {}", r.elements, r.error));
+            }
+        }
+        let above: Vec<&Row> = self.rows.iter().filter(|r| r.error > c.floor).collect();
+        if above.len() >= 2 {
+            let xs: Vec<f64> = above.iter().map(|r| r.h.ln()).collect();
+            let ys: Vec<f64> = above.iter().map(|r| r.error.ln()).collect();
+            let n = xs.len() as f64;
+            let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+            let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+            let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
+            self.fitted_order = Some(sxy / sxx);
+        }
+        if c.expected_order.is_some() {
+            let mut pairs = 0;
+            for k in 1..self.rows.len() {
+                let (a, b) = (&self.rows[k - 1], &self.rows[k]);
+                if a.error > c.floor && b.error > c.floor {
+                    pairs += 1;
+                    let o = b.order.unwrap_or(f64::NAN);
+                    if !(o >= c.min_order) {
+                        why.push(format!(
+                            "observed order {o:.3} from N = {} to {} is below {:.2}",
+                            a.elements, b.elements, c.min_order
+                        ));
+                    }
+                }
+            }
+            if pairs < 2 {
+                why.push(format!(
+                    "fewer than 2 mesh pairs have errors above the round-off floor {:e}",
+                    c.floor
+                ));
+            }
+        }
+        if let Some((n, tol)) = c.tolerance_at {
+            match self.rows.iter().find(|r| r.elements == n) {
+                Some(r) if r.error <= tol => {}
+                Some(r) => why.push(format!("error {:.3e} at N = {n} exceeds {tol:e}", r.error)),
+                None => why.push(format!("no mesh with N = {n} in the study")),
+            }
+        }
+        if let Some(tol) = c.max_error {
+            for r in &self.rows {
+                if !(r.error <= tol) {
+                    why.push(format!(
+                        "error {:.3e} at N = {} exceeds {tol:e}",
+                        r.error, r.elements
+                    ));
+                }
+            }
+        }
+        self.passed = why.is_empty();
+        self.detail = why.join("; ");
+    }
+}
+
+/// Renders series as a plain-text convergence table.
+pub fn table(series: &[Series]) -> String {
+    use std::fmt::Write;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{:<22} {:<26} {:>6} {:>12} {:>7}  {}",
+        "case", "quantity", "N", "error", "order", "check"
+    );
+    for s in series {
+        for (k, r) in s.rows.iter().enumerate() {
+            let order = r
+                .order
+                .map(|o| format!("{o:.2}"))
+                .unwrap_or_else(|| "-".into());
+            let check = if k + 1 == s.rows.len() {
+                let fit = s
+                    .fitted_order
+                    .map(|o| format!(" (fit {o:.2})"))
+                    .unwrap_or_default();
+                if s.passed {
+                    format!("pass{fit}")
+                } else {
+                    format!("FAIL{fit}: {}", s.detail)
+                }
+            } else {
+                String::new()
+            };
+            let (case, q) = if k == 0 {
+                (s.case.as_str(), s.quantity.as_str())
+            } else {
+                ("", "")
+            };
+            let _ = writeln!(
+                out,
+                "{case:<22} {q:<26} {:>6} {:>12.3e} {order:>7}  {check}",
+                r.elements, r.error
+            );
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn orders_of_a_synthetic_second_order_sequence() {
+        let data: Vec<(usize, f64, f64)> = [8usize, 16, 32, 64]
+            .iter()
+            .map(|&n| (n, 1.0 / n as f64, 3.0 / (n * n) as f64))
+            .collect();
+        let s = Series::new("c", "q", &data, Criteria::order(2.0, 0.1, 1e-14));
+        assert!(s.passed, "{}", s.detail);
+        for r in &s.rows[1..] {
+            assert!((r.order.unwrap() - 2.0).abs() < 1e-12);
+        }
+        assert!((s.fitted_order.unwrap() - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_first_order_sequence_fails_a_second_order_claim() {
+        let data: Vec<(usize, f64, f64)> = [8usize, 16, 32]
+            .iter()
+            .map(|&n| (n, 1.0 / n as f64, 1.0 / n as f64))
+            .collect();
+        let s = Series::new("c", "q", &data, Criteria::order(2.0, 0.1, 1e-14));
+        assert!(!s.passed);
+        assert!(s.detail.contains("below 1.90"), "{}", s.detail);
+    }
+
+    #[test]
+    fn tolerance_and_exact_checks() {
+        let data = [(8, 0.1, 1e-3), (16, 0.05, 2.5e-4)];
+        let s = Series::new(
+            "c",
+            "q",
+            &data,
+            Criteria::order(2.0, 0.1, 0.0).with_tolerance_at(16, 1e-4),
+        );
+        assert!(!s.passed && s.detail.contains("exceeds"));
+        let e = Series::new(
+            "c",
+            "q",
+            &[(8, 0.1, 1e-16), (16, 0.05, 3e-16)],
+            Criteria::exact(1e-14),
+        );
+        assert!(e.passed);
+    }
+}

@@ -1,0 +1,394 @@
+//! The validation suite run by `stiction validate`: every closed form of
+//! SPEC section 3 against the finite-element solver, the seats without a
+//! closed form against the quadrature reference, and the two limits.
+//!
+//! Tolerances and minimum orders come from the measured convergence of each
+//! case (see BENCHMARKS.md, "Validation"): P1 with exact integration gives
+//! order 2 in nodal pressure and forces on every case; errors below the
+//! round-off floor take no part in the order check.
+
+use serde::Serialize;
+use stiction_solver::{
+    FilmParams, FilmSettings, FilmSolution, FilmSolver, FilmState, Seat, SolverError,
+};
+
+use crate::closed_form::{self, FlatFilm};
+use crate::convergence::{Criteria, Series};
+use crate::reference::QuadratureReference;
+
+/// The representative geometry of SPEC section 7: `R_i = 7 mm`, `X = 1.2`,
+/// `h_0 = 25.4 um`, 400 cSt at 950 kg/m^3.
+pub const R_I: f64 = 7e-3;
+pub const X: f64 = 1.2;
+pub const H0: f64 = 25.4e-6;
+pub const MU: f64 = 400e-6 * 950.0;
+
+/// Meshes of the default study.
+pub const DEFAULT_ELEMENTS: [usize; 8] = [8, 16, 32, 64, 128, 256, 512, 1024];
+
+/// Relative errors below this are round-off of the f64 solve and of the
+/// cancellation in the references (measured: 1e-14 to 1e-13).
+const FLOOR: f64 = 1e-12;
+
+/// A measured quantity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    GasForce,
+    SurfaceForce,
+    ViscousForce,
+    FilmForce,
+    Damping,
+    /// `max_i |p_h(r_i) - p(r_i)| / max_i |p(r_i) - P_c|`.
+    NodalPressure,
+}
+
+impl Quantity {
+    fn label(self) -> &'static str {
+        match self {
+            Quantity::GasForce => "F_g (rel)",
+            Quantity::SurfaceForce => "F_s (rel)",
+            Quantity::ViscousForce => "F_v (rel)",
+            Quantity::FilmForce => "F_film (rel)",
+            Quantity::Damping => "c (rel)",
+            Quantity::NodalPressure => "nodal p (max, rel)",
+        }
+    }
+}
+
+/// The exact solution a case is measured against.
+#[derive(Debug, Clone)]
+pub enum Reference {
+    Closed(FlatFilm),
+    Quadrature(Box<QuadratureReference>),
+}
+
+impl Reference {
+    fn value(&self, q: Quantity) -> f64 {
+        match (self, q) {
+            (Reference::Closed(f), Quantity::GasForce) => f.gas_force(),
+            (Reference::Closed(f), Quantity::SurfaceForce) => f.surface_force(),
+            (Reference::Closed(f), Quantity::ViscousForce) => f.viscous_force(),
+            (Reference::Closed(f), Quantity::FilmForce) => f.film_force(),
+            (Reference::Closed(f), Quantity::Damping) => f.damping(),
+            (Reference::Quadrature(r), Quantity::FilmForce) => r.film_force(),
+            (Reference::Quadrature(r), Quantity::Damping) => r.damping(),
+            (Reference::Quadrature(_), q) => unreachable!("no quadrature reference for {q:?}"),
+            (_, Quantity::NodalPressure) => unreachable!("nodal pressure is a field"),
+        }
+    }
+
+    fn pressure(&self, r: f64) -> f64 {
+        match self {
+            Reference::Closed(f) => f.pressure(r),
+            Reference::Quadrature(q) => q.pressure(r),
+        }
+    }
+}
+
+/// One validation case: a film, a state, a mesh grading, a reference and
+/// the quantities it checks.
+#[derive(Debug, Clone)]
+pub struct Case {
+    pub name: &'static str,
+    pub params: FilmParams,
+    pub state: FilmState,
+    pub grading: f64,
+    pub reference: Reference,
+    pub checks: Vec<(Quantity, Criteria)>,
+}
+
+fn measured(sol: &FilmSolution, q: Quantity) -> f64 {
+    match q {
+        Quantity::GasForce => sol.f_gas,
+        Quantity::SurfaceForce => sol.f_surface,
+        Quantity::ViscousForce => sol.f_viscous,
+        Quantity::FilmForce => sol.f_film,
+        Quantity::Damping => sol.damping,
+        Quantity::NodalPressure => unreachable!(),
+    }
+}
+
+/// Runs one case over the meshes `elements`.
+pub fn run_case(case: &Case, elements: &[usize]) -> Result<Vec<Series>, SolverError> {
+    let mut data: Vec<Vec<(usize, f64, f64)>> = vec![Vec::new(); case.checks.len()];
+    for &n in elements {
+        let mut solver = FilmSolver::new(
+            case.params,
+            FilmSettings::default().elements(n).grading(case.grading),
+        )?;
+        let sol = solver.solve(&case.state)?;
+        let h = solver.mesh().max_size();
+        for (k, (q, _)) in case.checks.iter().enumerate() {
+            let err = if *q == Quantity::NodalPressure {
+                let mut num: f64 = 0.0;
+                let mut scale: f64 = 0.0;
+                for (r, ph) in solver.mesh().nodes().iter().zip(&sol.pressure) {
+                    let p = case.reference.pressure(*r);
+                    num = num.max((ph - p).abs());
+                    scale = scale.max((p - case.state.p_cylinder).abs());
+                }
+                num / if scale > 0.0 { scale } else { 1.0 }
+            } else {
+                let exact = case.reference.value(*q);
+                ((measured(&sol, *q) - exact) / exact).abs()
+            };
+            data[k].push((n, h, err));
+        }
+    }
+    Ok(case
+        .checks
+        .iter()
+        .zip(&data)
+        .map(|((q, c), d)| Series::new(case.name, q.label(), d, *c))
+        .collect())
+}
+
+fn flat(x: f64, state: FilmState, delta_o: f64, delta_i: f64) -> FlatFilm {
+    FlatFilm {
+        r_inner: R_I,
+        land_ratio: x,
+        viscosity: MU,
+        gap: state.gap,
+        gap_rate: state.gap_rate,
+        p_suction: state.p_suction,
+        p_cylinder: state.p_cylinder,
+        delta_outer: delta_o,
+        delta_inner: delta_i,
+    }
+}
+
+/// Second-order criterion used by every smooth case.
+fn second_order() -> Criteria {
+    Criteria::order(2.0, 0.05, FLOOR)
+}
+
+/// The cases of the suite.
+pub fn cases() -> Vec<Case> {
+    let rep = FilmParams::new(R_I, X * R_I, MU);
+    let squeeze = FilmState {
+        gap: H0,
+        gap_rate: 1e-3,
+        p_suction: 2e5,
+        p_cylinder: 2e5,
+    };
+    let gas = FilmState {
+        gap: H0,
+        gap_rate: 0.0,
+        p_suction: 2e5,
+        p_cylinder: 1.5e5,
+    };
+    let still = FilmState {
+        gap: H0,
+        gap_rate: 0.0,
+        p_suction: 2e5,
+        p_cylinder: 2e5,
+    };
+    let all = FilmState {
+        gap: H0,
+        gap_rate: 2e-3,
+        p_suction: 2e5,
+        p_cylinder: 1.2e5,
+    };
+    let (sigma, beta) = (0.03, 20.0);
+    let menisc = rep.meniscus(sigma, beta);
+    let d = menisc.meniscus_jump(H0);
+    let wide = FilmParams::new(R_I, 4.0 * R_I, MU).meniscus(sigma, beta);
+    let cone = rep.seat(Seat::Cone { angle_deg: 1.0 });
+    let groove = rep.seat(Seat::Groove {
+        r1: 7.5e-3,
+        r2: 7.9e-3,
+        depth: H0,
+    });
+    let stefan = FilmParams::new(X * R_I / 10.0, X * R_I, MU);
+    vec![
+        Case {
+            name: "eq15-viscous",
+            params: rep,
+            state: squeeze,
+            grading: 1.0,
+            reference: Reference::Closed(flat(X, squeeze, 0.0, 0.0)),
+            checks: vec![
+                (
+                    Quantity::ViscousForce,
+                    second_order().with_tolerance_at(512, 1e-6),
+                ),
+                (
+                    Quantity::Damping,
+                    second_order().with_tolerance_at(512, 1e-6),
+                ),
+                (Quantity::NodalPressure, second_order()),
+            ],
+        },
+        Case {
+            name: "eq13-gas",
+            params: rep,
+            state: gas,
+            grading: 1.0,
+            reference: Reference::Closed(flat(X, gas, 0.0, 0.0)),
+            checks: vec![
+                (
+                    Quantity::GasForce,
+                    second_order().with_tolerance_at(512, 1e-6),
+                ),
+                (Quantity::NodalPressure, second_order()),
+            ],
+        },
+        Case {
+            name: "eq14-outer-meniscus",
+            params: menisc,
+            state: still,
+            grading: 1.0,
+            reference: Reference::Closed(flat(X, still, d, 0.0)),
+            checks: vec![
+                (
+                    Quantity::SurfaceForce,
+                    second_order().with_tolerance_at(512, 1e-6),
+                ),
+                (Quantity::NodalPressure, second_order()),
+            ],
+        },
+        Case {
+            // Uniform jump over the whole land: P1 is exact.
+            name: "eq14-inner-meniscus",
+            params: menisc.inner_meniscus(true),
+            state: still,
+            grading: 1.0,
+            reference: Reference::Closed(flat(X, still, d, d)),
+            checks: vec![
+                (Quantity::SurfaceForce, Criteria::exact(1e-13)),
+                (Quantity::NodalPressure, Criteria::exact(1e-13)),
+            ],
+        },
+        Case {
+            name: "eq10-wide-graded",
+            params: wide,
+            state: all,
+            grading: 4.0,
+            reference: Reference::Closed(flat(4.0, all, d, 0.0)),
+            checks: vec![
+                (Quantity::GasForce, second_order()),
+                (Quantity::SurfaceForce, second_order()),
+                (Quantity::ViscousForce, second_order()),
+                (Quantity::FilmForce, second_order()),
+                (Quantity::NodalPressure, second_order()),
+            ],
+        },
+        Case {
+            name: "stefan-x10",
+            params: stefan,
+            state: squeeze,
+            grading: 1.0,
+            reference: Reference::Closed(FlatFilm {
+                r_inner: X * R_I / 10.0,
+                land_ratio: 10.0,
+                ..flat(10.0, squeeze, 0.0, 0.0)
+            }),
+            checks: vec![(Quantity::ViscousForce, second_order())],
+        },
+        Case {
+            name: "cone-1deg",
+            params: cone,
+            state: all,
+            grading: 1.0,
+            reference: Reference::Quadrature(Box::new(QuadratureReference::new(cone, all))),
+            checks: vec![
+                (Quantity::FilmForce, second_order()),
+                (Quantity::Damping, second_order()),
+                (Quantity::NodalPressure, second_order()),
+            ],
+        },
+        Case {
+            name: "groove",
+            params: groove,
+            state: all,
+            grading: 1.0,
+            reference: Reference::Quadrature(Box::new(QuadratureReference::new(groove, all))),
+            checks: vec![
+                (Quantity::FilmForce, second_order()),
+                (Quantity::Damping, second_order()),
+                (Quantity::NodalPressure, second_order()),
+            ],
+        },
+    ]
+}
+
+/// The narrow-land scaling `Phi_v / ((4/3) eps^3) - 1 = O(eps)` for
+/// `eps = 10^-1 .. 10^-5`, reported as a first-order series in `eps`
+/// (the `N` column is `1/eps`).
+pub fn narrow_land_series() -> Series {
+    let data: Vec<(usize, f64, f64)> = (1..=5)
+        .map(|k| {
+            let eps = 10f64.powi(-k);
+            let x = 1.0 + eps;
+            (
+                10usize.pow(k as u32),
+                eps,
+                (closed_form::phi_v(x) / closed_form::phi_v_narrow(x) - 1.0).abs(),
+            )
+        })
+        .collect();
+    Series::new(
+        "narrow-land (N=1/eps)",
+        "Phi_v/(4/3 eps^3) - 1",
+        &data,
+        Criteria::order(1.0, 0.05, FLOOR),
+    )
+}
+
+/// The Stefan limit: `F_v/F_Stefan` from Eq. 15 against the ratio formula
+/// `1 - X^-4 - (1 - X^-2)^2/ln X`, for `X = 10^1 .. 10^6` (an identity
+/// between two forms; the error is round-off).
+pub fn stefan_limit_series() -> Series {
+    let data: Vec<(usize, f64, f64)> = (1..=6)
+        .map(|k| {
+            let x = 10f64.powi(k);
+            let r_o = X * R_I;
+            let f = FlatFilm {
+                r_inner: r_o / x,
+                land_ratio: x,
+                ..flat(
+                    x,
+                    FilmState {
+                        gap: H0,
+                        gap_rate: 1e-3,
+                        p_suction: 1e5,
+                        p_cylinder: 1e5,
+                    },
+                    0.0,
+                    0.0,
+                )
+            };
+            let ratio = f.viscous_force() / closed_form::stefan_force(r_o, MU, H0, 1e-3);
+            (
+                10usize.pow(k as u32),
+                1.0 / x,
+                (ratio / closed_form::stefan_ratio(x) - 1.0).abs(),
+            )
+        })
+        .collect();
+    Series::new(
+        "stefan-limit (N=X)",
+        "ratio formula (rel)",
+        &data,
+        Criteria::exact(1e-13),
+    )
+}
+
+/// The whole suite's result.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    pub series: Vec<Series>,
+    pub passed: bool,
+}
+
+/// Runs every case over `elements` plus the two limit checks.
+pub fn run(elements: &[usize]) -> Result<Report, SolverError> {
+    let mut series = Vec::new();
+    for case in cases() {
+        series.extend(run_case(&case, elements)?);
+    }
+    series.push(narrow_land_series());
+    series.push(stefan_limit_series());
+    let passed = series.iter().all(|s| s.passed);
+    Ok(Report { series, passed })
+}
