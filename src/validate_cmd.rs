@@ -14,7 +14,7 @@ pub struct ValidateArgs {
 }
 
 pub fn run(args: &ValidateArgs) -> Result<ExitCode, CliError> {
-    let report = suite::run(&suite::DEFAULT_ELEMENTS)?;
+    let report = suite::run()?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {

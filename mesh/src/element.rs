@@ -16,21 +16,6 @@ pub fn weighted_shape_integrals(a: f64, b: f64) -> (f64, f64) {
     (l * (2.0 * a + b) / 6.0, l * (a + 2.0 * b) / 6.0)
 }
 
-/// `integral_a^b r^(k+1) dr` for the moments of a polynomial coefficient,
-/// evaluated as a sum of Gauss points would be, but in closed form:
-/// `(b^(k+2) - a^(k+2)) / (k + 2)`, written with the telescoped difference
-/// so that short elements far from the axis lose no digits.
-#[inline]
-pub fn radial_moment(a: f64, b: f64, k: u32) -> f64 {
-    // b^m - a^m = (b - a) sum_{j<m} b^j a^(m-1-j): no cancellation.
-    let m = k + 2;
-    let mut s = 0.0;
-    for j in 0..m {
-        s += b.powi(j as i32) * a.powi((m - 1 - j) as i32);
-    }
-    (b - a) * s / m as f64
-}
-
 /// Element stiffness of `integral r k(r) phi_i' phi_j' dr` for P1: the
 /// derivatives are constant, so the matrix is
 /// `I / (b - a)^2 * [[1, -1], [-1, 1]]` with `I = integral_a^b r k(r) dr`.
@@ -39,6 +24,69 @@ pub fn radial_moment(a: f64, b: f64, k: u32) -> f64 {
 pub fn stiffness_entry(a: f64, b: f64, weighted_coefficient_integral: f64) -> f64 {
     let l = b - a;
     weighted_coefficient_integral / (l * l)
+}
+
+/// Polynomial order of the elements.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ElementOrder {
+    /// Continuous piecewise-linear (P1): nodes at the vertices.
+    #[default]
+    Linear,
+    /// Continuous piecewise-quadratic (P2): vertices and element midpoints.
+    Quadratic,
+}
+
+impl ElementOrder {
+    /// Short name, `p1` or `p2`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ElementOrder::Linear => "p1",
+            ElementOrder::Quadratic => "p2",
+        }
+    }
+}
+
+impl std::fmt::Display for ElementOrder {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for ElementOrder {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "p1" | "linear" | "1" => Ok(ElementOrder::Linear),
+            "p2" | "quadratic" | "2" => Ok(ElementOrder::Quadratic),
+            _ => Err(format!("element order must be p1 or p2, got {s:?}")),
+        }
+    }
+}
+
+/// P2 shape functions on the reference coordinate `t in [0, 1]`
+/// (`r = a + t (b - a)`), local order `[vertex a, vertex b, midpoint]`:
+/// `N_a = (1 - t)(1 - 2t)`, `N_b = t (2t - 1)`, `N_m = 4 t (1 - t)`.
+#[inline]
+pub fn p2_shape(t: f64) -> [f64; 3] {
+    [
+        (1.0 - t) * (1.0 - 2.0 * t),
+        t * (2.0 * t - 1.0),
+        4.0 * t * (1.0 - t),
+    ]
+}
+
+/// `dN/dt` of [`p2_shape`]: `[4t - 3, 4t - 1, 4 - 8t]`.
+#[inline]
+pub fn p2_shape_derivative(t: f64) -> [f64; 3] {
+    [4.0 * t - 3.0, 4.0 * t - 1.0, 4.0 - 8.0 * t]
+}
+
+/// `integral_a^b r N_i dr` for the P2 shape functions, exact:
+/// `L [a/6, b/6, (a + b)/3]` with `L = b - a`.
+#[inline]
+pub fn p2_weighted_shape_integrals(a: f64, b: f64) -> [f64; 3] {
+    let l = b - a;
+    [l * a / 6.0, l * b / 6.0, l * (a + b) / 3.0]
 }
 
 #[cfg(test)]
@@ -58,12 +106,20 @@ mod tests {
     }
 
     #[test]
-    fn moments_match_closed_form() {
-        for k in 0..4u32 {
-            let (a, b) = (1.5f64, 2.25f64);
-            let m = k as i32 + 2;
-            let exact = (b.powi(m) - a.powi(m)) / m as f64;
-            assert!((radial_moment(a, b, k) - exact).abs() <= 1e-14 * exact);
+    fn p2_integrals_match_quadrature_and_shapes_partition_unity() {
+        let (a, b) = (7e-3, 7.3e-3);
+        let g = GaussLegendre::new(4);
+        let e = p2_weighted_shape_integrals(a, b);
+        for i in 0..3 {
+            let q = g.integrate(a, b, |r| r * p2_shape((r - a) / (b - a))[i]);
+            // The shape functions change sign: the Gauss sum cancels ~1 digit.
+            assert!((q - e[i]).abs() <= 1e-14 * e[i], "{i}: {q} vs {}", e[i]);
+        }
+        for t in [0.0, 0.3, 0.5, 1.0] {
+            let n = p2_shape(t);
+            let d = p2_shape_derivative(t);
+            assert!((n.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+            assert!(d.iter().sum::<f64>().abs() < 1e-15);
         }
     }
 }

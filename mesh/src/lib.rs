@@ -17,5 +17,6 @@ pub mod quadrature;
 pub mod radial;
 
 pub use assembly::{assemble_stiffness, weighted_load, Tridiagonal};
+pub use element::ElementOrder;
 pub use error::MeshError;
 pub use radial::RadialMesh;

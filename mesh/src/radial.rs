@@ -71,41 +71,86 @@ impl RadialMesh {
         Ok(Self { nodes })
     }
 
-    /// Moves, for each breakpoint, the nearest interior node onto it, so that
-    /// a discontinuous gap (a groove edge) falls on an element boundary and
-    /// P1 keeps its second-order convergence. Fails when two breakpoints
-    /// would claim the same node or the order of nodes would change.
-    pub fn fit_breakpoints(mut self, points: &[f64]) -> Result<Self, MeshError> {
-        let (a, b) = (self.r_inner(), self.r_outer());
-        let mut claimed = vec![false; self.nodes.len()];
-        for &r in points {
-            if !(r.is_finite() && r > a && r < b) {
+    /// `n` elements on `[r_inner, r_outer]` with a node on every breakpoint
+    /// (a groove edge, where the gap jumps), so that no element straddles a
+    /// discontinuity of the coefficient and the elements keep their order.
+    ///
+    /// The segments between breakpoints receive elements in proportion to
+    /// their length (largest remainder, at least one each) and are graded
+    /// toward both of their ends with ratio `grading`. The allocation is
+    /// nested: doubling `n` doubles every segment's count whenever the
+    /// segment lengths are commensurate with `n`, so refinement studies see a
+    /// clean sequence of meshes. Without breakpoints this is [`Self::graded`].
+    pub fn piecewise(
+        r_inner: f64,
+        r_outer: f64,
+        n: usize,
+        grading: f64,
+        breakpoints: &[f64],
+    ) -> Result<Self, MeshError> {
+        if breakpoints.is_empty() {
+            return Self::graded(r_inner, r_outer, n, grading);
+        }
+        // Validate the interval and grading once through the simple path.
+        Self::graded(r_inner, r_outer, n.max(2), grading)?;
+        let mut edges = vec![r_inner];
+        let mut sorted = breakpoints.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        for &r in &sorted {
+            if !(r.is_finite() && r > r_inner && r < r_outer) {
                 return Err(MeshError::BreakpointOutside {
                     r,
-                    r_inner: a,
-                    r_outer: b,
+                    r_inner,
+                    r_outer,
                 });
             }
-            let n = self.nodes.len() - 1;
-            let k = (1..n)
-                .min_by(|&i, &j| {
-                    (self.nodes[i] - r)
-                        .abs()
-                        .total_cmp(&(self.nodes[j] - r).abs())
-                })
-                .unwrap_or(1);
-            let left_ok = self.nodes[k - 1] < r;
-            let right_ok = r < self.nodes[k + 1];
-            if claimed[k] || !left_ok || !right_ok {
-                return Err(MeshError::BreakpointsUnresolved {
-                    elements: n,
-                    points: points.to_vec(),
-                });
+            if r > edges[edges.len() - 1] {
+                edges.push(r);
             }
-            claimed[k] = true;
-            self.nodes[k] = r;
         }
-        Ok(self)
+        edges.push(r_outer);
+        let segments = edges.len() - 1;
+        if n < segments.max(2) {
+            return Err(MeshError::BreakpointsUnresolved {
+                elements: n,
+                points: sorted,
+            });
+        }
+        let len = r_outer - r_inner;
+        let share: Vec<f64> = edges
+            .windows(2)
+            .map(|w| n as f64 * (w[1] - w[0]) / len)
+            .collect();
+        let mut counts: Vec<usize> = share.iter().map(|s| (s.floor() as usize).max(1)).collect();
+        while counts.iter().sum::<usize>() < n {
+            // Largest remainder first; ties go to the longer segment.
+            let k = (0..segments)
+                .max_by(|&a, &b| {
+                    let ra = share[a] - counts[a] as f64;
+                    let rb = share[b] - counts[b] as f64;
+                    ra.total_cmp(&rb).then(share[a].total_cmp(&share[b]))
+                })
+                .unwrap_or(0);
+            counts[k] += 1;
+        }
+        while counts.iter().sum::<usize>() > n {
+            let k = (0..segments)
+                .filter(|&k| counts[k] > 1)
+                .min_by(|&a, &b| {
+                    (share[a] - counts[a] as f64).total_cmp(&(share[b] - counts[b] as f64))
+                })
+                .ok_or_else(|| MeshError::BreakpointsUnresolved {
+                    elements: n,
+                    points: sorted.clone(),
+                })?;
+            counts[k] -= 1;
+        }
+        let mut nodes = vec![r_inner];
+        for (w, &c) in edges.windows(2).zip(&counts) {
+            let seg = segment_nodes(w[0], w[1], c, grading);
+            nodes.extend_from_slice(&seg[1..]);
+        }
+        Ok(Self { nodes })
     }
 
     /// Node radii, metres.
@@ -140,6 +185,30 @@ impl RadialMesh {
             .map(|w| w[1] - w[0])
             .fold(0.0, f64::max)
     }
+}
+
+/// Nodes of `n >= 1` elements on `[a, b]`, sizes geometric toward both
+/// ends with largest/smallest ratio `grading`.
+fn segment_nodes(a: f64, b: f64, n: usize, grading: f64) -> Vec<f64> {
+    // Distance (in elements) from the nearer end: 0 at both ends.
+    let m = n.div_ceil(2);
+    let q = if m > 1 {
+        grading.powf(1.0 / (m - 1) as f64)
+    } else {
+        1.0
+    };
+    let sizes: Vec<f64> = (0..n).map(|k| q.powi(k.min(n - 1 - k) as i32)).collect();
+    let total: f64 = sizes.iter().sum();
+    let len = b - a;
+    let mut nodes = Vec::with_capacity(n + 1);
+    nodes.push(a);
+    let mut acc = 0.0;
+    for s in &sizes[..n - 1] {
+        acc += s;
+        nodes.push(a + len * (acc / total));
+    }
+    nodes.push(b);
+    nodes
 }
 
 #[cfg(test)]
@@ -194,24 +263,36 @@ mod tests {
     }
 
     #[test]
-    fn breakpoints_become_nodes() {
-        let m = RadialMesh::uniform(1.0, 2.0, 10)
-            .unwrap()
-            .fit_breakpoints(&[1.33, 1.71])
-            .unwrap();
+    fn breakpoints_become_nodes_and_refinement_is_nested() {
+        let m = RadialMesh::piecewise(1.0, 2.0, 10, 1.0, &[1.33, 1.71]).unwrap();
+        assert_eq!(m.elements(), 10);
         assert!(m.nodes().contains(&1.33) && m.nodes().contains(&1.71));
         assert!(m.nodes().windows(2).all(|w| w[1] > w[0]));
+        // Commensurate segments (1/4, 1/4, 1/2): halving nests exactly.
+        let coarse = RadialMesh::piecewise(1.0, 2.0, 8, 1.0, &[1.25, 1.5]).unwrap();
+        let fine = RadialMesh::piecewise(1.0, 2.0, 16, 1.0, &[1.25, 1.5]).unwrap();
+        for r in coarse.nodes() {
+            assert!(
+                fine.nodes().iter().any(|f| (f - r).abs() < 1e-15),
+                "{r} not in the fine mesh"
+            );
+        }
         assert!(matches!(
-            RadialMesh::uniform(1.0, 2.0, 2)
-                .unwrap()
-                .fit_breakpoints(&[1.3, 1.7]),
+            RadialMesh::piecewise(1.0, 2.0, 2, 1.0, &[1.3, 1.7]),
             Err(MeshError::BreakpointsUnresolved { .. })
         ));
         assert!(matches!(
-            RadialMesh::uniform(1.0, 2.0, 8)
-                .unwrap()
-                .fit_breakpoints(&[2.5]),
+            RadialMesh::piecewise(1.0, 2.0, 8, 1.0, &[2.5]),
             Err(MeshError::BreakpointOutside { .. })
         ));
+        // Every element count from the minimum up is honoured.
+        for n in 3..40 {
+            assert_eq!(
+                RadialMesh::piecewise(1.0, 2.0, n, 2.0, &[1.01, 1.9])
+                    .unwrap()
+                    .elements(),
+                n
+            );
+        }
     }
 }

@@ -9,9 +9,9 @@
 //! `p(R_i) = P_s (+ delta_i)`, `p(R_o) = P_c + delta`,
 //! `delta = -2 sigma cos(beta) / h(R_o)` (Eq. 11).
 //!
-//! Both integrals are evaluated exactly: `h = h_v + s(r)` is expanded as
-//! `sum_k C(3,k) h_v^(3-k) s^k` and the moments `integral r s^k dr` are
-//! computed once per mesh, so a new gap costs one pass over the elements.
+//! The discrete operator (exact integration, P1 or condensed P2) is in
+//! [`crate::reynolds`]; this module applies the boundary conditions, solves
+//! and integrates the forces.
 //!
 //! The film force against the back-face cylinder pressure,
 //! `F_film = A_p (P_s - P_c) + integral 2 pi r (p - P_c) dr`, is split by
@@ -20,12 +20,11 @@
 
 use std::f64::consts::PI;
 
-use stiction_mesh::assembly::assemble_stiffness_into;
-use stiction_mesh::quadrature::GaussLegendre;
-use stiction_mesh::{weighted_load, RadialMesh, Tridiagonal};
+use stiction_mesh::{ElementOrder, RadialMesh};
 
 use crate::error::check;
 use crate::linalg::TridiagonalCholesky;
+use crate::reynolds::{Assembled, ReynoldsOperator};
 use crate::{Seat, SolverError};
 
 /// Physical parameters of the film: everything but the instantaneous state.
@@ -137,6 +136,9 @@ pub struct FilmSettings {
     /// Grading ratio `G >= 1`: largest over smallest element, refined toward
     /// both rims (1 = uniform).
     pub grading: f64,
+    /// Element order: P1 (default, the M-matrix the cavitation models
+    /// need) or P2 (statically condensed; forces converge at order 4).
+    pub order: ElementOrder,
 }
 
 impl Default for FilmSettings {
@@ -144,6 +146,7 @@ impl Default for FilmSettings {
         Self {
             elements: 200,
             grading: 1.0,
+            order: ElementOrder::Linear,
         }
     }
 }
@@ -158,6 +161,12 @@ impl FilmSettings {
     /// Builder: grading ratio.
     pub fn grading(mut self, g: f64) -> Self {
         self.grading = g;
+        self
+    }
+
+    /// Builder: element order.
+    pub fn order(mut self, order: ElementOrder) -> Self {
+        self.order = order;
         self
     }
 }
@@ -198,7 +207,8 @@ impl FilmState {
 /// Result of one film solve. Forces are positive when they open the valve.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct FilmSolution {
-    /// Nodal pressure, Pa absolute, at the mesh nodes.
+    /// Nodal pressure, Pa absolute, at [`FilmSolver::radii`] (the vertices,
+    /// and for P2 the element midpoints between them).
     pub pressure: Vec<f64>,
     /// Gas force `F_g` (from `P_s - P_c`), N.
     pub f_gas: f64,
@@ -220,29 +230,29 @@ pub struct FilmSolution {
     pub delta_inner: f64,
 }
 
-/// The full-film solver: owns the mesh, the exact element moments, the
-/// assembled stiffness, the Cholesky factor and every workspace, so that
-/// repeated solves allocate nothing but the output they are asked for.
+/// The full-film solver: owns the Reynolds operator, its assembled values,
+/// the Cholesky factor and every workspace, so that repeated solves
+/// allocate nothing (use [`FilmSolver::solve_into`]).
 #[derive(Debug)]
 pub struct FilmSolver {
     params: FilmParams,
     settings: FilmSettings,
-    mesh: RadialMesh,
-    /// `integral_e r s^k dr`, k = 0..=3, per element.
-    moments: Vec<[f64; 4]>,
-    /// `w_i = integral r phi_i dr` at every node.
-    load: Vec<f64>,
-    stiffness: Tridiagonal,
+    op: ReynoldsOperator,
+    asm: Assembled,
     chol: TridiagonalCholesky,
     /// Three interior right-hand-side columns: gas, surface, unit viscous.
     rhs: Vec<f64>,
-    /// Gap of the current factorisation (None before the first).
-    factored_gap: Option<f64>,
+    /// Vertex values of the three fields.
+    vertex: [Vec<f64>; 3],
+    /// All-node values of the three fields.
+    fields: [Vec<f64>; 3],
+    /// True when `chol` factors `asm` at `asm.gap`.
+    factored: bool,
 }
 
 impl FilmSolver {
-    /// Builds the mesh (fitted to the seat's breakpoints), the element
-    /// moments and the symbolic factorisation.
+    /// Builds the mesh (with a node on each of the seat's breakpoints), the
+    /// operator's quadrature data and the symbolic factorisation.
     pub fn new(params: FilmParams, settings: FilmSettings) -> Result<Self, SolverError> {
         params.validate()?;
         if settings.elements < 2 {
@@ -252,33 +262,33 @@ impl FilmSolver {
                 value: settings.elements as f64,
             });
         }
-        let mesh = RadialMesh::graded(
+        let mesh = RadialMesh::piecewise(
             params.r_inner,
             params.r_outer,
             settings.elements,
             settings.grading,
-        )?
-        .fit_breakpoints(&params.seat.breakpoints())?;
-        let rule = GaussLegendre::new(3);
-        let moments = (0..mesh.elements())
-            .map(|e| {
-                let (a, b) = mesh.element(e);
-                params.seat.moments(params.r_inner, a, b, &rule)
-            })
-            .collect();
-        let load = weighted_load(&mesh);
+            &params.seat.breakpoints(),
+        )?;
         let n = mesh.elements();
-        let chol = TridiagonalCholesky::new(n - 1)?;
+        let op = ReynoldsOperator::new(
+            mesh,
+            params.seat,
+            params.r_inner,
+            params.viscosity,
+            settings.order,
+        );
+        let asm = op.workspace();
+        let nodes = op.radii().len();
         Ok(Self {
             params,
             settings,
-            stiffness: Tridiagonal::zeros(n + 1),
-            mesh,
-            moments,
-            load,
-            chol,
+            asm,
+            chol: TridiagonalCholesky::new(n - 1)?,
             rhs: vec![0.0; 3 * (n - 1)],
-            factored_gap: None,
+            vertex: std::array::from_fn(|_| vec![0.0; n + 1]),
+            fields: std::array::from_fn(|_| vec![0.0; nodes]),
+            op,
+            factored: false,
         })
     }
 
@@ -292,47 +302,41 @@ impl FilmSolver {
         &self.settings
     }
 
-    /// The radial mesh.
+    /// The radial mesh (vertices).
     pub fn mesh(&self) -> &RadialMesh {
-        &self.mesh
+        self.op.mesh()
     }
 
-    /// `w_i = integral r phi_i dr` (m^2): the unit-`hdot` load and lumped mass.
-    pub fn weighted_load(&self) -> &[f64] {
-        &self.load
+    /// The discrete Reynolds operator.
+    pub fn operator(&self) -> &ReynoldsOperator {
+        &self.op
     }
 
-    /// The stiffness over all nodes at the gap of the last solve.
-    pub fn stiffness(&self) -> &Tridiagonal {
-        &self.stiffness
+    /// Radii of the values in [`FilmSolution::pressure`], m.
+    pub fn radii(&self) -> &[f64] {
+        self.op.radii()
     }
 
-    /// Assembles `K(h_v)` over all nodes into `out` (no allocation).
-    /// `integral_e r h^3/(12 mu) dr = (h_v^3 m0 + 3 h_v^2 m1 + 3 h_v m2 + m3) / (12 mu)`.
-    pub fn assemble_into(&self, gap: f64, out: &mut Tridiagonal) {
-        let inv = 1.0 / (12.0 * self.params.viscosity);
-        let (h, h2, h3) = (gap, gap * gap, gap * gap * gap);
-        assemble_stiffness_into(&self.mesh, out, |e, _, _| {
-            let m = &self.moments[e];
-            (h3 * m[0] + 3.0 * h2 * m[1] + 3.0 * h * m[2] + m[3]) * inv
-        });
+    /// The operator assembled at the gap of the last solve.
+    pub fn assembled(&self) -> &Assembled {
+        &self.asm
     }
 
     /// Assembles and factors `K_II(h_v)` unless the factor already is for
     /// this exact gap (the pressure is affine in `P_s`, `P_c`, `delta` and
     /// `hdot` at a given gap, so many states share one factorisation).
     fn prepare(&mut self, gap: f64) -> Result<(), SolverError> {
-        if self.factored_gap == Some(gap) {
+        if self.factored && self.asm.gap == gap {
             return Ok(());
         }
-        self.factored_gap = None;
-        let mut k = std::mem::replace(&mut self.stiffness, Tridiagonal::zeros(0));
-        self.assemble_into(gap, &mut k);
-        self.stiffness = k;
-        let n = self.mesh.elements();
-        self.chol
-            .factorize(&self.stiffness.diag[1..n], &self.stiffness.upper[1..n - 1])?;
-        self.factored_gap = Some(gap);
+        self.factored = false;
+        self.op.assemble_into(gap, &mut self.asm);
+        let n = self.op.mesh().elements();
+        self.chol.factorize(
+            &self.asm.vertex.diag[1..n],
+            &self.asm.vertex.upper[1..n - 1],
+        )?;
+        self.factored = true;
         Ok(())
     }
 
@@ -351,9 +355,9 @@ impl FilmSolver {
     ) -> Result<(), SolverError> {
         state.validate()?;
         self.prepare(state.gap)?;
-        let n = self.mesh.elements();
+        let n = self.op.mesh().elements();
         let m = n - 1;
-        let p = &self.params;
+        let p = self.params;
         let dp = state.p_suction - state.p_cylinder;
         let delta_o = p.meniscus_jump(p.gap_at(state.gap, p.r_outer));
         let delta_i = if p.inner_meniscus {
@@ -361,51 +365,52 @@ impl FilmSolver {
         } else {
             0.0
         };
-        // Coupling of the first and last interior nodes to the Dirichlet nodes.
-        let k_first = self.stiffness.upper[0];
-        let k_last = self.stiffness.upper[n - 1];
-        let (gas, rest) = self.rhs.split_at_mut(m);
-        let (surf, visc) = rest.split_at_mut(m);
-        gas.fill(0.0);
-        surf.fill(0.0);
-        gas[0] = -k_first * dp;
-        surf[0] -= k_first * delta_i;
-        surf[m - 1] -= k_last * delta_o;
-        for (v, w) in visc.iter_mut().zip(&self.load[1..n]) {
-            *v = -w;
+        // Dirichlet values of the three fields at (port edge, rim) and the
+        // scale of the unit-hdot load each carries.
+        let bc = [(dp, 0.0, 0.0), (delta_i, delta_o, 0.0), (0.0, 0.0, 1.0)];
+        let k_first = self.asm.vertex.upper[0];
+        let k_last = self.asm.vertex.upper[n - 1];
+        for (col, &(g0, gn, load)) in self.rhs.chunks_exact_mut(m).zip(&bc) {
+            for (v, w) in col.iter_mut().zip(&self.asm.vertex_load[1..n]) {
+                *v = -load * w;
+            }
+            col[0] -= k_first * g0;
+            col[m - 1] -= k_last * gn;
         }
         self.chol.solve_in_place(&mut self.rhs, 3);
-        let (gas, rest) = self.rhs.split_at(m);
-        let (surf, visc) = rest.split_at(m);
+        let mut integral = [0.0; 3];
+        for (k, &(g0, gn, load)) in bc.iter().enumerate() {
+            let u = &mut self.vertex[k];
+            u[0] = g0;
+            u[n] = gn;
+            u[1..n].copy_from_slice(&self.rhs[k * m..(k + 1) * m]);
+            self.op.expand(&self.asm, u, load, &mut self.fields[k]);
+            integral[k] = self.op.integrate_r(&self.fields[k]);
+        }
 
-        let w = &self.load;
         let two_pi = 2.0 * PI;
-        let dot = |x: &[f64]| -> f64 { x.iter().zip(&w[1..n]).map(|(a, b)| a * b).sum() };
-        out.f_gas = p.port_area() * dp + two_pi * (w[0] * dp + dot(gas));
-        out.f_surface = two_pi * (w[0] * delta_i + w[n] * delta_o + dot(surf));
-        let f_v_unit = two_pi * dot(visc);
+        out.f_gas = p.port_area() * dp + two_pi * integral[0];
+        out.f_surface = two_pi * integral[1];
+        let f_v_unit = two_pi * integral[2];
         out.damping = -f_v_unit;
         out.f_viscous = state.gap_rate * f_v_unit;
         out.f_film = out.f_gas + out.f_surface + out.f_viscous;
         out.delta_outer = delta_o;
         out.delta_inner = delta_i;
 
-        out.pressure.resize(n + 1, 0.0);
+        let [gas, surf, visc] = &self.fields;
+        out.pressure.clear();
+        out.pressure.extend(
+            gas.iter()
+                .zip(surf)
+                .zip(visc)
+                .map(|((g, s), v)| state.p_cylinder + g + s + state.gap_rate * v),
+        );
+        // Exact boundary values (the sum above may round in the last bit).
         out.pressure[0] = state.p_suction + delta_i;
-        out.pressure[n] = state.p_cylinder + delta_o;
-        for i in 0..m {
-            out.pressure[i + 1] = state.p_cylinder + gas[i] + surf[i] + state.gap_rate * visc[i];
-        }
-        let (imin, pmin) =
-            out.pressure
-                .iter()
-                .enumerate()
-                .fold(
-                    (0, f64::INFINITY),
-                    |acc, (i, &v)| if v < acc.1 { (i, v) } else { acc },
-                );
-        out.p_min = pmin;
-        out.p_min_radius = self.mesh.nodes()[imin];
+        let last = out.pressure.len() - 1;
+        out.pressure[last] = state.p_cylinder + delta_o;
+        (out.p_min, out.p_min_radius) = self.op.minimum(&out.pressure);
         Ok(())
     }
 }

@@ -4,8 +4,6 @@
 use std::fmt;
 use std::str::FromStr;
 
-use stiction_mesh::quadrature::GaussLegendre;
-
 use crate::SolverError;
 
 /// Largest cone angle accepted, degrees. Reynolds' equation drops terms of
@@ -87,32 +85,6 @@ impl Seat {
     pub fn is_flat(&self) -> bool {
         matches!(self, Seat::Flat) || matches!(self, Seat::Cone { angle_deg } if *angle_deg == 0.0)
     }
-
-    /// Moments `m_k = integral_a^b r s(r)^k dr`, `k = 0..=3`, exact: `s` is
-    /// linear between breakpoints, so `r s^k` has degree at most 4 there and
-    /// the 3-point Gauss rule on each smooth piece integrates it exactly.
-    pub fn moments(&self, r_i: f64, a: f64, b: f64, rule: &GaussLegendre) -> [f64; 4] {
-        let mut m = [0.0; 4];
-        let mut lo = a;
-        let mut cuts: Vec<f64> = self
-            .breakpoints()
-            .into_iter()
-            .filter(|&p| p > a && p < b)
-            .collect();
-        cuts.push(b);
-        for hi in cuts {
-            for (r, w) in rule.points(lo, hi) {
-                let s = self.offset(r_i, r);
-                let wr = w * r;
-                m[0] += wr;
-                m[1] += wr * s;
-                m[2] += wr * s * s;
-                m[3] += wr * s * s * s;
-            }
-            lo = hi;
-        }
-        m
-    }
 }
 
 impl fmt::Display for Seat {
@@ -173,18 +145,18 @@ mod tests {
     }
 
     #[test]
-    fn groove_moments_are_exact_across_an_edge() {
-        let seat = Seat::Groove {
+    fn offsets() {
+        let g = Seat::Groove {
             r1: 1.2,
             r2: 1.7,
             depth: 0.1,
         };
-        let rule = GaussLegendre::new(3);
-        let m = seat.moments(1.0, 1.0, 1.5, &rule);
-        let inside = (1.5f64.powi(2) - 1.2f64.powi(2)) / 2.0;
-        assert!((m[0] - (1.5f64.powi(2) - 1.0) / 2.0).abs() < 1e-15);
-        assert!((m[1] - 0.1 * inside).abs() < 1e-15);
-        assert!((m[3] - 1e-3 * inside).abs() < 1e-17);
+        assert_eq!(g.offset(1.0, 1.1), 0.0);
+        assert_eq!(g.offset(1.0, 1.5), 0.1);
+        assert_eq!(g.offset(1.0, 1.2), 0.0);
+        let c = Seat::Cone { angle_deg: 45.0 };
+        assert!((c.offset(1.0, 1.5) - 0.5).abs() < 1e-15);
+        assert!(Seat::Cone { angle_deg: 0.0 }.is_flat());
     }
 
     #[test]

@@ -26,18 +26,24 @@ pub struct Criteria {
     /// Every observed order between two errors above `floor` must be at
     /// least this.
     pub min_order: f64,
-    /// Errors at or below this are round-off, not discretisation error, and
-    /// take no part in the order check.
+    /// Round-off floor: an error at or below `floor * eps * N^2` (eps the
+    /// f64 machine epsilon) on a mesh of `N` elements is round-off, not
+    /// discretisation error, and takes no part in the order check. The
+    /// stiffness has condition number O(N^2), so round-off in the solve
+    /// grows like `eps N^2`; `floor` is its measured constant.
     pub floor: f64,
     /// `(N, tol)`: the error at `N` elements must be `<= tol`.
     pub tolerance_at: Option<(usize, f64)>,
     /// Every error must be `<= this` (exact cases).
     pub max_error: Option<f64>,
+    /// Mesh pairs whose coarser mesh has fewer elements than this are
+    /// pre-asymptotic: reported, not checked for order.
+    pub asymptotic_from: usize,
 }
 
 impl Criteria {
     /// Order `p` expected, asymptotically; the measured order may dip at
-    /// most `slack` below it; errors below `floor` are round-off.
+    /// most `slack` below it; errors below `floor eps N^2` are round-off.
     pub fn order(p: f64, slack: f64, floor: f64) -> Self {
         Self {
             expected_order: Some(p),
@@ -45,6 +51,7 @@ impl Criteria {
             floor,
             tolerance_at: None,
             max_error: None,
+            asymptotic_from: 0,
         }
     }
 
@@ -56,7 +63,19 @@ impl Criteria {
             floor: 0.0,
             tolerance_at: None,
             max_error: Some(tol),
+            asymptotic_from: 0,
         }
+    }
+
+    /// The round-off floor on a mesh of `n` elements.
+    pub fn floor_at(&self, n: usize) -> f64 {
+        self.floor * f64::EPSILON * (n as f64).powi(2)
+    }
+
+    /// Checks orders only from meshes with at least `n` elements.
+    pub fn from_elements(mut self, n: usize) -> Self {
+        self.asymptotic_from = n;
+        self
     }
 
     /// Adds a tolerance at a given mesh.
@@ -119,7 +138,11 @@ impl Series {
                 why.push(format!("error at N = {} is {}", r.elements, r.error));
             }
         }
-        let above: Vec<&Row> = self.rows.iter().filter(|r| r.error > c.floor).collect();
+        let above: Vec<&Row> = self
+            .rows
+            .iter()
+            .filter(|r| r.error > c.floor_at(r.elements))
+            .collect();
         if above.len() >= 2 {
             let xs: Vec<f64> = above.iter().map(|r| r.h.ln()).collect();
             let ys: Vec<f64> = above.iter().map(|r| r.error.ln()).collect();
@@ -133,7 +156,10 @@ impl Series {
             let mut pairs = 0;
             for k in 1..self.rows.len() {
                 let (a, b) = (&self.rows[k - 1], &self.rows[k]);
-                if a.error > c.floor && b.error > c.floor {
+                if a.error > c.floor_at(a.elements)
+                    && b.error > c.floor_at(b.elements)
+                    && a.elements >= c.asymptotic_from
+                {
                     pairs += 1;
                     let o = b.order.unwrap_or(f64::NAN);
                     if !(o >= c.min_order) {
@@ -146,7 +172,7 @@ impl Series {
             }
             if pairs < 2 {
                 why.push(format!(
-                    "fewer than 2 mesh pairs have errors above the round-off floor {:e}",
+                    "fewer than 2 asymptotic mesh pairs have errors above the round-off floor {} eps N^2",
                     c.floor
                 ));
             }
@@ -226,7 +252,7 @@ mod tests {
             .iter()
             .map(|&n| (n, 1.0 / n as f64, 3.0 / (n * n) as f64))
             .collect();
-        let s = Series::new("c", "q", &data, Criteria::order(2.0, 0.1, 1e-14));
+        let s = Series::new("c", "q", &data, Criteria::order(2.0, 0.1, 1.0));
         assert!(s.passed, "{}", s.detail);
         for r in &s.rows[1..] {
             assert!((r.order.unwrap() - 2.0).abs() < 1e-12);
@@ -240,7 +266,7 @@ mod tests {
             .iter()
             .map(|&n| (n, 1.0 / n as f64, 1.0 / n as f64))
             .collect();
-        let s = Series::new("c", "q", &data, Criteria::order(2.0, 0.1, 1e-14));
+        let s = Series::new("c", "q", &data, Criteria::order(2.0, 0.1, 1.0));
         assert!(!s.passed);
         assert!(s.detail.contains("below 1.90"), "{}", s.detail);
     }

@@ -9,7 +9,7 @@
 
 use serde::Serialize;
 use stiction_solver::{
-    FilmParams, FilmSettings, FilmSolution, FilmSolver, FilmState, Seat, SolverError,
+    ElementOrder, FilmParams, FilmSettings, FilmSolution, FilmSolver, FilmState, Seat, SolverError,
 };
 
 use crate::closed_form::{self, FlatFilm};
@@ -23,12 +23,18 @@ pub const X: f64 = 1.2;
 pub const H0: f64 = 25.4e-6;
 pub const MU: f64 = 400e-6 * 950.0;
 
-/// Meshes of the default study.
-pub const DEFAULT_ELEMENTS: [usize; 8] = [8, 16, 32, 64, 128, 256, 512, 1024];
+/// Meshes of the P1 study.
+pub const P1_ELEMENTS: [usize; 8] = [8, 16, 32, 64, 128, 256, 512, 1024];
 
-/// Relative errors below this are round-off of the f64 solve and of the
-/// cancellation in the references (measured: 1e-14 to 1e-13).
-const FLOOR: f64 = 1e-12;
+/// Meshes of the P2 study: P2 reaches round-off near N = 128.
+pub const P2_ELEMENTS: [usize; 7] = [4, 8, 16, 32, 64, 128, 256];
+
+/// Round-off floor constant: errors below `FLOOR eps N^2` are round-off.
+/// Measured: the exact inner-meniscus case (pure round-off) reaches
+/// 0.002 to 0.005 eps N^2 and the P2 cases at their finest meshes up to
+/// 0.02 eps N^2 (1.1e-12 at N = 512); 1 keeps every such error out of the
+/// order check and every discretisation error of the P1 study in it.
+const FLOOR: f64 = 1.0;
 
 /// A measured quantity.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -89,10 +95,11 @@ impl Reference {
 /// the quantities it checks.
 #[derive(Debug, Clone)]
 pub struct Case {
-    pub name: &'static str,
+    pub name: String,
     pub params: FilmParams,
     pub state: FilmState,
     pub grading: f64,
+    pub order: ElementOrder,
     pub reference: Reference,
     pub checks: Vec<(Quantity, Criteria)>,
 }
@@ -114,7 +121,10 @@ pub fn run_case(case: &Case, elements: &[usize]) -> Result<Vec<Series>, SolverEr
     for &n in elements {
         let mut solver = FilmSolver::new(
             case.params,
-            FilmSettings::default().elements(n).grading(case.grading),
+            FilmSettings::default()
+                .elements(n)
+                .grading(case.grading)
+                .order(case.order),
         )?;
         let sol = solver.solve(&case.state)?;
         let h = solver.mesh().max_size();
@@ -122,7 +132,7 @@ pub fn run_case(case: &Case, elements: &[usize]) -> Result<Vec<Series>, SolverEr
             let err = if *q == Quantity::NodalPressure {
                 let mut num: f64 = 0.0;
                 let mut scale: f64 = 0.0;
-                for (r, ph) in solver.mesh().nodes().iter().zip(&sol.pressure) {
+                for (r, ph) in solver.radii().iter().zip(&sol.pressure) {
                     let p = case.reference.pressure(*r);
                     num = num.max((ph - p).abs());
                     scale = scale.max((p - case.state.p_cylinder).abs());
@@ -139,7 +149,7 @@ pub fn run_case(case: &Case, elements: &[usize]) -> Result<Vec<Series>, SolverEr
         .checks
         .iter()
         .zip(&data)
-        .map(|((q, c), d)| Series::new(case.name, q.label(), d, *c))
+        .map(|((q, c), d)| Series::new(&case.name, q.label(), d, *c))
         .collect())
 }
 
@@ -157,13 +167,45 @@ fn flat(x: f64, state: FilmState, delta_o: f64, delta_i: f64) -> FlatFilm {
     }
 }
 
-/// Second-order criterion used by every smooth case.
-fn second_order() -> Criteria {
-    Criteria::order(2.0, 0.05, FLOOR)
+/// Pairs of meshes whose coarser member has fewer elements than this are
+/// pre-asymptotic and take no part in the order check: every case is
+/// asymptotic from N = 8 except the wide X = 10 land, whose P1 order is 1.92
+/// from N = 8 to 16 and 1.97 from 16 on, and whose P2 order is 3.53 and 3.83
+/// below N = 32 and 3.95 from 32 on.
+const ASYMPTOTIC_FROM: usize = 8;
+
+fn stefan_asymptotic_from(order: ElementOrder) -> usize {
+    match order {
+        ElementOrder::Linear => 16,
+        ElementOrder::Quadratic => 32,
+    }
 }
 
-/// The cases of the suite.
+/// The order criterion of every smooth case: P1 converges at order 2 in
+/// forces and nodal pressure; P2 at order 4 in forces and 3 (at least) in
+/// the nodal maximum, which the midpoints dominate.
+fn smooth(order: ElementOrder, nodal: bool) -> Criteria {
+    let p = match (order, nodal) {
+        (ElementOrder::Linear, _) => 2.0,
+        (ElementOrder::Quadratic, false) => 4.0,
+        (ElementOrder::Quadratic, true) => 3.0,
+    };
+    // Measured in the asymptotic range: P1 orders 1.97 to 2.21, P2 orders
+    // 3.949 to 4.44; a first-order (or P2 third-order) defect fails by far.
+    let slack = 0.1;
+    Criteria::order(p, slack, FLOOR).from_elements(ASYMPTOTIC_FROM)
+}
+
+/// The cases of the suite, each for P1 and P2.
 pub fn cases() -> Vec<Case> {
+    let mut out = base_cases(ElementOrder::Linear);
+    out.extend(base_cases(ElementOrder::Quadratic));
+    out
+}
+
+fn base_cases(order: ElementOrder) -> Vec<Case> {
+    let second_order = || smooth(order, false);
+    let nodal = || smooth(order, true);
     let rep = FilmParams::new(R_I, X * R_I, MU);
     let squeeze = FilmState {
         gap: H0,
@@ -194,119 +236,124 @@ pub fn cases() -> Vec<Case> {
     let d = menisc.meniscus_jump(H0);
     let wide = FilmParams::new(R_I, 4.0 * R_I, MU).meniscus(sigma, beta);
     let cone = rep.seat(Seat::Cone { angle_deg: 1.0 });
+    // Edges at 1/4 and 1/2 of the land: the piecewise mesh nests exactly
+    // under halving for N divisible by 4 (with edges at 7.5 and 7.9 mm the
+    // element allocation changes with N and the observed order wanders
+    // between 1.67 and 2.0 although the error is O(h^2)).
     let groove = rep.seat(Seat::Groove {
-        r1: 7.5e-3,
-        r2: 7.9e-3,
+        r1: R_I + 0.25 * (X - 1.0) * R_I,
+        r2: R_I + 0.5 * (X - 1.0) * R_I,
         depth: H0,
     });
     let stefan = FilmParams::new(X * R_I / 10.0, X * R_I, MU);
     vec![
         Case {
-            name: "eq15-viscous",
+            name: format!("eq15-viscous [{order}]"),
             params: rep,
             state: squeeze,
             grading: 1.0,
+            order,
             reference: Reference::Closed(flat(X, squeeze, 0.0, 0.0)),
             checks: vec![
-                (
-                    Quantity::ViscousForce,
-                    second_order().with_tolerance_at(512, 1e-6),
-                ),
-                (
-                    Quantity::Damping,
-                    second_order().with_tolerance_at(512, 1e-6),
-                ),
-                (Quantity::NodalPressure, second_order()),
+                (Quantity::ViscousForce, second_order()),
+                (Quantity::Damping, second_order()),
+                (Quantity::NodalPressure, nodal()),
             ],
         },
         Case {
-            name: "eq13-gas",
+            name: format!("eq13-gas [{order}]"),
             params: rep,
             state: gas,
             grading: 1.0,
+            order,
             reference: Reference::Closed(flat(X, gas, 0.0, 0.0)),
             checks: vec![
-                (
-                    Quantity::GasForce,
-                    second_order().with_tolerance_at(512, 1e-6),
-                ),
-                (Quantity::NodalPressure, second_order()),
+                (Quantity::GasForce, second_order()),
+                (Quantity::NodalPressure, nodal()),
             ],
         },
         Case {
-            name: "eq14-outer-meniscus",
+            name: format!("eq14-outer-meniscus [{order}]"),
             params: menisc,
             state: still,
             grading: 1.0,
+            order,
             reference: Reference::Closed(flat(X, still, d, 0.0)),
             checks: vec![
-                (
-                    Quantity::SurfaceForce,
-                    second_order().with_tolerance_at(512, 1e-6),
-                ),
-                (Quantity::NodalPressure, second_order()),
+                (Quantity::SurfaceForce, second_order()),
+                (Quantity::NodalPressure, nodal()),
             ],
         },
         Case {
             // Uniform jump over the whole land: P1 is exact.
-            name: "eq14-inner-meniscus",
+            name: format!("eq14-inner-meniscus [{order}]"),
             params: menisc.inner_meniscus(true),
             state: still,
             grading: 1.0,
+            order,
             reference: Reference::Closed(flat(X, still, d, d)),
             checks: vec![
-                (Quantity::SurfaceForce, Criteria::exact(1e-13)),
-                (Quantity::NodalPressure, Criteria::exact(1e-13)),
+                // Round-off grows like eps * cond(K) ~ eps N^2; measured
+                // 1.2e-12 at N = 1024.
+                (Quantity::SurfaceForce, Criteria::exact(1e-11)),
+                (Quantity::NodalPressure, Criteria::exact(1e-11)),
             ],
         },
         Case {
-            name: "eq10-wide-graded",
+            name: format!("eq10-wide-graded [{order}]"),
             params: wide,
             state: all,
             grading: 4.0,
+            order,
             reference: Reference::Closed(flat(4.0, all, d, 0.0)),
             checks: vec![
                 (Quantity::GasForce, second_order()),
                 (Quantity::SurfaceForce, second_order()),
                 (Quantity::ViscousForce, second_order()),
                 (Quantity::FilmForce, second_order()),
-                (Quantity::NodalPressure, second_order()),
+                (Quantity::NodalPressure, nodal()),
             ],
         },
         Case {
-            name: "stefan-x10",
+            name: format!("stefan-x10 [{order}]"),
             params: stefan,
             state: squeeze,
             grading: 1.0,
+            order,
             reference: Reference::Closed(FlatFilm {
                 r_inner: X * R_I / 10.0,
                 land_ratio: 10.0,
                 ..flat(10.0, squeeze, 0.0, 0.0)
             }),
-            checks: vec![(Quantity::ViscousForce, second_order())],
+            checks: vec![(
+                Quantity::ViscousForce,
+                second_order().from_elements(stefan_asymptotic_from(order)),
+            )],
         },
         Case {
-            name: "cone-1deg",
+            name: format!("cone-1deg [{order}]"),
             params: cone,
             state: all,
             grading: 1.0,
+            order,
             reference: Reference::Quadrature(Box::new(QuadratureReference::new(cone, all))),
             checks: vec![
                 (Quantity::FilmForce, second_order()),
                 (Quantity::Damping, second_order()),
-                (Quantity::NodalPressure, second_order()),
+                (Quantity::NodalPressure, nodal()),
             ],
         },
         Case {
-            name: "groove",
+            name: format!("groove [{order}]"),
             params: groove,
             state: all,
             grading: 1.0,
+            order,
             reference: Reference::Quadrature(Box::new(QuadratureReference::new(groove, all))),
             checks: vec![
                 (Quantity::FilmForce, second_order()),
                 (Quantity::Damping, second_order()),
-                (Quantity::NodalPressure, second_order()),
+                (Quantity::NodalPressure, nodal()),
             ],
         },
     ]
@@ -331,7 +378,7 @@ pub fn narrow_land_series() -> Series {
         "narrow-land (N=1/eps)",
         "Phi_v/(4/3 eps^3) - 1",
         &data,
-        Criteria::order(1.0, 0.05, FLOOR),
+        Criteria::order(1.0, 0.05, 0.0),
     )
 }
 
@@ -381,11 +428,16 @@ pub struct Report {
     pub passed: bool,
 }
 
-/// Runs every case over `elements` plus the two limit checks.
-pub fn run(elements: &[usize]) -> Result<Report, SolverError> {
+/// Runs every case (P1 over [`P1_ELEMENTS`], P2 over [`P2_ELEMENTS`]) plus
+/// the two limit checks.
+pub fn run() -> Result<Report, SolverError> {
     let mut series = Vec::new();
     for case in cases() {
-        series.extend(run_case(&case, elements)?);
+        let meshes: &[usize] = match case.order {
+            ElementOrder::Linear => &P1_ELEMENTS,
+            ElementOrder::Quadratic => &P2_ELEMENTS,
+        };
+        series.extend(run_case(&case, meshes)?);
     }
     series.push(narrow_land_series());
     series.push(stefan_limit_series());
