@@ -2,7 +2,9 @@ use std::process::ExitCode;
 
 use clap::Args;
 use serde::Serialize;
-use stiction_solver::{FilmParams, FilmSettings, FilmSolution, FilmSolver, FilmState, Seat};
+use stiction_solver::{
+    ElementOrder, FilmParams, FilmSettings, FilmSolution, FilmSolver, FilmState, Seat,
+};
 use stiction_validation::closed_form::FlatFilm;
 
 use crate::CliError;
@@ -13,34 +15,39 @@ use crate::CliError;
 #[derive(Debug, Args)]
 pub struct FilmArgs {
     /// Port radius R_i, m.
-    #[arg(long, default_value_t = 7e-3)]
+    #[arg(long, default_value_t = 7e-3, allow_hyphen_values = true)]
     ri: f64,
     /// Land ratio X = R_o/R_i (> 1).
-    #[arg(long, default_value_t = 1.2, conflicts_with = "ro")]
+    #[arg(
+        long,
+        default_value_t = 1.2,
+        conflicts_with = "ro",
+        allow_hyphen_values = true
+    )]
     x: f64,
     /// Outer land radius R_o, m (instead of --x).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     ro: Option<f64>,
     /// Valve gap over a flat seat h_v, m.
-    #[arg(long, default_value_t = 25.4e-6)]
+    #[arg(long, default_value_t = 25.4e-6, allow_hyphen_values = true)]
     h: f64,
     /// Gap rate dh/dt, m/s (> 0: opening).
-    #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
     hdot: f64,
     /// Dynamic viscosity mu, Pa s.
-    #[arg(long, default_value_t = 0.38, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.38, allow_hyphen_values = true)]
     viscosity: f64,
     /// Suction (port) pressure P_s, Pa absolute.
-    #[arg(long, default_value_t = 2e5, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 2e5, allow_hyphen_values = true)]
     ps: f64,
     /// Cylinder pressure P_c, Pa absolute.
-    #[arg(long, default_value_t = 2e5, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 2e5, allow_hyphen_values = true)]
     pc: f64,
     /// Surface tension sigma, N/m.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     sigma: f64,
     /// Contact angle beta, degrees.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     beta: f64,
     /// Apply the meniscus jump at the port edge too.
     #[arg(long)]
@@ -49,8 +56,11 @@ pub struct FilmArgs {
     #[arg(long, default_value_t = 200)]
     nodes: usize,
     /// Grading ratio G >= 1 (largest/smallest element, refined toward both rims).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     grading: f64,
+    /// Element order: p1 (linear) or p2 (quadratic, statically condensed).
+    #[arg(long, default_value = "p1")]
+    order: String,
     /// Seat profile: flat, cone:DEG or groove:R1:R2:DEPTH (metres).
     #[arg(long, default_value = "flat")]
     seat: String,
@@ -74,6 +84,7 @@ struct Forces {
 #[derive(Debug, Serialize)]
 struct Output {
     elements: usize,
+    order: String,
     grading: f64,
     seat: String,
     land_ratio: f64,
@@ -112,9 +123,11 @@ pub fn run(args: &FilmArgs) -> Result<ExitCode, CliError> {
         .seat(seat)
         .meniscus(args.sigma, args.beta)
         .inner_meniscus(args.inner_meniscus);
+    let order: ElementOrder = args.order.parse().map_err(CliError::Input)?;
     let settings = FilmSettings::default()
         .elements(args.nodes)
-        .grading(args.grading);
+        .grading(args.grading)
+        .order(order);
     let mut solver = FilmSolver::new(params, settings)?;
     let state = FilmState {
         gap: args.h,
@@ -130,6 +143,7 @@ pub fn run(args: &FilmArgs) -> Result<ExitCode, CliError> {
     }
     let out = Output {
         elements: solver.mesh().elements(),
+        order: order.to_string(),
         grading: args.grading,
         seat: seat.to_string(),
         land_ratio: params.land_ratio(),
@@ -162,8 +176,8 @@ pub fn run(args: &FilmArgs) -> Result<ExitCode, CliError> {
 
 fn print_human(o: &Output) {
     println!(
-        "film: R_i = {:.4e} m, R_o = {:.4e} m (X = {}), seat {}, {} elements (grading {})",
-        o.r_inner_m, o.r_outer_m, o.land_ratio, o.seat, o.elements, o.grading
+        "film: R_i = {:.4e} m, R_o = {:.4e} m (X = {}), seat {}, {} {} elements (grading {})",
+        o.r_inner_m, o.r_outer_m, o.land_ratio, o.seat, o.elements, o.order, o.grading
     );
     let cf = o.closed_form.as_ref();
     let row = |name: &str, unit: &str, fem: f64, exact: Option<f64>| match exact {
@@ -216,7 +230,7 @@ fn write_profile(
     } else {
         w.write_record(["r_m", "xi", "p_pa"]).map_err(csv_err)?;
     }
-    for (r, p) in solver.mesh().nodes().iter().zip(&sol.pressure) {
+    for (r, p) in solver.radii().iter().zip(&sol.pressure) {
         let mut rec = vec![format!("{r:e}"), format!("{:e}", r / ri), format!("{p:e}")];
         if let Some(f) = cf {
             rec.push(format!("{:e}", f.pressure(*r)));

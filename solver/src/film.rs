@@ -23,7 +23,7 @@ use std::f64::consts::PI;
 use stiction_mesh::{ElementOrder, RadialMesh};
 
 use crate::error::check;
-use crate::linalg::TridiagonalCholesky;
+use crate::linalg::{LinearSolver, TridiagonalSolver};
 use crate::reynolds::{Assembled, ReynoldsOperator};
 use crate::{Seat, SolverError};
 
@@ -119,6 +119,9 @@ impl FilmParams {
 
     /// Meniscus jump `-2 sigma cos(beta) / h` for a local gap `h`, Pa (Eq. 11).
     pub fn meniscus_jump(&self, h: f64) -> f64 {
+        if self.surface_tension == 0.0 {
+            return 0.0; // not -0.0 in the output
+        }
         -2.0 * self.surface_tension * self.contact_angle_deg.to_radians().cos() / h
     }
 
@@ -139,6 +142,9 @@ pub struct FilmSettings {
     /// Element order: P1 (default, the M-matrix the cavitation models
     /// need) or P2 (statically condensed; forces converge at order 4).
     pub order: ElementOrder,
+    /// Linear solver of the interior system: faer's sparse Cholesky
+    /// (default) or the Thomas sweep (benchmark floor, cross-check).
+    pub linear_solver: LinearSolver,
 }
 
 impl Default for FilmSettings {
@@ -147,6 +153,7 @@ impl Default for FilmSettings {
             elements: 200,
             grading: 1.0,
             order: ElementOrder::Linear,
+            linear_solver: LinearSolver::Cholesky,
         }
     }
 }
@@ -161,6 +168,12 @@ impl FilmSettings {
     /// Builder: grading ratio.
     pub fn grading(mut self, g: f64) -> Self {
         self.grading = g;
+        self
+    }
+
+    /// Builder: linear solver.
+    pub fn linear_solver(mut self, kind: LinearSolver) -> Self {
+        self.linear_solver = kind;
         self
     }
 
@@ -239,7 +252,7 @@ pub struct FilmSolver {
     settings: FilmSettings,
     op: ReynoldsOperator,
     asm: Assembled,
-    chol: TridiagonalCholesky,
+    chol: TridiagonalSolver,
     /// Three interior right-hand-side columns: gas, surface, unit viscous.
     rhs: Vec<f64>,
     /// Vertex values of the three fields.
@@ -257,7 +270,7 @@ impl FilmSolver {
         params.validate()?;
         if settings.elements < 2 {
             return Err(SolverError::Parameter {
-                name: "elements",
+                name: "number of elements N",
                 requirement: "at least 2",
                 value: settings.elements as f64,
             });
@@ -283,7 +296,7 @@ impl FilmSolver {
             params,
             settings,
             asm,
-            chol: TridiagonalCholesky::new(n - 1)?,
+            chol: TridiagonalSolver::new(settings.linear_solver, n - 1)?,
             rhs: vec![0.0; 3 * (n - 1)],
             vertex: std::array::from_fn(|_| vec![0.0; n + 1]),
             fields: std::array::from_fn(|_| vec![0.0; nodes]),
@@ -442,6 +455,49 @@ mod tests {
         assert_eq!(sol.pressure[64], 1.5e5 + sol.delta_outer);
         assert!(sol.damping > 0.0);
         assert!(sol.p_min < 1.5e5);
+    }
+
+    #[test]
+    fn thomas_and_cholesky_agree_to_round_off() {
+        let params = representative()
+            .meniscus(0.03, 20.0)
+            .seat(Seat::Cone { angle_deg: 2.0 });
+        for order in [ElementOrder::Linear, ElementOrder::Quadratic] {
+            let base = FilmSettings::default().elements(300).order(order);
+            let a = FilmSolver::new(params, base)
+                .unwrap()
+                .solve(&state(1e-3))
+                .unwrap();
+            let b = FilmSolver::new(params, base.linear_solver(LinearSolver::Thomas))
+                .unwrap()
+                .solve(&state(1e-3))
+                .unwrap();
+            assert!((a.f_film - b.f_film).abs() <= 1e-12 * a.f_film.abs());
+            assert!((a.damping - b.damping).abs() <= 1e-12 * a.damping);
+            // Two factorisations of one matrix differ by up to eps cond(K),
+            // cond ~ N^2 = 1e5; measured 6e-15 relative.
+            for (x, y) in a.pressure.iter().zip(&b.pressure) {
+                assert!((x - y).abs() <= 1e-12 * x.abs(), "{x} vs {y}");
+            }
+        }
+    }
+
+    #[test]
+    fn refactorises_only_when_the_gap_changes() {
+        let mut s =
+            FilmSolver::new(representative(), FilmSettings::default().elements(32)).unwrap();
+        let a = s.solve(&state(1e-3)).unwrap();
+        let b = s
+            .solve(&FilmState {
+                gap: 30e-6,
+                ..state(1e-3)
+            })
+            .unwrap();
+        let c = s.solve(&state(1e-3)).unwrap();
+        assert_eq!(a, c);
+        // damping scales as h^-3 for the flat seat
+        let ratio = a.damping / b.damping;
+        assert!((ratio - (30.0f64 / 25.4).powi(3)).abs() < 1e-12 * ratio);
     }
 
     #[test]

@@ -15,5 +15,6 @@ pub mod seat;
 
 pub use error::SolverError;
 pub use film::{FilmParams, FilmSettings, FilmSolution, FilmSolver, FilmState};
+pub use linalg::LinearSolver;
 pub use seat::Seat;
 pub use stiction_mesh::ElementOrder;

@@ -8,8 +8,9 @@
 //! the time loop neither allocates nor re-analyses. The identity ordering is
 //! optimal here (a tridiagonal matrix has no fill), so no AMD pass is spent.
 //!
-//! [`thomas_solve`] is the hand-written tridiagonal sweep, the floor against
-//! which the sparse solve is benchmarked and an independent check in tests.
+//! [`thomas_factor`] / [`thomas_solve_factored`] are the hand-written
+//! tridiagonal factorisation and sweep: the floor against which the sparse
+//! solve is benchmarked, and an independent check in tests.
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
@@ -159,23 +160,147 @@ impl TridiagonalCholesky {
     }
 }
 
-/// Solves the symmetric tridiagonal system `(diag, upper) x = rhs` in place
-/// by the Thomas algorithm (LU without pivoting, stable for the diagonally
-/// dominant P1 stiffness). `scratch` must have length `n`; nothing is
-/// allocated.
-pub fn thomas_solve(diag: &[f64], upper: &[f64], rhs: &mut [f64], scratch: &mut [f64]) {
+/// Which factorisation solves the interior system.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LinearSolver {
+    /// faer's sparse Cholesky with the symbolic analysis reused (default).
+    #[default]
+    Cholesky,
+    /// The hand-written Thomas sweep: the floor the sparse solve is
+    /// benchmarked against, and an independent check.
+    Thomas,
+}
+
+impl std::str::FromStr for LinearSolver {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "cholesky" | "faer" => Ok(LinearSolver::Cholesky),
+            "thomas" => Ok(LinearSolver::Thomas),
+            _ => Err(format!(
+                "linear solver must be cholesky or thomas, got {s:?}"
+            )),
+        }
+    }
+}
+
+/// A factored symmetric tridiagonal system, by either method.
+#[derive(Debug)]
+pub enum TridiagonalSolver {
+    Cholesky(TridiagonalCholesky),
+    Thomas {
+        upper: Vec<f64>,
+        inv_pivot: Vec<f64>,
+        mult: Vec<f64>,
+    },
+}
+
+impl TridiagonalSolver {
+    /// Workspaces for order `n`.
+    pub fn new(kind: LinearSolver, n: usize) -> Result<Self, SolverError> {
+        Ok(match kind {
+            LinearSolver::Cholesky => TridiagonalSolver::Cholesky(TridiagonalCholesky::new(n)?),
+            LinearSolver::Thomas => {
+                if n == 0 {
+                    return Err(SolverError::Factorization(
+                        "empty system (no interior node)".into(),
+                    ));
+                }
+                TridiagonalSolver::Thomas {
+                    upper: vec![0.0; n - 1],
+                    inv_pivot: vec![0.0; n],
+                    mult: vec![0.0; n],
+                }
+            }
+        })
+    }
+
+    /// Factorises (Cholesky) or stores (Thomas) the matrix.
+    pub fn factorize(&mut self, d: &[f64], u: &[f64]) -> Result<(), SolverError> {
+        match self {
+            TridiagonalSolver::Cholesky(c) => c.factorize(d, u),
+            TridiagonalSolver::Thomas {
+                upper,
+                inv_pivot,
+                mult,
+            } => {
+                upper.copy_from_slice(u);
+                thomas_factor(d, u, inv_pivot, mult)
+            }
+        }
+    }
+
+    /// Solves for `ncols` right-hand sides stored column after column.
+    pub fn solve_in_place(&mut self, rhs: &mut [f64], ncols: usize) {
+        match self {
+            TridiagonalSolver::Cholesky(c) => c.solve_in_place(rhs, ncols),
+            TridiagonalSolver::Thomas {
+                upper,
+                inv_pivot,
+                mult,
+            } => {
+                for col in rhs.chunks_exact_mut(inv_pivot.len()) {
+                    thomas_solve_factored(upper, inv_pivot, mult, col);
+                }
+            }
+        }
+    }
+}
+
+/// Thomas factorisation (LU without pivoting, stable for the diagonally
+/// dominant P1 stiffness) of `(diag, upper)`: `inv_pivot[i] = 1/d_i` and the
+/// multipliers `mult[i] = u_i / d_i`, so that each solve after it needs
+/// multiplications only. Fails on a non-positive pivot (the matrix is not
+/// positive definite). Allocates nothing.
+pub fn thomas_factor(
+    diag: &[f64],
+    upper: &[f64],
+    inv_pivot: &mut [f64],
+    mult: &mut [f64],
+) -> Result<(), SolverError> {
     let n = diag.len();
-    debug_assert!(upper.len() + 1 == n && rhs.len() == n && scratch.len() == n);
-    let mut denom = diag[0];
-    rhs[0] /= denom;
+    let mut pivot = diag[0];
+    for i in 0..n {
+        if i > 0 {
+            pivot = diag[i] - upper[i - 1] * mult[i - 1];
+        }
+        if !(pivot > 0.0) {
+            return Err(SolverError::Factorization(format!(
+                "non-positive pivot {pivot:e} at row {i}"
+            )));
+        }
+        inv_pivot[i] = 1.0 / pivot;
+        if i + 1 < n {
+            mult[i] = upper[i] * inv_pivot[i];
+        }
+    }
+    Ok(())
+}
+
+/// Solves with a [`thomas_factor`]ed matrix, in place.
+pub fn thomas_solve_factored(upper: &[f64], inv_pivot: &[f64], mult: &[f64], rhs: &mut [f64]) {
+    let n = rhs.len();
+    rhs[0] *= inv_pivot[0];
     for i in 1..n {
-        scratch[i - 1] = upper[i - 1] / denom;
-        denom = diag[i] - upper[i - 1] * scratch[i - 1];
-        rhs[i] = (rhs[i] - upper[i - 1] * rhs[i - 1]) / denom;
+        rhs[i] = (rhs[i] - upper[i - 1] * rhs[i - 1]) * inv_pivot[i];
     }
     for i in (0..n - 1).rev() {
-        rhs[i] -= scratch[i] * rhs[i + 1];
+        rhs[i] -= mult[i] * rhs[i + 1];
     }
+}
+
+/// Factor and solve in one call (`scratch` of length `2n`), no allocation.
+pub fn thomas_solve(
+    diag: &[f64],
+    upper: &[f64],
+    rhs: &mut [f64],
+    scratch: &mut [f64],
+) -> Result<(), SolverError> {
+    let n = diag.len();
+    let (inv_pivot, mult) = scratch.split_at_mut(n);
+    thomas_factor(diag, upper, inv_pivot, mult)?;
+    thomas_solve_factored(upper, inv_pivot, mult, rhs);
+    Ok(())
 }
 
 #[cfg(test)]
@@ -198,8 +323,8 @@ mod tests {
             let mut x = b.clone();
             chol.solve_in_place(&mut x, 1);
             let mut y = b.clone();
-            let mut s = vec![0.0; n];
-            thomas_solve(&d, &u, &mut y, &mut s);
+            let mut s = vec![0.0; 2 * n];
+            thomas_solve(&d, &u, &mut y, &mut s).unwrap();
             for i in 0..n {
                 let mut r = d[i] * x[i] - b[i];
                 if i > 0 {
@@ -225,8 +350,8 @@ mod tests {
             let mut x = b.clone();
             chol.solve_in_place(&mut x, 1);
             let mut y = b.clone();
-            let mut s = vec![0.0; 40];
-            thomas_solve(&ds, &us, &mut y, &mut s);
+            let mut s = vec![0.0; 80];
+            thomas_solve(&ds, &us, &mut y, &mut s).unwrap();
             for i in 0..40 {
                 assert!((x[i] - y[i]).abs() <= 1e-12 * y[i].abs().max(1.0 / scale));
             }
@@ -235,8 +360,10 @@ mod tests {
 
     #[test]
     fn indefinite_matrix_is_an_error_not_a_panic() {
-        let mut chol = TridiagonalCholesky::new(3).unwrap();
-        let err = chol.factorize(&[1.0, -1.0, 1.0], &[0.0, 0.0]).unwrap_err();
-        assert!(matches!(err, SolverError::Factorization(_)));
+        for kind in [LinearSolver::Cholesky, LinearSolver::Thomas] {
+            let mut s = TridiagonalSolver::new(kind, 3).unwrap();
+            let err = s.factorize(&[1.0, -1.0, 1.0], &[0.0, 0.0]).unwrap_err();
+            assert!(matches!(err, SolverError::Factorization(_)), "{kind:?}");
+        }
     }
 }

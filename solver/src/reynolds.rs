@@ -9,8 +9,10 @@
 //! ([`RadialMesh::piecewise`]), so on each element `s(r)` is linear and the
 //! integrands are polynomials: `r k(r) N_i' N_j'` has degree at most
 //! 1 + 3 + 2 = 6, `r N_i` degree 3; the 4-point Gauss rule (exact to degree 7)
-//! integrates all of them exactly. The points, weights and seat offsets are
-//! stored once per mesh; a new gap costs one pass over them.
+//! integrates all of them exactly. Expanding `(h_v + s)^3` in powers of `h_v`,
+//! every stiffness entry is `sum_k C(3,k) h_v^(3-k) M_k` with gap-independent
+//! moments `M_k = sum_q w_q r_q s_q^k N_i'(t_q) N_j'(t_q) / L^2`, stored once
+//! per mesh; a new gap costs four multiply-adds per entry.
 //!
 //! P2 elements carry a midpoint unknown that couples only inside its
 //! element. It is condensed out (static condensation), so the global system
@@ -25,7 +27,7 @@ use stiction_mesh::{ElementOrder, RadialMesh, Tridiagonal};
 
 use crate::Seat;
 
-/// Gauss points per element.
+/// Gauss points per element (exact to degree 7).
 const QP: usize = 4;
 
 /// Gap-dependent part of the discrete operator, owned by the caller and
@@ -49,10 +51,10 @@ pub struct ReynoldsOperator {
     order: ElementOrder,
     mesh: RadialMesh,
     inv_12mu: f64,
-    /// Per element and Gauss point: `(w r, s(r))`, `w` including the Jacobian.
-    points: Vec<[(f64, f64); QP]>,
-    /// `dN/dt` of the P2 shapes at the reference Gauss points.
-    dshape: [[f64; 3]; QP],
+    /// Per element: the moments `M_k`, k = 0..=3, of each stiffness entry;
+    /// P1 uses entry 0 (`integral r s^k dr / L^2`), P2 the six pairs
+    /// `(a,a), (a,b), (a,m), (b,b), (b,m), (m,m)`.
+    moments: Vec<[[f64; 4]; 6]>,
     /// Exact `integral r N_i dr` per element, `[a, b, midpoint]` (midpoint 0 for P1).
     shape_weights: Vec<[f64; 3]>,
     /// Radii of all nodes in order (vertices, and midpoints between them for P2).
@@ -71,12 +73,8 @@ impl ReynoldsOperator {
     ) -> Self {
         let rule = GaussLegendre::new(QP);
         let reference: Vec<(f64, f64)> = rule.points(0.0, 1.0).collect();
-        let mut dshape = [[0.0; 3]; QP];
-        for (q, &(t, _)) in reference.iter().enumerate() {
-            dshape[q] = p2_shape_derivative(t);
-        }
         let n = mesh.elements();
-        let mut points = Vec::with_capacity(n);
+        let mut moments = Vec::with_capacity(n);
         let mut shape_weights = Vec::with_capacity(n);
         let mut radii = Vec::with_capacity(if order == ElementOrder::Quadratic {
             2 * n + 1
@@ -86,12 +84,33 @@ impl ReynoldsOperator {
         radii.push(mesh.r_inner());
         for e in 0..n {
             let (a, b) = mesh.element(e);
-            let mut pe = [(0.0, 0.0); QP];
-            for (q, &(t, w)) in reference.iter().enumerate() {
+            let inv_l2 = 1.0 / ((b - a) * (b - a));
+            let mut me = [[0.0; 4]; 6];
+            for &(t, w) in &reference {
                 let r = a + t * (b - a);
-                pe[q] = (w * (b - a) * r, seat.offset(r_inner, r));
+                let s = seat.offset(r_inner, r);
+                let wr = w * (b - a) * r * inv_l2;
+                let d = match order {
+                    ElementOrder::Linear => [1.0, 0.0, 0.0],
+                    ElementOrder::Quadratic => p2_shape_derivative(t),
+                };
+                let pairs = [
+                    d[0] * d[0],
+                    d[0] * d[1],
+                    d[0] * d[2],
+                    d[1] * d[1],
+                    d[1] * d[2],
+                    d[2] * d[2],
+                ];
+                let mut sk = 1.0;
+                for k in 0..4 {
+                    for (m, pij) in me.iter_mut().zip(&pairs) {
+                        m[k] += wr * sk * pij;
+                    }
+                    sk *= s;
+                }
             }
-            points.push(pe);
+            moments.push(me);
             shape_weights.push(match order {
                 ElementOrder::Linear => {
                     let (wa, wb) = weighted_shape_integrals(a, b);
@@ -108,8 +127,7 @@ impl ReynoldsOperator {
             order,
             mesh,
             inv_12mu: 1.0 / (12.0 * viscosity),
-            points,
-            dshape,
+            moments,
             shape_weights,
             radii,
         }
@@ -153,33 +171,24 @@ impl ReynoldsOperator {
         out.vertex.diag.fill(0.0);
         out.vertex_load.fill(0.0);
         out.gap = gap;
-        for (e, pts) in self.points.iter().enumerate() {
-            let (a, b) = self.mesh.element(e);
-            let inv_l2 = 1.0 / ((b - a) * (b - a));
+        // (h_v + s)^3 / (12 mu) = sum_k c_k s^k
+        let c = [
+            gap * gap * gap * self.inv_12mu,
+            3.0 * gap * gap * self.inv_12mu,
+            3.0 * gap * self.inv_12mu,
+            self.inv_12mu,
+        ];
+        let entry = |m: &[f64; 4]| c[0] * m[0] + c[1] * m[1] + c[2] * m[2] + c[3] * m[3];
+        for (e, m) in self.moments.iter().enumerate() {
             let w = &self.shape_weights[e];
-            // r k(r) at the Gauss points, weighted.
-            let mut c = [0.0; QP];
-            for (cq, &(wr, s)) in c.iter_mut().zip(pts) {
-                let h = gap + s;
-                *cq = wr * h * h * h * self.inv_12mu;
-            }
             let (kaa, kab, kbb, load_a, load_b) = match self.order {
                 ElementOrder::Linear => {
-                    let k = c.iter().sum::<f64>() * inv_l2;
+                    let k = entry(&m[0]);
                     (k, -k, k, w[0], w[1])
                 }
                 ElementOrder::Quadratic => {
-                    let mut k = [[0.0; 3]; 3];
-                    for (q, cq) in c.iter().enumerate() {
-                        let d = &self.dshape[q];
-                        for i in 0..3 {
-                            for j in i..3 {
-                                k[i][j] += cq * d[i] * d[j];
-                            }
-                        }
-                    }
-                    let (kaa, kbb, kmm) = (k[0][0] * inv_l2, k[1][1] * inv_l2, k[2][2] * inv_l2);
-                    let (kab, kam, kbm) = (k[0][1] * inv_l2, k[0][2] * inv_l2, k[1][2] * inv_l2);
+                    let (kaa, kab, kam) = (entry(&m[0]), entry(&m[1]), entry(&m[2]));
+                    let (kbb, kbm, kmm) = (entry(&m[3]), entry(&m[4]), entry(&m[5]));
                     out.midpoint_rows[e] = [kmm, kam, kbm];
                     // Schur complement on the vertices; load condensed alike.
                     (

@@ -49,7 +49,7 @@ impl Seat {
                 let max_depth = MAX_GROOVE_ASPECT * (r2 - r1);
                 if !(depth.is_finite() && depth > 0.0 && depth <= max_depth) {
                     return Err(SolverError::Seat(format!(
-                        "groove depth must be in (0, {max_depth:e}] m (at most {MAX_GROOVE_ASPECT} x its width: thin-film limit), got {depth:e} m"
+                        "groove depth must be in (0, {max_depth:.4e}] m (at most {MAX_GROOVE_ASPECT} x its width: thin-film limit), got {depth:e} m"
                     )));
                 }
                 Ok(())

@@ -1,0 +1,201 @@
+//! Bad input gives an error that names the parameter and the value, from the
+//! library and from the command line: never a panic, never a NaN.
+
+use std::process::Command;
+
+use stiction_solver::{FilmParams, FilmSettings, FilmSolver, FilmState, Seat, SolverError};
+
+fn params() -> FilmParams {
+    FilmParams::new(7e-3, 8.4e-3, 0.38)
+}
+
+fn state() -> FilmState {
+    FilmState {
+        gap: 25.4e-6,
+        gap_rate: 1e-3,
+        p_suction: 2e5,
+        p_cylinder: 2e5,
+    }
+}
+
+fn build_err(p: FilmParams, s: FilmSettings) -> String {
+    FilmSolver::new(p, s)
+        .expect_err("must be rejected")
+        .to_string()
+}
+
+fn solve_err(st: FilmState) -> String {
+    FilmSolver::new(params(), FilmSettings::default().elements(16))
+        .unwrap()
+        .solve(&st)
+        .unwrap_err()
+        .to_string()
+}
+
+#[test]
+fn library_errors_name_parameter_and_value() {
+    let d = FilmSettings::default();
+    let e = build_err(FilmParams::new(7e-3, 0.9 * 7e-3, 0.38), d);
+    assert!(
+        e.contains("land ratio X = R_o/R_i must be > 1, got 0.9"),
+        "{e}"
+    );
+    assert!(build_err(FilmParams::new(7e-3, 7e-3, 0.38), d).contains("got 1"));
+    assert!(build_err(FilmParams::new(7e-3, 8.4e-3, -0.1), d)
+        .contains("viscosity (Pa s) must be finite and > 0, got -0.1"));
+    assert!(build_err(FilmParams::new(7e-3, 8.4e-3, 0.0), d).contains("viscosity"));
+    assert!(build_err(FilmParams::new(f64::NAN, 8.4e-3, 0.38), d)
+        .contains("port radius R_i (m) must be finite and > 0, got NaN"));
+    assert!(build_err(FilmParams::new(7e-3, f64::INFINITY, 0.38), d)
+        .contains("outer radius R_o (m) must be finite, got inf"));
+    assert!(build_err(params().meniscus(-0.01, 0.0), d).contains("surface tension"));
+    assert!(build_err(params().meniscus(0.01, 200.0), d)
+        .contains("contact angle (deg) must be in [0, 180], got 200"));
+    assert!(build_err(params(), d.elements(1))
+        .contains("number of elements N must be at least 2, got 1"));
+    assert!(build_err(params(), d.elements(0)).contains("got 0"));
+    assert!(build_err(params(), d.grading(0.5)).contains("grading ratio G must be finite and >= 1"));
+    assert!(build_err(params(), d.grading(f64::NAN)).contains("NaN"));
+
+    let outside = Seat::Groove {
+        r1: 6.5e-3,
+        r2: 7.5e-3,
+        depth: 1e-5,
+    };
+    let e = build_err(params().seat(outside), d);
+    assert!(
+        e.contains("groove radii must satisfy R_i < r1 < r2 < R_o") && e.contains("r1 = 6.5e-3"),
+        "{e}"
+    );
+    let deep = Seat::Groove {
+        r1: 7.5e-3,
+        r2: 7.6e-3,
+        depth: 2e-4,
+    };
+    let e = build_err(params().seat(deep), d);
+    assert!(
+        e.contains("groove depth must be in (0, 1.0000e-4] m") && e.contains("got 2e-4"),
+        "{e}"
+    );
+    assert!(build_err(params().seat(Seat::Cone { angle_deg: 30.0 }), d)
+        .contains("cone angle must be in [0, 10)"));
+    // Too few elements to put a node on each groove edge.
+    let g = Seat::Groove {
+        r1: 7.5e-3,
+        r2: 7.6e-3,
+        depth: 1e-5,
+    };
+    assert!(matches!(
+        FilmSolver::new(params().seat(g), d.elements(2)),
+        Err(SolverError::Mesh(_))
+    ));
+
+    assert!(solve_err(FilmState {
+        gap: 0.0,
+        ..state()
+    })
+    .contains("film gap h (m) must be finite and > 0, got 0"));
+    assert!(solve_err(FilmState {
+        gap: -1e-6,
+        ..state()
+    })
+    .contains("got -0.000001"));
+    assert!(solve_err(FilmState {
+        gap_rate: f64::INFINITY,
+        ..state()
+    })
+    .contains("gap rate hdot (m/s) must be finite, got inf"));
+    assert!(solve_err(FilmState {
+        p_suction: f64::NAN,
+        ..state()
+    })
+    .contains("suction pressure P_s (Pa)"));
+    assert!(solve_err(FilmState {
+        p_cylinder: -1.0,
+        ..state()
+    })
+    .contains("cylinder pressure P_c (Pa)"));
+}
+
+fn cli(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_stiction"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn command_line_errors_are_messages_not_panics() {
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["film", "--x", "0.9"],
+            "land ratio X = R_o/R_i must be > 1, got 0.9",
+        ),
+        (&["film", "--ro", "0.006"], "land ratio"),
+        (
+            &["film", "--h", "0"],
+            "film gap h (m) must be finite and > 0, got 0",
+        ),
+        (&["film", "--h", "-1e-6"], "film gap h"),
+        (
+            &["film", "--viscosity", "-0.38"],
+            "viscosity (Pa s) must be finite and > 0, got -0.38",
+        ),
+        (
+            &["film", "--hdot", "NaN"],
+            "gap rate hdot (m/s) must be finite, got NaN",
+        ),
+        (
+            &["film", "--ps", "inf"],
+            "suction pressure P_s (Pa) must be finite",
+        ),
+        (&["film", "--ri", "nan"], "port radius R_i"),
+        (
+            &["film", "--nodes", "1"],
+            "number of elements N must be at least 2, got 1",
+        ),
+        (&["film", "--grading", "0.5"], "grading ratio"),
+        (
+            &["film", "--seat", "groove:0.006:0.0075:1e-5"],
+            "groove radii must satisfy",
+        ),
+        (
+            &["film", "--seat", "groove:0.0075:0.0076:2e-4"],
+            "groove depth must be in",
+        ),
+        (
+            &["film", "--seat", "cone:abc"],
+            "cone angle must be a number, got \"abc\"",
+        ),
+        (
+            &["film", "--seat", "wedge"],
+            "expected flat, cone:DEG or groove:R1:R2:DEPTH",
+        ),
+        (
+            &["film", "--order", "p3"],
+            "element order must be p1 or p2, got \"p3\"",
+        ),
+        (
+            &["film", "--sigma", "0.03", "--beta", "190"],
+            "contact angle (deg) must be in [0, 180], got 190",
+        ),
+    ];
+    for (args, expect) in cases {
+        let (code, stdout, stderr) = cli(args);
+        assert_eq!(code, 2, "{args:?}: exit {code}, stderr {stderr}");
+        assert!(
+            stderr.contains(expect),
+            "{args:?}: stderr {stderr:?} lacks {expect:?}"
+        );
+        assert!(!stderr.contains("panicked"), "{args:?} panicked: {stderr}");
+        assert!(
+            stdout.is_empty(),
+            "{args:?} printed output on error: {stdout}"
+        );
+    }
+}

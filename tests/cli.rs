@@ -1,0 +1,149 @@
+//! The command-line program end to end.
+
+use std::process::Command;
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_stiction"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let (code, stdout, stderr) = run(args);
+    assert_eq!(code, 0, "{stderr}");
+    serde_json::from_str(&stdout).unwrap()
+}
+
+const FORCE_KEYS: [&str; 5] = [
+    "f_gas_n",
+    "f_surface_n",
+    "f_viscous_n",
+    "f_film_n",
+    "damping_n_s_m",
+];
+
+#[test]
+fn film_json_has_the_forces_and_the_closed_form_for_a_flat_seat() {
+    let v = json(&[
+        "film", "--json", "--pc", "1.5e5", "--sigma", "0.03", "--beta", "20", "--nodes", "512",
+        "--order", "p2",
+    ]);
+    for k in FORCE_KEYS.iter().chain(&["p_min_pa", "elements"]) {
+        assert!(v[k].is_number(), "missing {k}");
+    }
+    assert_eq!(v["elements"], 512);
+    let cf = &v["closed_form"];
+    for k in FORCE_KEYS {
+        let (fem, exact) = (v[k].as_f64().unwrap(), cf[k].as_f64().unwrap());
+        // P2 at 512 elements is at round-off (suite: 1e-12).
+        assert!(
+            ((fem - exact) / exact).abs() < 1e-10,
+            "{k}: {fem} vs {exact}"
+        );
+    }
+    // Gas force Eq. 13 by hand: pi R_i^2 (P_s - P_c)(X^2 - 1)/(2 ln X).
+    let x: f64 = 1.2;
+    let fg = std::f64::consts::PI * 49e-6 * 5e4 * (x * x - 1.0) / (2.0 * x.ln());
+    assert!((v["f_gas_n"].as_f64().unwrap() / fg - 1.0).abs() < 1e-10);
+}
+
+#[test]
+fn non_flat_seat_has_no_closed_form() {
+    let v = json(&["film", "--json", "--seat", "cone:1"]);
+    assert!(v["closed_form"].is_null());
+    let g = json(&["film", "--json", "--seat", "groove:0.0074:0.0078:2e-5"]);
+    let f = json(&["film", "--json"]);
+    assert!(g["damping_n_s_m"].as_f64().unwrap() < f["damping_n_s_m"].as_f64().unwrap());
+}
+
+#[test]
+fn profile_csv_holds_the_plotted_pressure() {
+    let dir = std::env::temp_dir().join(format!("stiction-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let flat = dir.join("flat.csv");
+    let (code, _, err) = run(&["film", "--nodes", "40", "--profile", flat.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&flat).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("r_m,xi,p_pa,p_closed_form_pa"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|t| t.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 41);
+    assert_eq!(rows[0][0], 7e-3);
+    assert_eq!(rows[0][2], 2e5);
+    for r in &rows {
+        // P1 nodal error on 40 elements: about 1.8e-6 of the 68 kPa squeeze
+        // drop (suite: 2.7e-6 at N = 32, order 2), i.e. 0.12 Pa; allow 1 Pa.
+        assert!((r[2] - r[3]).abs() < 1.0, "{r:?}");
+        assert!((r[1] - r[0] / 7e-3).abs() < 1e-15);
+    }
+    let p2 = dir.join("p2.csv");
+    let (code, _, _) = run(&[
+        "film",
+        "--nodes",
+        "10",
+        "--order",
+        "p2",
+        "--seat",
+        "cone:1",
+        "--profile",
+        p2.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0);
+    let text = std::fs::read_to_string(&p2).unwrap();
+    assert!(text.starts_with("r_m,xi,p_pa\n"));
+    assert_eq!(text.lines().count(), 1 + 21); // vertices and midpoints
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn human_output_reports_the_closed_form_difference() {
+    let (code, out, _) = run(&["film"]);
+    assert_eq!(code, 0);
+    assert!(
+        out.contains("F_viscous") && out.contains("closed form") && out.contains("rel. diff"),
+        "{out}"
+    );
+}
+
+#[test]
+fn validate_passes_and_reports_every_case() {
+    let (code, out, err) = run(&["validate"]);
+    assert_eq!(code, 0, "validation failed:\n{out}\n{err}");
+    for case in [
+        "eq15-viscous [p1]",
+        "eq13-gas [p2]",
+        "eq14-inner-meniscus",
+        "groove [p1]",
+        "cone-1deg [p2]",
+        "stefan",
+        "narrow-land",
+    ] {
+        assert!(out.contains(case), "table lacks {case}");
+    }
+    assert!(out.contains("0 failed"));
+    let v = json(&["validate", "--json"]);
+    assert_eq!(v["passed"], true);
+    let series = v["series"].as_array().unwrap();
+    assert!(series.len() >= 40);
+    // Every P1 smooth case converges at order 2 and every P2 one at order 4
+    // (fitted over the rows above the round-off floor).
+    for s in series {
+        let case = s["case"].as_str().unwrap();
+        if let Some(p) = s["criteria"]["expected_order"].as_f64() {
+            let fit = s["fitted_order"].as_f64().unwrap();
+            assert!(
+                fit > p - 0.3,
+                "{case} {}: fitted order {fit}",
+                s["quantity"]
+            );
+        }
+    }
+}
