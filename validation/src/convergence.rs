@@ -205,7 +205,7 @@ pub fn table(series: &[Series]) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "{:<22} {:<26} {:>6} {:>12} {:>7}  {}",
+        "{:<26} {:<26} {:>6} {:>12} {:>7}  {}",
         "case", "quantity", "N", "error", "order", "check"
     );
     for s in series {
@@ -234,7 +234,7 @@ pub fn table(series: &[Series]) -> String {
             };
             let _ = writeln!(
                 out,
-                "{case:<22} {q:<26} {:>6} {:>12.3e} {order:>7}  {check}",
+                "{case:<26} {q:<26} {:>6} {:>12.3e} {order:>7}  {check}",
                 r.elements, r.error
             );
         }
