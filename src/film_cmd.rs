@@ -103,17 +103,10 @@ struct Output {
 }
 
 fn closed_form(params: &FilmParams, state: &FilmState, sol: &FilmSolution) -> Option<FlatFilm> {
-    params.seat.is_flat().then(|| FlatFilm {
-        r_inner: params.r_inner,
-        land_ratio: params.land_ratio(),
-        viscosity: params.viscosity,
-        gap: state.gap,
-        gap_rate: state.gap_rate,
-        p_suction: state.p_suction,
-        p_cylinder: state.p_cylinder,
-        delta_outer: sol.delta_outer,
-        delta_inner: sol.delta_inner,
-    })
+    params
+        .seat
+        .is_flat()
+        .then(|| FlatFilm::matching(params, state, sol))
 }
 
 pub fn run(args: &FilmArgs) -> Result<ExitCode, CliError> {

@@ -1,7 +1,7 @@
 //! Bad input gives an error that names the parameter and the value, from the
 //! library and from the command line: never a panic, never a NaN.
 
-use std::process::Command;
+mod common;
 
 use stiction_solver::{FilmParams, FilmSettings, FilmSolver, FilmState, Seat, SolverError};
 
@@ -118,15 +118,7 @@ fn library_errors_name_parameter_and_value() {
 }
 
 fn cli(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_stiction"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    common::stiction(args)
 }
 
 #[test]

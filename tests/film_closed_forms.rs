@@ -9,17 +9,7 @@ use stiction_validation::closed_form::FlatFilm;
 use stiction_validation::reference::QuadratureReference;
 
 fn closed_form(params: &FilmParams, state: &FilmState, sol: &FilmSolution) -> FlatFilm {
-    FlatFilm {
-        r_inner: params.r_inner,
-        land_ratio: params.land_ratio(),
-        viscosity: params.viscosity,
-        gap: state.gap,
-        gap_rate: state.gap_rate,
-        p_suction: state.p_suction,
-        p_cylinder: state.p_cylinder,
-        delta_outer: sol.delta_outer,
-        delta_inner: sol.delta_inner,
-    }
+    FlatFilm::matching(params, state, sol)
 }
 
 fn rel(a: f64, b: f64) -> f64 {

@@ -110,10 +110,10 @@ mod tests {
         let (a, b) = (7e-3, 7.3e-3);
         let g = GaussLegendre::new(4);
         let e = p2_weighted_shape_integrals(a, b);
-        for i in 0..3 {
+        for (i, ei) in e.iter().enumerate() {
             let q = g.integrate(a, b, |r| r * p2_shape((r - a) / (b - a))[i]);
             // The shape functions change sign: the Gauss sum cancels ~1 digit.
-            assert!((q - e[i]).abs() <= 1e-14 * e[i], "{i}: {q} vs {}", e[i]);
+            assert!((q - ei).abs() <= 1e-14 * ei, "{i}: {q} vs {ei}");
         }
         for t in [0.0, 0.3, 0.5, 1.0] {
             let n = p2_shape(t);

@@ -32,25 +32,9 @@ impl RadialMesh {
         if !(grading.is_finite() && grading >= 1.0) {
             return Err(MeshError::BadGrading(grading));
         }
-        // Distance (in elements) from the nearer rim: 0 at both rims.
-        let m = n.div_ceil(2);
-        let q = if m > 1 {
-            grading.powf(1.0 / (m - 1) as f64)
-        } else {
-            1.0
-        };
-        let sizes: Vec<f64> = (0..n).map(|k| q.powi(k.min(n - 1 - k) as i32)).collect();
-        let total: f64 = sizes.iter().sum();
-        let len = r_outer - r_inner;
-        let mut nodes = Vec::with_capacity(n + 1);
-        nodes.push(r_inner);
-        let mut acc = 0.0;
-        for s in &sizes[..n - 1] {
-            acc += s;
-            nodes.push(r_inner + len * (acc / total));
-        }
-        nodes.push(r_outer);
-        Ok(Self { nodes })
+        Ok(Self {
+            nodes: segment_nodes(r_inner, r_outer, n, grading),
+        })
     }
 
     /// Builds a mesh from explicit nodes, which must be finite, positive and

@@ -264,6 +264,7 @@ pub fn thomas_factor(
         if i > 0 {
             pivot = diag[i] - upper[i - 1] * mult[i - 1];
         }
+        #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must fail too
         if !(pivot > 0.0) {
             return Err(SolverError::Factorization(format!(
                 "non-positive pivot {pivot:e} at row {i}"

@@ -12,6 +12,8 @@
 
 use std::f64::consts::PI;
 
+use stiction_solver::{FilmParams, FilmSolution, FilmState};
+
 /// Below this `eps = X - 1` the series forms are summed.
 pub const SERIES_BELOW: f64 = 0.5;
 
@@ -111,6 +113,22 @@ pub struct FlatFilm {
 }
 
 impl FlatFilm {
+    /// The closed-form counterpart of a finite-element solve: same land,
+    /// oil and state, and the meniscus jumps the solve applied.
+    pub fn matching(params: &FilmParams, state: &FilmState, sol: &FilmSolution) -> Self {
+        Self {
+            r_inner: params.r_inner,
+            land_ratio: params.land_ratio(),
+            viscosity: params.viscosity,
+            gap: state.gap,
+            gap_rate: state.gap_rate,
+            p_suction: state.p_suction,
+            p_cylinder: state.p_cylinder,
+            delta_outer: sol.delta_outer,
+            delta_inner: sol.delta_inner,
+        }
+    }
+
     /// `F_g = pi R_i^2 (P_s - P_c)(X^2 - 1)/(2 ln X)` (Eq. 13), N.
     pub fn gas_force(&self) -> f64 {
         let x = self.land_ratio;
@@ -215,6 +233,7 @@ mod tests {
     /// Reference values from the printed brackets in 50-digit arithmetic
     /// (mpmath, `mp.dps = 50`), rounded to 20 digits: an independent check of
     /// the cancellation-free forms, which plain f64 cannot give near X = 1.
+    #[allow(clippy::excessive_precision)] // the digits as mpmath printed them
     const MPMATH: [(f64, f64, f64, f64); 6] = [
         (
             1.001,
@@ -279,7 +298,7 @@ mod tests {
         // The printed bracket in f64 at X = 1.01 is off in the 6th digit or so:
         // the reason the series exists.
         let printed = phi_v_printed(1.01);
-        assert!((printed / 1.3400022111950590812e-6 - 1.0).abs() > 1e-12);
+        assert!((printed / MPMATH[1].1 - 1.0).abs() > 1e-12);
     }
 
     #[test]

@@ -162,6 +162,7 @@ impl Series {
                 {
                     pairs += 1;
                     let o = b.order.unwrap_or(f64::NAN);
+                    #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must fail too
                     if !(o >= c.min_order) {
                         why.push(format!(
                             "observed order {o:.3} from N = {} to {} is below {:.2}",
@@ -186,6 +187,7 @@ impl Series {
         }
         if let Some(tol) = c.max_error {
             for r in &self.rows {
+                #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must fail too
                 if !(r.error <= tol) {
                     why.push(format!(
                         "error {:.3e} at N = {} exceeds {tol:e}",
@@ -205,8 +207,8 @@ pub fn table(series: &[Series]) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "{:<26} {:<26} {:>6} {:>12} {:>7}  {}",
-        "case", "quantity", "N", "error", "order", "check"
+        "{:<26} {:<26} {:>6} {:>12} {:>7}  check",
+        "case", "quantity", "N", "error", "order"
     );
     for s in series {
         for (k, r) in s.rows.iter().enumerate() {
