@@ -18,6 +18,17 @@ pub enum SolverError {
     /// Mesh construction failed.
     #[error("mesh: {0}")]
     Mesh(#[from] MeshError),
+    /// A QP solver could not be set up or used.
+    #[error("QP: {0}")]
+    Qp(String),
+    /// A QP solve ended without a solution: never a silently wrong pressure.
+    #[error("{solver} QP solve did not succeed: status {status} after {iterations} iterations ({detail})")]
+    QpNotSolved {
+        solver: &'static str,
+        status: String,
+        iterations: u32,
+        detail: String,
+    },
     /// The sparse Cholesky factorisation failed (the stiffness is not
     /// positive definite: a degenerate mesh or gap).
     #[error("sparse Cholesky failed: {0}")]

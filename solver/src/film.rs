@@ -198,7 +198,7 @@ pub struct FilmState {
 }
 
 impl FilmState {
-    fn validate(&self) -> Result<(), SolverError> {
+    pub(crate) fn validate(&self) -> Result<(), SolverError> {
         check("film gap h (m)", self.gap, "finite and > 0", |v| v > 0.0)?;
         check("gap rate hdot (m/s)", self.gap_rate, "finite", |_| true)?;
         check(
@@ -335,6 +335,17 @@ impl FilmSolver {
         &self.asm
     }
 
+    /// Assembles the operator at `gap` without factoring it (the cavitation
+    /// models factor modified systems of their own) and returns it.
+    pub fn assemble(&mut self, gap: f64) -> Result<&Assembled, SolverError> {
+        check("film gap h (m)", gap, "finite and > 0", |v| v > 0.0)?;
+        if self.asm.gap != gap {
+            self.factored = false;
+            self.op.assemble_into(gap, &mut self.asm);
+        }
+        Ok(&self.asm)
+    }
+
     /// Assembles and factors `K_II(h_v)` unless the factor already is for
     /// this exact gap (the pressure is affine in `P_s`, `P_c`, `delta` and
     /// `hdot` at a given gap, so many states share one factorisation).
@@ -343,7 +354,9 @@ impl FilmSolver {
             return Ok(());
         }
         self.factored = false;
-        self.op.assemble_into(gap, &mut self.asm);
+        if self.asm.gap != gap {
+            self.op.assemble_into(gap, &mut self.asm);
+        }
         let n = self.op.mesh().elements();
         self.chol.factorize(
             &self.asm.vertex.diag[1..n],

@@ -57,6 +57,8 @@ pub struct ReynoldsOperator {
     moments: Vec<[[f64; 4]; 6]>,
     /// Exact `integral r N_i dr` per element, `[a, b, midpoint]` (midpoint 0 for P1).
     shape_weights: Vec<[f64; 3]>,
+    /// `integral r phi_i s dr` at every vertex (P1 hats), m^3.
+    seat_volume: Vec<f64>,
     /// Radii of all nodes in order (vertices, and midpoints between them for P2).
     radii: Vec<f64>,
 }
@@ -82,6 +84,7 @@ impl ReynoldsOperator {
             n + 1
         });
         radii.push(mesh.r_inner());
+        let mut seat_volume = vec![0.0; n + 1];
         for e in 0..n {
             let (a, b) = mesh.element(e);
             let inv_l2 = 1.0 / ((b - a) * (b - a));
@@ -111,6 +114,13 @@ impl ReynoldsOperator {
                 }
             }
             moments.push(me);
+            // P1 hats phi_a = 1 - t, phi_b = t against r s(r): degree 3, exact.
+            for &(t, w) in &reference {
+                let r = a + t * (b - a);
+                let wrs = w * (b - a) * r * seat.offset(r_inner, r);
+                seat_volume[e] += wrs * (1.0 - t);
+                seat_volume[e + 1] += wrs * t;
+            }
             shape_weights.push(match order {
                 ElementOrder::Linear => {
                     let (wa, wb) = weighted_shape_integrals(a, b);
@@ -129,7 +139,27 @@ impl ReynoldsOperator {
             inv_12mu: 1.0 / (12.0 * viscosity),
             moments,
             shape_weights,
+            seat_volume,
             radii,
+        }
+    }
+
+    /// Lumped film volume per vertex over `2 pi`, `V_i = integral r phi_i h dr
+    /// = h_v w_i + integral r phi_i s dr` (P1 hats `phi_i`), m^3 / rad: the
+    /// `M_i h_i` of SPEC section 4, exact for any seat profile.
+    pub fn nodal_volume(&self, gap: f64, out: &mut [f64]) {
+        let n = self.mesh.elements();
+        out[..=n].copy_from_slice(&self.seat_volume);
+        for (e, w) in self.shape_weights.iter().enumerate() {
+            let (wa, wb) = match self.order {
+                ElementOrder::Linear => (w[0], w[1]),
+                ElementOrder::Quadratic => {
+                    let (a, b) = self.mesh.element(e);
+                    weighted_shape_integrals(a, b)
+                }
+            };
+            out[e] += gap * wa;
+            out[e + 1] += gap * wb;
         }
     }
 
@@ -230,12 +260,19 @@ impl ReynoldsOperator {
 
     /// `integral_{R_i}^{R_o} r p_h dr` of a field given at all nodes, exact.
     pub fn integrate_r(&self, values: &[f64]) -> f64 {
+        self.integrate_r_shifted(values, 0.0)
+    }
+
+    /// `integral r (p_h - shift) dr`, without the cancellation of
+    /// subtracting `shift integral r dr` afterwards.
+    pub fn integrate_r_shifted(&self, values: &[f64], shift: f64) -> f64 {
+        let v = |i: usize| values[i] - shift;
         let mut sum = 0.0;
         for (e, w) in self.shape_weights.iter().enumerate() {
             sum += match self.order {
-                ElementOrder::Linear => w[0] * values[e] + w[1] * values[e + 1],
+                ElementOrder::Linear => w[0] * v(e) + w[1] * v(e + 1),
                 ElementOrder::Quadratic => {
-                    w[0] * values[2 * e] + w[1] * values[2 * e + 2] + w[2] * values[2 * e + 1]
+                    w[0] * v(2 * e) + w[1] * v(2 * e + 2) + w[2] * v(2 * e + 1)
                 }
             };
         }

@@ -2,11 +2,14 @@
 //!
 //! * [`closed_form`]: SPEC section 3 (Eqs. 10, 13, 14, 15, 17, corrected)
 //!   evaluated without cancellation; Stefan and narrow-land limits.
+//! * [`cavity`]: the semi-analytic free-boundary solution of the
+//!   `reynolds` cavitation model (flat seat, dilating film).
 //! * [`reference`]: a semi-analytic solution of the radial Reynolds ODE for
 //!   any seat profile by one-dimensional quadrature (cones, grooves).
 //! * [`convergence`]: the mesh-refinement harness and its table.
 //! * [`suite`]: the cases run by `stiction validate`.
 
+pub mod cavity;
 pub mod closed_form;
 pub mod convergence;
 pub mod reference;

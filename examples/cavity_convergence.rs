@@ -1,0 +1,60 @@
+//! Mesh convergence of the `reynolds` cavitation model against the
+//! semi-analytic free boundary (SPEC section 4):
+//! `cargo run --release --example cavity_convergence`.
+use stiction_solver::{CavitatingFilm, FilmParams, FilmSettings, FilmState, QpMethod, QpSettings};
+use stiction_validation::cavity::ReynoldsCavity;
+
+fn main() {
+    let c = ReynoldsCavity {
+        r_inner: 7e-3,
+        r_outer: 8.4e-3,
+        viscosity: 0.38,
+        gap: 25.4e-6,
+        gap_rate: 5e-3,
+        p_inner: 2e5,
+        p_outer: 1.5e5,
+        p_suction: 2e5,
+        p_cylinder: 1.5e5,
+        p_cav: 3e4,
+    };
+    let cav = c.cavity().unwrap();
+    let f = c.film_force(&cav);
+    println!(
+        "exact: a = {:.12e} b = {:.12e} F = {:.12e}",
+        cav.inner, cav.outer, f
+    );
+    let params = FilmParams::new(7e-3, 8.4e-3, 0.38);
+    let st = FilmState {
+        gap: 25.4e-6,
+        gap_rate: 5e-3,
+        p_suction: 2e5,
+        p_cylinder: 1.5e5,
+    };
+    for method in [QpMethod::ActiveSet, QpMethod::Clarabel] {
+        let mut prev: Option<(f64, f64, f64)> = None;
+        for n in [16, 32, 64, 128, 256, 512, 1024, 2048] {
+            let mut s = CavitatingFilm::new(
+                params,
+                FilmSettings::default().elements(n),
+                3e4,
+                QpSettings {
+                    method,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            let t = std::time::Instant::now();
+            let sol = s.solve_reynolds(&st).unwrap();
+            let dt = t.elapsed();
+            let ea = (sol.cavity_inner.unwrap() - cav.inner).abs() / (c.r_outer - c.r_inner);
+            let eb = (sol.cavity_outer.unwrap() - cav.outer).abs() / (c.r_outer - c.r_inner);
+            let ef = (sol.f_film / f - 1.0).abs();
+            let ord = |e: f64, p: f64| format!("{:.2}", (p / e).log2());
+            let (oa, ob, of) = prev
+                .map(|(pa, pb, pf)| (ord(ea, pa), ord(eb, pb), ord(ef, pf)))
+                .unwrap_or(("-".into(), "-".into(), "-".into()));
+            println!("{:>10} N={n:5}: edge a {ea:.3e} ({oa}) edge b {eb:.3e} ({ob}) F {ef:.3e} ({of}) qp it {} [{dt:?}]", method.name(), sol.qp_iterations);
+            prev = Some((ea, eb, ef));
+        }
+    }
+}

@@ -1,0 +1,250 @@
+//! Prescribed gap motion with fixed boundary pressures: the squeeze-film
+//! research case where the cavitation models differ (SPEC section 4).
+//!
+//! `none` and `reynolds` are quasi-static: each output time solves the film
+//! at `h(t)` with `dh/dt` from the motion. `jfo` steps the film state
+//! `theta_f h` by implicit Euler from a full film at `t = 0`.
+//!
+//! The oil volume is `2 pi sum_i theta_i V_i` over the interior nodes
+//! (`theta = 1` for `none`/`reynolds`, whose flux balance assumes a full
+//! film), and the balance error of a step is the change of that volume less
+//! `dt` times the boundary inflow at the end of the step. It is round-off for
+//! `jfo`, `O(dt^2)` for the full film, and the mass defect of Swift–Stieber
+//! for a cavitating `reynolds` film.
+
+use crate::cavitation::{CavitatingFilm, CavitationModel};
+use crate::error::check;
+use crate::qp::QpSettings;
+use crate::{FilmParams, FilmSettings, FilmSolver, FilmState, SolverError};
+
+/// The prescribed gap `h(t)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GapMotion {
+    /// `h = h0 + v t`.
+    Ramp { h0: f64, velocity: f64 },
+    /// `h = h0 (1 + a sin(2 pi f t))`, `0 <= a < 1`.
+    Sine {
+        h0: f64,
+        amplitude: f64,
+        frequency: f64,
+    },
+}
+
+impl GapMotion {
+    /// `h(t)`, m.
+    pub fn gap(&self, t: f64) -> f64 {
+        match *self {
+            GapMotion::Ramp { h0, velocity } => h0 + velocity * t,
+            GapMotion::Sine {
+                h0,
+                amplitude,
+                frequency,
+            } => h0 * (1.0 + amplitude * (2.0 * std::f64::consts::PI * frequency * t).sin()),
+        }
+    }
+
+    /// `dh/dt`, m/s.
+    pub fn rate(&self, t: f64) -> f64 {
+        match *self {
+            GapMotion::Ramp { velocity, .. } => velocity,
+            GapMotion::Sine {
+                h0,
+                amplitude,
+                frequency,
+            } => {
+                let w = 2.0 * std::f64::consts::PI * frequency;
+                h0 * amplitude * w * (w * t).cos()
+            }
+        }
+    }
+
+    fn validate(&self, t_end: f64) -> Result<(), SolverError> {
+        match *self {
+            GapMotion::Ramp { h0, velocity } => {
+                check("initial gap h0 (m)", h0, "finite and > 0", |v| v > 0.0)?;
+                check("ramp velocity v (m/s)", velocity, "finite", |_| true)?;
+                let h_end = h0 + velocity * t_end;
+                check(
+                    "gap at the end of the ramp h0 + v t_end (m)",
+                    h_end,
+                    "> 0",
+                    |v| v > 0.0,
+                )?;
+            }
+            GapMotion::Sine {
+                h0,
+                amplitude,
+                frequency,
+            } => {
+                check("initial gap h0 (m)", h0, "finite and > 0", |v| v > 0.0)?;
+                check(
+                    "sine amplitude a",
+                    amplitude,
+                    "in [0, 1) (the gap must stay open)",
+                    |v| (0.0..1.0).contains(&v),
+                )?;
+                check("sine frequency f (Hz)", frequency, "finite and > 0", |v| {
+                    v > 0.0
+                })?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A squeeze run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SqueezeRun {
+    pub motion: GapMotion,
+    /// Port and cylinder pressure, Pa (fixed).
+    pub p_suction: f64,
+    pub p_cylinder: f64,
+    /// Time step and end time, s.
+    pub dt: f64,
+    pub t_end: f64,
+    pub model: CavitationModel,
+    pub p_cav: f64,
+    pub qp: QpSettings,
+}
+
+/// Largest number of steps a run may take.
+pub const MAX_STEPS: usize = 10_000_000;
+
+/// One output row.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SqueezeRecord {
+    pub t: f64,
+    pub gap: f64,
+    pub f_film: f64,
+    pub p_min: f64,
+    pub cavity_inner: Option<f64>,
+    pub cavity_outer: Option<f64>,
+    pub oil_volume: f64,
+    /// `dVol - dt * inflow` of the step ending here (0 at t = 0), m^3.
+    pub balance_error: f64,
+    pub qp_iterations: u32,
+}
+
+/// Totals of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SqueezeSummary {
+    pub steps: usize,
+    /// Largest `|balance error| / oil volume` over the steps.
+    pub max_relative_balance_error: f64,
+    pub qp_iterations: u64,
+}
+
+enum Film {
+    Full(Box<FilmSolver>),
+    Cavitating(Box<CavitatingFilm>),
+}
+
+/// Runs the prescribed motion, calling `on_record` at `t = 0` and after
+/// every step; stops with the first error (rows written so far stay).
+pub fn run(
+    params: FilmParams,
+    settings: FilmSettings,
+    run: &SqueezeRun,
+    mut on_record: impl FnMut(&SqueezeRecord) -> Result<(), SolverError>,
+) -> Result<SqueezeSummary, SolverError> {
+    check("time step dt (s)", run.dt, "finite and > 0", |v| v > 0.0)?;
+    check("end time t_end (s)", run.t_end, "finite and > 0", |v| {
+        v > 0.0
+    })?;
+    run.motion.validate(run.t_end)?;
+    let steps_f = (run.t_end / run.dt).ceil();
+    if steps_f > MAX_STEPS as f64 {
+        return Err(SolverError::Parameter {
+            name: "number of steps t_end/dt",
+            requirement: "at most 1e7",
+            value: steps_f,
+        });
+    }
+    let steps = steps_f as usize;
+    let mut film = match run.model {
+        CavitationModel::None => Film::Full(Box::new(FilmSolver::new(params, settings)?)),
+        _ => Film::Cavitating(Box::new(CavitatingFilm::new(
+            params, settings, run.p_cav, run.qp,
+        )?)),
+    };
+    let state = |t: f64| FilmState {
+        gap: run.motion.gap(t),
+        gap_rate: run.motion.rate(t),
+        p_suction: run.p_suction,
+        p_cylinder: run.p_cylinder,
+    };
+    let mut volume = vec![0.0; settings.elements + 1];
+    let mut summary = SqueezeSummary {
+        steps,
+        ..Default::default()
+    };
+    let mut previous_volume = 0.0;
+    for k in 0..=steps {
+        let t = if k == steps {
+            run.t_end
+        } else {
+            k as f64 * run.dt
+        };
+        let dt = if k == 0 {
+            0.0
+        } else {
+            t - ((k - 1) as f64 * run.dt)
+        };
+        let st = state(t);
+        let mut rec = SqueezeRecord {
+            t,
+            gap: st.gap,
+            ..Default::default()
+        };
+        let inflow = match &mut film {
+            Film::Full(f) => {
+                let sol = f.solve(&st)?;
+                rec.f_film = sol.f_film;
+                rec.p_min = sol.p_min;
+                f.operator().nodal_volume(st.gap, &mut volume);
+                let n = volume.len() - 1;
+                rec.oil_volume = 2.0 * std::f64::consts::PI * volume[1..n].iter().sum::<f64>();
+                let k_all = &f.assembled().vertex;
+                2.0 * std::f64::consts::PI
+                    * (k_all.row_times(0, &sol.pressure) + k_all.row_times(n, &sol.pressure))
+            }
+            Film::Cavitating(c) => {
+                let sol = if run.model == CavitationModel::Jfo {
+                    if k == 0 {
+                        c.reset_full_film(st.gap)?;
+                        // The initial full film: a reynolds-free linear solve
+                        // for the force at t = 0.
+                        let full = c.film_mut().solve(&st)?;
+                        rec.f_film = full.f_film;
+                        rec.p_min = full.p_min;
+                        rec.oil_volume = c.committed_oil_volume();
+                        previous_volume = rec.oil_volume;
+                        on_record(&rec)?;
+                        continue;
+                    }
+                    let s = c.step_jfo(&st, dt)?;
+                    c.commit();
+                    s
+                } else {
+                    c.solve_reynolds(&st)?
+                };
+                rec.f_film = sol.f_film;
+                rec.p_min = sol.p_min;
+                rec.cavity_inner = sol.cavity_inner;
+                rec.cavity_outer = sol.cavity_outer;
+                rec.oil_volume = sol.oil_volume;
+                rec.qp_iterations = sol.qp_iterations;
+                summary.qp_iterations += sol.qp_iterations as u64;
+                sol.boundary_inflow
+            }
+        };
+        if k > 0 {
+            rec.balance_error = rec.oil_volume - previous_volume - dt * inflow;
+            let rel = (rec.balance_error / rec.oil_volume).abs();
+            summary.max_relative_balance_error = summary.max_relative_balance_error.max(rel);
+        }
+        previous_volume = rec.oil_volume;
+        on_record(&rec)?;
+    }
+    Ok(summary)
+}
