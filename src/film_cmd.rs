@@ -3,10 +3,12 @@ use std::process::ExitCode;
 use clap::Args;
 use serde::Serialize;
 use stiction_solver::{
-    ElementOrder, FilmParams, FilmSettings, FilmSolution, FilmSolver, FilmState, Seat,
+    CavitatingFilm, CavitationModel, FilmParams, FilmSolution, FilmSolver, FilmState, QpMethod,
+    QpSettings,
 };
 use stiction_validation::closed_form::FlatFilm;
 
+use crate::land::LandArgs;
 use crate::CliError;
 
 /// One film solve. Defaults are the representative case of SPEC section 7
@@ -14,62 +16,36 @@ use crate::CliError;
 /// open at 1 mm/s with equal port and cylinder pressures of 0.2 MPa.
 #[derive(Debug, Args)]
 pub struct FilmArgs {
-    /// Port radius R_i, m.
-    #[arg(long, default_value_t = 7e-3, allow_hyphen_values = true)]
-    ri: f64,
-    /// Land ratio X = R_o/R_i (> 1).
-    #[arg(
-        long,
-        default_value_t = 1.2,
-        conflicts_with = "ro",
-        allow_hyphen_values = true
-    )]
-    x: f64,
-    /// Outer land radius R_o, m (instead of --x).
-    #[arg(long, allow_hyphen_values = true)]
-    ro: Option<f64>,
+    #[command(flatten)]
+    land: LandArgs,
     /// Valve gap over a flat seat h_v, m.
     #[arg(long, default_value_t = 25.4e-6, allow_hyphen_values = true)]
     h: f64,
     /// Gap rate dh/dt, m/s (> 0: opening).
     #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
     hdot: f64,
-    /// Dynamic viscosity mu, Pa s.
-    #[arg(long, default_value_t = 0.38, allow_hyphen_values = true)]
-    viscosity: f64,
     /// Suction (port) pressure P_s, Pa absolute.
     #[arg(long, default_value_t = 2e5, allow_hyphen_values = true)]
     ps: f64,
     /// Cylinder pressure P_c, Pa absolute.
     #[arg(long, default_value_t = 2e5, allow_hyphen_values = true)]
     pc: f64,
-    /// Surface tension sigma, N/m.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    sigma: f64,
-    /// Contact angle beta, degrees.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    beta: f64,
-    /// Apply the meniscus jump at the port edge too.
-    #[arg(long)]
-    inner_meniscus: bool,
-    /// Number of elements N (>= 2).
-    #[arg(long, default_value_t = 200)]
-    nodes: usize,
-    /// Grading ratio G >= 1 (largest/smallest element, refined toward both rims).
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
-    grading: f64,
-    /// Element order: p1 (linear) or p2 (quadratic, statically condensed).
-    #[arg(long, default_value = "p1")]
-    order: String,
-    /// Seat profile: flat, cone:DEG or groove:R1:R2:DEPTH (metres).
-    #[arg(long, default_value = "flat")]
-    seat: String,
     /// Print one JSON object instead of the human-readable report.
     #[arg(long)]
     json: bool,
-    /// Write the pressure profile as CSV (r_m,xi,p_pa[,p_closed_form_pa]).
+    /// Write the pressure profile as CSV (r_m,xi,p_pa,theta_f[,p_closed_form_pa]).
     #[arg(long, value_name = "FILE.csv")]
     profile: Option<String>,
+    /// Cavitation model: none (full film) or reynolds (Swift–Stieber, p >= p_cav).
+    /// The mass-conserving jfo model needs a time history: see `stiction squeeze`.
+    #[arg(long, default_value = "none")]
+    cavitation: String,
+    /// Cavitation pressure p_cav, Pa absolute (used with --cavitation reynolds).
+    #[arg(long, default_value_t = 30e3, allow_hyphen_values = true)]
+    p_cav: f64,
+    /// QP solver of the cavitation problem: clarabel (reference) or active-set (fast, exact).
+    #[arg(long, default_value = "clarabel")]
+    qp: String,
 }
 
 #[derive(Debug, Serialize)]
@@ -90,15 +66,23 @@ struct Output {
     land_ratio: f64,
     r_inner_m: f64,
     r_outer_m: f64,
-    f_gas_n: f64,
-    f_surface_n: f64,
-    f_viscous_n: f64,
+    cavitation: String,
+    p_cav_pa: Option<f64>,
+    /// Null under cavitation: the split holds for the full film only.
+    f_gas_n: Option<f64>,
+    f_surface_n: Option<f64>,
+    f_viscous_n: Option<f64>,
     f_film_n: f64,
-    damping_n_s_m: f64,
+    damping_n_s_m: Option<f64>,
     p_min_pa: f64,
     p_min_radius_m: f64,
     delta_outer_pa: f64,
     delta_inner_pa: f64,
+    cavity_inner_m: Option<f64>,
+    cavity_outer_m: Option<f64>,
+    cavitated_nodes: usize,
+    qp_iterations: u32,
+    boundary_raised_to_p_cav: bool,
     closed_form: Option<Forces>,
 }
 
@@ -109,56 +93,102 @@ fn closed_form(params: &FilmParams, state: &FilmState, sol: &FilmSolution) -> Op
         .then(|| FlatFilm::matching(params, state, sol))
 }
 
+/// Pressures and film fractions at `radii`, from whichever model ran.
+struct Profile<'a> {
+    radii: &'a [f64],
+    pressure: &'a [f64],
+    theta: Option<&'a [f64]>,
+}
+
 pub fn run(args: &FilmArgs) -> Result<ExitCode, CliError> {
-    let seat: Seat = args.seat.parse()?;
-    let r_outer = args.ro.unwrap_or(args.x * args.ri);
-    let params = FilmParams::new(args.ri, r_outer, args.viscosity)
-        .seat(seat)
-        .meniscus(args.sigma, args.beta)
-        .inner_meniscus(args.inner_meniscus);
-    let order: ElementOrder = args.order.parse().map_err(CliError::Input)?;
-    let settings = FilmSettings::default()
-        .elements(args.nodes)
-        .grading(args.grading)
-        .order(order);
-    let mut solver = FilmSolver::new(params, settings)?;
+    let (params, settings) = args.land.film()?;
+    let model: CavitationModel = args.cavitation.parse().map_err(CliError::Input)?;
+    let method: QpMethod = args.qp.parse().map_err(CliError::Input)?;
+    if model == CavitationModel::Jfo {
+        return Err(CliError::Input(
+            "--cavitation jfo is a time-stepping model (it needs the film's history): use `stiction squeeze --cavitation jfo`".into(),
+        ));
+    }
     let state = FilmState {
         gap: args.h,
         gap_rate: args.hdot,
         p_suction: args.ps,
         p_cylinder: args.pc,
     };
-    let sol = solver.solve(&state)?;
-    let cf = closed_form(&params, &state, &sol);
-
-    if let Some(path) = &args.profile {
-        write_profile(path, &solver, &sol, cf.as_ref())?;
-    }
-    let out = Output {
+    let mut solver = FilmSolver::new(params, settings)?;
+    let full = solver.solve(&state)?;
+    let mut out = Output {
         elements: solver.mesh().elements(),
-        order: order.to_string(),
-        grading: args.grading,
-        seat: seat.to_string(),
+        order: settings.order.to_string(),
+        grading: settings.grading,
+        seat: params.seat.to_string(),
         land_ratio: params.land_ratio(),
         r_inner_m: params.r_inner,
         r_outer_m: params.r_outer,
-        f_gas_n: sol.f_gas,
-        f_surface_n: sol.f_surface,
-        f_viscous_n: sol.f_viscous,
-        f_film_n: sol.f_film,
-        damping_n_s_m: sol.damping,
-        p_min_pa: sol.p_min,
-        p_min_radius_m: sol.p_min_radius,
-        delta_outer_pa: sol.delta_outer,
-        delta_inner_pa: sol.delta_inner,
-        closed_form: cf.map(|f| Forces {
+        cavitation: model.name().into(),
+        p_cav_pa: None,
+        f_gas_n: Some(full.f_gas),
+        f_surface_n: Some(full.f_surface),
+        f_viscous_n: Some(full.f_viscous),
+        f_film_n: full.f_film,
+        damping_n_s_m: Some(full.damping),
+        p_min_pa: full.p_min,
+        p_min_radius_m: full.p_min_radius,
+        delta_outer_pa: full.delta_outer,
+        delta_inner_pa: full.delta_inner,
+        cavity_inner_m: None,
+        cavity_outer_m: None,
+        cavitated_nodes: 0,
+        qp_iterations: 0,
+        boundary_raised_to_p_cav: false,
+        closed_form: None,
+    };
+    let cf = closed_form(&params, &state, &full);
+    if model == CavitationModel::None {
+        out.closed_form = cf.map(|f| Forces {
             f_gas_n: f.gas_force(),
             f_surface_n: f.surface_force(),
             f_viscous_n: f.viscous_force(),
             f_film_n: f.film_force(),
             damping_n_s_m: f.damping(),
-        }),
-    };
+        });
+        if let Some(path) = &args.profile {
+            let prof = Profile {
+                radii: solver.radii(),
+                pressure: &full.pressure,
+                theta: None,
+            };
+            write_profile(path, &prof, params.r_inner, cf.as_ref())?;
+        }
+    } else {
+        let qp = QpSettings {
+            method,
+            ..Default::default()
+        };
+        let mut cav = CavitatingFilm::new(params, settings, args.p_cav, qp)?;
+        let sol = cav.solve_reynolds(&state)?;
+        out.p_cav_pa = Some(args.p_cav);
+        out.f_gas_n = None;
+        out.f_surface_n = None;
+        out.f_viscous_n = None;
+        out.damping_n_s_m = None;
+        out.f_film_n = sol.f_film;
+        out.p_min_pa = sol.p_min;
+        out.p_min_radius_m = sol.p_min_radius;
+        out.cavity_inner_m = sol.cavity_inner;
+        out.cavity_outer_m = sol.cavity_outer;
+        out.cavitated_nodes = sol.cavitated_nodes;
+        out.qp_iterations = sol.qp_iterations;
+        out.boundary_raised_to_p_cav = sol.dirichlet_raised;
+        if let Some(path) = &args.profile {
+            let prof = Profile {
+                radii: cav.film().radii(),
+                pressure: &sol.pressure,
+                theta: Some(&sol.theta),
+            };
+            write_profile(path, &prof, params.r_inner, None)?;
+        }
+    }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
@@ -169,12 +199,12 @@ pub fn run(args: &FilmArgs) -> Result<ExitCode, CliError> {
 
 fn print_human(o: &Output) {
     println!(
-        "film: R_i = {:.4e} m, R_o = {:.4e} m (X = {}), seat {}, {} {} elements (grading {})",
-        o.r_inner_m, o.r_outer_m, o.land_ratio, o.seat, o.elements, o.order, o.grading
+        "film: R_i = {:.4e} m, R_o = {:.4e} m (X = {}), seat {}, {} {} elements (grading {}), cavitation {}",
+        o.r_inner_m, o.r_outer_m, o.land_ratio, o.seat, o.elements, o.order, o.grading, o.cavitation
     );
     let cf = o.closed_form.as_ref();
-    let row = |name: &str, unit: &str, fem: f64, exact: Option<f64>| match exact {
-        Some(e) => {
+    let row = |name: &str, unit: &str, fem: Option<f64>, exact: Option<f64>| match (fem, exact) {
+        (Some(fem), Some(e)) => {
             let rel = if e != 0.0 {
                 format!("{:.2e}", ((fem - e) / e).abs())
             } else {
@@ -184,12 +214,13 @@ fn print_human(o: &Output) {
                 "  {name:<10} {fem:>+16.9e} {unit:<6} closed form {e:>+16.9e}  rel. diff {rel}"
             )
         }
-        None => println!("  {name:<10} {fem:>+16.9e} {unit}"),
+        (Some(fem), None) => println!("  {name:<10} {fem:>+16.9e} {unit}"),
+        (None, _) => {}
     };
     row("F_gas", "N", o.f_gas_n, cf.map(|c| c.f_gas_n));
     row("F_surface", "N", o.f_surface_n, cf.map(|c| c.f_surface_n));
     row("F_viscous", "N", o.f_viscous_n, cf.map(|c| c.f_viscous_n));
-    row("F_film", "N", o.f_film_n, cf.map(|c| c.f_film_n));
+    row("F_film", "N", Some(o.f_film_n), cf.map(|c| c.f_film_n));
     row(
         "damping",
         "N s/m",
@@ -200,15 +231,29 @@ fn print_human(o: &Output) {
         "  p_min      {:>+16.9e} Pa     at r = {:.6e} m",
         o.p_min_pa, o.p_min_radius_m
     );
-    if o.closed_form.is_none() {
+    if let Some(pc) = o.p_cav_pa {
+        match (o.cavity_inner_m, o.cavity_outer_m) {
+            (Some(a), Some(b)) => println!(
+                "  cavity     {a:.6e} m to {b:.6e} m ({} nodes at p_cav = {pc} Pa; {} QP iterations)",
+                o.cavitated_nodes, o.qp_iterations
+            ),
+            _ => println!("  full film: p >= p_cav = {pc} Pa everywhere ({} QP iterations)", o.qp_iterations),
+        }
+        println!(
+            "  (with cavitation the force is not separable into gas, surface and viscous parts)"
+        );
+        if o.boundary_raised_to_p_cav {
+            println!("  note: a boundary pressure below p_cav was raised to p_cav");
+        }
+    } else if o.closed_form.is_none() {
         println!("  (no closed form for a non-flat seat)");
     }
 }
 
 fn write_profile(
     path: &str,
-    solver: &FilmSolver,
-    sol: &FilmSolution,
+    prof: &Profile,
+    r_inner: f64,
     cf: Option<&FlatFilm>,
 ) -> Result<(), CliError> {
     let csv_err = |source| CliError::Csv {
@@ -216,15 +261,19 @@ fn write_profile(
         source,
     };
     let mut w = csv::Writer::from_path(path).map_err(csv_err)?;
-    let ri = solver.params().r_inner;
+    let mut header = vec!["r_m", "xi", "p_pa", "theta_f"];
     if cf.is_some() {
-        w.write_record(["r_m", "xi", "p_pa", "p_closed_form_pa"])
-            .map_err(csv_err)?;
-    } else {
-        w.write_record(["r_m", "xi", "p_pa"]).map_err(csv_err)?;
+        header.push("p_closed_form_pa");
     }
-    for (r, p) in solver.radii().iter().zip(&sol.pressure) {
-        let mut rec = vec![format!("{r:e}"), format!("{:e}", r / ri), format!("{p:e}")];
+    w.write_record(&header).map_err(csv_err)?;
+    for (k, (r, p)) in prof.radii.iter().zip(prof.pressure).enumerate() {
+        let theta = prof.theta.map_or(1.0, |t| t[k]);
+        let mut rec = vec![
+            format!("{r:e}"),
+            format!("{:e}", r / r_inner),
+            format!("{p:e}"),
+            format!("{theta:e}"),
+        ];
         if let Some(f) = cf {
             rec.push(format!("{:e}", f.pressure(*r)));
         }

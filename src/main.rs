@@ -6,6 +6,8 @@ use clap::{Parser, Subcommand};
 
 mod error;
 mod film_cmd;
+mod land;
+mod squeeze_cmd;
 mod validate_cmd;
 
 pub use error::CliError;
@@ -23,6 +25,9 @@ struct Cli {
 enum Command {
     /// One quasi-static full-film solve: pressures, forces, damping.
     Film(film_cmd::FilmArgs),
+    /// A prescribed gap motion (ramp or sinusoid) with fixed pressures:
+    /// the film's force, cavity and oil volume over time, as CSV.
+    Squeeze(squeeze_cmd::SqueezeArgs),
     /// Runs the validation suite and prints the convergence table; exits 1
     /// if any case misses its tolerance or order.
     Validate(validate_cmd::ValidateArgs),
@@ -32,6 +37,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Film(args) => film_cmd::run(&args),
+        Command::Squeeze(args) => squeeze_cmd::run(&args),
         Command::Validate(args) => validate_cmd::run(&args),
     };
     match result {

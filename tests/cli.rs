@@ -63,7 +63,7 @@ fn profile_csv_holds_the_plotted_pressure() {
     assert_eq!(code, 0, "{err}");
     let text = std::fs::read_to_string(&flat).unwrap();
     let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("r_m,xi,p_pa,p_closed_form_pa"));
+    assert_eq!(lines.next(), Some("r_m,xi,p_pa,theta_f,p_closed_form_pa"));
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|t| t.parse().unwrap()).collect())
         .collect();
@@ -73,7 +73,8 @@ fn profile_csv_holds_the_plotted_pressure() {
     for r in &rows {
         // P1 nodal error on 40 elements: about 1.8e-6 of the 68 kPa squeeze
         // drop (suite: 2.7e-6 at N = 32, order 2), i.e. 0.12 Pa; allow 1 Pa.
-        assert!((r[2] - r[3]).abs() < 1.0, "{r:?}");
+        assert!((r[2] - r[4]).abs() < 1.0, "{r:?}");
+        assert_eq!(r[3], 1.0);
         assert!((r[1] - r[0] / 7e-3).abs() < 1e-15);
     }
     let p2 = dir.join("p2.csv");
@@ -90,7 +91,7 @@ fn profile_csv_holds_the_plotted_pressure() {
     ]);
     assert_eq!(code, 0);
     let text = std::fs::read_to_string(&p2).unwrap();
-    assert!(text.starts_with("r_m,xi,p_pa\n"));
+    assert!(text.starts_with("r_m,xi,p_pa,theta_f\n"));
     assert_eq!(text.lines().count(), 1 + 21); // vertices and midpoints
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -137,5 +138,115 @@ fn validate_passes_and_reports_every_case() {
                 s["quantity"]
             );
         }
+    }
+}
+
+#[test]
+fn film_with_cavitation_reports_the_cavity_and_no_split() {
+    let args = [
+        "film",
+        "--json",
+        "--cavitation",
+        "reynolds",
+        "--hdot",
+        "5e-3",
+        "--pc",
+        "1.5e5",
+        "--nodes",
+        "256",
+    ];
+    let v = json(&args);
+    assert!(v["f_gas_n"].is_null() && v["damping_n_s_m"].is_null() && v["closed_form"].is_null());
+    let (a, b) = (
+        v["cavity_inner_m"].as_f64().unwrap(),
+        v["cavity_outer_m"].as_f64().unwrap(),
+    );
+    // The free boundary of validation::cavity: 7.488777e-3 and 7.981134e-3 m.
+    assert!(
+        (a - 7.488777e-3).abs() < 1e-7 && (b - 7.981134e-3).abs() < 1e-7,
+        "{a} {b}"
+    );
+    assert!(v["qp_iterations"].as_u64().unwrap() > 0);
+    assert_eq!(v["p_min_pa"], 3e4);
+    let fast = json(&[&args[..], &["--qp", "active-set"]].concat());
+    let (x, y) = (
+        v["f_film_n"].as_f64().unwrap(),
+        fast["f_film_n"].as_f64().unwrap(),
+    );
+    assert!(((x - y) / y).abs() < 1e-12, "{x} vs {y}");
+    // Without cavitation the keys are there and null.
+    let full = json(&["film", "--json"]);
+    assert!(full["cavity_inner_m"].is_null() && full["qp_iterations"] == 0);
+    let (code, _, err) = run(&["film", "--cavitation", "jfo"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("stiction squeeze"), "{err}");
+    let (code, _, err) = run(&["film", "--cavitation", "reynolds", "--p-cav", "3e5"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("boundary pressures"), "{err}");
+}
+
+#[test]
+fn squeeze_writes_the_time_series_and_conserves_oil_with_jfo() {
+    let dir = std::env::temp_dir().join(format!("stiction-squeeze-{}", std::process::id()));
+    let out = dir.join("s.csv");
+    let (code, stdout, err) = run(&[
+        "squeeze",
+        "--t-end",
+        "0.01",
+        "--dt",
+        "2e-5",
+        "--qp",
+        "active-set",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("round-off"), "{stdout}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("t_s,h_m,f_film_n,cavity_inner_m,cavity_outer_m,oil_volume_m3,volume_balance_error_m3,p_min_pa,qp_iterations")
+    );
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    assert_eq!(rows.len(), 501);
+    let cavitated = rows.iter().filter(|r| !r[3].is_empty()).count();
+    assert!(
+        cavitated > 0 && cavitated < rows.len(),
+        "the film cavitates and reforms: {cavitated}"
+    );
+    for r in &rows[1..] {
+        let (v, e): (f64, f64) = (r[5].parse().unwrap(), r[6].parse().unwrap());
+        assert!((e / v).abs() <= 1e-10, "balance {e} of {v}");
+        assert!(r[7].parse::<f64>().unwrap() >= 3e4 - 1e-6);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    for (args, expect) in [
+        (
+            vec!["squeeze", "--motion", "wave"],
+            "motion must be ramp or sine",
+        ),
+        (
+            vec!["squeeze", "--amplitude", "1"],
+            "sine amplitude a must be in [0, 1)",
+        ),
+        (
+            vec!["squeeze", "--dt", "-1"],
+            "time step dt (s) must be finite and > 0",
+        ),
+        (
+            vec!["squeeze", "--cavitation", "jfo", "--p-cav", "nan"],
+            "cavitation pressure p_cav",
+        ),
+        (
+            vec!["squeeze", "--cavitation", "elrod"],
+            "cavitation model must be none, reynolds or jfo",
+        ),
+    ] {
+        let (code, _, err) = run(&args);
+        assert_eq!(code, 2, "{args:?}");
+        assert!(err.contains(expect), "{args:?}: {err}");
     }
 }

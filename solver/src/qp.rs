@@ -28,6 +28,9 @@ use clarabel::solver::{
 use crate::linalg::{thomas_factor, thomas_solve_factored, LinearSolver, TridiagonalSolver};
 use crate::SolverError;
 
+/// Active-set corrections allowed when polishing clarabel's solution.
+const POLISH_SWEEPS: usize = 4;
+
 /// Which QP solver.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum QpMethod {
@@ -290,17 +293,23 @@ impl QpSolver {
             for (a, (x, z)) in self.active.iter_mut().zip(sol.x.iter().zip(&sol.z)) {
                 *a = x < z;
             }
+            // Nodes at a cavity edge carry x and z both near zero and may be
+            // misclassified; up to POLISH_SWEEPS active-set corrections
+            // starting from clarabel's set settle them.
             let mut polished = vec![0.0; n];
-            self.solve_with_active(qp, &mut polished)?;
-            if self.kkt_holds(qp, &polished) {
-                w.copy_from_slice(&polished);
-                w.iter_mut().for_each(|v| *v = v.max(0.0));
-                let active = self.active.iter().filter(|&&a| a).count();
-                return Ok(QpInfo {
-                    iterations,
-                    active,
-                    polished: true,
-                });
+            for _ in 0..POLISH_SWEEPS {
+                self.solve_with_active(qp, &mut polished)?;
+                if self.kkt_holds(qp, &polished) {
+                    w.copy_from_slice(&polished);
+                    w.iter_mut().for_each(|v| *v = v.max(0.0));
+                    let active = self.active.iter().filter(|&&a| a).count();
+                    return Ok(QpInfo {
+                        iterations,
+                        active,
+                        polished: true,
+                    });
+                }
+                self.update_active_set(qp, &polished);
             }
         }
         let active = w.iter().filter(|&&v| v == 0.0).count();
@@ -343,6 +352,29 @@ impl QpSolver {
         Ok(())
     }
 
+    /// One primal-dual active-set update from the solution `w` of the
+    /// current set (with `self.lambda` its multiplier): a bound is released
+    /// when its multiplier is clearly negative, added when `w` is clearly
+    /// negative; "clearly" is a round-off threshold, without which the
+    /// iteration could cycle on noise. Returns whether the set changed.
+    fn update_active_set(&mut self, qp: &BoundQp, w: &[f64]) -> bool {
+        let wscale = w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let qscale = qp.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let (tol_w, tol_l) = (1e-13 * wscale, 1e-13 * qscale);
+        let mut changed = false;
+        for i in 0..self.n {
+            let next = if self.active[i] {
+                self.lambda[i] > -tol_l
+            } else {
+                w[i] < -tol_w
+            };
+            changed |= next != self.active[i];
+            self.next_active[i] = next;
+        }
+        std::mem::swap(&mut self.active, &mut self.next_active);
+        changed
+    }
+
     /// KKT to round-off: `w >= 0` off the active set, `lambda >= 0` on it.
     fn kkt_holds(&self, qp: &BoundQp, w: &[f64]) -> bool {
         let wscale = w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -358,7 +390,6 @@ impl QpSolver {
 
     fn solve_active_set(&mut self, qp: &BoundQp, w: &mut [f64]) -> Result<QpInfo, SolverError> {
         let n = self.n;
-        let qscale = qp.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         // For an M-matrix the active sets after the first sweep shrink
         // monotonically (Hintermüller, Ito & Kunisch 2002), so n + 2 sweeps
         // always suffice; a cold start may need O(n) of them because a
@@ -366,22 +397,7 @@ impl QpSolver {
         let max_sweeps = self.settings.max_iter.max(n as u32 + 2);
         for sweep in 1..=max_sweeps {
             self.solve_with_active(qp, w)?;
-            let wscale = w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            // Round-off thresholds: a bound is released only when its
-            // multiplier is clearly negative, added only when w is clearly
-            // negative; otherwise the iteration could cycle on noise.
-            let tol_w = 1e-13 * wscale;
-            let tol_l = 1e-13 * qscale;
-            let mut changed = false;
-            for i in 0..n {
-                let next = if self.active[i] {
-                    self.lambda[i] > -tol_l
-                } else {
-                    w[i] < -tol_w
-                };
-                changed |= next != self.active[i];
-                self.next_active[i] = next;
-            }
+            let changed = self.update_active_set(qp, w);
             if !changed {
                 let mut active = 0;
                 for (wi, &a) in w.iter_mut().zip(&self.active) {
@@ -396,7 +412,6 @@ impl QpSolver {
                     polished: false,
                 });
             }
-            std::mem::swap(&mut self.active, &mut self.next_active);
         }
         Err(SolverError::QpNotSolved {
             solver: "active-set",

@@ -211,12 +211,17 @@ pub fn run(
             Film::Cavitating(c) => {
                 let sol = if run.model == CavitationModel::Jfo {
                     if k == 0 {
+                        // A full film at t = 0; its pressure is the
+                        // complementarity solution at the initial rate, which
+                        // is also what the first jfo step from a full film
+                        // gives (SPEC section 4).
                         c.reset_full_film(st.gap)?;
-                        // The initial full film: a reynolds-free linear solve
-                        // for the force at t = 0.
-                        let full = c.film_mut().solve(&st)?;
-                        rec.f_film = full.f_film;
-                        rec.p_min = full.p_min;
+                        let s0 = c.solve_reynolds(&st)?;
+                        rec.f_film = s0.f_film;
+                        rec.p_min = s0.p_min;
+                        rec.cavity_inner = s0.cavity_inner;
+                        rec.cavity_outer = s0.cavity_outer;
+                        rec.qp_iterations = s0.qp_iterations;
                         rec.oil_volume = c.committed_oil_volume();
                         previous_volume = rec.oil_volume;
                         on_record(&rec)?;

@@ -39,6 +39,10 @@ pub struct Criteria {
     /// Mesh pairs whose coarser mesh has fewer elements than this are
     /// pre-asymptotic: reported, not checked for order.
     pub asymptotic_from: usize,
+    /// Check the least-squares order over all rows against this minimum
+    /// instead of each successive order (free-boundary problems, whose
+    /// error oscillates with the edge's position inside its cell).
+    pub fitted_min: Option<f64>,
 }
 
 impl Criteria {
@@ -52,6 +56,20 @@ impl Criteria {
             tolerance_at: None,
             max_error: None,
             asymptotic_from: 0,
+            fitted_min: None,
+        }
+    }
+
+    /// The least-squares order over all rows must be at least `p_min`.
+    pub fn fitted(p_min: f64) -> Self {
+        Self {
+            expected_order: None,
+            min_order: 0.0,
+            floor: 0.0,
+            tolerance_at: None,
+            max_error: None,
+            asymptotic_from: 0,
+            fitted_min: Some(p_min),
         }
     }
 
@@ -64,6 +82,7 @@ impl Criteria {
             tolerance_at: None,
             max_error: Some(tol),
             asymptotic_from: 0,
+            fitted_min: None,
         }
     }
 
@@ -176,6 +195,13 @@ impl Series {
                     "fewer than 2 asymptotic mesh pairs have errors above the round-off floor {} eps N^2",
                     c.floor
                 ));
+            }
+        }
+        if let Some(p_min) = c.fitted_min {
+            match self.fitted_order {
+                Some(p) if p >= p_min => {}
+                Some(p) => why.push(format!("fitted order {p:.3} is below {p_min:.2}")),
+                None => why.push("no order could be fitted".into()),
             }
         }
         if let Some((n, tol)) = c.tolerance_at {
