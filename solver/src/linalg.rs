@@ -53,16 +53,7 @@ impl TridiagonalCholesky {
                 "empty system (no interior node)".into(),
             ));
         }
-        let mut col_ptr = Vec::with_capacity(n + 1);
-        let mut row_idx = Vec::with_capacity(2 * n - 1);
-        col_ptr.push(0);
-        for j in 0..n {
-            if j > 0 {
-                row_idx.push(j - 1);
-            }
-            row_idx.push(j);
-            col_ptr.push(row_idx.len());
-        }
+        let (col_ptr, row_idx) = upper_tridiagonal_pattern(n);
         let pattern = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
         let mut etree = vec![0isize; n];
         let mut col_counts = vec![0usize; n];
@@ -114,15 +105,7 @@ impl TridiagonalCholesky {
             self.n - 1,
             "super-diagonal length must be order - 1"
         );
-        let mut k = 0;
-        for j in 0..self.n {
-            if j > 0 {
-                self.values[k] = upper[j - 1];
-                k += 1;
-            }
-            self.values[k] = diag[j];
-            k += 1;
-        }
+        pack_upper_tridiagonal(diag, upper, &mut self.values);
         let pattern = SymbolicSparseColMatRef::new_checked(
             self.n,
             self.n,
@@ -157,6 +140,35 @@ impl TridiagonalCholesky {
         let llt = SimplicialLltRef::new(&self.symbolic, &self.l_values);
         let x = MatMut::from_column_major_slice_mut(rhs, self.n, ncols);
         llt.solve_in_place_with_conj(Conj::No, x, Par::Seq, MemStack::new(&mut self.work));
+    }
+}
+
+/// CSC pattern `(col_ptr, row_idx)` of the upper triangle of a tridiagonal
+/// matrix of order `n`: column `j` holds rows `j - 1` (for `j > 0`) and `j`.
+pub fn upper_tridiagonal_pattern(n: usize) -> (Vec<usize>, Vec<usize>) {
+    let mut col_ptr = Vec::with_capacity(n + 1);
+    let mut row_idx = Vec::with_capacity((2 * n).saturating_sub(1));
+    col_ptr.push(0);
+    for j in 0..n {
+        if j > 0 {
+            row_idx.push(j - 1);
+        }
+        row_idx.push(j);
+        col_ptr.push(row_idx.len());
+    }
+    (col_ptr, row_idx)
+}
+
+/// Values of `(diag, upper)` in the order of [`upper_tridiagonal_pattern`].
+pub fn pack_upper_tridiagonal(diag: &[f64], upper: &[f64], out: &mut [f64]) {
+    let mut k = 0;
+    for j in 0..diag.len() {
+        if j > 0 {
+            out[k] = upper[j - 1];
+            k += 1;
+        }
+        out[k] = diag[j];
+        k += 1;
     }
 }
 

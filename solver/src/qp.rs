@@ -25,7 +25,10 @@ use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
 
-use crate::linalg::{thomas_factor, thomas_solve_factored, LinearSolver, TridiagonalSolver};
+use crate::linalg::{
+    pack_upper_tridiagonal, thomas_factor, thomas_solve_factored, upper_tridiagonal_pattern,
+    LinearSolver, TridiagonalSolver,
+};
 use crate::SolverError;
 
 /// Active-set corrections allowed when polishing clarabel's solution.
@@ -140,7 +143,7 @@ pub struct QpSolver {
     /// calls as the warm start.
     active: Vec<bool>,
     next_active: Vec<bool>,
-    lin: Option<TridiagonalSolver>,
+    lin: TridiagonalSolver,
     mod_diag: Vec<f64>,
     mod_upper: Vec<f64>,
     lambda: Vec<f64>,
@@ -159,7 +162,7 @@ impl std::fmt::Debug for QpSolver {
 impl QpSolver {
     /// Workspaces for problems of order `n`.
     pub fn new(settings: QpSettings, n: usize) -> Result<Self, SolverError> {
-        let lin = Some(TridiagonalSolver::new(LinearSolver::Cholesky, n)?);
+        let lin = TridiagonalSolver::new(LinearSolver::Cholesky, n)?;
         Ok(Self {
             settings,
             n,
@@ -214,29 +217,13 @@ impl QpSolver {
         thomas_solve_factored(qp.upper, inv_pivot, mult, &mut self.lambda);
         let umax = self.lambda.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let p0 = if umax > 0.0 { umax } else { 1.0 };
-        let mut k = 0;
-        for j in 0..n {
-            if j > 0 {
-                self.p_values[k] = qp.upper[j - 1] / kappa;
-                k += 1;
-            }
-            self.p_values[k] = qp.diag[j] / kappa;
-            k += 1;
-        }
+        pack_upper_tridiagonal(qp.diag, qp.upper, &mut self.p_values);
+        self.p_values.iter_mut().for_each(|v| *v /= kappa);
         for (qs, q) in self.q_scaled.iter_mut().zip(qp.q) {
             *qs = q / (kappa * p0);
         }
         if self.clarabel.is_none() {
-            let mut col_ptr = Vec::with_capacity(n + 1);
-            let mut row_idx = Vec::with_capacity(2 * n - 1);
-            col_ptr.push(0);
-            for j in 0..n {
-                if j > 0 {
-                    row_idx.push(j - 1);
-                }
-                row_idx.push(j);
-                col_ptr.push(row_idx.len());
-            }
+            let (col_ptr, row_idx) = upper_tridiagonal_pattern(n);
             let p = CscMatrix::new(n, n, col_ptr, row_idx, self.p_values.clone());
             let mut a = CscMatrix::identity(n);
             a.nzval.iter_mut().for_each(|v| *v = -1.0);
@@ -342,12 +329,8 @@ impl QpSolver {
                 qp.upper[i]
             };
         }
-        let lin = self
-            .lin
-            .as_mut()
-            .ok_or_else(|| SolverError::Qp("linear solver workspace missing".into()))?;
-        lin.factorize(&self.mod_diag, &self.mod_upper)?;
-        lin.solve_in_place(w, 1);
+        self.lin.factorize(&self.mod_diag, &self.mod_upper)?;
+        self.lin.solve_in_place(w, 1);
         qp.multiplier(w, &mut self.lambda);
         Ok(())
     }
