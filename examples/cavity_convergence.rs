@@ -1,35 +1,18 @@
 //! Mesh convergence of the `reynolds` cavitation model against the
 //! semi-analytic free boundary (SPEC section 4):
 //! `cargo run --release --example cavity_convergence`.
-use stiction_solver::{CavitatingFilm, FilmParams, FilmSettings, FilmState, QpMethod, QpSettings};
+use stiction_solver::{CavitatingFilm, FilmSettings, QpMethod, QpSettings};
 use stiction_validation::cavity::ReynoldsCavity;
 
 fn main() {
-    let c = ReynoldsCavity {
-        r_inner: 7e-3,
-        r_outer: 8.4e-3,
-        viscosity: 0.38,
-        gap: 25.4e-6,
-        gap_rate: 5e-3,
-        p_inner: 2e5,
-        p_outer: 1.5e5,
-        p_suction: 2e5,
-        p_cylinder: 1.5e5,
-        p_cav: 3e4,
-    };
+    let c = ReynoldsCavity::opening_case();
     let cav = c.cavity().unwrap();
     let f = c.film_force(&cav);
     println!(
         "exact: a = {:.12e} b = {:.12e} F = {:.12e}",
         cav.inner, cav.outer, f
     );
-    let params = FilmParams::new(7e-3, 8.4e-3, 0.38);
-    let st = FilmState {
-        gap: 25.4e-6,
-        gap_rate: 5e-3,
-        p_suction: 2e5,
-        p_cylinder: 1.5e5,
-    };
+    let (params, st) = c.film();
     for method in [QpMethod::ActiveSet, QpMethod::Clarabel] {
         let mut prev: Option<(f64, f64, f64)> = None;
         for n in [16, 32, 64, 128, 256, 512, 1024, 2048] {

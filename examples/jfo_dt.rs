@@ -1,28 +1,14 @@
 //! Time-step convergence of the mass-conserving JFO model on the sinusoidal
-//! squeeze: `cargo run --release --example jfo_dt`.
-use stiction_solver::squeeze::{self, GapMotion, SqueezeRun};
-use stiction_solver::{CavitationModel, FilmParams, FilmSettings, QpMethod, QpSettings};
+//! squeeze of the validation suite: `cargo run --release --example jfo_dt`.
+use stiction_solver::squeeze;
+use stiction_solver::{CavitationModel, FilmParams, FilmSettings};
+use stiction_validation::suite::sine_squeeze;
+
 fn main() {
     let params = FilmParams::new(7e-3, 8.4e-3, 0.38);
     for t_end in [2e-3, 4e-3, 6e-3, 1e-2] {
         let run = |dt: f64| {
-            let r = SqueezeRun {
-                motion: GapMotion::Sine {
-                    h0: 25.4e-6,
-                    amplitude: 0.6,
-                    frequency: 100.0,
-                },
-                p_suction: 2e5,
-                p_cylinder: 1.8e5,
-                dt,
-                t_end,
-                model: CavitationModel::Jfo,
-                p_cav: 3e4,
-                qp: QpSettings {
-                    method: QpMethod::ActiveSet,
-                    ..Default::default()
-                },
-            };
+            let r = sine_squeeze(CavitationModel::Jfo, dt, t_end);
             let mut last = None;
             let mut impulse = 0.0;
             squeeze::run(params, FilmSettings::default().elements(100), &r, |rec| {

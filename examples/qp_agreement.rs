@@ -1,16 +1,11 @@
 //! Pressure agreement of clarabel (raw and polished) with the exact
 //! active-set solution of the `reynolds` cavitation QP, by mesh size and
 //! interior-point tolerance: `cargo run --release --example qp_agreement`.
-use stiction_solver::{CavitatingFilm, FilmParams, FilmSettings, FilmState, QpMethod, QpSettings};
+use stiction_solver::{CavitatingFilm, FilmSettings, QpMethod, QpSettings};
+use stiction_validation::cavity::ReynoldsCavity;
 
 fn main() {
-    let params = FilmParams::new(7e-3, 8.4e-3, 0.38);
-    let st = FilmState {
-        gap: 25.4e-6,
-        gap_rate: 5e-3,
-        p_suction: 2e5,
-        p_cylinder: 1.5e5,
-    };
+    let (params, st) = ReynoldsCavity::opening_case().film();
     for polish in [false, true] {
         for tol in [1e-10, 1e-12] {
             for n in [64, 256, 1024] {

@@ -2,7 +2,7 @@
 //! boundary, the full film, each other, and their conservation properties.
 
 use proptest::prelude::*;
-use stiction_solver::squeeze::{self, GapMotion, SqueezeRecord, SqueezeRun};
+use stiction_solver::squeeze::{self, SqueezeRecord};
 use stiction_solver::{
     CavitatingFilm, CavitationModel, ElementOrder, FilmParams, FilmSettings, FilmSolver, FilmState,
     QpMethod, QpSettings, SolverError,
@@ -34,19 +34,7 @@ fn active_set() -> QpSettings {
 }
 
 fn exact() -> ReynoldsCavity {
-    let s = opening();
-    ReynoldsCavity {
-        r_inner: 7e-3,
-        r_outer: 8.4e-3,
-        viscosity: 0.38,
-        gap: s.gap,
-        gap_rate: s.gap_rate,
-        p_inner: s.p_suction,
-        p_outer: s.p_cylinder,
-        p_suction: s.p_suction,
-        p_cylinder: s.p_cylinder,
-        p_cav: P_CAV,
-    }
+    ReynoldsCavity::opening_case()
 }
 
 #[test]
@@ -136,22 +124,7 @@ fn sine_run(
     dt: f64,
     t_end: f64,
 ) -> (Vec<SqueezeRecord>, squeeze::SqueezeSummary) {
-    // 25.4 um +- 60 % at 100 Hz: the film cavitates while the gap opens and
-    // reforms while it closes.
-    let run = SqueezeRun {
-        motion: GapMotion::Sine {
-            h0: 25.4e-6,
-            amplitude: 0.6,
-            frequency: 100.0,
-        },
-        p_suction: 2e5,
-        p_cylinder: 1.8e5,
-        dt,
-        t_end,
-        model,
-        p_cav: P_CAV,
-        qp: active_set(),
-    };
+    let run = stiction_validation::suite::sine_squeeze(model, dt, t_end);
     let mut rows = Vec::new();
     let summary = squeeze::run(params(), FilmSettings::default().elements(100), &run, |r| {
         rows.push(*r);

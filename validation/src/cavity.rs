@@ -68,6 +68,37 @@ fn bisect(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
 }
 
 impl ReynoldsCavity {
+    /// The opening case of the validation suite: the representative land
+    /// (SPEC section 7) opening at 5 mm/s with P_s = 0.2 MPa, P_c = 0.15 MPa
+    /// and p_cav = 30 kPa; the full film would fall to about -3 bar.
+    pub fn opening_case() -> Self {
+        Self {
+            r_inner: 7e-3,
+            r_outer: 8.4e-3,
+            viscosity: 0.38,
+            gap: 25.4e-6,
+            gap_rate: 5e-3,
+            p_inner: 2e5,
+            p_outer: 1.5e5,
+            p_suction: 2e5,
+            p_cylinder: 1.5e5,
+            p_cav: 3e4,
+        }
+    }
+
+    /// The film's parameters and state of this case (flat seat).
+    pub fn film(&self) -> (stiction_solver::FilmParams, stiction_solver::FilmState) {
+        (
+            stiction_solver::FilmParams::new(self.r_inner, self.r_outer, self.viscosity),
+            stiction_solver::FilmState {
+                gap: self.gap,
+                gap_rate: self.gap_rate,
+                p_suction: self.p_suction,
+                p_cylinder: self.p_cylinder,
+            },
+        )
+    }
+
     fn s(&self) -> f64 {
         12.0 * self.viscosity * self.gap_rate / self.gap.powi(3)
     }
@@ -139,18 +170,7 @@ mod tests {
     use super::*;
 
     fn case() -> ReynoldsCavity {
-        ReynoldsCavity {
-            r_inner: 7e-3,
-            r_outer: 8.4e-3,
-            viscosity: 0.38,
-            gap: 25.4e-6,
-            gap_rate: 5e-3,
-            p_inner: 2e5,
-            p_outer: 1.5e5,
-            p_suction: 2e5,
-            p_cylinder: 1.5e5,
-            p_cav: 3e4,
-        }
+        ReynoldsCavity::opening_case()
     }
 
     #[test]

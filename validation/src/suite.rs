@@ -478,31 +478,44 @@ pub const CAVITY_ELEMENTS: [usize; 7] = [16, 32, 64, 128, 256, 512, 1024];
 /// 2.5; successive orders scatter (1.3 to 3.0 for the force) because the
 /// error depends on where the free boundary falls inside its cell, so the
 /// fitted order is checked against 1.8.
+/// The sinusoidal squeeze of the suite: the representative land, 25.4 um
+/// +- 60 % at 100 Hz, P_s = 0.2 MPa, P_c = 0.18 MPa, p_cav = 30 kPa, the
+/// active-set QP; the film cavitates while the gap opens and reforms while
+/// it closes. Run it on 100 elements.
+pub fn sine_squeeze(
+    model: stiction_solver::CavitationModel,
+    dt: f64,
+    t_end: f64,
+) -> stiction_solver::squeeze::SqueezeRun {
+    use stiction_solver::squeeze::{GapMotion, SqueezeRun};
+    use stiction_solver::{QpMethod, QpSettings};
+    SqueezeRun {
+        motion: GapMotion::Sine {
+            h0: H0,
+            amplitude: 0.6,
+            frequency: 100.0,
+        },
+        p_suction: 2e5,
+        p_cylinder: 1.8e5,
+        dt,
+        t_end,
+        model,
+        p_cav: 3e4,
+        qp: QpSettings {
+            method: QpMethod::ActiveSet,
+            ..Default::default()
+        },
+    }
+}
+
 pub fn cavitation_series() -> Result<Vec<Series>, SolverError> {
     use crate::cavity::ReynoldsCavity;
-    use stiction_solver::squeeze::{self, GapMotion, SqueezeRun};
+    use stiction_solver::squeeze;
     use stiction_solver::{CavitatingFilm, CavitationModel, QpMethod, QpSettings};
 
-    let params = FilmParams::new(R_I, X * R_I, MU);
-    let st = FilmState {
-        gap: H0,
-        gap_rate: 5e-3,
-        p_suction: 2e5,
-        p_cylinder: 1.5e5,
-    };
-    let p_cav = 3e4;
-    let exact = ReynoldsCavity {
-        r_inner: R_I,
-        r_outer: X * R_I,
-        viscosity: MU,
-        gap: H0,
-        gap_rate: st.gap_rate,
-        p_inner: st.p_suction,
-        p_outer: st.p_cylinder,
-        p_suction: st.p_suction,
-        p_cylinder: st.p_cylinder,
-        p_cav,
-    };
+    let exact = ReynoldsCavity::opening_case();
+    let (params, st) = exact.film();
+    let p_cav = exact.p_cav;
     let cav = exact
         .cavity()
         .ok_or_else(|| SolverError::Qp("the validation case must cavitate".into()))?;
@@ -582,23 +595,7 @@ pub fn cavitation_series() -> Result<Vec<Series>, SolverError> {
 
     // jfo on the sinusoidal squeeze: balance per step, and order 1 in dt.
     let sine = |dt: f64, t_end: f64| -> Result<(f64, f64), SolverError> {
-        let run = SqueezeRun {
-            motion: GapMotion::Sine {
-                h0: H0,
-                amplitude: 0.6,
-                frequency: 100.0,
-            },
-            p_suction: 2e5,
-            p_cylinder: 1.8e5,
-            dt,
-            t_end,
-            model: CavitationModel::Jfo,
-            p_cav,
-            qp: QpSettings {
-                method: QpMethod::ActiveSet,
-                ..Default::default()
-            },
-        };
+        let run = sine_squeeze(CavitationModel::Jfo, dt, t_end);
         let mut last = 0.0;
         let summary = squeeze::run(params, FilmSettings::default().elements(100), &run, |r| {
             last = r.oil_volume;
