@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 mod error;
 mod film_cmd;
 mod land;
+mod run_cmd;
 mod squeeze_cmd;
 mod validate_cmd;
 
@@ -23,6 +24,11 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Simulates one suction stroke (the main job): film, valve and
+    /// cylinder from TDC; writes timeseries.csv, profiles.csv, summary.json.
+    Run(run_cmd::RunArgs),
+    /// Prints the case (default: SPEC section 7) as TOML, with any --set applied.
+    Case(run_cmd::ShowCaseArgs),
     /// One quasi-static full-film solve: pressures, forces, damping.
     Film(film_cmd::FilmArgs),
     /// A prescribed gap motion (ramp or sinusoid) with fixed pressures:
@@ -36,6 +42,8 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Run(args) => run_cmd::run(&args),
+        Command::Case(args) => run_cmd::show(&args),
         Command::Film(args) => film_cmd::run(&args),
         Command::Squeeze(args) => squeeze_cmd::run(&args),
         Command::Validate(args) => validate_cmd::run(&args),

@@ -12,6 +12,9 @@ pub enum SolverError {
         requirement: &'static str,
         value: f64,
     },
+    /// A case file or `--set` that cannot be read.
+    #[error("case: {0}")]
+    Case(String),
     /// The seat profile is inconsistent with the land.
     #[error("seat: {0}")]
     Seat(String),

@@ -9,20 +9,32 @@
 //!   section 4) as bound-constrained QPs.
 //! * [`qp`]: the bound-constrained QP of cavitation, solved by clarabel
 //!   (reference) or a warm-started active-set method (exact, fast).
+//! * [`case`]: TOML case files, defaults = SPEC section 7.
+//! * [`cylinder`]: slider-crank, Eq. 18, the filling model and orifice flow.
+//! * [`valve`]: the two-stage spring and the rupture criteria.
+//! * [`film_model`]: the film force law the valve sees (FEM or closed form).
+//! * [`simulation`]: the coupled stroke: phases, events, outputs.
+//! * [`integrator`]: the L-stable SDIRK2 with error control.
 //! * [`linalg`]: the sparse Cholesky of the interior-node stiffness (faer,
 //!   symbolic analysis done once) and the Thomas reference sweep.
 
 // Index loops over several coupled arrays read closer to the equations.
 #![allow(clippy::needless_range_loop)]
 
+pub mod case;
 pub mod cavitation;
+pub mod cylinder;
 mod error;
 pub mod film;
+pub mod film_model;
+pub mod integrator;
 pub mod linalg;
 pub mod qp;
 pub mod reynolds;
 pub mod seat;
+pub mod simulation;
 pub mod squeeze;
+pub mod valve;
 
 pub use cavitation::{CavitatingFilm, CavitationModel, CavitationSolution};
 pub use error::SolverError;

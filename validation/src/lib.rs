@@ -11,6 +11,7 @@
 
 pub mod cavity;
 pub mod closed_form;
+pub mod closed_form_film;
 pub mod convergence;
 pub mod reference;
 pub mod suite;

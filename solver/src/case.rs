@@ -1,0 +1,530 @@
+//! Case files (TOML): every parameter of a coupled run, with the
+//! representative case of SPEC section 7 as the default. Unknown keys are
+//! an error; values are checked with messages that name the key.
+
+use std::f64::consts::PI;
+
+use serde::{Deserialize, Serialize};
+
+use crate::cavitation::CavitationModel;
+use crate::cylinder::Compressor;
+use crate::error::check;
+use crate::qp::{QpMethod, QpSettings};
+use crate::valve::{RuptureCriterion, Valve};
+use crate::{ElementOrder, FilmParams, FilmSettings, Seat, SolverError};
+
+/// `[compressor]`: geometry, speed and gas (SI).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CompressorCase {
+    /// Bore D, m.
+    pub bore_m: f64,
+    /// Stroke S, m.
+    pub stroke_m: f64,
+    /// lambda = L/S.
+    pub rod_ratio: f64,
+    /// alpha = clearance volume / swept volume.
+    pub clearance_ratio: f64,
+    /// Crank speed, rpm.
+    pub speed_rpm: f64,
+    /// P_s, Pa.
+    pub suction_pressure_pa: f64,
+    /// P_d, Pa (> P_s).
+    pub discharge_pressure_pa: f64,
+    /// n.
+    pub polytropic_exponent: f64,
+    /// T_s, K.
+    pub suction_temperature_k: f64,
+    /// R_g, J/(kg K).
+    pub gas_constant_j_kg_k: f64,
+}
+
+impl Default for CompressorCase {
+    fn default() -> Self {
+        Self {
+            bore_m: 0.040,
+            stroke_m: 0.032,
+            rod_ratio: 2.0,
+            clearance_ratio: 0.05,
+            speed_rpm: 1750.0,
+            suction_pressure_pa: 0.2e6,
+            discharge_pressure_pa: 0.5e6,
+            polytropic_exponent: 1.16,
+            suction_temperature_k: 253.0,
+            gas_constant_j_kg_k: 85.2,
+        }
+    }
+}
+
+/// `[valve]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ValveCase {
+    /// R_i, m.
+    pub port_radius_m: f64,
+    /// X = R_o/R_i.
+    pub land_ratio: f64,
+    /// m, kg.
+    pub mass_kg: f64,
+    /// k_1 (up to the stop), N/m.
+    pub k1_n_m: f64,
+    /// k_2 (beyond the stop), N/m.
+    pub k2_n_m: f64,
+    /// h_s, m.
+    pub stop_height_m: f64,
+    /// F_0, N.
+    pub preload_n: f64,
+    /// C_d.
+    pub discharge_coefficient: f64,
+    /// C_F.
+    pub force_coefficient: f64,
+    /// e.
+    pub restitution: f64,
+}
+
+impl Default for ValveCase {
+    fn default() -> Self {
+        Self {
+            port_radius_m: 7e-3,
+            land_ratio: 1.2,
+            mass_kg: 1.5e-3,
+            k1_n_m: 5000.0,
+            k2_n_m: 60000.0,
+            stop_height_m: 1.5e-3,
+            preload_n: 0.0,
+            discharge_coefficient: 0.7,
+            force_coefficient: 1.0,
+            restitution: 0.3,
+        }
+    }
+}
+
+/// `[film]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FilmCase {
+    /// h_0, m.
+    pub initial_thickness_m: f64,
+    /// Kinematic viscosity, cSt (0: no film, ruptured from TDC).
+    pub viscosity_cst: f64,
+    /// Oil density, kg/m^3 (mu = nu rho).
+    pub oil_density_kg_m3: f64,
+    /// sigma, N/m.
+    pub surface_tension_n_m: f64,
+    /// beta, degrees.
+    pub contact_angle_deg: f64,
+    /// Meniscus jump at the port edge too.
+    pub inner_meniscus: bool,
+    /// "fem" (the PDE) or "closed-form" (SPEC section 3).
+    pub model: String,
+    /// Elements of the FEM film.
+    pub elements: usize,
+    /// Grading ratio G >= 1.
+    pub grading: f64,
+    /// "p1" or "p2".
+    pub order: String,
+    /// "flat", "cone:DEG" or "groove:R1:R2:DEPTH".
+    pub seat: String,
+    /// "none", "reynolds" ("jfo" is not available in coupled runs yet).
+    pub cavitation: String,
+    /// p_cav, Pa.
+    pub cavitation_pressure_pa: f64,
+    /// "clarabel" or "active-set".
+    pub qp: String,
+}
+
+impl Default for FilmCase {
+    fn default() -> Self {
+        Self {
+            initial_thickness_m: 25.4e-6,
+            viscosity_cst: 400.0,
+            oil_density_kg_m3: 950.0,
+            surface_tension_n_m: 0.0,
+            contact_angle_deg: 0.0,
+            inner_meniscus: false,
+            model: "fem".into(),
+            elements: 200,
+            grading: 1.0,
+            order: "p1".into(),
+            seat: "flat".into(),
+            cavitation: "none".into(),
+            cavitation_pressure_pa: 30e3,
+            qp: "clarabel".into(),
+        }
+    }
+}
+
+/// `[rupture]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RuptureCase {
+    /// "damping-ratio", "gap" or "never".
+    pub criterion: String,
+    /// zeta_r of the damping-ratio criterion.
+    pub damping_ratio: f64,
+    /// Gap of the gap criterion, m.
+    pub gap_m: f64,
+}
+
+impl Default for RuptureCase {
+    fn default() -> Self {
+        Self {
+            criterion: "damping-ratio".into(),
+            damping_ratio: 5.0,
+            gap_m: 100e-6,
+        }
+    }
+}
+
+/// `[run]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunCase {
+    /// End of the run, crank degrees from TDC (<= 360).
+    pub end_deg: f64,
+    /// Crank angles of film pressure profiles, degrees.
+    pub profile_angles_deg: Vec<f64>,
+    /// Relative tolerance of the integrator's local error.
+    pub rtol: f64,
+    /// Event location tolerance, s.
+    pub event_tolerance_s: f64,
+    /// Largest step, crank degrees.
+    pub max_step_deg: f64,
+}
+
+impl Default for RunCase {
+    fn default() -> Self {
+        Self {
+            end_deg: 240.0,
+            // During the dilation of the film, between lift-off (25.5 deg)
+            // and rupture (51.9 deg) in the default case.
+            profile_angles_deg: vec![30.0, 40.0, 45.0, 50.0],
+            // Steps scale like rtol^(-1/2) (the embedded estimate is first
+            // order); 1e-6 changes the default case's results by < 1e-6
+            // against 1e-7 at a third of the steps.
+            rtol: 1e-6,
+            event_tolerance_s: 1e-10,
+            max_step_deg: 0.25,
+        }
+    }
+}
+
+/// A whole case file.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Case {
+    pub compressor: CompressorCase,
+    pub valve: ValveCase,
+    pub film: FilmCase,
+    pub rupture: RuptureCase,
+    pub run: RunCase,
+}
+
+/// How the film force is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FilmForceKind {
+    Fem,
+    ClosedForm,
+}
+
+impl Case {
+    /// Parses TOML; unknown keys and wrong types are errors naming the key.
+    pub fn from_toml(text: &str) -> Result<Self, SolverError> {
+        toml::from_str(text).map_err(|e| SolverError::Case(e.to_string()))
+    }
+
+    /// The case as TOML.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).unwrap_or_default()
+    }
+
+    /// Sets `table.key` to `value`, a TOML value; a bare word that is not
+    /// valid TOML is taken as a string (`film.model=fem` and
+    /// `film.model="fem"` agree).
+    pub fn set(&mut self, assignment: &str) -> Result<(), SolverError> {
+        let (path, raw) = assignment.split_once('=').ok_or_else(|| {
+            SolverError::Case(format!("--set expects table.key=value, got {assignment:?}"))
+        })?;
+        let (table, key) = path.trim().split_once('.').ok_or_else(|| {
+            SolverError::Case(format!("--set expects table.key=value, got {assignment:?}"))
+        })?;
+        let raw = raw.trim();
+        let value: toml::Value = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
+            Ok(mut t) => t.remove("v").unwrap_or(toml::Value::String(raw.into())),
+            Err(_) => toml::Value::String(raw.into()),
+        };
+        let mut doc =
+            toml::Table::try_from(&*self).map_err(|e| SolverError::Case(e.to_string()))?;
+        let section = doc
+            .get_mut(table)
+            .and_then(|t| t.as_table_mut())
+            .ok_or_else(|| {
+                SolverError::Case(format!("unknown table [{table}] in --set {assignment:?}"))
+            })?;
+        if !section.contains_key(key) {
+            return Err(SolverError::Case(format!(
+                "unknown key {table}.{key} in --set {assignment:?}"
+            )));
+        }
+        // Integers where floats are expected: 400 means 400.0.
+        let value = match (section.get(key), value) {
+            (Some(toml::Value::Float(_)), toml::Value::Integer(i)) => toml::Value::Float(i as f64),
+            (_, v) => v,
+        };
+        section.insert(key.into(), value);
+        *self = toml::Value::Table(doc)
+            .try_into()
+            .map_err(|e: toml::de::Error| SolverError::Case(format!("--set {assignment}: {e}")))?;
+        Ok(())
+    }
+
+    /// Crank speed Omega, rad/s.
+    pub fn omega(&self) -> f64 {
+        2.0 * PI * self.compressor.speed_rpm / 60.0
+    }
+
+    /// The compressor data, checked.
+    pub fn compressor(&self) -> Result<Compressor, SolverError> {
+        let c = &self.compressor;
+        check("compressor.speed_rpm", c.speed_rpm, "finite and > 0", |v| {
+            v > 0.0
+        })?;
+        let out = Compressor {
+            bore: c.bore_m,
+            stroke: c.stroke_m,
+            rod_ratio: c.rod_ratio,
+            clearance_ratio: c.clearance_ratio,
+            omega: self.omega(),
+            p_suction: c.suction_pressure_pa,
+            p_discharge: c.discharge_pressure_pa,
+            exponent: c.polytropic_exponent,
+            t_suction: c.suction_temperature_k,
+            gas_constant: c.gas_constant_j_kg_k,
+        };
+        out.validate()?;
+        Ok(out)
+    }
+
+    /// The valve data, checked.
+    pub fn valve(&self) -> Result<Valve, SolverError> {
+        let v = &self.valve;
+        let out = Valve {
+            port_radius: v.port_radius_m,
+            land_ratio: v.land_ratio,
+            mass: v.mass_kg,
+            k1: v.k1_n_m,
+            k2: v.k2_n_m,
+            stop_height: v.stop_height_m,
+            preload: v.preload_n,
+            discharge_coefficient: v.discharge_coefficient,
+            force_coefficient: v.force_coefficient,
+            restitution: v.restitution,
+        };
+        out.validate()?;
+        Ok(out)
+    }
+
+    /// Dynamic viscosity mu = nu rho, Pa s.
+    pub fn viscosity(&self) -> Result<f64, SolverError> {
+        let f = &self.film;
+        check(
+            "film.viscosity_cst",
+            f.viscosity_cst,
+            "finite and >= 0",
+            |v| v >= 0.0,
+        )?;
+        check(
+            "film.oil_density_kg_m3",
+            f.oil_density_kg_m3,
+            "finite and > 0",
+            |v| v > 0.0,
+        )?;
+        Ok(f.viscosity_cst * 1e-6 * f.oil_density_kg_m3)
+    }
+
+    /// Film parameters and FEM settings, checked (viscosity must be > 0).
+    pub fn film(&self) -> Result<(FilmParams, FilmSettings), SolverError> {
+        let f = &self.film;
+        let v = self.valve()?;
+        check(
+            "film.initial_thickness_m",
+            f.initial_thickness_m,
+            "finite and > 0",
+            |x| x > 0.0,
+        )?;
+        let seat: Seat = f.seat.parse()?;
+        let order: ElementOrder = f
+            .order
+            .parse()
+            .map_err(|e: String| SolverError::Case(format!("film.order: {e}")))?;
+        let params = FilmParams::new(v.port_radius, v.outer_radius(), self.viscosity()?)
+            .seat(seat)
+            .meniscus(f.surface_tension_n_m, f.contact_angle_deg)
+            .inner_meniscus(f.inner_meniscus);
+        params.validate()?;
+        let settings = FilmSettings::default()
+            .elements(f.elements)
+            .grading(f.grading)
+            .order(order);
+        Ok((params, settings))
+    }
+
+    /// The film force model kind.
+    pub fn film_kind(&self) -> Result<FilmForceKind, SolverError> {
+        match self.film.model.as_str() {
+            "fem" => Ok(FilmForceKind::Fem),
+            "closed-form" => Ok(FilmForceKind::ClosedForm),
+            other => Err(SolverError::Case(format!(
+                "film.model must be \"fem\" or \"closed-form\", got {other:?}"
+            ))),
+        }
+    }
+
+    /// Cavitation model and QP settings.
+    pub fn cavitation(&self) -> Result<(CavitationModel, f64, QpSettings), SolverError> {
+        let m: CavitationModel = self
+            .film
+            .cavitation
+            .parse()
+            .map_err(|e: String| SolverError::Case(format!("film.cavitation: {e}")))?;
+        let q: QpMethod = self
+            .film
+            .qp
+            .parse()
+            .map_err(|e: String| SolverError::Case(format!("film.qp: {e}")))?;
+        Ok((
+            m,
+            self.film.cavitation_pressure_pa,
+            QpSettings {
+                method: q,
+                ..Default::default()
+            },
+        ))
+    }
+
+    /// The rupture criterion.
+    pub fn rupture(&self) -> Result<RuptureCriterion, SolverError> {
+        let r = &self.rupture;
+        match r.criterion.as_str() {
+            "damping-ratio" => {
+                check(
+                    "rupture.damping_ratio",
+                    r.damping_ratio,
+                    "finite and > 0",
+                    |v| v > 0.0,
+                )?;
+                Ok(RuptureCriterion::DampingRatio(r.damping_ratio))
+            }
+            "gap" => {
+                check(
+                    "rupture.gap_m",
+                    r.gap_m,
+                    "finite and > film.initial_thickness_m",
+                    |v| v > self.film.initial_thickness_m,
+                )?;
+                Ok(RuptureCriterion::Gap(r.gap_m))
+            }
+            "never" => Ok(RuptureCriterion::Never),
+            other => Err(SolverError::Case(format!(
+                "rupture.criterion must be \"damping-ratio\", \"gap\" or \"never\", got {other:?}"
+            ))),
+        }
+    }
+
+    /// Checks everything that can be checked before a run.
+    pub fn validate(&self) -> Result<(), SolverError> {
+        self.compressor()?;
+        self.valve()?;
+        self.film_kind()?;
+        self.cavitation()?;
+        self.rupture()?;
+        if self.viscosity()? > 0.0 {
+            self.film()?;
+        }
+        let r = &self.run;
+        check("run.end_deg", r.end_deg, "in (0, 360]", |v| {
+            v > 0.0 && v <= 360.0
+        })?;
+        check("run.rtol", r.rtol, "in [1e-12, 1e-2]", |v| {
+            (1e-12..=1e-2).contains(&v)
+        })?;
+        check(
+            "run.event_tolerance_s",
+            r.event_tolerance_s,
+            "finite and > 0",
+            |v| v > 0.0,
+        )?;
+        check("run.max_step_deg", r.max_step_deg, "in (0, 10]", |v| {
+            v > 0.0 && v <= 10.0
+        })?;
+        for a in &r.profile_angles_deg {
+            check("run.profile_angles_deg (each)", *a, "in [0, 360]", |v| {
+                (0.0..=360.0).contains(&v)
+            })?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_round_trips_through_toml() {
+        let c = Case::default();
+        let back = Case::from_toml(&c.to_toml()).unwrap();
+        assert_eq!(c, back);
+        c.validate().unwrap();
+        assert!((c.viscosity().unwrap() - 0.38).abs() < 1e-15);
+    }
+
+    #[test]
+    fn set_accepts_toml_values_and_bare_words() {
+        let mut c = Case::default();
+        c.set("film.model=closed-form").unwrap();
+        assert_eq!(c.film.model, "closed-form");
+        c.set("film.model=\"fem\"").unwrap();
+        assert_eq!(c.film.model, "fem");
+        c.set("film.viscosity_cst=1000").unwrap();
+        assert_eq!(c.film.viscosity_cst, 1000.0);
+        c.set("run.profile_angles_deg=[10, 20.5]").unwrap();
+        assert_eq!(c.run.profile_angles_deg, vec![10.0, 20.5]);
+        assert!(c
+            .set("film.nonsense=1")
+            .unwrap_err()
+            .to_string()
+            .contains("unknown key film.nonsense"));
+        assert!(c
+            .set("nowhere.x=1")
+            .unwrap_err()
+            .to_string()
+            .contains("unknown table [nowhere]"));
+        assert!(c
+            .set("valve.mass_kg=heavy")
+            .unwrap_err()
+            .to_string()
+            .contains("mass_kg"));
+        assert!(c.set("novalue").is_err());
+    }
+
+    #[test]
+    fn bad_values_name_the_key() {
+        let e = |toml: &str| {
+            Case::from_toml(toml)
+                .and_then(|c| c.validate())
+                .unwrap_err()
+                .to_string()
+        };
+        assert!(e("[valve]\nland_ratio = 0.9")
+            .contains("valve.land_ratio must be finite and > 1, got 0.9"));
+        assert!(e("[compressor]\nclearance_ratio = 0").contains("compressor.clearance_ratio"));
+        assert!(e("[compressor]\nspeed_rpm = -1750")
+            .contains("compressor.speed_rpm must be finite and > 0, got -1750"));
+        assert!(e("[compressor]\ndischarge_pressure_pa = 2e5")
+            .contains("discharge_pressure_pa must be finite and > suction_pressure_pa"));
+        assert!(e("[valve]\nmass = 1").contains("unknown field `mass`"));
+        assert!(e("[film]\nelements = \"many\"").contains("elements"));
+        assert!(e("[film]\nmodel = \"magic\"").contains("film.model"));
+    }
+}

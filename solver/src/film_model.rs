@@ -1,0 +1,301 @@
+//! The film as the valve sees it: a force law `F(h, hdot, P_s, P_c)` and the
+//! full-film damping `c(h)` of the rupture criterion. The finite-element
+//! film ([`FemFilm`]) is one implementation; the closed forms of SPEC
+//! section 3 are another (in `stiction-validation`).
+
+use crate::cavitation::{CavitatingFilm, CavitationModel};
+use crate::qp::QpSettings;
+use crate::{FilmParams, FilmSettings, FilmSolver, FilmState, SolverError};
+
+/// Film force on the valve, N (positive: opening).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FilmForce {
+    /// The split of SPEC section 2 (full film only; with cavitation `f_gas`
+    /// carries the whole film force and the other two are 0).
+    pub f_gas: f64,
+    pub f_surface: f64,
+    pub f_viscous: f64,
+    pub f_film: f64,
+    /// Fraction of the interior nodes at `p = p_cav` (0 for a full film).
+    pub cavity_fraction: f64,
+}
+
+/// A pressure profile across the land.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Profile {
+    pub radii: Vec<f64>,
+    pub pressure: Vec<f64>,
+    pub theta: Vec<f64>,
+}
+
+/// What the valve dynamics need from a film model.
+pub trait FilmForceModel {
+    /// The film force at gap `h`, rate `hdot`, port and cylinder pressures.
+    fn force(
+        &mut self,
+        gap: f64,
+        gap_rate: f64,
+        p_s: f64,
+        p_c: f64,
+    ) -> Result<FilmForce, SolverError>;
+    /// Full-film damping coefficient `c(h) = -dF_v/dhdot`, N s/m.
+    fn damping(&mut self, gap: f64) -> Result<f64, SolverError>;
+    /// The pressure profile at a state (None if the model has none).
+    fn profile(
+        &mut self,
+        gap: f64,
+        gap_rate: f64,
+        p_s: f64,
+        p_c: f64,
+    ) -> Result<Option<Profile>, SolverError>;
+    /// Short name for reports.
+    fn name(&self) -> &'static str;
+}
+
+/// The finite-element film, full or cavitating (`reynolds`; the quasi-static
+/// coupling has no film history, so `jfo` is refused here).
+#[derive(Debug)]
+pub struct FemFilm {
+    full: FilmSolver,
+    cavitating: Option<CavitatingFilm>,
+    /// The full film is affine in `hdot` at a given gap and pressures:
+    /// `(gap, P_s, P_c) -> (F_g, F_s, c)` of the last solve, so that the
+    /// integrator's Jacobian column in the velocity and the output at an
+    /// accepted state cost no solve.
+    cache: Option<([f64; 3], [f64; 3])>,
+    /// Flat seat, full film: the discrete operator is exactly
+    /// `K(h) = (h/h_ref)^3 K(h_ref)` and the loads do not depend on `h`, so
+    /// the FEM forces at any gap follow from one solve at `h_ref`:
+    /// `F_g` is linear in `P_s - P_c` and independent of `h`, `F_s` is
+    /// linear in the meniscus jump `delta(h)`, and `c(h) = c_ref (h_ref/h)^3`.
+    /// These are identities of the discrete system (they hold to round-off,
+    /// see the tests), not the closed forms: the force keeps the mesh's
+    /// discretisation error.
+    flat: Option<FlatScaling>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct FlatScaling {
+    gap_ref: f64,
+    /// F_g per Pa of P_s - P_c.
+    gas_per_pa: f64,
+    /// F_s per Pa of the rim jump delta(h) (0 without surface tension).
+    surface_per_pa: f64,
+    /// c at gap_ref.
+    damping_ref: f64,
+}
+
+impl FemFilm {
+    /// Builds the film; `cavitation` is `None` or `Reynolds`.
+    pub fn new(
+        params: FilmParams,
+        settings: FilmSettings,
+        cavitation: CavitationModel,
+        p_cav: f64,
+        qp: QpSettings,
+    ) -> Result<Self, SolverError> {
+        let cavitating = match cavitation {
+            CavitationModel::None => None,
+            CavitationModel::Reynolds => Some(CavitatingFilm::new(params, settings, p_cav, qp)?),
+            CavitationModel::Jfo => {
+                return Err(SolverError::Parameter {
+                    name: "film.cavitation = \"jfo\" in a coupled run",
+                    requirement: "not available yet (the film state must advance with the integrator's accepted steps); use \"none\" or \"reynolds\"",
+                    value: f64::NAN,
+                });
+            }
+        };
+        let mut full = FilmSolver::new(params, settings)?;
+        let flat = if cavitating.is_none() && params.seat.is_flat() {
+            let gap_ref = 25.4e-6;
+            let dp = 1e5;
+            let s = full.solve(&FilmState {
+                gap: gap_ref,
+                gap_rate: 0.0,
+                p_suction: 2.0 * dp,
+                p_cylinder: dp,
+            })?;
+            let delta = params.meniscus_jump(gap_ref);
+            Some(FlatScaling {
+                gap_ref,
+                gas_per_pa: s.f_gas / dp,
+                surface_per_pa: if delta != 0.0 {
+                    s.f_surface / delta
+                } else {
+                    0.0
+                },
+                damping_ref: s.damping,
+            })
+        } else {
+            None
+        };
+        Ok(Self {
+            full,
+            cavitating,
+            cache: None,
+            flat,
+        })
+    }
+}
+
+impl FilmForceModel for FemFilm {
+    fn force(
+        &mut self,
+        gap: f64,
+        gap_rate: f64,
+        p_s: f64,
+        p_c: f64,
+    ) -> Result<FilmForce, SolverError> {
+        let state = FilmState {
+            gap,
+            gap_rate,
+            p_suction: p_s,
+            p_cylinder: p_c,
+        };
+        if let Some(c) = self.cavitating.as_mut() {
+            let s = c.solve_reynolds(&state)?;
+            let n = s.pressure.len().saturating_sub(2).max(1);
+            return Ok(FilmForce {
+                f_gas: s.f_film,
+                f_surface: 0.0,
+                f_viscous: 0.0,
+                f_film: s.f_film,
+                cavity_fraction: s.cavitated_nodes as f64 / n as f64,
+            });
+        }
+        if let Some(fl) = self.flat {
+            crate::error::check("film gap h (m)", gap, "finite and > 0", |v| v > 0.0)?;
+            crate::error::check("gap rate hdot (m/s)", gap_rate, "finite", |_| true)?;
+            let f_gas = fl.gas_per_pa * (p_s - p_c);
+            let f_surface = fl.surface_per_pa * self.full.params().meniscus_jump(gap);
+            let f_viscous = -fl.damping_ref * (fl.gap_ref / gap).powi(3) * gap_rate;
+            return Ok(FilmForce {
+                f_gas,
+                f_surface,
+                f_viscous,
+                f_film: f_gas + f_surface + f_viscous,
+                cavity_fraction: 0.0,
+            });
+        }
+        let key = [gap, p_s, p_c];
+        let [f_gas, f_surface, c] = match self.cache {
+            Some((k, v)) if k == key => v,
+            _ => {
+                let s = self.full.solve(&FilmState {
+                    gap_rate: 0.0,
+                    ..state
+                })?;
+                let v = [s.f_gas, s.f_surface, s.damping];
+                self.cache = Some((key, v));
+                v
+            }
+        };
+        crate::error::check("gap rate hdot (m/s)", gap_rate, "finite", |_| true)?;
+        let f_viscous = -c * gap_rate;
+        Ok(FilmForce {
+            f_gas,
+            f_surface,
+            f_viscous,
+            f_film: f_gas + f_surface + f_viscous,
+            cavity_fraction: 0.0,
+        })
+    }
+
+    fn damping(&mut self, gap: f64) -> Result<f64, SolverError> {
+        if let Some(fl) = self.flat {
+            return Ok(fl.damping_ref * (fl.gap_ref / gap).powi(3));
+        }
+        if let Some((k, v)) = self.cache {
+            if k[0] == gap {
+                return Ok(v[2]); // c does not depend on the pressures
+            }
+        }
+        let state = FilmState {
+            gap,
+            gap_rate: 0.0,
+            p_suction: 1e5,
+            p_cylinder: 1e5,
+        };
+        Ok(self.full.solve(&state)?.damping)
+    }
+
+    fn profile(
+        &mut self,
+        gap: f64,
+        gap_rate: f64,
+        p_s: f64,
+        p_c: f64,
+    ) -> Result<Option<Profile>, SolverError> {
+        let state = FilmState {
+            gap,
+            gap_rate,
+            p_suction: p_s,
+            p_cylinder: p_c,
+        };
+        if let Some(c) = self.cavitating.as_mut() {
+            let s = c.solve_reynolds(&state)?;
+            return Ok(Some(Profile {
+                radii: c.film().radii().to_vec(),
+                pressure: s.pressure,
+                theta: s.theta,
+            }));
+        }
+        let s = self.full.solve(&state)?;
+        let n = s.pressure.len();
+        Ok(Some(Profile {
+            radii: self.full.radii().to_vec(),
+            pressure: s.pressure,
+            theta: vec![1.0; n],
+        }))
+    }
+
+    fn name(&self) -> &'static str {
+        "fem"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flat_scaling_equals_a_fresh_solve_to_round_off() {
+        let params = FilmParams::new(7e-3, 8.4e-3, 0.38)
+            .meniscus(0.03, 20.0)
+            .inner_meniscus(true);
+        let settings = FilmSettings::default().elements(150);
+        let mut fem = FemFilm::new(
+            params,
+            settings,
+            CavitationModel::None,
+            3e4,
+            QpSettings::default(),
+        )
+        .unwrap();
+        assert!(fem.flat.is_some());
+        let mut direct = FilmSolver::new(params, settings).unwrap();
+        for (gap, rate, ps, pc) in [
+            (25.4e-6, 1e-3, 2e5, 1.7e5),
+            (3e-5, -0.2, 2e5, 4e5),
+            (1.3e-3, 3.0, 1e5, 2e4),
+        ] {
+            let a = fem.force(gap, rate, ps, pc).unwrap();
+            let b = direct
+                .solve(&FilmState {
+                    gap,
+                    gap_rate: rate,
+                    p_suction: ps,
+                    p_cylinder: pc,
+                })
+                .unwrap();
+            for (x, y) in [
+                (a.f_gas, b.f_gas),
+                (a.f_surface, b.f_surface),
+                (a.f_viscous, b.f_viscous),
+            ] {
+                assert!((x - y).abs() <= 1e-12 * y.abs(), "{x} vs {y}");
+            }
+            assert!((fem.damping(gap).unwrap() / b.damping - 1.0).abs() < 1e-12);
+        }
+    }
+}

@@ -1,0 +1,137 @@
+//! The valve (SPEC section 5): a rigid disc on a two-stage spring, its film
+//! and its rupture criterion.
+
+use std::f64::consts::PI;
+
+use crate::error::check;
+use crate::SolverError;
+
+/// Valve data (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Valve {
+    /// Port radius R_i, m.
+    pub port_radius: f64,
+    /// X = R_o/R_i.
+    pub land_ratio: f64,
+    /// m, kg.
+    pub mass: f64,
+    /// k_1, k_2, N/m.
+    pub k1: f64,
+    pub k2: f64,
+    /// Stop height h_s (lift where the stiffer spring engages), m.
+    pub stop_height: f64,
+    /// Preload F_0, N.
+    pub preload: f64,
+    /// C_d (inside the orifice flux), C_F (gas force after rupture), restitution e.
+    pub discharge_coefficient: f64,
+    pub force_coefficient: f64,
+    pub restitution: f64,
+}
+
+impl Valve {
+    /// Checks every field; messages name the case-file key.
+    pub fn validate(&self) -> Result<(), SolverError> {
+        check(
+            "valve.port_radius_m",
+            self.port_radius,
+            "finite and > 0",
+            |v| v > 0.0,
+        )?;
+        check("valve.land_ratio", self.land_ratio, "finite and > 1", |v| {
+            v > 1.0
+        })?;
+        check("valve.mass_kg", self.mass, "finite and > 0", |v| v > 0.0)?;
+        check("valve.k1_n_m", self.k1, "finite and >= 0", |v| v >= 0.0)?;
+        check("valve.k2_n_m", self.k2, "finite and >= 0", |v| v >= 0.0)?;
+        check(
+            "valve.stop_height_m",
+            self.stop_height,
+            "finite and > 0",
+            |v| v > 0.0,
+        )?;
+        check("valve.preload_n", self.preload, "finite and >= 0", |v| {
+            v >= 0.0
+        })?;
+        check(
+            "valve.discharge_coefficient",
+            self.discharge_coefficient,
+            "in (0, 1]",
+            |v| v > 0.0 && v <= 1.0,
+        )?;
+        check(
+            "valve.force_coefficient",
+            self.force_coefficient,
+            "finite and > 0",
+            |v| v > 0.0,
+        )?;
+        check("valve.restitution", self.restitution, "in [0, 1]", |v| {
+            (0.0..=1.0).contains(&v)
+        })?;
+        Ok(())
+    }
+
+    /// Port area A_p, m^2.
+    pub fn port_area(&self) -> f64 {
+        PI * self.port_radius * self.port_radius
+    }
+
+    /// Outer land radius R_o, m.
+    pub fn outer_radius(&self) -> f64 {
+        self.land_ratio * self.port_radius
+    }
+
+    /// Continuous two-stage spring: `k_1 z` up to the stop, then
+    /// `k_1 h_s + k_2 (z - h_s)` (SPEC section 5), N.
+    pub fn spring_force(&self, lift: f64) -> f64 {
+        if lift <= self.stop_height {
+            self.k1 * lift
+        } else {
+            self.k1 * self.stop_height + self.k2 * (lift - self.stop_height)
+        }
+    }
+
+    /// Gas force after rupture, `C_F A_p (P_s - P_c)`, N.
+    pub fn ruptured_gas_force(&self, p_s: f64, p_c: f64) -> f64 {
+        self.force_coefficient * self.port_area() * (p_s - p_c)
+    }
+
+    /// Full-film damping ratio `zeta = c / (2 sqrt(k_1 m))` (Eq. 17).
+    pub fn damping_ratio(&self, damping: f64) -> f64 {
+        damping / (2.0 * (self.k1 * self.mass).sqrt())
+    }
+}
+
+/// When the film ruptures.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RuptureCriterion {
+    /// When the full-film damping ratio falls below this (paper: 5).
+    DampingRatio(f64),
+    /// When the valve gap over a flat seat reaches this, m.
+    Gap(f64),
+    /// Never.
+    Never,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spring_is_continuous_at_the_stop() {
+        let v = Valve {
+            port_radius: 7e-3,
+            land_ratio: 1.2,
+            mass: 1.5e-3,
+            k1: 5000.0,
+            k2: 60000.0,
+            stop_height: 1.5e-3,
+            preload: 0.0,
+            discharge_coefficient: 0.7,
+            force_coefficient: 1.0,
+            restitution: 0.3,
+        };
+        let e = 1e-12;
+        assert!((v.spring_force(1.5e-3 - e) - v.spring_force(1.5e-3 + e)).abs() < 1e-7);
+        assert!((v.spring_force(2e-3) - (7.5 + 60000.0 * 0.5e-3)).abs() < 1e-12);
+    }
+}
