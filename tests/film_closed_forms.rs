@@ -117,7 +117,10 @@ proptest! {
         let p_s2 = state.p_cylinder + k.abs() * dp;
         prop_assume!(p_s2 > 0.0);
         let scaled_dp = solver.solve(&FilmState { p_suction: p_s2, ..state }).unwrap();
-        prop_assert!((scaled_dp.f_gas - k.abs() * base.f_gas).abs() <= 1e-13 * base.f_gas.abs().max(1e-300));
+        // The difference the solver sees is p_s2 - P_c as rounded, not |k| dp:
+        // when P_c >> dp the two differ by eps P_c / dp relative.
+        let ratio = (p_s2 - state.p_cylinder) / dp;
+        prop_assert!((scaled_dp.f_gas - ratio * base.f_gas).abs() <= 1e-13 * base.f_gas.abs().max(1e-300));
     }
 }
 

@@ -12,6 +12,13 @@ pub enum SolverError {
         requirement: &'static str,
         value: f64,
     },
+    /// The time integration could not continue.
+    #[error("integration failed at t = {t:e} s (crank {crank_deg:.4} deg): {detail}")]
+    Integration {
+        t: f64,
+        crank_deg: f64,
+        detail: String,
+    },
     /// A case file or `--set` that cannot be read.
     #[error("case: {0}")]
     Case(String),

@@ -50,14 +50,54 @@ pub trait FilmForceModel {
     ) -> Result<Option<Profile>, SolverError>;
     /// Short name for reports.
     fn name(&self) -> &'static str;
+
+    /// The force at time `t` of a trial state inside a step from the last
+    /// committed time (film models with a history, `jfo`, step their film
+    /// state over `t - t_commit` without committing it). Default: [`force`](Self::force).
+    fn force_at(
+        &mut self,
+        t: f64,
+        gap: f64,
+        gap_rate: f64,
+        p_s: f64,
+        p_c: f64,
+    ) -> Result<FilmForce, SolverError> {
+        let _ = t;
+        self.force(gap, gap_rate, p_s, p_c)
+    }
+
+    /// Commits the film state at an accepted time and state (no-op for
+    /// models without history).
+    fn commit(&mut self, t: f64, gap: f64, p_s: f64, p_c: f64) -> Result<(), SolverError> {
+        let _ = (t, gap, p_s, p_c);
+        Ok(())
+    }
+
+    /// Restarts the history: a full film at rest at `gap` at time `t`.
+    fn reset(&mut self, t: f64, gap: f64, p_s: f64, p_c: f64) -> Result<(), SolverError> {
+        let _ = (t, gap, p_s, p_c);
+        Ok(())
+    }
 }
 
-/// The finite-element film, full or cavitating (`reynolds`; the quasi-static
-/// coupling has no film history, so `jfo` is refused here).
+/// The `jfo` film's history: the committed time and the force there.
+#[derive(Debug, Clone, Copy)]
+struct JfoHistory {
+    t_commit: f64,
+    force: FilmForce,
+}
+
+/// The finite-element film: full, `reynolds` (quasi-static complementarity)
+/// or `jfo` (mass-conserving; its film fraction advances with the
+/// integrator's accepted steps: trial states inside a step are implicit
+/// Euler steps from the committed state, a rejected step leaves the
+/// committed state alone, an accepted one commits it; SPEC section 4).
 #[derive(Debug)]
 pub struct FemFilm {
     full: FilmSolver,
     cavitating: Option<CavitatingFilm>,
+    /// Some for `jfo`: the film state advances with the accepted steps.
+    jfo: Option<JfoHistory>,
     /// The full film is affine in `hdot` at a given gap and pressures:
     /// `(gap, P_s, P_c) -> (F_g, F_s, c)` of the last solve, so that the
     /// integrator's Jacobian column in the velocity and the output at an
@@ -96,15 +136,14 @@ impl FemFilm {
     ) -> Result<Self, SolverError> {
         let cavitating = match cavitation {
             CavitationModel::None => None,
-            CavitationModel::Reynolds => Some(CavitatingFilm::new(params, settings, p_cav, qp)?),
-            CavitationModel::Jfo => {
-                return Err(SolverError::Parameter {
-                    name: "film.cavitation = \"jfo\" in a coupled run",
-                    requirement: "not available yet (the film state must advance with the integrator's accepted steps); use \"none\" or \"reynolds\"",
-                    value: f64::NAN,
-                });
+            CavitationModel::Reynolds | CavitationModel::Jfo => {
+                Some(CavitatingFilm::new(params, settings, p_cav, qp)?)
             }
         };
+        let jfo = (cavitation == CavitationModel::Jfo).then_some(JfoHistory {
+            t_commit: 0.0,
+            force: FilmForce::default(),
+        });
         let mut full = FilmSolver::new(params, settings)?;
         let flat = if cavitating.is_none() && params.seat.is_flat() {
             let gap_ref = 25.4e-6;
@@ -132,6 +171,7 @@ impl FemFilm {
         Ok(Self {
             full,
             cavitating,
+            jfo,
             cache: None,
             flat,
         })
@@ -152,16 +192,11 @@ impl FilmForceModel for FemFilm {
             p_suction: p_s,
             p_cylinder: p_c,
         };
+        // Without a time (the valve resting on its film, hdot = 0): the
+        // quasi-static complementarity solution, for jfo too (a film at rest
+        // is full and its first jfo step is this solution).
         if let Some(c) = self.cavitating.as_mut() {
-            let s = c.solve_reynolds(&state)?;
-            let n = s.pressure.len().saturating_sub(2).max(1);
-            return Ok(FilmForce {
-                f_gas: s.f_film,
-                f_surface: 0.0,
-                f_viscous: 0.0,
-                f_film: s.f_film,
-                cavity_fraction: s.cavitated_nodes as f64 / n as f64,
-            });
+            return Ok(cavitating_force(&c.solve_reynolds(&state)?));
         }
         if let Some(fl) = self.flat {
             crate::error::check("film gap h (m)", gap, "finite and > 0", |v| v > 0.0)?;
@@ -251,6 +286,82 @@ impl FilmForceModel for FemFilm {
 
     fn name(&self) -> &'static str {
         "fem"
+    }
+
+    fn force_at(
+        &mut self,
+        t: f64,
+        gap: f64,
+        gap_rate: f64,
+        p_s: f64,
+        p_c: f64,
+    ) -> Result<FilmForce, SolverError> {
+        let (Some(h), Some(c)) = (self.jfo, self.cavitating.as_mut()) else {
+            return self.force(gap, gap_rate, p_s, p_c);
+        };
+        let dt = t - h.t_commit;
+        if dt <= 0.0 {
+            return Ok(h.force);
+        }
+        let s = c.step_jfo(
+            &FilmState {
+                gap,
+                gap_rate,
+                p_suction: p_s,
+                p_cylinder: p_c,
+            },
+            dt,
+        )?;
+        Ok(cavitating_force(&s))
+    }
+
+    fn commit(&mut self, t: f64, gap: f64, p_s: f64, p_c: f64) -> Result<(), SolverError> {
+        let (Some(h), Some(c)) = (self.jfo.as_mut(), self.cavitating.as_mut()) else {
+            return Ok(());
+        };
+        let dt = t - h.t_commit;
+        if dt > 0.0 {
+            let s = c.step_jfo(
+                &FilmState {
+                    gap,
+                    gap_rate: 0.0,
+                    p_suction: p_s,
+                    p_cylinder: p_c,
+                },
+                dt,
+            )?;
+            c.commit();
+            h.force = cavitating_force(&s);
+            h.t_commit = t;
+        }
+        Ok(())
+    }
+
+    fn reset(&mut self, t: f64, gap: f64, p_s: f64, p_c: f64) -> Result<(), SolverError> {
+        let (Some(h), Some(c)) = (self.jfo.as_mut(), self.cavitating.as_mut()) else {
+            return Ok(());
+        };
+        c.reset_full_film(gap)?;
+        let s = c.solve_reynolds(&FilmState {
+            gap,
+            gap_rate: 0.0,
+            p_suction: p_s,
+            p_cylinder: p_c,
+        })?;
+        h.force = cavitating_force(&s);
+        h.t_commit = t;
+        Ok(())
+    }
+}
+
+fn cavitating_force(s: &crate::CavitationSolution) -> FilmForce {
+    let n = s.pressure.len().saturating_sub(2).max(1);
+    FilmForce {
+        f_gas: s.f_film,
+        f_surface: 0.0,
+        f_viscous: 0.0,
+        f_film: s.f_film,
+        cavity_fraction: s.cavitated_nodes as f64 / n as f64,
     }
 }
 

@@ -126,7 +126,7 @@ impl OdeSystem for FilmSystem<'_, '_> {
             });
         }
         let f = s.film.as_mut().map_or(Ok(0.0), |m| {
-            m.force(gap, y[1], s.compressor.p_suction, p_c)
+            m.force_at(t, gap, y[1], s.compressor.p_suction, p_c)
                 .map(|f| f.f_film)
         })?;
         out[0] = y[1];
@@ -182,6 +182,24 @@ impl<'a> Simulation<'a> {
 
     fn time_of_deg(&self, deg: f64) -> f64 {
         deg.to_radians() / self.compressor.omega
+    }
+
+    /// Commits a film with history (jfo) at an accepted state of the film phase.
+    fn commit_film(&mut self, t: f64, y: &[f64]) -> Result<(), SolverError> {
+        let c = self.compressor;
+        let gap = self.initial_gap + y[0];
+        if let Some(f) = self.film.as_mut() {
+            f.commit(t, gap, c.p_suction, c.sealed_pressure(c.omega * t))?;
+        }
+        Ok(())
+    }
+
+    fn integration_error(&self, t: f64, detail: &str) -> SolverError {
+        SolverError::Integration {
+            t,
+            crank_deg: self.deg(t),
+            detail: detail.into(),
+        }
     }
 
     fn zeta_margin(&mut self, lift: f64) -> Result<f64, SolverError> {
@@ -246,6 +264,39 @@ impl<'a> Simulation<'a> {
         }
     }
 
+    /// Advances from `(t, y)` by `tau` for event location: one step, or 2, 4,
+    /// ... 64 equal sub-steps when Newton does not converge on the whole.
+    #[allow(clippy::too_many_arguments)]
+    fn advance(
+        &mut self,
+        phase: Phase,
+        stepper: &mut Sdirk2,
+        t: f64,
+        y: &[f64],
+        tau: f64,
+        y_new: &mut [f64],
+        err: &mut [f64],
+    ) -> Result<bool, SolverError> {
+        let mut parts = 1;
+        while parts <= 64 {
+            let dt = tau / parts as f64;
+            let mut yc = y.to_vec();
+            let mut ok = true;
+            for k in 0..parts {
+                if !self.system_step(phase, stepper, t + k as f64 * dt, &yc, dt, y_new, err)? {
+                    ok = false;
+                    break;
+                }
+                yc.copy_from_slice(y_new);
+            }
+            if ok {
+                return Ok(true);
+            }
+            parts *= 2;
+        }
+        Ok(false)
+    }
+
     /// Locates the earliest event in `(t, t + h]` given the event values at
     /// both ends.
     #[allow(clippy::too_many_arguments)]
@@ -283,15 +334,11 @@ impl<'a> Simulation<'a> {
                 if !(tau > lo && tau < hi) {
                     tau = 0.5 * (lo + hi);
                 }
-                if !self.system_step(phase, stepper, t, y, tau, &mut yn, &mut err)? {
-                    tau = 0.5 * (lo + hi);
-                    if !self.system_step(phase, stepper, t, y, tau, &mut yn, &mut err)? {
-                        return Err(SolverError::Parameter {
-                            name: "event location step",
-                            requirement: "a converging Newton iteration",
-                            value: tau,
-                        });
-                    }
+                if !self.advance(phase, stepper, t, y, tau, &mut yn, &mut err)? {
+                    return Err(self.integration_error(
+                        t + tau,
+                        "Newton did not converge while locating an event; tighten run.rtol or lower run.max_step_deg",
+                    ));
                 }
                 let g = sign * self.events(phase, t + tau, &yn)?[k];
                 if g > 0.0 {
@@ -314,12 +361,11 @@ impl<'a> Simulation<'a> {
             let y_at = match y_hi {
                 Some(v) => v,
                 None => {
-                    if !self.system_step(phase, stepper, t, y, hi, &mut yn, &mut err)? {
-                        return Err(SolverError::Parameter {
-                            name: "event location step",
-                            requirement: "a converging Newton iteration",
-                            value: hi,
-                        });
+                    if !self.advance(phase, stepper, t, y, hi, &mut yn, &mut err)? {
+                        return Err(self.integration_error(
+                            t + hi,
+                            "Newton did not converge while locating an event; tighten run.rtol or lower run.max_step_deg",
+                        ));
                     }
                     yn.clone()
                 }
@@ -359,7 +405,7 @@ impl<'a> Simulation<'a> {
                 r.m_cyl = c.mass_at_handover(c.p_discharge, 0.0);
                 r.film_intact = true;
                 if let Some(f) = self.film.as_mut() {
-                    let ff = f.force(r.film_gap, vel, c.p_suction, p_c)?;
+                    let ff = f.force_at(t, r.film_gap, vel, c.p_suction, p_c)?;
                     r.f_gas = ff.f_gas;
                     r.f_surface = ff.f_surface;
                     r.f_viscous = ff.f_viscous;
@@ -448,6 +494,9 @@ impl<'a> Simulation<'a> {
             (Phase::Resting, vec![0.0, 0.0])
         };
         let mut m_handover = m0;
+        // Time and pressure when the valve last came to rest after rupture:
+        // with no flow the seated cylinder follows P V^n = const exactly.
+        let mut seat_ref = (0.0, c.p_discharge);
         let mut t = 0.0;
         let mut h = settings.h_init;
         let mut first_opening_done = false;
@@ -470,6 +519,46 @@ impl<'a> Simulation<'a> {
                 .copied()
                 .unwrap_or(t_end)
                 .min(t_end);
+            if phase == (Phase::Free { seated: true }) {
+                let dt = self.time_of_deg(0.05);
+                let (ts, ps) = seat_ref;
+                let p_at =
+                    |t: f64| ps * (c.volume(c.omega * ts) / c.volume(c.omega * t)).powf(c.exponent);
+                let reopen = |s: &Self, t: f64| {
+                    s.valve.ruptured_gas_force(c.p_suction, p_at(t)) - s.valve.preload
+                };
+                let mut t1 = (t + dt).min(t_stop);
+                if reopen(self, t1) > 0.0 {
+                    let (mut lo, mut hi) = (t, t1);
+                    while hi - lo > self.event_tolerance {
+                        let mid = 0.5 * (lo + hi);
+                        if reopen(self, mid) > 0.0 {
+                            hi = mid
+                        } else {
+                            lo = mid
+                        }
+                    }
+                    t1 = hi;
+                    phase = Phase::Free { seated: false };
+                    summary.events += 1;
+                    summary.closing_deg = None;
+                    if summary.lift_off_deg.is_none() {
+                        summary.lift_off_deg = Some(self.deg(t1));
+                    }
+                    stats.newton_iterations += stepper.stats.newton_iterations;
+                    stepper = Sdirk2::new(IntegratorSettings {
+                        atol: settings.atol[..5].to_vec(),
+                        ..settings.clone()
+                    });
+                    h = settings.h_init;
+                }
+                t = t1;
+                y[2] = p_at(t);
+                rec = self.record(phase, t, &y)?;
+                self.observe(&rec, &mut summary, first_opening_done);
+                on_record(&rec)?;
+                continue;
+            }
             if phase == Phase::Resting {
                 // Scan for the opening instant in steps of 0.05 degree.
                 let dt = self.time_of_deg(0.05);
@@ -496,6 +585,14 @@ impl<'a> Simulation<'a> {
                     t1 = hi;
                     phase = Phase::Film;
                     summary.events += 1;
+                    if let Some(f) = self.film.as_mut() {
+                        f.reset(
+                            t1,
+                            self.initial_gap,
+                            c.p_suction,
+                            c.sealed_pressure(c.omega * t1),
+                        )?;
+                    }
                     if summary.lift_off_deg.is_none() {
                         summary.lift_off_deg = Some(self.deg(t1));
                     }
@@ -562,11 +659,10 @@ impl<'a> Simulation<'a> {
                     h = h_try * 0.25;
                 }
                 if h < settings.h_min {
-                    return Err(SolverError::Parameter {
-                        name: "time step at the failure (s)",
-                        requirement: "above 1e-15: the integrator could not converge",
-                        value: h,
-                    });
+                    return Err(self.integration_error(
+                        t,
+                        &format!("the step fell to {h:e} s without an accepted step"),
+                    ));
                 }
                 continue;
             }
@@ -579,6 +675,9 @@ impl<'a> Simulation<'a> {
                 None => {
                     t += h_try;
                     y = y_new;
+                    if phase == Phase::Film {
+                        self.commit_film(t, &y)?;
+                    }
                     rec = self.record(phase, t, &y)?;
                     self.observe(&rec, &mut summary, first_opening_done);
                     on_record(&rec)?;
@@ -588,6 +687,9 @@ impl<'a> Simulation<'a> {
                     summary.events += 1;
                     t = hit.t;
                     y = hit.y;
+                    if phase == Phase::Film {
+                        self.commit_film(t, &y)?;
+                    }
                     h_try = settings.h_init;
                     h = h_try;
                     match (phase, hit.which) {
@@ -621,6 +723,7 @@ impl<'a> Simulation<'a> {
                             if rebound < RESEAT_SPEED && closing {
                                 y[1] = 0.0;
                                 phase = Phase::Free { seated: true };
+                                seat_ref = (t, y[2]);
                                 summary.closing_deg = Some(self.deg(t));
                             } else {
                                 y[1] = rebound.max(RESEAT_SPEED);

@@ -1,0 +1,413 @@
+//! The coupled suction stroke (SPEC sections 5–7).
+
+mod common;
+
+use std::path::PathBuf;
+
+use stiction_solver::cavitation::CavitationModel;
+use stiction_solver::film_model::{FemFilm, FilmForce, FilmForceModel, Profile};
+use stiction_solver::integrator::{IntegratorSettings, OdeSystem, Sdirk2};
+use stiction_solver::{ElementOrder, FilmParams, FilmSettings, QpSettings, SolverError};
+use stiction_validation::closed_form::phi_v;
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("stiction-run-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Runs `stiction run` with overrides and returns summary.json.
+fn run(name: &str, sets: &[&str]) -> serde_json::Value {
+    let dir = out_dir(name);
+    let mut args = vec!["run", "--out", dir.to_str().unwrap()];
+    for s in sets {
+        args.push("--set");
+        args.push(s);
+    }
+    let (code, out, err) = common::stiction(&args);
+    assert_eq!(code, 0, "{out}\n{err}");
+    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+fn num(v: &serde_json::Value, k: &str) -> f64 {
+    v[k].as_f64()
+        .unwrap_or_else(|| panic!("{k} missing in {v}"))
+}
+
+#[test]
+fn without_a_film_the_valve_opens_at_the_ideal_angle() {
+    // Zero viscosity, and a film that counts as ruptured from the start.
+    for sets in [
+        vec!["film.viscosity_cst=0"],
+        vec!["rupture.damping_ratio=1e12"],
+    ] {
+        let s = run("ideal", &sets);
+        let (ideal, lift) = (num(&s, "ideal_opening_deg"), num(&s, "lift_off_deg"));
+        // Event tolerance 1e-10 s = 1.05e-6 degree at 1750 rpm.
+        assert!(
+            (lift - ideal).abs() < 1.1e-6,
+            "{sets:?}: lift-off {lift} vs ideal {ideal}"
+        );
+        assert_eq!(num(&s, "rupture_deg"), 0.0);
+        assert!(num(&s, "delay_deg").abs() < 1.1e-6);
+    }
+}
+
+#[test]
+fn default_case_reproduces_spec_section_7_and_fem_agrees_with_the_closed_form() {
+    let fem = run("fem", &[]);
+    let cf = run("cf", &["film.model=closed-form"]);
+    // SPEC section 7: delay 26.5 deg, peak velocity 5.7 m/s, about 0.9 P_s at
+    // BDC, closes about 40 deg after BDC, several bounces.
+    assert!((num(&fem, "delay_deg") - 26.5).abs() < 0.1, "{fem}");
+    assert!((num(&fem, "max_velocity_first_opening_m_s") - 5.7).abs() < 0.05);
+    assert!((num(&fem, "cylinder_pressure_at_bdc_pa") / 2e5 - 0.9).abs() < 0.03);
+    assert!((num(&fem, "closing_deg") - 220.0).abs() < 5.0);
+    assert!(num(&fem, "impacts") >= 3.0);
+    // The issue's agreement targets: 0.05 deg and 0.5 %.
+    let dr = (num(&fem, "rupture_deg") - num(&cf, "rupture_deg")).abs();
+    let dv = (num(&fem, "max_velocity_first_opening_m_s")
+        / num(&cf, "max_velocity_first_opening_m_s")
+        - 1.0)
+        .abs();
+    println!("fem vs closed form: rupture {dr:.2e} deg, peak velocity {dv:.2e}");
+    assert!(dr < 0.05 && dv < 5e-3);
+    // Cylinder mass balance: M - M_rupture against the integrated valve flow.
+    assert!(num(&fem, "mass_balance_error") < 1e-8);
+    assert!(
+        num(&fem, "steps") > 0.0
+            && fem["rejected_steps"].is_number()
+            && fem["wall_time_s"].is_number()
+    );
+}
+
+#[test]
+fn delay_and_peak_spring_force_grow_with_viscosity_and_land_ratio() {
+    let mut prev = (0.0, 0.0);
+    for nu in ["100", "400", "1000"] {
+        let s = run(&format!("nu{nu}"), &[&format!("film.viscosity_cst={nu}")]);
+        let now = (
+            num(&s, "delay_deg"),
+            num(&s, "max_spring_force_first_opening_n"),
+        );
+        println!(
+            "{nu} cSt: delay {:.2} deg, first-opening spring force {:.2} N",
+            now.0, now.1
+        );
+        assert!(
+            now.0 > prev.0 && now.1 > prev.1,
+            "{nu} cSt: {now:?} after {prev:?}"
+        );
+        prev = now;
+    }
+    let mut prev = (0.0, 0.0);
+    for x in ["1.1", "1.2", "1.4"] {
+        let s = run(&format!("x{x}"), &[&format!("valve.land_ratio={x}")]);
+        let now = (
+            num(&s, "delay_deg"),
+            num(&s, "max_spring_force_first_opening_n"),
+        );
+        println!(
+            "X = {x}: delay {:.2} deg, first-opening spring force {:.2} N",
+            now.0, now.1
+        );
+        assert!(
+            now.0 > prev.0 && now.1 > prev.1,
+            "X = {x}: {now:?} after {prev:?}"
+        );
+        prev = now;
+    }
+}
+
+#[test]
+fn outputs_have_the_documented_columns() {
+    let dir = out_dir("files");
+    let (code, stdout, err) = common::stiction(&["run", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("delay") && stdout.contains("impacts"));
+    let ts = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+    let header = ts.lines().next().unwrap();
+    for col in [
+        "t_s",
+        "crank_deg",
+        "lift_m",
+        "velocity_m_s",
+        "film_gap_m",
+        "p_cyl_pa",
+        "f_gas_n",
+        "f_surface_n",
+        "f_viscous_n",
+        "f_spring_n",
+        "mdot_kg_s",
+        "film_intact",
+        "cavity_fraction",
+    ] {
+        assert!(
+            header.split(',').any(|c| c == col),
+            "timeseries.csv lacks {col}"
+        );
+    }
+    let pr = std::fs::read_to_string(dir.join("profiles.csv")).unwrap();
+    assert!(pr.starts_with("crank_deg,r_m,xi,p_pa,theta_f\n"));
+    let angles: std::collections::BTreeSet<String> = pr
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().to_string())
+        .collect();
+    assert_eq!(angles.len(), 4, "{angles:?}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    for k in [
+        "rupture_deg",
+        "ideal_opening_deg",
+        "delay_deg",
+        "first_impact_deg",
+        "max_velocity_first_opening_m_s",
+        "max_spring_force_first_opening_n",
+        "max_spring_force_n",
+        "min_cylinder_pressure_pa",
+        "impacts",
+        "steps",
+        "rejected_steps",
+        "wall_time_s",
+    ] {
+        assert!(!summary[k].is_null(), "summary.json lacks {k}");
+    }
+}
+
+#[test]
+fn bad_case_files_name_the_key_and_the_value() {
+    let dir = out_dir("bad");
+    let write = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let cases = [
+        (
+            write("a.toml", "[valve]\nland_ratio = 0.9\n"),
+            "valve.land_ratio must be finite and > 1, got 0.9",
+        ),
+        (
+            write("b.toml", "[compressor]\nclearance_ratio = 0\n"),
+            "compressor.clearance_ratio must be finite and > 0, got 0",
+        ),
+        (
+            write("c.toml", "[compressor]\nspeed_rpm = -1750.0\n"),
+            "compressor.speed_rpm must be finite and > 0, got -1750",
+        ),
+        (
+            write("d.toml", "[compressor]\ndischarge_pressure_pa = 1.5e5\n"),
+            "compressor.discharge_pressure_pa must be finite and > suction_pressure_pa, got 150000",
+        ),
+        (
+            write("e.toml", "[valve]\nport_radius = 7e-3\n"),
+            "unknown field `port_radius`",
+        ),
+        (write("f.toml", "[film]\nelements = \"many\"\n"), "elements"),
+        (
+            write("g.toml", "[film]\ncavitation = \"elrod\"\n"),
+            "film.cavitation: cavitation model must be none, reynolds or jfo",
+        ),
+        (
+            write("h.toml", "[valve]\nrestitution = 1.5\n"),
+            "valve.restitution must be in [0, 1], got 1.5",
+        ),
+    ];
+    for (path, expect) in &cases {
+        let (code, _, err) = common::stiction(&["run", path, "--out", dir.to_str().unwrap()]);
+        assert_eq!(code, 2, "{path}: {err}");
+        assert!(err.contains(expect), "{path}: {err:?} lacks {expect:?}");
+    }
+    let (code, _, err) = common::stiction(&["run", "--set", "valve.mass=1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("unknown key valve.mass"), "{err}");
+    let (code, out, _) = common::stiction(&["case", "--set", "film.viscosity_cst=100"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("viscosity_cst = 100.0") && out.contains("[compressor]"));
+}
+
+/// Quasi-static squeeze: negligible mass, no spring, fixed pressures, so
+/// `c(h) hdot = F` with `c = C/h^3`: `h(t) = h0 / sqrt(1 - 2 F h0^2 t / C)`.
+struct QuasiStatic {
+    film: FemFilm,
+    mass: f64,
+    h0: f64,
+}
+
+impl OdeSystem for QuasiStatic {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], out: &mut [f64]) -> Result<(), SolverError> {
+        let f = self.film.force(self.h0 + y[0], y[1], 2e5, 1.9e5)?;
+        out[0] = y[1];
+        out[1] = f.f_film / self.mass;
+        Ok(())
+    }
+}
+
+fn quasi_static(dt: Option<f64>, t_end: f64) -> (f64, f64) {
+    let h0 = 25.4e-6;
+    let params = FilmParams::new(7e-3, 8.4e-3, 0.38);
+    let settings = FilmSettings::default()
+        .elements(64)
+        .order(ElementOrder::Quadratic);
+    let film = FemFilm::new(
+        params,
+        settings,
+        CavitationModel::None,
+        3e4,
+        QpSettings::default(),
+    )
+    .unwrap();
+    let mut sys = QuasiStatic {
+        film,
+        mass: 1e-9,
+        h0,
+    };
+    let f = sys.film.force(h0, 0.0, 2e5, 1.9e5).unwrap().f_gas;
+    let c_const = phi_v(1.2) * 3.0 * std::f64::consts::PI * 0.38 * 7e-3f64.powi(4) / 2.0;
+    let exact = h0 / (1.0 - 2.0 * f * h0 * h0 * t_end / c_const).sqrt();
+    let settings = IntegratorSettings {
+        rtol: 1e-9,
+        atol: vec![1e-15, 1e-12],
+        h_init: 1e-9,
+        h_max: 1e-3,
+        h_min: 1e-16,
+        fixed_step: dt,
+        max_newton: 12,
+    };
+    let mut s = Sdirk2::new(settings);
+    // Start on the quasi-static branch: v = F h0^3 / C.
+    let (mut t, mut y) = (0.0, vec![0.0, f * h0.powi(3) / c_const]);
+    let (mut yn, mut e) = (vec![0.0; 2], vec![0.0; 2]);
+    let mut h = dt.unwrap_or(1e-9);
+    while t < t_end * (1.0 - 1e-14) {
+        let step = h.min(t_end - t);
+        assert!(s.step(&mut sys, t, &y, step, &mut yn, &mut e).unwrap());
+        let err = s.error_norm(&e, &y, &yn);
+        if dt.is_some() || err <= 1.0 {
+            t += step;
+            y.copy_from_slice(&yn);
+        }
+        if dt.is_none() {
+            h = s.next_step(step, err);
+        }
+    }
+    (h0 + y[0], exact)
+}
+
+#[test]
+fn quasi_static_film_follows_the_exact_squeeze_solution() {
+    // Until the gap has doubled: 2 F h0^2 t / C = 3/4 at t = 15.8 ms
+    // (F = 1.86 N from P_s - P_c = 10 kPa, C = 5.05e-11 N s m^2).
+    let t_end = 15.8e-3;
+    let (h, exact) = quasi_static(None, t_end);
+    println!(
+        "adaptive: h = {h:.12e}, exact {exact:.12e}, rel {:.2e}",
+        (h / exact - 1.0).abs()
+    );
+    assert!(
+        exact > 1.5 * 25.4e-6,
+        "the gap must open substantially: {exact}"
+    );
+    // P2 on 64 elements: c is exact to ~1e-11; the inertia m/c ~ 3e-13 s.
+    assert!((h / exact - 1.0).abs() < 1e-6);
+    // Fixed steps: the SDIRK2 order.
+    let errs: Vec<f64> = [40.0, 80.0, 160.0]
+        .iter()
+        .map(|k| {
+            let (h, ex) = quasi_static(Some(t_end / k), t_end);
+            (h / ex - 1.0).abs()
+        })
+        .collect();
+    let orders: Vec<f64> = errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    println!("fixed-step errors {errs:?}, orders {orders:?}");
+    for o in orders {
+        assert!((o - 2.0).abs() < 0.15, "order {o}");
+    }
+}
+
+/// A film model that fails after a while: the run must stop with the error
+/// and keep every record written so far.
+struct FailingFilm {
+    calls: usize,
+}
+
+impl FilmForceModel for FailingFilm {
+    fn force(&mut self, gap: f64, rate: f64, p_s: f64, p_c: f64) -> Result<FilmForce, SolverError> {
+        self.calls += 1;
+        if self.calls > 2000 {
+            return Err(SolverError::Qp("injected failure".into()));
+        }
+        let c = 2.5e3 * (25.4e-6 / gap).powi(3);
+        let g = 0.16 * (p_s - p_c);
+        Ok(FilmForce {
+            f_gas: g,
+            f_surface: 0.0,
+            f_viscous: -c * rate,
+            f_film: g - c * rate,
+            cavity_fraction: 0.0,
+        })
+    }
+    fn damping(&mut self, gap: f64) -> Result<f64, SolverError> {
+        Ok(2.5e3 * (25.4e-6 / gap).powi(3))
+    }
+    fn profile(&mut self, _: f64, _: f64, _: f64, _: f64) -> Result<Option<Profile>, SolverError> {
+        Ok(None)
+    }
+    fn name(&self) -> &'static str {
+        "failing"
+    }
+}
+
+#[test]
+fn a_failing_run_stops_with_the_error_and_keeps_its_records() {
+    let case = stiction_solver::case::Case::default();
+    let mut film = FailingFilm { calls: 0 };
+    let mut sim = stiction_solver::simulation::Simulation {
+        compressor: case.compressor().unwrap(),
+        valve: case.valve().unwrap(),
+        initial_gap: 25.4e-6,
+        rupture: case.rupture().unwrap(),
+        film: Some(&mut film),
+        end_deg: 240.0,
+        profile_angles_deg: vec![],
+        rtol: 1e-6,
+        event_tolerance: 1e-10,
+        max_step_deg: 0.25,
+        fixed_step: None,
+    };
+    let mut rows = 0;
+    let err = sim
+        .run(
+            |_| {
+                rows += 1;
+                Ok(())
+            },
+            |_, _| Ok(()),
+        )
+        .unwrap_err();
+    assert!(err.to_string().contains("injected failure"), "{err}");
+    assert!(rows > 100, "{rows} rows before the failure");
+}
+
+#[test]
+fn cavitation_shortens_the_delay_and_jfo_follows_reynolds_while_the_film_dilates() {
+    // Before rupture the film only dilates: no cavity collapses, so the
+    // mass-conserving film matches Swift-Stieber to the jfo step's first
+    // order in time. Measured: reynolds 35.27 deg, jfo 35.28 deg; 26.46 deg
+    // of delay without cavitation fall to 9.81.
+    let r = run("cav-r", &["film.cavitation=reynolds", "film.qp=active-set"]);
+    let j = run("cav-j", &["film.cavitation=jfo", "film.qp=active-set"]);
+    let (dr, dj) = (num(&r, "delay_deg"), num(&j, "delay_deg"));
+    println!("delay: reynolds {dr:.3} deg, jfo {dj:.3} deg");
+    assert!(
+        dr < 20.0,
+        "cavitation must shorten the 26.5 deg delay: {dr}"
+    );
+    assert!((dr - dj).abs() < 0.05, "{dr} vs {dj}");
+    assert!(num(&j, "mass_balance_error") < 1e-8);
+}
