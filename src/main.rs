@@ -6,7 +6,9 @@ use clap::{Parser, Subcommand};
 
 mod error;
 mod film_cmd;
+mod hbc_cmd;
 mod land;
+mod plot;
 mod run_cmd;
 mod squeeze_cmd;
 mod validate_cmd;
@@ -34,6 +36,9 @@ enum Command {
     /// A prescribed gap motion (ramp or sinusoid) with fixed pressures:
     /// the film's force, cavity and oil volume over time, as CSV.
     Squeeze(squeeze_cmd::SqueezeArgs),
+    /// The helical blade compressor chamber (SPEC section 9): V1, V2 and
+    /// the pressure along the rotation, with P-theta and P-V plots.
+    Hbc(hbc_cmd::HbcArgs),
     /// Runs the validation suite and prints the convergence table; exits 1
     /// if any case misses its tolerance or order.
     Validate(validate_cmd::ValidateArgs),
@@ -46,6 +51,7 @@ fn main() -> ExitCode {
         Command::Case(args) => run_cmd::show(&args),
         Command::Film(args) => film_cmd::run(&args),
         Command::Squeeze(args) => squeeze_cmd::run(&args),
+        Command::Hbc(args) => hbc_cmd::run(&args),
         Command::Validate(args) => validate_cmd::run(&args),
     };
     match result {

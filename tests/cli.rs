@@ -250,3 +250,83 @@ fn squeeze_writes_the_time_series_and_conserves_oil_with_jfo() {
         assert!(err.contains(expect), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn hbc_writes_the_table_the_plots_and_the_summary() {
+    let dir = std::env::temp_dir().join(format!("stiction-hbc-{}", std::process::id()));
+    let (code, out, err) = run(&["hbc", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("2.4999 without V2")
+            && out.contains("2.2867 with V2")
+            && out.contains("under-compression"),
+        "{out}"
+    );
+    for f in [
+        "hbc.csv",
+        "hbc_p_theta.png",
+        "hbc_p_theta.svg",
+        "hbc_p_v.png",
+        "hbc_p_v.svg",
+        "hbc_summary.json",
+    ] {
+        let len = std::fs::metadata(dir.join(f)).map(|m| m.len()).unwrap_or(0);
+        assert!(
+            len > 1000 || (f.ends_with(".json") && len > 100),
+            "{f}: {len} bytes"
+        );
+    }
+    let png = std::fs::read(dir.join("hbc_p_theta.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let svg = std::fs::read_to_string(dir.join("hbc_p_v.svg")).unwrap();
+    assert!(
+        svg.contains("chamber volume (cm^3)") && svg.contains("(B) V1 + V2 (groove)"),
+        "axis label and legend"
+    );
+    let csv = std::fs::read_to_string(dir.join("hbc.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("theta_deg,v1_m3,v2_m3,p_without_v2_pa,p_with_v2_pa")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|t| t.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 361);
+    assert_eq!(rows[0][3], 2e5);
+    assert!((rows[360][0] - 1080.0).abs() < 1e-9);
+    for w in rows.windows(2) {
+        assert!(w[1][1] < w[0][1] && w[1][4] > w[0][4] && w[1][4] <= w[1][3]);
+    }
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("hbc_summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(s["under_compression"], true);
+    for (args, expect) in [
+        (
+            vec!["hbc", "--set", "hbc.rotor_radius_m=0.031"],
+            "hbc.cylinder_radius_m must be finite and > hbc.rotor_radius_m",
+        ),
+        (
+            vec!["hbc", "--set", "hbc.suction_pitch_m=0"],
+            "hbc.suction_pitch_m must be finite and > 0, got 0",
+        ),
+        (
+            vec!["hbc", "--set", "hbc.turns=2"],
+            "hbc.turns must be finite and >= 3",
+        ),
+        (
+            vec!["hbc", "--set", "hbc.groove_clearance_area_m2=-1e-6"],
+            "hbc.groove_clearance_area_m2 must be finite and >= 0",
+        ),
+        (
+            vec!["hbc", "--set", "hbc.colour=1"],
+            "unknown key hbc.colour",
+        ),
+    ] {
+        let (code, _, err) = run(&args);
+        assert_eq!(code, 2, "{args:?}");
+        assert!(err.contains(expect), "{args:?}: {err}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -242,40 +242,7 @@ impl Case {
     /// valid TOML is taken as a string (`film.model=fem` and
     /// `film.model="fem"` agree).
     pub fn set(&mut self, assignment: &str) -> Result<(), SolverError> {
-        let (path, raw) = assignment.split_once('=').ok_or_else(|| {
-            SolverError::Case(format!("--set expects table.key=value, got {assignment:?}"))
-        })?;
-        let (table, key) = path.trim().split_once('.').ok_or_else(|| {
-            SolverError::Case(format!("--set expects table.key=value, got {assignment:?}"))
-        })?;
-        let raw = raw.trim();
-        let value: toml::Value = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
-            Ok(mut t) => t.remove("v").unwrap_or(toml::Value::String(raw.into())),
-            Err(_) => toml::Value::String(raw.into()),
-        };
-        let mut doc =
-            toml::Table::try_from(&*self).map_err(|e| SolverError::Case(e.to_string()))?;
-        let section = doc
-            .get_mut(table)
-            .and_then(|t| t.as_table_mut())
-            .ok_or_else(|| {
-                SolverError::Case(format!("unknown table [{table}] in --set {assignment:?}"))
-            })?;
-        if !section.contains_key(key) {
-            return Err(SolverError::Case(format!(
-                "unknown key {table}.{key} in --set {assignment:?}"
-            )));
-        }
-        // Integers where floats are expected: 400 means 400.0.
-        let value = match (section.get(key), value) {
-            (Some(toml::Value::Float(_)), toml::Value::Integer(i)) => toml::Value::Float(i as f64),
-            (_, v) => v,
-        };
-        section.insert(key.into(), value);
-        *self = toml::Value::Table(doc)
-            .try_into()
-            .map_err(|e: toml::de::Error| SolverError::Case(format!("--set {assignment}: {e}")))?;
-        Ok(())
+        crate::overrides::set(self, assignment)
     }
 
     /// Crank speed Omega, rad/s.

@@ -128,7 +128,12 @@ impl Compressor {
 
     /// Sealed re-expansion from P_d at TDC, `P_c = P_d (V_c/V)^n` (Eq. 18), Pa.
     pub fn sealed_pressure(&self, theta: f64) -> f64 {
-        self.p_discharge * (self.clearance_volume() / self.volume(theta)).powf(self.exponent)
+        polytropic_pressure(
+            self.p_discharge,
+            self.clearance_volume(),
+            self.volume(theta),
+            self.exponent,
+        )
     }
 
     /// The ideal opening angle where Eq. 18 reaches P_s, rad:
@@ -166,6 +171,13 @@ impl Compressor {
     pub fn suction_density(&self) -> f64 {
         self.p_suction / (self.gas_constant * self.t_suction)
     }
+}
+
+/// The polytropic law of a closed gas volume: `P = P_ref (V_ref / V)^n`, Pa.
+/// Shared by the reciprocating cylinder (Eq. 18) and the helical-blade
+/// chamber (SPEC section 9).
+pub fn polytropic_pressure(p_ref: f64, v_ref: f64, v: f64, n: f64) -> f64 {
+    p_ref * (v_ref / v).powf(n)
 }
 
 /// Pressure ratio below which the orifice is choked, `(2/(n+1))^(n/(n-1))`.

@@ -10,6 +10,8 @@
 //! * [`qp`]: the bound-constrained QP of cavitation, solved by clarabel
 //!   (reference) or a warm-started active-set method (exact, fast).
 //! * [`case`]: TOML case files, defaults = SPEC section 7.
+//! * [`chamber`]: the helical blade compressor chamber (SPEC section 9).
+//! * [`overrides`]: `--set table.key=value` for any case structure.
 //! * [`cylinder`]: slider-crank, Eq. 18, the filling model and orifice flow.
 //! * [`valve`]: the two-stage spring and the rupture criteria.
 //! * [`film_model`]: the film force law the valve sees (FEM or closed form).
@@ -23,12 +25,14 @@
 
 pub mod case;
 pub mod cavitation;
+pub mod chamber;
 pub mod cylinder;
 mod error;
 pub mod film;
 pub mod film_model;
 pub mod integrator;
 pub mod linalg;
+pub mod overrides;
 pub mod qp;
 pub mod reynolds;
 pub mod seat;
