@@ -5,12 +5,14 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod error;
+mod figures_cmd;
 mod film_cmd;
 mod hbc_cmd;
 mod land;
 mod plot;
 mod run_cmd;
 mod squeeze_cmd;
+mod sweep_cmd;
 mod validate_cmd;
 
 pub use error::CliError;
@@ -29,6 +31,14 @@ enum Command {
     /// Simulates one suction stroke (the main job): film, valve and
     /// cylinder from TDC; writes timeseries.csv, profiles.csv, summary.json.
     Run(run_cmd::RunArgs),
+    /// A parameter study: the product of --vary values, run in parallel, one
+    /// row per case in sweep.csv.
+    Sweep(sweep_cmd::SweepArgs),
+    /// Regenerates the paper's figures (PNG, SVG and the CSV behind each)
+    /// from the embedded default case.
+    Figures(figures_cmd::FiguresArgs),
+    /// Merges shard tables of a sweep back together in case order.
+    Merge(sweep_cmd::MergeArgs),
     /// Prints the case (default: SPEC section 7) as TOML, with any --set applied.
     Case(run_cmd::ShowCaseArgs),
     /// One quasi-static full-film solve: pressures, forces, damping.
@@ -49,6 +59,9 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(args) => run_cmd::run(&args),
         Command::Case(args) => run_cmd::show(&args),
+        Command::Sweep(args) => sweep_cmd::run(&args),
+        Command::Merge(args) => sweep_cmd::merge(&args),
+        Command::Figures(args) => figures_cmd::run(&args),
         Command::Film(args) => film_cmd::run(&args),
         Command::Squeeze(args) => squeeze_cmd::run(&args),
         Command::Hbc(args) => hbc_cmd::run(&args),

@@ -68,6 +68,16 @@ where
     let e = |x: &dyn std::fmt::Display| x.to_string();
     root.fill(&WHITE).map_err(|x| e(&x))?;
     let (x0, x1, y0, y1) = bounds(series);
+    // Tick labels with as many decimals as the range needs, and no "-0".
+    let decimals = (2.0 - (y1 - y0).log10().floor()).clamp(0.0, 8.0) as usize;
+    let ylab = move |v: &f64| {
+        let s = format!("{:.*}", decimals, v);
+        if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+            s[1..].to_string()
+        } else {
+            s
+        }
+    };
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 26))
         .margin(18)
@@ -81,7 +91,7 @@ where
         .y_desc(y_label)
         .label_style(("sans-serif", 17))
         .axis_desc_style(("sans-serif", 19))
-        .y_label_formatter(&|v| format!("{v:.4}"))
+        .y_label_formatter(&ylab)
         .draw()
         .map_err(|x| e(&x))?;
     for (i, s) in series.iter().enumerate() {

@@ -50,6 +50,48 @@ pub struct RunArgs {
     /// Output directory for timeseries.csv, profiles.csv and summary.json.
     #[arg(long, default_value = "out")]
     out: PathBuf,
+    /// Also draw run.png / run.svg: lift, velocity and cylinder pressure over the stroke.
+    #[arg(long)]
+    plot: bool,
+}
+
+impl SummaryJson {
+    /// The metrics as (column, value) in a fixed order, for sweep tables.
+    pub fn columns(&self) -> Vec<(&'static str, String)> {
+        let o = |v: Option<f64>| v.map(|x| format!("{x:e}")).unwrap_or_default();
+        let f = |x: f64| format!("{x:e}");
+        vec![
+            ("film_model", self.film_model.clone()),
+            ("rupture_deg", o(self.rupture_deg)),
+            ("ideal_opening_deg", f(self.ideal_opening_deg)),
+            ("lift_off_deg", o(self.lift_off_deg)),
+            ("delay_deg", o(self.delay_deg)),
+            ("first_impact_deg", o(self.first_impact_deg)),
+            (
+                "max_velocity_first_opening_m_s",
+                f(self.max_velocity_first_opening_m_s),
+            ),
+            (
+                "max_spring_force_first_opening_n",
+                f(self.max_spring_force_first_opening_n),
+            ),
+            ("max_spring_force_n", f(self.max_spring_force_n)),
+            ("min_cylinder_pressure_pa", f(self.min_cylinder_pressure_pa)),
+            (
+                "cylinder_pressure_at_bdc_pa",
+                o(self.cylinder_pressure_at_bdc_pa),
+            ),
+            ("closing_deg", o(self.closing_deg)),
+            ("impacts", self.impacts.to_string()),
+            ("steps", self.steps.to_string()),
+            ("rejected_steps", self.rejected_steps.to_string()),
+            ("events", self.events.to_string()),
+            ("newton_iterations", self.newton_iterations.to_string()),
+            ("mass_balance_error", f(self.mass_balance_error)),
+            ("end_deg", f(self.end_deg)),
+            ("wall_time_s", f(self.wall_time_s)),
+        ]
+    }
 }
 
 #[derive(Debug, Args)]
@@ -65,7 +107,7 @@ pub fn show(args: &ShowCaseArgs) -> Result<ExitCode, CliError> {
 }
 
 #[derive(Debug, Serialize)]
-struct SummaryJson {
+pub struct SummaryJson {
     film_model: String,
     rupture_deg: Option<f64>,
     ideal_opening_deg: f64,
@@ -86,10 +128,10 @@ struct SummaryJson {
     mass_balance_error: f64,
     end_deg: f64,
     wall_time_s: f64,
-    error: Option<String>,
+    pub error: Option<String>,
 }
 
-fn summary_json(model: &str, s: &Summary, wall: f64, error: Option<String>) -> SummaryJson {
+pub fn summary_json(model: &str, s: &Summary, wall: f64, error: Option<String>) -> SummaryJson {
     SummaryJson {
         film_model: model.into(),
         rupture_deg: s.rupture_deg,
@@ -202,6 +244,8 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let start = Instant::now();
     let mut last = start;
     let r_i = case.valve.port_radius_m;
+    let mut trace: Vec<(f64, f64, f64, f64)> = Vec::new();
+    let want_plot = args.plot;
     let io_error: Option<csv::Error>;
     let result = {
         let ts = &mut ts;
@@ -227,6 +271,14 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
                     (rec.film_intact as u8).to_string(),
                     format!("{:e}", rec.cavity_fraction),
                 ];
+                if want_plot {
+                    trace.push((
+                        rec.crank_deg,
+                        rec.lift * 1e3,
+                        rec.velocity,
+                        rec.p_cyl * 1e-5,
+                    ));
+                }
                 if let Err(e) = ts.write_record(&row) {
                     ts_err = Some(e);
                     return Err(SolverError::Case("output stopped".into()));
@@ -293,6 +345,32 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
             "the run stopped: {e} (outputs so far are in {})",
             args.out.display()
         )));
+    }
+    if args.plot {
+        let pick = |k: usize| -> Vec<(f64, f64)> {
+            trace.iter().map(|t| (t.0, [t.1, t.2, t.3][k])).collect()
+        };
+        let (l, v, p) = (pick(0), pick(1), pick(2));
+        crate::plot::line_chart(
+            &args.out.join("run"),
+            "Suction stroke",
+            "crank angle (deg)",
+            "lift (mm); velocity (m/s); cylinder pressure (bar)",
+            &[
+                crate::plot::Series {
+                    label: "lift (mm)",
+                    points: &l,
+                },
+                crate::plot::Series {
+                    label: "velocity (m/s)",
+                    points: &v,
+                },
+                crate::plot::Series {
+                    label: "cylinder pressure (bar)",
+                    points: &p,
+                },
+            ],
+        )?;
     }
     print_summary(&json, &args.out);
     Ok(ExitCode::SUCCESS)

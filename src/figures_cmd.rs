@@ -1,0 +1,366 @@
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::Args;
+use rayon::prelude::*;
+use stiction_solver::case::Case;
+use stiction_solver::film_model::Profile;
+use stiction_solver::simulation::{Record, Summary};
+use stiction_validation::suite;
+
+use crate::plot::{line_chart, Series};
+use crate::run_cmd::simulate;
+use crate::CliError;
+
+/// Regenerates the paper's figures (and two it could not draw) from the
+/// embedded default case.
+#[derive(Debug, Args)]
+pub struct FiguresArgs {
+    /// Output directory.
+    #[arg(long, default_value = "out/figures")]
+    out: PathBuf,
+    /// Fewer points in the parameter figures and 50 film elements (for tests).
+    #[arg(long)]
+    quick: bool,
+}
+
+struct Trace {
+    summary: Summary,
+    records: Vec<Record>,
+    profiles: Vec<(f64, Profile)>,
+}
+
+fn trace(case: &Case) -> Result<Trace, CliError> {
+    let mut records = Vec::new();
+    let mut profiles = Vec::new();
+    let (_, summary) = simulate(
+        case,
+        |r| {
+            records.push(*r);
+            Ok(())
+        },
+        |deg, p| {
+            profiles.push((deg, p.clone()));
+            Ok(())
+        },
+    )?;
+    Ok(Trace {
+        summary,
+        records,
+        profiles,
+    })
+}
+
+/// Writes `name.csv` (series, x, y) and the chart.
+fn figure(
+    dir: &Path,
+    name: &str,
+    title: &str,
+    x: &str,
+    y: &str,
+    series: &[(String, Vec<(f64, f64)>)],
+) -> Result<(), CliError> {
+    let path = dir.join(format!("{name}.csv"));
+    let csv_err = |source| CliError::Csv {
+        path: path.display().to_string(),
+        source,
+    };
+    let mut w = csv::Writer::from_path(&path).map_err(csv_err)?;
+    w.write_record(["series", x, y]).map_err(csv_err)?;
+    for (label, pts) in series {
+        for (a, b) in pts {
+            w.write_record([label.clone(), format!("{a:e}"), format!("{b:e}")])
+                .map_err(csv_err)?;
+        }
+    }
+    w.flush().map_err(|source| CliError::Write {
+        path: path.display().to_string(),
+        source,
+    })?;
+    let s: Vec<Series> = series
+        .iter()
+        .map(|(l, p)| Series {
+            label: l,
+            points: p,
+        })
+        .collect();
+    line_chart(&dir.join(name), title, x, y, &s)
+}
+
+fn with(base: &Case, sets: &[String]) -> Result<Case, CliError> {
+    let mut c = base.clone();
+    for s in sets {
+        c.set(s)?;
+    }
+    c.validate()?;
+    Ok(c)
+}
+
+pub fn run(args: &FiguresArgs) -> Result<ExitCode, CliError> {
+    let start = Instant::now();
+    std::fs::create_dir_all(&args.out).map_err(|source| CliError::Write {
+        path: args.out.display().to_string(),
+        source,
+    })?;
+    let mut base = Case::default();
+    if args.quick {
+        base.film.elements = 50;
+    }
+    let viscosities = [100.0, 400.0, 1000.0];
+    let land: Vec<f64> = if args.quick {
+        vec![1.1, 1.2, 1.3]
+    } else {
+        (0..10).map(|i| 1.05 + 0.05 * i as f64).collect()
+    };
+    let p_cav: Vec<f64> = if args.quick {
+        vec![10e3, 60e3]
+    } else {
+        vec![5e3, 10e3, 20e3, 30e3, 50e3, 80e3, 120e3, 160e3]
+    };
+
+    // Every run the figures need, in parallel.
+    let mut jobs: Vec<(String, Vec<String>)> = Vec::new();
+    for nu in viscosities {
+        jobs.push((format!("nu{nu}"), vec![format!("film.viscosity_cst={nu}")]));
+    }
+    for x in &land {
+        jobs.push((format!("x{x}"), vec![format!("valve.land_ratio={x}")]));
+    }
+    for model in ["reynolds", "jfo"] {
+        for p in &p_cav {
+            jobs.push((
+                format!("{model}{p}"),
+                vec![
+                    format!("film.cavitation=\"{model}\""),
+                    "film.qp=\"active-set\"".into(),
+                    format!("film.cavitation_pressure_pa={p}"),
+                ],
+            ));
+        }
+    }
+    let cases: Vec<Case> = jobs
+        .iter()
+        .map(|(_, s)| with(&base, s))
+        .collect::<Result<_, _>>()?;
+    eprintln!(
+        "figures: {} runs on {} threads",
+        cases.len(),
+        rayon::current_num_threads()
+    );
+    let traces: Vec<Result<Trace, CliError>> = cases.par_iter().map(trace).collect();
+    let mut traces: Vec<Trace> = traces.into_iter().collect::<Result<_, _>>()?;
+    let get = |name: &str| jobs.iter().position(|(n, _)| n == name);
+    let dir = &args.out;
+
+    // Fig. 2: valve timing for the three oils.
+    let series: Vec<(String, Vec<(f64, f64)>)> = viscosities
+        .iter()
+        .map(|nu| {
+            let t = &traces[get(&format!("nu{nu}")).unwrap_or(0)];
+            (
+                format!("{nu} cSt"),
+                t.records
+                    .iter()
+                    .map(|r| (r.crank_deg, r.lift * 1e3))
+                    .collect(),
+            )
+        })
+        .collect();
+    figure(
+        dir,
+        "fig2_lift_vs_viscosity",
+        "Fig. 2: valve lift, three oils",
+        "crank angle (deg)",
+        "valve lift (mm)",
+        &series,
+    )?;
+
+    // Fig. 3: lift and velocity, 400 cSt.
+    let t400 = &traces[get("nu400").unwrap_or(1)];
+    let lift: Vec<(f64, f64)> = t400
+        .records
+        .iter()
+        .map(|r| (r.crank_deg, r.lift * 1e3))
+        .collect();
+    let vel: Vec<(f64, f64)> = t400
+        .records
+        .iter()
+        .map(|r| (r.crank_deg, r.velocity))
+        .collect();
+    figure(
+        dir,
+        "fig3_lift_velocity",
+        "Fig. 3: lift and velocity, 400 cSt",
+        "crank angle (deg)",
+        "lift (mm) and velocity (m/s)",
+        &[("lift (mm)".into(), lift), ("velocity (m/s)".into(), vel)],
+    )?;
+
+    // Fig. 4: film pressure across the land while it dilates.
+    let r_i = base.valve.port_radius_m;
+    let prof: Vec<(String, Vec<(f64, f64)>)> = t400
+        .profiles
+        .iter()
+        .map(|(deg, p)| {
+            (
+                format!("{deg:.0} deg"),
+                p.radii
+                    .iter()
+                    .zip(&p.pressure)
+                    .map(|(r, v)| (r / r_i, v * 1e-6))
+                    .collect(),
+            )
+        })
+        .collect();
+    figure(
+        dir,
+        "fig4_film_pressure",
+        "Fig. 4: film pressure during dilation, 400 cSt",
+        "r / R_i",
+        "film pressure (MPa)",
+        &prof,
+    )?;
+
+    // Fig. 5: cylinder pressure and spring force.
+    let pc: Vec<(f64, f64)> = t400
+        .records
+        .iter()
+        .map(|r| (r.crank_deg, r.p_cyl * 1e-6))
+        .collect();
+    figure(
+        dir,
+        "fig5_cylinder_pressure",
+        "Fig. 5a: cylinder pressure, 400 cSt",
+        "crank angle (deg)",
+        "cylinder pressure (MPa)",
+        &[("cylinder".into(), pc)],
+    )?;
+    let fk: Vec<(f64, f64)> = t400
+        .records
+        .iter()
+        .map(|r| (r.crank_deg, r.f_spring))
+        .collect();
+    figure(
+        dir,
+        "fig5_spring_force",
+        "Fig. 5b: spring force, 400 cSt",
+        "crank angle (deg)",
+        "spring force (N)",
+        &[("spring".into(), fk)],
+    )?;
+
+    // Fig. 6: spring force in the first opening.
+    let series: Vec<(String, Vec<(f64, f64)>)> = viscosities
+        .iter()
+        .map(|nu| {
+            let t = &traces[get(&format!("nu{nu}")).unwrap_or(0)];
+            let end = t.summary.first_impact_deg.unwrap_or(f64::INFINITY);
+            (
+                format!("{nu} cSt"),
+                t.records
+                    .iter()
+                    .filter(|r| r.crank_deg <= end)
+                    .map(|r| (r.crank_deg, r.f_spring))
+                    .collect(),
+            )
+        })
+        .collect();
+    figure(
+        dir,
+        "fig6_spring_force_first_opening",
+        "Fig. 6: spring force in the first opening",
+        "crank angle (deg)",
+        "spring force (N)",
+        &series,
+    )?;
+
+    // Fig. 7: peak spring force against the contact-area ratio X^2 - 1.
+    let pts: Vec<(f64, f64)> = land
+        .iter()
+        .map(|x| {
+            (
+                x * x - 1.0,
+                traces[get(&format!("x{x}")).unwrap_or(0)]
+                    .summary
+                    .max_spring_force_first_opening,
+            )
+        })
+        .collect();
+    figure(
+        dir,
+        "fig7_peak_spring_force_vs_area_ratio",
+        "Fig. 7: first-opening peak spring force, 400 cSt",
+        "contact-area ratio A_c/A_p = X^2 - 1",
+        "peak spring force (N)",
+        &[("400 cSt".into(), pts)],
+    )?;
+
+    // New: opening delay against the cavitation pressure.
+    let series: Vec<(String, Vec<(f64, f64)>)> = ["reynolds", "jfo"]
+        .iter()
+        .map(|m| {
+            let pts = p_cav
+                .iter()
+                .filter_map(|p| {
+                    traces[get(&format!("{m}{p}")).unwrap_or(0)]
+                        .summary
+                        .delay_deg
+                        .map(|d| (p * 1e-3, d))
+                })
+                .collect();
+            (m.to_string(), pts)
+        })
+        .collect();
+    figure(
+        dir,
+        "fig8_delay_vs_cavitation_pressure",
+        "Opening delay against cavitation pressure, 400 cSt",
+        "cavitation pressure (kPa)",
+        "opening delay (deg)",
+        &series,
+    )?;
+
+    // New: the mesh convergence of the validation suite.
+    let report = suite::run()?;
+    let wanted = [
+        ("eq15-viscous [p1]", "F_v (rel)"),
+        ("eq13-gas [p1]", "F_g (rel)"),
+        ("eq15-viscous [p2]", "F_v (rel)"),
+        ("groove [p1]", "c (rel)"),
+        ("reynolds-cavity [active-set]", "F_film (rel)"),
+    ];
+    let series: Vec<(String, Vec<(f64, f64)>)> = wanted
+        .iter()
+        .filter_map(|(c, q)| {
+            report
+                .series
+                .iter()
+                .find(|s| s.case == *c && s.quantity == *q)
+        })
+        .map(|s| {
+            let pts = s
+                .rows
+                .iter()
+                .filter(|r| r.error > 0.0)
+                .map(|r| ((r.elements as f64).log10(), r.error.log10()))
+                .collect();
+            (format!("{} {}", s.case, s.quantity), pts)
+        })
+        .collect();
+    figure(
+        dir,
+        "fig9_mesh_convergence",
+        "Mesh convergence of the validation suite",
+        "log10 N (elements)",
+        "log10 relative error",
+        &series,
+    )?;
+    traces.clear();
+    println!(
+        "figures: 10 figures (PNG, SVG, CSV) in {:.1} s -> {}",
+        start.elapsed().as_secs_f64(),
+        dir.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}

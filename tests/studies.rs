@@ -1,0 +1,227 @@
+//! Parameter sweeps, shards and the figures (issue 5).
+
+mod common;
+
+use std::path::Path;
+
+fn read_csv(p: &Path) -> Vec<Vec<String>> {
+    std::fs::read_to_string(p)
+        .unwrap()
+        .lines()
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect()
+}
+
+/// The table without its wall-time column (the only run-dependent value).
+fn without_wall_time(rows: &[Vec<String>]) -> Vec<Vec<String>> {
+    let k = rows[0].iter().position(|c| c == "wall_time_s").unwrap();
+    rows.iter()
+        .map(|r| {
+            r.iter()
+                .enumerate()
+                .filter(|(i, _)| *i != k)
+                .map(|(_, v)| v.clone())
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn sweep_of_viscosity_and_land_ratio_shards_and_merge() {
+    let dir = std::env::temp_dir().join(format!("stiction-sweep-{}", std::process::id()));
+    let d = |s: &str| dir.join(s).to_str().unwrap().to_string();
+    let vary = [
+        "--vary",
+        "film.viscosity_cst=100,400,1000",
+        "--vary",
+        "valve.land_ratio=1.1:1.3:5",
+    ];
+    let full = d("full");
+    let (code, out, err) = common::stiction(&[&["sweep"][..], &vary, &["--out", &full]].concat());
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("15 of 15 cases") && out.contains("0 failed"),
+        "{out}"
+    );
+    let rows = read_csv(&Path::new(&full).join("sweep.csv"));
+    assert_eq!(rows.len(), 16, "header + 15 rows");
+    assert_eq!(
+        &rows[0][..3],
+        ["case", "film.viscosity_cst", "valve.land_ratio"]
+    );
+    assert_eq!(rows[0].last().map(String::as_str), Some("error"));
+    let col = |name: &str| rows[0].iter().position(|c| c == name).unwrap();
+    let delay: Vec<f64> = rows[1..]
+        .iter()
+        .map(|r| r[col("delay_deg")].parse().unwrap())
+        .collect();
+    // Case order: viscosity slow, land ratio fast; delay grows along both.
+    for v in 0..3 {
+        for x in 0..5 {
+            let k = 5 * v + x;
+            if x > 0 {
+                assert!(
+                    delay[k] > delay[k - 1],
+                    "land ratio axis at case {k}: {delay:?}"
+                );
+            }
+            if v > 0 {
+                assert!(
+                    delay[k] > delay[k - 5],
+                    "viscosity axis at case {k}: {delay:?}"
+                );
+            }
+        }
+    }
+    // Shards 0/2 and 1/2, merged, are the unsharded table but for wall times.
+    for k in 0..2 {
+        let (code, out, err) = common::stiction(
+            &[
+                &["sweep"][..],
+                &vary,
+                &[
+                    "--shard",
+                    &format!("{k}/2"),
+                    "--threads",
+                    "1",
+                    "--out",
+                    &d(&format!("s{k}")),
+                ],
+            ]
+            .concat(),
+        );
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains(&format!("(shard {k}/2)")), "{out}");
+    }
+    let merged = d("merged.csv");
+    let (code, _, err) = common::stiction(&[
+        "merge",
+        &d("s1/sweep.csv"),
+        &d("s0/sweep.csv"),
+        "--out",
+        &merged,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let m = read_csv(Path::new(&merged));
+    assert_eq!(without_wall_time(&m), without_wall_time(&rows));
+    // A case that cannot run records its error and the sweep goes on.
+    let (code, _, err) = common::stiction(&[
+        "sweep",
+        "--set",
+        "film.qp=active-set",
+        "--vary",
+        "film.cavitation=none,reynolds",
+        "--vary",
+        "film.order=p1,p2",
+        "--out",
+        &d("err"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let e = read_csv(&dir.join("err/sweep.csv"));
+    let ecol = e[0].len() - 1;
+    assert!(
+        e[4][ecol].contains("P1"),
+        "cavitation with P2 must fail with the reason: {:?}",
+        e[4]
+    );
+    assert!(e[1][ecol].is_empty());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_sweeps_are_refused_before_anything_runs() {
+    let out = std::env::temp_dir().join(format!("stiction-badsweep-{}", std::process::id()));
+    for (args, expect) in [
+        (vec!["--vary", "film.viscosity_cst"], "no '='"),
+        (vec!["--vary", "viscosity=1,2"], "the key must be table.key"),
+        (
+            vec!["--vary", "film.viscosity=1,2"],
+            "unknown key film.viscosity",
+        ),
+        (
+            vec!["--vary", "valve.land_ratio=1:2"],
+            "a range has three parts",
+        ),
+        (
+            vec!["--vary", "valve.land_ratio=0.9,1.2"],
+            "valve.land_ratio must be finite and > 1, got 0.9",
+        ),
+        (
+            vec!["--vary", "film.viscosity_cst=1", "--shard", "3/2"],
+            "--shard must be K/N with 0 <= K < N, got \"3/2\"",
+        ),
+        (
+            vec!["--vary", "film.viscosity_cst=1", "--shard", "1"],
+            "--shard must be K/N",
+        ),
+    ] {
+        let full: Vec<&str> = [&["sweep"][..], &args, &["--out", out.to_str().unwrap()]].concat();
+        let (code, stdout, err) = common::stiction(&full);
+        assert_eq!(code, 2, "{args:?}");
+        assert!(err.contains(expect), "{args:?}: {err}");
+        assert!(stdout.is_empty());
+        assert!(!out.join("sweep.csv").exists(), "{args:?} ran");
+    }
+}
+
+#[test]
+fn figures_are_written_with_their_data() {
+    let dir = std::env::temp_dir().join(format!("stiction-figures-{}", std::process::id()));
+    let (code, out, err) =
+        common::stiction(&["figures", "--quick", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("10 figures"), "{out}");
+    let names = [
+        "fig2_lift_vs_viscosity",
+        "fig3_lift_velocity",
+        "fig4_film_pressure",
+        "fig5_cylinder_pressure",
+        "fig5_spring_force",
+        "fig6_spring_force_first_opening",
+        "fig7_peak_spring_force_vs_area_ratio",
+        "fig8_delay_vs_cavitation_pressure",
+        "fig9_mesh_convergence",
+    ];
+    for n in names {
+        let png = std::fs::read(dir.join(format!("{n}.png"))).unwrap();
+        assert!(png.len() > 10_000 && &png[1..4] == b"PNG", "{n}.png");
+        let svg = std::fs::read_to_string(dir.join(format!("{n}.svg"))).unwrap();
+        let rows = read_csv(&dir.join(format!("{n}.csv")));
+        assert_eq!(rows[0][0], "series");
+        // The axis labels of the chart are the CSV's column names, and every
+        // series in the CSV is in the legend.
+        assert!(
+            svg.contains(&rows[0][1]) && svg.contains(&rows[0][2]),
+            "{n}: axis labels"
+        );
+        let series: std::collections::BTreeSet<&str> =
+            rows[1..].iter().map(|r| r[0].as_str()).collect();
+        assert!(!series.is_empty() && rows.len() > 2, "{n}: data");
+        for s in series {
+            assert!(svg.contains(s), "{n}: legend lacks {s}");
+        }
+        for r in &rows[1..] {
+            assert!(
+                r[1].parse::<f64>().unwrap().is_finite()
+                    && r[2].parse::<f64>().unwrap().is_finite()
+            );
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn run_plot_draws_the_stroke() {
+    let dir = std::env::temp_dir().join(format!("stiction-runplot-{}", std::process::id()));
+    let (code, _, err) = common::stiction(&["run", "--plot", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    for f in ["run.png", "run.svg", "timeseries.csv"] {
+        assert!(
+            std::fs::metadata(dir.join(f)).map(|m| m.len()).unwrap_or(0) > 1000,
+            "{f}"
+        );
+    }
+    let svg = std::fs::read_to_string(dir.join("run.svg")).unwrap();
+    assert!(svg.contains("crank angle (deg)") && svg.contains("velocity (m/s)"));
+    std::fs::remove_dir_all(&dir).ok();
+}
