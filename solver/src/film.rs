@@ -198,6 +198,16 @@ pub struct FilmState {
 }
 
 impl FilmState {
+    /// The state `(h_v, dh_v/dt, P_s, P_c)`.
+    pub fn new(gap: f64, gap_rate: f64, p_suction: f64, p_cylinder: f64) -> Self {
+        Self {
+            gap,
+            gap_rate,
+            p_suction,
+            p_cylinder,
+        }
+    }
+
     pub(crate) fn validate(&self) -> Result<(), SolverError> {
         check("film gap h (m)", self.gap, "finite and > 0", |v| v > 0.0)?;
         check("gap rate hdot (m/s)", self.gap_rate, "finite", |_| true)?;

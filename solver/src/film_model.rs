@@ -186,12 +186,7 @@ impl FilmForceModel for FemFilm {
         p_s: f64,
         p_c: f64,
     ) -> Result<FilmForce, SolverError> {
-        let state = FilmState {
-            gap,
-            gap_rate,
-            p_suction: p_s,
-            p_cylinder: p_c,
-        };
+        let state = FilmState::new(gap, gap_rate, p_s, p_c);
         // Without a time (the valve resting on its film, hdot = 0): the
         // quasi-static complementarity solution, for jfo too (a film at rest
         // is full and its first jfo step is this solution).
@@ -261,12 +256,7 @@ impl FilmForceModel for FemFilm {
         p_s: f64,
         p_c: f64,
     ) -> Result<Option<Profile>, SolverError> {
-        let state = FilmState {
-            gap,
-            gap_rate,
-            p_suction: p_s,
-            p_cylinder: p_c,
-        };
+        let state = FilmState::new(gap, gap_rate, p_s, p_c);
         if let Some(c) = self.cavitating.as_mut() {
             let s = c.solve_reynolds(&state)?;
             return Ok(Some(Profile {
@@ -303,15 +293,7 @@ impl FilmForceModel for FemFilm {
         if dt <= 0.0 {
             return Ok(h.force);
         }
-        let s = c.step_jfo(
-            &FilmState {
-                gap,
-                gap_rate,
-                p_suction: p_s,
-                p_cylinder: p_c,
-            },
-            dt,
-        )?;
+        let s = c.step_jfo(&FilmState::new(gap, gap_rate, p_s, p_c), dt)?;
         Ok(cavitating_force(&s))
     }
 
@@ -321,15 +303,7 @@ impl FilmForceModel for FemFilm {
         };
         let dt = t - h.t_commit;
         if dt > 0.0 {
-            let s = c.step_jfo(
-                &FilmState {
-                    gap,
-                    gap_rate: 0.0,
-                    p_suction: p_s,
-                    p_cylinder: p_c,
-                },
-                dt,
-            )?;
+            let s = c.step_jfo(&FilmState::new(gap, 0.0, p_s, p_c), dt)?;
             c.commit();
             h.force = cavitating_force(&s);
             h.t_commit = t;
@@ -342,12 +316,7 @@ impl FilmForceModel for FemFilm {
             return Ok(());
         };
         c.reset_full_film(gap)?;
-        let s = c.solve_reynolds(&FilmState {
-            gap,
-            gap_rate: 0.0,
-            p_suction: p_s,
-            p_cylinder: p_c,
-        })?;
+        let s = c.solve_reynolds(&FilmState::new(gap, 0.0, p_s, p_c))?;
         h.force = cavitating_force(&s);
         h.t_commit = t;
         Ok(())
