@@ -41,7 +41,8 @@ enum Command {
     Merge(sweep_cmd::MergeArgs),
     /// Prints the case (default: SPEC section 7) as TOML, with any --set applied.
     Case(run_cmd::ShowCaseArgs),
-    /// One quasi-static full-film solve: pressures, forces, damping.
+    /// One quasi-static film solve (full film, or reynolds cavitation):
+    /// pressures, forces, damping, the cavity.
     Film(film_cmd::FilmArgs),
     /// A prescribed gap motion (ramp or sinusoid) with fixed pressures:
     /// the film's force, cavity and oil volume over time, as CSV.
