@@ -125,7 +125,7 @@ pub struct FilmCase {
     pub order: String,
     /// "flat", "cone:DEG" or "groove:R1:R2:DEPTH".
     pub seat: String,
-    /// "none", "reynolds" ("jfo" is not available in coupled runs yet).
+    /// "none", "reynolds" or "jfo" (its film state advances with the accepted steps).
     pub cavitation: String,
     /// p_cav, Pa.
     pub cavitation_pressure_pa: f64,
