@@ -598,21 +598,9 @@ impl<'a> Simulation<'a> {
                     }
                 }
                 t = t1;
-                let state = if phase == Phase::Film {
-                    vec![0.0, 0.0]
-                } else {
-                    y.clone()
-                };
-                rec = self.record(
-                    if phase == Phase::Film {
-                        Phase::Film
-                    } else {
-                        Phase::Resting
-                    },
-                    t,
-                    &state,
-                )?;
-                y = state;
+                // At rest on the film, and at lift-off, z = v = 0.
+                y = vec![0.0, 0.0];
+                rec = self.record(phase, t, &y)?;
                 self.observe(&rec, &mut summary, first_opening_done);
                 on_record(&rec)?;
                 self.maybe_profile(&profiles, &mut next_profile, t, &rec, &mut on_profile)?;
@@ -745,12 +733,7 @@ impl<'a> Simulation<'a> {
                             ..settings.clone()
                         });
                     }
-                    let shown = if phase == Phase::Resting {
-                        Phase::Resting
-                    } else {
-                        phase
-                    };
-                    rec = self.record(shown, t, &y)?;
+                    rec = self.record(phase, t, &y)?;
                     self.observe(&rec, &mut summary, first_opening_done);
                     on_record(&rec)?;
                 }
