@@ -7,55 +7,42 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use stiction_solver::case::Case;
-use stiction_solver::film_model::{FemFilm, FilmForceModel};
 use stiction_solver::simulation::Simulation;
-use stiction_validation::closed_form_film::ClosedFormFilm;
+use stiction_validation::closed_form_film::film_for_case;
 
-fn run_case(case: &Case, closed_form: bool) -> f64 {
-    let (params, settings) = case.film().unwrap();
-    let mut model: Box<dyn FilmForceModel> = if closed_form {
-        Box::new(ClosedFormFilm::new(params).unwrap())
-    } else {
-        let (cav, p_cav, qp) = case.cavitation().unwrap();
-        Box::new(FemFilm::new(params, settings, cav, p_cav, qp).unwrap())
-    };
-    let mut sim = Simulation {
-        compressor: case.compressor().unwrap(),
-        valve: case.valve().unwrap(),
-        initial_gap: case.film.initial_thickness_m,
-        rupture: case.rupture().unwrap(),
-        film: Some(model.as_mut()),
-        end_deg: case.run.end_deg,
-        profile_angles_deg: vec![],
-        rtol: case.run.rtol,
-        event_tolerance: case.run.event_tolerance_s,
-        max_step_deg: case.run.max_step_deg,
-        fixed_step: None,
-    };
+fn run_case(case: &Case) -> f64 {
+    let mut model = film_for_case(case).unwrap().unwrap();
+    let mut sim = Simulation::from_case(case, Some(model.as_mut())).unwrap();
     sim.run(|_| Ok(()), |_, _| Ok(()))
         .unwrap()
         .rupture_deg
         .unwrap()
 }
 
+/// The default case without profile output.
+fn default_case() -> Case {
+    let mut c = Case::default();
+    c.run.profile_angles_deg.clear();
+    c
+}
+
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("default_run");
     g.sample_size(10);
     for n in [40usize, 200] {
-        let mut case = Case::default();
+        let mut case = default_case();
         case.film.elements = n;
         g.bench_function(format!("fem_{n}"), |b| {
-            b.iter(|| black_box(run_case(&case, false)))
+            b.iter(|| black_box(run_case(&case)))
         });
     }
-    let case = Case::default();
-    g.bench_function("closed_form", |b| {
-        b.iter(|| black_box(run_case(&case, true)))
-    });
-    let mut cone = Case::default();
+    let mut case = default_case();
+    case.film.model = "closed-form".into();
+    g.bench_function("closed_form", |b| b.iter(|| black_box(run_case(&case))));
+    let mut cone = default_case();
     cone.film.seat = "cone:0.01".into();
     g.bench_function("fem_200_cone_0.01deg", |b| {
-        b.iter(|| black_box(run_case(&cone, false)))
+        b.iter(|| black_box(run_case(&cone)))
     });
     g.finish();
 }

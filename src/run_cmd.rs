@@ -4,11 +4,11 @@ use std::time::Instant;
 
 use clap::Args;
 use serde::Serialize;
-use stiction_solver::case::{Case, FilmForceKind};
-use stiction_solver::film_model::{FemFilm, FilmForceModel};
+use stiction_solver::case::Case;
+use stiction_solver::film_model::FilmForceModel;
 use stiction_solver::simulation::{Record, Simulation, Summary};
 use stiction_solver::SolverError;
-use stiction_validation::closed_form_film::ClosedFormFilm;
+use stiction_validation::closed_form_film::film_for_case;
 
 use crate::CliError;
 
@@ -163,38 +163,15 @@ pub fn simulate(
     on_record: impl FnMut(&Record) -> Result<(), SolverError>,
     on_profile: impl FnMut(f64, &stiction_solver::film_model::Profile) -> Result<(), SolverError>,
 ) -> Result<(String, Summary), SolverError> {
-    let compressor = case.compressor()?;
-    let valve = case.valve()?;
-    let mu = case.viscosity()?;
-    let mut model: Option<Box<dyn FilmForceModel>> = if mu > 0.0 {
-        let (params, settings) = case.film()?;
-        Some(match case.film_kind()? {
-            FilmForceKind::Fem => {
-                let (cav, p_cav, qp) = case.cavitation()?;
-                Box::new(FemFilm::new(params, settings, cav, p_cav, qp)?)
-            }
-            FilmForceKind::ClosedForm => Box::new(ClosedFormFilm::new(params)?),
-        })
-    } else {
-        None
-    };
+    let mut model = film_for_case(case)?;
     let name = model
         .as_ref()
         .map_or("none (zero viscosity)", |m| m.name())
         .to_string();
-    let mut sim = Simulation {
-        compressor,
-        valve,
-        initial_gap: case.film.initial_thickness_m,
-        rupture: case.rupture()?,
-        film: model.as_deref_mut().map(|m| m as &mut dyn FilmForceModel),
-        end_deg: case.run.end_deg,
-        profile_angles_deg: case.run.profile_angles_deg.clone(),
-        rtol: case.run.rtol,
-        event_tolerance: case.run.event_tolerance_s,
-        max_step_deg: case.run.max_step_deg,
-        fixed_step: None,
-    };
+    let mut sim = Simulation::from_case(
+        case,
+        model.as_deref_mut().map(|m| m as &mut dyn FilmForceModel),
+    )?;
     let summary = sim.run(on_record, on_profile)?;
     Ok((name, summary))
 }

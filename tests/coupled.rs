@@ -82,42 +82,32 @@ fn default_case_reproduces_spec_section_7_and_fem_agrees_with_the_closed_form() 
     );
 }
 
+/// Runs `key` over `values` and checks that the delay and the
+/// first-opening peak spring force both grow.
+fn assert_both_grow(key: &str, values: &[&str]) {
+    let mut prev = (0.0, 0.0);
+    for v in values {
+        let s = run(&format!("{key}{v}"), &[&format!("{key}={v}")]);
+        let now = (
+            num(&s, "delay_deg"),
+            num(&s, "max_spring_force_first_opening_n"),
+        );
+        println!(
+            "{key} = {v}: delay {:.2} deg, first-opening spring force {:.2} N",
+            now.0, now.1
+        );
+        assert!(
+            now.0 > prev.0 && now.1 > prev.1,
+            "{key} = {v}: {now:?} after {prev:?}"
+        );
+        prev = now;
+    }
+}
+
 #[test]
 fn delay_and_peak_spring_force_grow_with_viscosity_and_land_ratio() {
-    let mut prev = (0.0, 0.0);
-    for nu in ["100", "400", "1000"] {
-        let s = run(&format!("nu{nu}"), &[&format!("film.viscosity_cst={nu}")]);
-        let now = (
-            num(&s, "delay_deg"),
-            num(&s, "max_spring_force_first_opening_n"),
-        );
-        println!(
-            "{nu} cSt: delay {:.2} deg, first-opening spring force {:.2} N",
-            now.0, now.1
-        );
-        assert!(
-            now.0 > prev.0 && now.1 > prev.1,
-            "{nu} cSt: {now:?} after {prev:?}"
-        );
-        prev = now;
-    }
-    let mut prev = (0.0, 0.0);
-    for x in ["1.1", "1.2", "1.4"] {
-        let s = run(&format!("x{x}"), &[&format!("valve.land_ratio={x}")]);
-        let now = (
-            num(&s, "delay_deg"),
-            num(&s, "max_spring_force_first_opening_n"),
-        );
-        println!(
-            "X = {x}: delay {:.2} deg, first-opening spring force {:.2} N",
-            now.0, now.1
-        );
-        assert!(
-            now.0 > prev.0 && now.1 > prev.1,
-            "X = {x}: {now:?} after {prev:?}"
-        );
-        prev = now;
-    }
+    assert_both_grow("film.viscosity_cst", &["100", "400", "1000"]);
+    assert_both_grow("valve.land_ratio", &["1.1", "1.2", "1.4"]);
 }
 
 #[test]
@@ -367,19 +357,8 @@ impl FilmForceModel for FailingFilm {
 fn a_failing_run_stops_with_the_error_and_keeps_its_records() {
     let case = stiction_solver::case::Case::default();
     let mut film = FailingFilm { calls: 0 };
-    let mut sim = stiction_solver::simulation::Simulation {
-        compressor: case.compressor().unwrap(),
-        valve: case.valve().unwrap(),
-        initial_gap: 25.4e-6,
-        rupture: case.rupture().unwrap(),
-        film: Some(&mut film),
-        end_deg: 240.0,
-        profile_angles_deg: vec![],
-        rtol: 1e-6,
-        event_tolerance: 1e-10,
-        max_step_deg: 0.25,
-        fixed_step: None,
-    };
+    let mut sim =
+        stiction_solver::simulation::Simulation::from_case(&case, Some(&mut film)).unwrap();
     let mut rows = 0;
     let err = sim
         .run(

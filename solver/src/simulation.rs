@@ -176,6 +176,27 @@ struct Hit {
 }
 
 impl<'a> Simulation<'a> {
+    /// The simulation a case file describes, with the film model `film`
+    /// (None: no film, ruptured from TDC).
+    pub fn from_case(
+        case: &crate::case::Case,
+        film: Option<&'a mut dyn FilmForceModel>,
+    ) -> Result<Self, SolverError> {
+        Ok(Self {
+            compressor: case.compressor()?,
+            valve: case.valve()?,
+            initial_gap: case.film.initial_thickness_m,
+            rupture: case.rupture()?,
+            film,
+            end_deg: case.run.end_deg,
+            profile_angles_deg: case.run.profile_angles_deg.clone(),
+            rtol: case.run.rtol,
+            event_tolerance: case.run.event_tolerance_s,
+            max_step_deg: case.run.max_step_deg,
+            fixed_step: None,
+        })
+    }
+
     fn deg(&self, t: f64) -> f64 {
         (self.compressor.omega * t).to_degrees()
     }

@@ -1,10 +1,28 @@
 //! The closed forms of SPEC section 3 as a film force law for the coupled
 //! run (`film.model = "closed-form"`): flat seat, full film.
 
-use stiction_solver::film_model::{FilmForce, FilmForceModel, Profile};
+use stiction_solver::case::{Case, FilmForceKind};
+use stiction_solver::film_model::{FemFilm, FilmForce, FilmForceModel, Profile};
 use stiction_solver::{FilmParams, SolverError};
 
 use crate::closed_form::FlatFilm;
+
+/// The film model a case asks for: the FEM film (`film.model = "fem"`, with
+/// its cavitation model) or the closed forms; None for zero viscosity (no
+/// film: ruptured from TDC).
+pub fn film_for_case(case: &Case) -> Result<Option<Box<dyn FilmForceModel>>, SolverError> {
+    if case.viscosity()? == 0.0 {
+        return Ok(None);
+    }
+    let (params, settings) = case.film()?;
+    Ok(Some(match case.film_kind()? {
+        FilmForceKind::Fem => {
+            let (cav, p_cav, qp) = case.cavitation()?;
+            Box::new(FemFilm::new(params, settings, cav, p_cav, qp)?)
+        }
+        FilmForceKind::ClosedForm => Box::new(ClosedFormFilm::new(params)?),
+    }))
+}
 
 /// `F = F_g + F_s + F_v` from Eqs. 13–15 at the instantaneous gap.
 #[derive(Debug, Clone)]
