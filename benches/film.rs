@@ -9,7 +9,7 @@
 //! Run: `cargo bench --bench film`.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
-use stiction_solver::linalg::{thomas_solve, TridiagonalCholesky};
+use stiction_solver::film::linalg::{thomas_solve, TridiagonalCholesky};
 use stiction_solver::{
     FilmParams, FilmSettings, FilmSolution, FilmSolver, FilmState, LinearSolver,
 };

@@ -7,7 +7,7 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use stiction_solver::case::Case;
-use stiction_solver::simulation::Simulation;
+use stiction_solver::stroke::simulation::Simulation;
 use stiction_validation::closed_form_film::film_for_case;
 
 fn run_case(case: &Case) -> f64 {

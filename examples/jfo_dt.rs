@@ -1,6 +1,6 @@
 //! Time-step convergence of the mass-conserving JFO model on the sinusoidal
 //! squeeze of the validation suite: `cargo run --release --example jfo_dt`.
-use stiction_solver::squeeze;
+use stiction_solver::film::squeeze;
 use stiction_solver::{CavitationModel, FilmParams, FilmSettings};
 use stiction_validation::suite::sine_squeeze;
 

@@ -5,8 +5,8 @@ use std::time::Instant;
 use clap::Args;
 use rayon::prelude::*;
 use stiction_solver::case::Case;
-use stiction_solver::film_model::Profile;
-use stiction_solver::simulation::{Record, Summary};
+use stiction_solver::stroke::film_model::Profile;
+use stiction_solver::stroke::simulation::{Record, Summary};
 use stiction_validation::suite;
 
 use crate::plot::{line_chart, Series};

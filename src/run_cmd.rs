@@ -5,8 +5,8 @@ use std::time::Instant;
 use clap::Args;
 use serde::Serialize;
 use stiction_solver::case::Case;
-use stiction_solver::film_model::FilmForceModel;
-use stiction_solver::simulation::{Record, Simulation, Summary};
+use stiction_solver::stroke::film_model::FilmForceModel;
+use stiction_solver::stroke::simulation::{Record, Simulation, Summary};
 use stiction_solver::SolverError;
 use stiction_validation::closed_form_film::film_for_case;
 
@@ -161,7 +161,10 @@ pub fn summary_json(model: &str, s: &Summary, wall: f64, error: Option<String>) 
 pub fn simulate(
     case: &Case,
     on_record: impl FnMut(&Record) -> Result<(), SolverError>,
-    on_profile: impl FnMut(f64, &stiction_solver::film_model::Profile) -> Result<(), SolverError>,
+    on_profile: impl FnMut(
+        f64,
+        &stiction_solver::stroke::film_model::Profile,
+    ) -> Result<(), SolverError>,
 ) -> Result<(String, Summary), SolverError> {
     let mut model = film_for_case(case)?;
     let name = model

@@ -3,7 +3,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::Args;
-use stiction_solver::squeeze::{self, GapMotion, SqueezeRun};
+use stiction_solver::film::squeeze::{self, GapMotion, SqueezeRun};
 use stiction_solver::{CavitationModel, QpMethod, QpSettings, SolverError};
 
 use crate::land::LandArgs;

@@ -2,7 +2,7 @@
 //! boundary, the full film, each other, and their conservation properties.
 
 use proptest::prelude::*;
-use stiction_solver::squeeze::{self, SqueezeRecord};
+use stiction_solver::film::squeeze::{self, SqueezeRecord};
 use stiction_solver::{
     CavitatingFilm, CavitationModel, ElementOrder, FilmParams, FilmSettings, FilmSolver, FilmState,
     QpMethod, QpSettings, SolverError,

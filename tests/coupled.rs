@@ -4,9 +4,9 @@ mod common;
 
 use std::path::PathBuf;
 
-use stiction_solver::cavitation::CavitationModel;
-use stiction_solver::film_model::{FemFilm, FilmForce, FilmForceModel, Profile};
-use stiction_solver::integrator::{IntegratorSettings, OdeSystem, Sdirk2};
+use stiction_solver::film::cavitation::CavitationModel;
+use stiction_solver::stroke::film_model::{FemFilm, FilmForce, FilmForceModel, Profile};
+use stiction_solver::stroke::integrator::{IntegratorSettings, OdeSystem, Sdirk2};
 use stiction_solver::{ElementOrder, FilmParams, FilmSettings, QpSettings, SolverError};
 use stiction_validation::closed_form::phi_v;
 
@@ -358,7 +358,7 @@ fn a_failing_run_stops_with_the_error_and_keeps_its_records() {
     let case = stiction_solver::case::Case::default();
     let mut film = FailingFilm { calls: 0 };
     let mut sim =
-        stiction_solver::simulation::Simulation::from_case(&case, Some(&mut film)).unwrap();
+        stiction_solver::stroke::simulation::Simulation::from_case(&case, Some(&mut film)).unwrap();
     let mut rows = 0;
     let err = sim
         .run(

@@ -2,7 +2,7 @@
 //! run (`film.model = "closed-form"`): flat seat, full film.
 
 use stiction_solver::case::{Case, FilmForceKind};
-use stiction_solver::film_model::{FemFilm, FilmForce, FilmForceModel, Profile};
+use stiction_solver::stroke::film_model::{FemFilm, FilmForce, FilmForceModel, Profile};
 use stiction_solver::{FilmParams, SolverError};
 
 use crate::closed_form::FlatFilm;

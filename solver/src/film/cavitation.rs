@@ -2,7 +2,7 @@
 //!
 //! At every interior node `p >= p_cav`, `theta_f <= 1` and
 //! `(p - p_cav)(1 - theta_f) = 0`. With `w = p - p_cav` both models are the
-//! bound-constrained QP of [`crate::qp`], `min 1/2 w^T K w + q^T w, w >= 0`,
+//! bound-constrained QP of [`crate::film::qp`], `min 1/2 w^T K w + q^T w, w >= 0`,
 //! whose multiplier `lambda = K w + q >= 0` is the flux defect of the
 //! cavitated nodes:
 //!
@@ -31,7 +31,7 @@ use std::f64::consts::PI;
 use stiction_mesh::ElementOrder;
 
 use crate::error::check;
-use crate::qp::{BoundQp, QpSettings, QpSolver};
+use crate::film::qp::{BoundQp, QpSettings, QpSolver};
 use crate::{FilmParams, FilmSettings, FilmSolver, FilmState, SolverError};
 
 /// Cavitation model.

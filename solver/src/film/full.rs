@@ -10,7 +10,7 @@
 //! `delta = -2 sigma cos(beta) / h(R_o)` (Eq. 11).
 //!
 //! The discrete operator (exact integration, P1 or condensed P2) is in
-//! [`crate::reynolds`]; this module applies the boundary conditions, solves
+//! [`crate::film::reynolds`]; this module applies the boundary conditions, solves
 //! and integrates the forces.
 //!
 //! The film force against the back-face cylinder pressure,
@@ -23,8 +23,8 @@ use std::f64::consts::PI;
 use stiction_mesh::{ElementOrder, RadialMesh};
 
 use crate::error::check;
-use crate::linalg::{LinearSolver, TridiagonalSolver};
-use crate::reynolds::{Assembled, ReynoldsOperator};
+use crate::film::linalg::{LinearSolver, TridiagonalSolver};
+use crate::film::reynolds::{Assembled, ReynoldsOperator};
 use crate::{Seat, SolverError};
 
 /// Physical parameters of the film: everything but the instantaneous state.

@@ -6,11 +6,11 @@ use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
-use crate::cavitation::CavitationModel;
-use crate::cylinder::Compressor;
 use crate::error::check;
-use crate::qp::{QpMethod, QpSettings};
-use crate::valve::{RuptureCriterion, Valve};
+use crate::film::cavitation::CavitationModel;
+use crate::film::qp::{QpMethod, QpSettings};
+use crate::stroke::cylinder::Compressor;
+use crate::stroke::valve::{RuptureCriterion, Valve};
 use crate::{ElementOrder, FilmParams, FilmSettings, Seat, SolverError};
 
 /// `[compressor]`: geometry, speed and gas (SI).
@@ -242,7 +242,7 @@ impl Case {
     /// valid TOML is taken as a string (`film.model=fem` and
     /// `film.model="fem"` agree).
     pub fn set(&mut self, assignment: &str) -> Result<(), SolverError> {
-        crate::overrides::set(self, assignment)
+        crate::case::overrides::set(self, assignment)
     }
 
     /// Crank speed Omega, rad/s.

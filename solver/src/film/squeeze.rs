@@ -12,9 +12,9 @@
 //! `jfo`, `O(dt^2)` for the full film, and the mass defect of Swift–Stieber
 //! for a cavitating `reynolds` film.
 
-use crate::cavitation::{CavitatingFilm, CavitationModel};
 use crate::error::check;
-use crate::qp::QpSettings;
+use crate::film::cavitation::{CavitatingFilm, CavitationModel};
+use crate::film::qp::QpSettings;
 use crate::{FilmParams, FilmSettings, FilmSolver, FilmState, SolverError};
 
 /// The prescribed gap `h(t)`.

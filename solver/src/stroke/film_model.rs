@@ -3,8 +3,8 @@
 //! film ([`FemFilm`]) is one implementation; the closed forms of SPEC
 //! section 3 are another (in `stiction-validation`).
 
-use crate::cavitation::{CavitatingFilm, CavitationModel};
-use crate::qp::QpSettings;
+use crate::film::cavitation::{CavitatingFilm, CavitationModel};
+use crate::film::qp::QpSettings;
 use crate::{FilmParams, FilmSettings, FilmSolver, FilmState, SolverError};
 
 /// Film force on the valve, N (positive: opening).

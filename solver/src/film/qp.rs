@@ -25,7 +25,7 @@ use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
 
-use crate::linalg::{
+use crate::film::linalg::{
     pack_upper_tridiagonal, thomas_factor, thomas_solve_factored, upper_tridiagonal_pattern,
     LinearSolver, TridiagonalSolver,
 };

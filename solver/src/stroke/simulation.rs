@@ -20,10 +20,10 @@
 //! trial time (Illinois regula falsi on the event function) until the
 //! bracket is below the event tolerance; the integrator restarts there.
 
-use crate::cylinder::{self, Compressor};
-use crate::film_model::{FilmForceModel, Profile};
-use crate::integrator::{IntegratorSettings, IntegratorStats, OdeSystem, Sdirk2};
-use crate::valve::{RuptureCriterion, Valve};
+use crate::stroke::cylinder::{self, Compressor};
+use crate::stroke::film_model::{FilmForceModel, Profile};
+use crate::stroke::integrator::{IntegratorSettings, IntegratorStats, OdeSystem, Sdirk2};
+use crate::stroke::valve::{RuptureCriterion, Valve};
 use crate::SolverError;
 
 /// Re-seating threshold of SPEC section 5: rebounds slower than this stop.

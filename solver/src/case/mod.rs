@@ -1,0 +1,12 @@
+//! Case files (TOML): the tables and keys of a run, their defaults (the
+//! representative case of SPEC section 7) and checks, and `--set
+//! table.key=value` overrides.
+//!
+//! * [`file`]: the case tables, their defaults and the checked model data
+//!   they build.
+//! * [`overrides`]: `--set table.key=value` for any case structure.
+
+mod file;
+pub mod overrides;
+
+pub use file::*;

@@ -1,0 +1,26 @@
+//! The oil film between valve and seat (SPEC sections 2–4): the radial
+//! Reynolds equation, its finite-element assembly and solve, the seat
+//! profile, cavitation as a bound-constrained QP, and prescribed-motion
+//! squeeze runs.
+//!
+//! * [`reynolds`]: the Reynolds assembly, exact P1/P2 element integrals with
+//!   static condensation of the P2 midpoints.
+//! * [`full`]: the full-film solve: boundary conditions, forces, damping.
+//! * [`seat`]: seat profiles `s(r)` (flat, cone, relief groove).
+//! * [`linalg`]: the sparse Cholesky of the interior-node stiffness (faer,
+//!   symbolic analysis done once) and the Thomas reference sweep.
+//! * [`cavitation`]: the `reynolds` and `jfo` cavitation models (SPEC
+//!   section 4) as bound-constrained QPs.
+//! * [`qp`]: the bound-constrained QP of cavitation, solved by clarabel
+//!   (reference) or a warm-started active-set method (exact, fast).
+//! * [`squeeze`]: prescribed gap motion with fixed pressures, any model.
+
+pub mod cavitation;
+pub mod full;
+pub mod linalg;
+pub mod qp;
+pub mod reynolds;
+pub mod seat;
+pub mod squeeze;
+
+pub use full::{FilmParams, FilmSettings, FilmSolution, FilmSolver, FilmState};

@@ -1,0 +1,15 @@
+//! One suction stroke (SPEC sections 5–7): the valve on its film, film
+//! rupture, the filling cylinder and seat impacts, integrated in time.
+//!
+//! * [`valve`]: the two-stage spring, the gas force after rupture and the
+//!   rupture criteria.
+//! * [`cylinder`]: slider-crank, Eq. 18, the filling model and orifice flow.
+//! * [`film_model`]: the film force law the valve sees (FEM or closed form).
+//! * [`integrator`]: the time integrators and their error control.
+//! * [`simulation`]: the coupled stroke: phases, events, outputs.
+
+pub mod cylinder;
+pub mod film_model;
+pub mod integrator;
+pub mod simulation;
+pub mod valve;

@@ -1,0 +1,171 @@
+//! The cavitation cases: the `reynolds` model against the semi-analytic
+//! free boundary, the full film's return, and the `jfo` oil balance and
+//! first order in time.
+
+use stiction_solver::{FilmSettings, FilmSolver, FilmState, SolverError};
+
+use super::{H0, R_I, X};
+use crate::convergence::{Criteria, Series};
+
+/// Meshes of the cavitation study.
+pub const CAVITY_ELEMENTS: [usize; 7] = [16, 32, 64, 128, 256, 512, 1024];
+
+/// The `reynolds` model against the semi-analytic free boundary for both
+/// QP solvers, the return of the full film when `p_cav` is below its
+/// minimum, and the `jfo` model's oil balance and first order in time.
+///
+/// Measured (BENCHMARKS.md): force error 2.4e-6 at N = 1024 and fitted
+/// order 2.08; edge errors 3e-7 of the land at N = 1024, fitted order 2.0 to
+/// 2.5; successive orders scatter (1.3 to 3.0 for the force) because the
+/// error depends on where the free boundary falls inside its cell, so the
+/// fitted order is checked against 1.8.
+/// The sinusoidal squeeze of the suite: the representative land, 25.4 um
+/// +- 60 % at 100 Hz, P_s = 0.2 MPa, P_c = 0.18 MPa, p_cav = 30 kPa, the
+/// active-set QP; the film cavitates while the gap opens and reforms while
+/// it closes. Run it on 100 elements.
+pub fn sine_squeeze(
+    model: stiction_solver::CavitationModel,
+    dt: f64,
+    t_end: f64,
+) -> stiction_solver::film::squeeze::SqueezeRun {
+    use stiction_solver::film::squeeze::{GapMotion, SqueezeRun};
+    use stiction_solver::{QpMethod, QpSettings};
+    SqueezeRun {
+        motion: GapMotion::Sine {
+            h0: H0,
+            amplitude: 0.6,
+            frequency: 100.0,
+        },
+        p_suction: 2e5,
+        p_cylinder: 1.8e5,
+        dt,
+        t_end,
+        model,
+        p_cav: 3e4,
+        qp: QpSettings {
+            method: QpMethod::ActiveSet,
+            ..Default::default()
+        },
+    }
+}
+
+pub fn cavitation_series() -> Result<Vec<Series>, SolverError> {
+    use crate::cavity::ReynoldsCavity;
+    use stiction_solver::film::squeeze;
+    use stiction_solver::{CavitatingFilm, CavitationModel, QpMethod, QpSettings};
+
+    let exact = ReynoldsCavity::opening_case();
+    let (params, st) = exact.film();
+    let p_cav = exact.p_cav;
+    let cav = exact
+        .cavity()
+        .ok_or_else(|| SolverError::Qp("the validation case must cavitate".into()))?;
+    let f = exact.film_force(&cav);
+    let land = (X - 1.0) * R_I;
+    let mut out = Vec::new();
+    for method in [QpMethod::Clarabel, QpMethod::ActiveSet] {
+        let mut force = Vec::new();
+        let mut edges = Vec::new();
+        for &n in &CAVITY_ELEMENTS {
+            let qp = QpSettings {
+                method,
+                ..Default::default()
+            };
+            let mut s =
+                CavitatingFilm::new(params, FilmSettings::default().elements(n), p_cav, qp)?;
+            let sol = s.solve_reynolds(&st)?;
+            let h = s.film().mesh().max_size();
+            force.push((n, h, (sol.f_film / f - 1.0).abs()));
+            let e = |v: Option<f64>, x: f64| v.map_or(f64::INFINITY, |v| (v - x).abs() / land);
+            edges.push((
+                n,
+                h,
+                e(sol.cavity_inner, cav.inner).max(e(sol.cavity_outer, cav.outer)),
+            ));
+        }
+        let name = format!("reynolds-cavity [{}]", method.name());
+        out.push(Series::new(
+            &name,
+            "F_film (rel)",
+            &force,
+            Criteria::fitted(1.8).with_tolerance_at(1024, 1e-4),
+        ));
+        out.push(Series::new(
+            &name,
+            "edges (max, of land)",
+            &edges,
+            Criteria::fitted(1.8),
+        ));
+    }
+
+    // Full film back when p_cav is 1 kPa below the full-film minimum.
+    let squeeze_state = FilmState {
+        gap_rate: 1e-3,
+        p_cylinder: 2e5,
+        ..st
+    };
+    let mut full = Vec::new();
+    for &n in &[32usize, 256] {
+        let ff =
+            FilmSolver::new(params, FilmSettings::default().elements(n))?.solve(&squeeze_state)?;
+        let qp = QpSettings {
+            method: QpMethod::Clarabel,
+            ..Default::default()
+        };
+        let mut s = CavitatingFilm::new(
+            params,
+            FilmSettings::default().elements(n),
+            ff.p_min - 1e3,
+            qp,
+        )?;
+        let sol = s.solve_reynolds(&squeeze_state)?;
+        let err = sol
+            .pressure
+            .iter()
+            .zip(&ff.pressure)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs() / b.abs()));
+        full.push((n, 1.0 / n as f64, err));
+    }
+    // Measured: 6e-15 (N = 32) and 8e-14 (N = 256), clarabel polished.
+    out.push(Series::new(
+        "reynolds-full-film",
+        "max |p - p_full|/p",
+        &full,
+        Criteria::exact(1e-12),
+    ));
+
+    // jfo on the sinusoidal squeeze: balance per step, and order 1 in dt.
+    let sine = |dt: f64, t_end: f64| -> Result<(f64, f64), SolverError> {
+        let run = sine_squeeze(CavitationModel::Jfo, dt, t_end);
+        let mut last = 0.0;
+        let summary = squeeze::run(params, FilmSettings::default().elements(100), &run, |r| {
+            last = r.oil_volume;
+            Ok(())
+        })?;
+        Ok((last, summary.max_relative_balance_error))
+    };
+    let (_, balance) = sine(2e-5, 0.02)?;
+    // Measured 1.4e-15.
+    out.push(Series::new(
+        "jfo-balance (2 periods)",
+        "max step error / volume",
+        &[(100, 1.0, balance)],
+        Criteria::exact(1e-10),
+    ));
+    let t_end = 2e-3;
+    let (reference, _) = sine(t_end / 12800.0, t_end)?;
+    let mut dt_rows = Vec::new();
+    for k in [100usize, 200, 400, 800] {
+        let dt = t_end / k as f64;
+        let (v, _) = sine(dt, t_end)?;
+        dt_rows.push((k, dt, ((v - reference) / reference).abs()));
+    }
+    // Measured orders 1.008, 1.023, 1.047 (the reference's own error).
+    out.push(Series::new(
+        "jfo-dt (N = steps)",
+        "oil volume at 2 ms (rel)",
+        &dt_rows,
+        Criteria::order(1.0, 0.1, 0.0),
+    ));
+    Ok(out)
+}

@@ -1,0 +1,64 @@
+//! The validation suite run by `stiction validate`, by case family:
+//!
+//! * [`film_cases`]: every closed form of SPEC section 3 against the
+//!   finite-element solver (P1 and P2), and the seats without a closed form
+//!   against the quadrature reference.
+//! * [`limits`]: the narrow-land and Stefan limits of the closed forms.
+//! * [`cavitation`]: the `reynolds` free boundary, the full film's return
+//!   and the `jfo` oil balance and time order.
+//!
+//! Tolerances and minimum orders come from the measured convergence of each
+//! case (see BENCHMARKS.md, "Validation"): P1 with exact integration gives
+//! order 2 in nodal pressure and forces on every case; errors below the
+//! round-off floor take no part in the order check.
+
+mod cavitation;
+mod film_cases;
+mod limits;
+
+use serde::Serialize;
+use stiction_solver::{ElementOrder, SolverError};
+
+use crate::convergence::Series;
+
+pub use cavitation::{cavitation_series, sine_squeeze, CAVITY_ELEMENTS};
+pub use film_cases::{cases, run_case, Case, Quantity, Reference};
+pub use limits::{narrow_land_series, stefan_limit_series};
+
+/// The representative geometry of SPEC section 7: `R_i = 7 mm`, `X = 1.2`,
+/// `h_0 = 25.4 um`, 400 cSt at 950 kg/m^3.
+pub const R_I: f64 = 7e-3;
+pub const X: f64 = 1.2;
+pub const H0: f64 = 25.4e-6;
+pub const MU: f64 = 400e-6 * 950.0;
+
+/// Meshes of the P1 study.
+pub const P1_ELEMENTS: [usize; 8] = [8, 16, 32, 64, 128, 256, 512, 1024];
+
+/// Meshes of the P2 study: P2 reaches round-off near N = 128.
+pub const P2_ELEMENTS: [usize; 8] = [4, 8, 16, 32, 64, 128, 256, 512];
+
+/// The whole suite's result.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    pub series: Vec<Series>,
+    pub passed: bool,
+}
+
+/// Runs every case (P1 over [`P1_ELEMENTS`], P2 over [`P2_ELEMENTS`]) plus
+/// the two limit checks.
+pub fn run() -> Result<Report, SolverError> {
+    let mut series = Vec::new();
+    for case in cases() {
+        let meshes: &[usize] = match case.order {
+            ElementOrder::Linear => &P1_ELEMENTS,
+            ElementOrder::Quadratic => &P2_ELEMENTS,
+        };
+        series.extend(run_case(&case, meshes)?);
+    }
+    series.push(narrow_land_series());
+    series.push(stefan_limit_series());
+    series.extend(cavitation_series()?);
+    let passed = series.iter().all(|s| s.passed);
+    Ok(Report { series, passed })
+}
