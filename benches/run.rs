@@ -1,51 +1,97 @@
-//! The whole default run (SPEC section 7, TDC to 240 deg): the FEM film on
-//! 40 and 200 P1 elements, the closed-form film, and the FEM film on a
-//! (barely) coned seat, which cannot use the flat seat's exact h^3 scaling
-//! and refactors at every film evaluation.
+//! The whole default stroke (SPEC section 7, TDC to 240 deg), the
+//! simulation alone (no output rows, no profiles):
 //!
-//! Run: `cargo bench --bench run`.
+//! * `default_run`: the closed-form film, the FEM film on 40 and 200 P1
+//!   elements, and a (barely) coned seat, which cannot use the flat seat's
+//!   exact h^3 scaling and solves at every film evaluation; the default
+//!   integrators (Radau IIA(5) on the film, Dopri5 after rupture) and, for
+//!   comparison, the former SDIRK2.
+//! * `cavitating_run`: `reynolds` and `jfo` with the active-set QP, `jfo`
+//!   with clarabel.
+//!
+//! Run: `cargo bench --bench run`. Steps, evaluations and errors against
+//! the converged run: `cargo run --release --example stroke_accuracy`.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use stiction_solver::case::Case;
-use stiction_solver::stroke::simulation::Simulation;
+use stiction_solver::stroke::simulation::{Simulation, Summary};
+
 use stiction_validation::closed_form_film::film_for_case;
 
-fn run_case(case: &Case) -> f64 {
+fn run_case(case: &Case) -> Summary {
     let mut model = film_for_case(case).unwrap().unwrap();
     let mut sim = Simulation::from_case(case, Some(model.as_mut())).unwrap();
-    sim.run(|_| Ok(()), |_, _| Ok(()))
-        .unwrap()
-        .rupture_deg
-        .unwrap()
+    sim.run(|_| Ok(()), |_, _| Ok(())).unwrap()
 }
 
-/// The default case without profile output.
-fn default_case() -> Case {
+/// The default case without rows and profiles, with overrides.
+fn case(sets: &[&str]) -> Case {
     let mut c = Case::default();
     c.run.profile_angles_deg.clear();
+    c.run.output = "none".into();
+    for s in sets {
+        c.set(s).unwrap();
+    }
     c
 }
 
-fn bench(c: &mut Criterion) {
+fn bench_case(
+    g: &mut criterion::BenchmarkGroup<criterion::measurement::WallTime>,
+    name: &str,
+    c: &Case,
+) {
+    g.bench_function(name, |b| b.iter(|| black_box(run_case(c))));
+}
+
+fn default_run(c: &mut Criterion) {
     let mut g = c.benchmark_group("default_run");
-    g.sample_size(10);
+    g.sample_size(20);
+    bench_case(&mut g, "closed_form", &case(&["film.model=closed-form"]));
     for n in [40usize, 200] {
-        let mut case = default_case();
-        case.film.elements = n;
-        g.bench_function(format!("fem_{n}"), |b| {
-            b.iter(|| black_box(run_case(&case)))
-        });
+        bench_case(
+            &mut g,
+            &format!("fem_{n}"),
+            &case(&[&format!("film.elements={n}")]),
+        );
     }
-    let mut case = default_case();
-    case.film.model = "closed-form".into();
-    g.bench_function("closed_form", |b| b.iter(|| black_box(run_case(&case))));
-    let mut cone = default_case();
-    cone.film.seat = "cone:0.01".into();
-    g.bench_function("fem_200_cone_0.01deg", |b| {
-        b.iter(|| black_box(run_case(&cone)))
-    });
+    bench_case(
+        &mut g,
+        "fem_200_cone_0.01deg",
+        &case(&["film.seat=cone:0.01"]),
+    );
+    g.sample_size(10);
+    bench_case(
+        &mut g,
+        "closed_form_sdirk2",
+        &case(&[
+            "film.model=closed-form",
+            "run.method=sdirk2",
+            "run.max_step_deg=0.25",
+        ]),
+    );
     g.finish();
 }
 
-criterion_group!(benches, bench);
+fn cavitating_run(c: &mut Criterion) {
+    let mut g = c.benchmark_group("cavitating_run");
+    g.sample_size(10);
+    bench_case(
+        &mut g,
+        "reynolds_active_set",
+        &case(&["film.cavitation=reynolds", "film.qp=active-set"]),
+    );
+    bench_case(
+        &mut g,
+        "jfo_active_set",
+        &case(&["film.cavitation=jfo", "film.qp=active-set"]),
+    );
+    bench_case(
+        &mut g,
+        "jfo_clarabel",
+        &case(&["film.cavitation=jfo", "film.qp=clarabel"]),
+    );
+    g.finish();
+}
+
+criterion_group!(benches, default_run, cavitating_run);
 criterion_main!(benches);

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use stiction_solver::film::cavitation::CavitationModel;
 use stiction_solver::stroke::film_model::{FemFilm, FilmForce, FilmForceModel, Profile};
-use stiction_solver::stroke::integrator::{IntegratorSettings, OdeSystem, Sdirk2};
+use stiction_solver::stroke::integrator::{self, Method, OdeSystem, StepSettings, Tolerances};
 use stiction_solver::{ElementOrder, FilmParams, FilmSettings, QpSettings, SolverError};
 use stiction_validation::closed_form::phi_v;
 
@@ -238,7 +238,7 @@ impl OdeSystem for QuasiStatic {
     }
 }
 
-fn quasi_static(dt: Option<f64>, t_end: f64) -> (f64, f64) {
+fn quasi_static(method: Method, dt: Option<f64>, t_end: f64) -> (f64, f64) {
     let h0 = 25.4e-6;
     let params = FilmParams::new(7e-3, 8.4e-3, 0.38);
     let settings = FilmSettings::default()
@@ -260,32 +260,26 @@ fn quasi_static(dt: Option<f64>, t_end: f64) -> (f64, f64) {
     let f = sys.film.force(h0, 0.0, 2e5, 1.9e5).unwrap().f_gas;
     let c_const = phi_v(1.2) * 3.0 * std::f64::consts::PI * 0.38 * 7e-3f64.powi(4) / 2.0;
     let exact = h0 / (1.0 - 2.0 * f * h0 * h0 * t_end / c_const).sqrt();
-    let settings = IntegratorSettings {
-        rtol: 1e-9,
-        atol: vec![1e-15, 1e-12],
-        h_init: 1e-9,
+    let settings = StepSettings {
+        tolerances: Tolerances {
+            rtol: 1e-9,
+            atol: vec![1e-15, 1e-12],
+        },
         h_max: 1e-3,
         h_min: 1e-16,
         fixed_step: dt,
-        max_newton: 12,
     };
-    let mut s = Sdirk2::new(settings);
+    let mut s = integrator::stepper(method, 2, settings);
     // Start on the quasi-static branch: v = F h0^3 / C.
-    let (mut t, mut y) = (0.0, vec![0.0, f * h0.powi(3) / c_const]);
-    let (mut yn, mut e) = (vec![0.0; 2], vec![0.0; 2]);
-    let mut h = dt.unwrap_or(1e-9);
-    while t < t_end * (1.0 - 1e-14) {
-        let step = h.min(t_end - t);
-        assert!(s.step(&mut sys, t, &y, step, &mut yn, &mut e).unwrap());
-        let err = s.error_norm(&e, &y, &yn);
-        if dt.is_some() || err <= 1.0 {
-            t += step;
-            y.copy_from_slice(&yn);
-        }
-        if dt.is_none() {
-            h = s.next_step(step, err);
-        }
-    }
+    let y = integrator::problems::solve_to(
+        s.as_mut(),
+        &mut sys,
+        0.0,
+        &[0.0, f * h0.powi(3) / c_const],
+        t_end,
+        |_| {},
+    )
+    .unwrap();
     (h0 + y[0], exact)
 }
 
@@ -294,22 +288,24 @@ fn quasi_static_film_follows_the_exact_squeeze_solution() {
     // Until the gap has doubled: 2 F h0^2 t / C = 3/4 at t = 15.8 ms
     // (F = 1.86 N from P_s - P_c = 10 kPa, C = 5.05e-11 N s m^2).
     let t_end = 15.8e-3;
-    let (h, exact) = quasi_static(None, t_end);
-    println!(
-        "adaptive: h = {h:.12e}, exact {exact:.12e}, rel {:.2e}",
-        (h / exact - 1.0).abs()
-    );
-    assert!(
-        exact > 1.5 * 25.4e-6,
-        "the gap must open substantially: {exact}"
-    );
-    // P2 on 64 elements: c is exact to ~1e-11; the inertia m/c ~ 3e-13 s.
-    assert!((h / exact - 1.0).abs() < 1e-6);
+    for method in [Method::Radau5, Method::Sdirk2] {
+        let (h, exact) = quasi_static(method, None, t_end);
+        println!(
+            "adaptive {method:?}: h = {h:.12e}, exact {exact:.12e}, rel {:.2e}",
+            (h / exact - 1.0).abs()
+        );
+        assert!(
+            exact > 1.5 * 25.4e-6,
+            "the gap must open substantially: {exact}"
+        );
+        // P2 on 64 elements: c is exact to ~1e-11; the inertia m/c ~ 3e-13 s.
+        assert!((h / exact - 1.0).abs() < 1e-6);
+    }
     // Fixed steps: the SDIRK2 order.
     let errs: Vec<f64> = [40.0, 80.0, 160.0]
         .iter()
         .map(|k| {
-            let (h, ex) = quasi_static(Some(t_end / k), t_end);
+            let (h, ex) = quasi_static(Method::Sdirk2, Some(t_end / k), t_end);
             (h / ex - 1.0).abs()
         })
         .collect();
@@ -329,7 +325,8 @@ struct FailingFilm {
 impl FilmForceModel for FailingFilm {
     fn force(&mut self, gap: f64, rate: f64, p_s: f64, p_c: f64) -> Result<FilmForce, SolverError> {
         self.calls += 1;
-        if self.calls > 2000 {
+        // The resting phase takes about 540 calls; fail inside the film phase.
+        if self.calls > 700 {
             return Err(SolverError::Qp("injected failure".into()));
         }
         let c = 2.5e3 * (25.4e-6 / gap).powi(3);

@@ -19,6 +19,10 @@ pub enum SolverError {
         crank_deg: f64,
         detail: String,
     },
+    /// A stepper could not take a step (the stroke adds the crank angle
+    /// and phase and reports it as [`SolverError::Integration`]).
+    #[error("integration failed at t = {t:e} s: {detail}")]
+    Step { t: f64, detail: String },
     /// A case file or `--set` that cannot be read.
     #[error("case: {0}")]
     Case(String),

@@ -25,9 +25,21 @@ pub fn film_for_case(case: &Case) -> Result<Option<Box<dyn FilmForceModel>>, Sol
 }
 
 /// `F = F_g + F_s + F_v` from Eqs. 13–15 at the instantaneous gap.
+///
+/// The forces are linear in `P_s - P_c`, in the meniscus jumps and (for
+/// the damping) in `h^-3`, with shape factors that depend on `X` alone: they
+/// are evaluated once, so that a force costs a few flops, not the logarithms
+/// and series of the closed forms.
 #[derive(Debug, Clone)]
 pub struct ClosedFormFilm {
     params: FilmParams,
+    /// F_g per Pa of P_s - P_c.
+    gas_per_pa: f64,
+    /// F_s per Pa of the rim and of the port jump.
+    outer_per_pa: f64,
+    inner_per_pa: f64,
+    /// c h^3, N s m^2.
+    damping_h3: f64,
 }
 
 impl ClosedFormFilm {
@@ -40,7 +52,33 @@ impl ClosedFormFilm {
                 params.seat
             )));
         }
-        Ok(Self { params })
+        let unit = |p_s: f64, d_o: f64, d_i: f64| FlatFilm {
+            r_inner: params.r_inner,
+            land_ratio: params.land_ratio(),
+            viscosity: params.viscosity,
+            gap: 1.0,
+            gap_rate: 0.0,
+            p_suction: p_s,
+            p_cylinder: 0.0,
+            delta_outer: d_o,
+            delta_inner: d_i,
+        };
+        Ok(Self {
+            params,
+            gas_per_pa: unit(1.0, 0.0, 0.0).gas_force(),
+            outer_per_pa: unit(0.0, 1.0, 0.0).surface_force(),
+            inner_per_pa: unit(0.0, 0.0, 1.0).surface_force(),
+            damping_h3: unit(0.0, 0.0, 0.0).damping(),
+        })
+    }
+
+    /// The port-edge jump (0 without `inner_meniscus`), Pa.
+    fn inner_jump(&self, gap: f64) -> f64 {
+        if self.params.inner_meniscus {
+            self.params.meniscus_jump(gap)
+        } else {
+            0.0
+        }
     }
 
     fn flat(&self, gap: f64, gap_rate: f64, p_s: f64, p_c: f64) -> FlatFilm {
@@ -54,11 +92,7 @@ impl ClosedFormFilm {
             p_suction: p_s,
             p_cylinder: p_c,
             delta_outer: p.meniscus_jump(gap),
-            delta_inner: if p.inner_meniscus {
-                p.meniscus_jump(gap)
-            } else {
-                0.0
-            },
+            delta_inner: self.inner_jump(gap),
         }
     }
 }
@@ -71,8 +105,11 @@ impl FilmForceModel for ClosedFormFilm {
         p_s: f64,
         p_c: f64,
     ) -> Result<FilmForce, SolverError> {
-        let f = self.flat(gap, gap_rate, p_s, p_c);
-        let (g, s, v) = (f.gas_force(), f.surface_force(), f.viscous_force());
+        check_gap(gap, gap_rate)?;
+        let g = self.gas_per_pa * (p_s - p_c);
+        let s = self.outer_per_pa * self.params.meniscus_jump(gap)
+            + self.inner_per_pa * self.inner_jump(gap);
+        let v = -self.damping_h3 / gap.powi(3) * gap_rate;
         Ok(FilmForce {
             f_gas: g,
             f_surface: s,
@@ -83,7 +120,8 @@ impl FilmForceModel for ClosedFormFilm {
     }
 
     fn damping(&mut self, gap: f64) -> Result<f64, SolverError> {
-        Ok(self.flat(gap, 0.0, 1e5, 1e5).damping())
+        check_gap(gap, 0.0)?;
+        Ok(self.damping_h3 / gap.powi(3))
     }
 
     fn profile(
@@ -109,4 +147,33 @@ impl FilmForceModel for ClosedFormFilm {
     fn name(&self) -> &'static str {
         "closed-form"
     }
+
+    fn rate_derivative(
+        &mut self,
+        gap: f64,
+        _gap_rate: f64,
+        _p_s: f64,
+        _p_c: f64,
+    ) -> Result<Option<f64>, SolverError> {
+        Ok(Some(-self.damping(gap)?))
+    }
+}
+
+/// A gap and rate the closed forms can take (the FEM film checks the same).
+fn check_gap(gap: f64, gap_rate: f64) -> Result<(), SolverError> {
+    if !(gap.is_finite() && gap > 0.0) {
+        return Err(SolverError::Parameter {
+            name: "film gap h (m)",
+            requirement: "finite and > 0",
+            value: gap,
+        });
+    }
+    if !gap_rate.is_finite() {
+        return Err(SolverError::Parameter {
+            name: "gap rate hdot (m/s)",
+            requirement: "finite",
+            value: gap_rate,
+        });
+    }
+    Ok(())
 }

@@ -10,6 +10,7 @@ use crate::error::check;
 use crate::film::cavitation::CavitationModel;
 use crate::film::qp::{QpMethod, QpSettings};
 use crate::stroke::cylinder::Compressor;
+use crate::stroke::simulation::{OutputMode, StrokeMethod};
 use crate::stroke::valve::{RuptureCriterion, Valve};
 use crate::{ElementOrder, FilmParams, FilmSettings, Seat, SolverError};
 
@@ -190,6 +191,16 @@ pub struct RunCase {
     pub event_tolerance_s: f64,
     /// Largest step, crank degrees.
     pub max_step_deg: f64,
+    /// Integrators: "radau5-dopri5" (Radau IIA(5) on the film, Dopri5 after
+    /// rupture), "radau5" or "sdirk2" (the former order-2 method).
+    pub method: String,
+    /// Rows of timeseries.csv: "grid" (every output_step_deg and every
+    /// event), "steps" (every accepted step and event) or "none".
+    pub output: String,
+    /// Crank-angle spacing of the grid output, degrees.
+    pub output_step_deg: f64,
+    /// Step attempts (accepted and rejected) before a run fails.
+    pub max_steps: f64,
 }
 
 impl Default for RunCase {
@@ -199,12 +210,13 @@ impl Default for RunCase {
             // During the dilation of the film, between lift-off (25.5 deg)
             // and rupture (51.9 deg) in the default case.
             profile_angles_deg: vec![30.0, 40.0, 45.0, 50.0],
-            // Steps scale like rtol^(-1/2) (the embedded estimate is first
-            // order); 1e-6 changes the default case's results by < 1e-6
-            // against 1e-7 at a third of the steps.
             rtol: 1e-6,
             event_tolerance_s: 1e-10,
-            max_step_deg: 0.25,
+            max_step_deg: 5.0,
+            method: "radau5-dopri5".into(),
+            output: "grid".into(),
+            output_step_deg: 0.05,
+            max_steps: 1e6,
         }
     }
 }
@@ -398,6 +410,33 @@ impl Case {
         }
     }
 
+    /// The integrators of the run.
+    pub fn method(&self) -> Result<StrokeMethod, SolverError> {
+        self.run
+            .method
+            .parse()
+            .map_err(|e: String| SolverError::Case(format!("run.{e}")))
+    }
+
+    /// The output rows of the run.
+    pub fn output(&self) -> Result<OutputMode, SolverError> {
+        self.run
+            .output
+            .parse()
+            .map_err(|e: String| SolverError::Case(format!("run.{e}")))
+    }
+
+    /// The step budget, a whole number >= 1.
+    pub fn max_steps(&self) -> Result<usize, SolverError> {
+        let v = check(
+            "run.max_steps",
+            self.run.max_steps,
+            "a whole number in [1, 1e12]",
+            |v| (1.0..=1e12).contains(&v) && v.fract() == 0.0,
+        )?;
+        Ok(v as usize)
+    }
+
     /// Checks everything that can be checked before a run.
     pub fn validate(&self) -> Result<(), SolverError> {
         self.compressor()?;
@@ -412,17 +451,26 @@ impl Case {
         check("run.end_deg", r.end_deg, "in (0, 360]", |v| {
             v > 0.0 && v <= 360.0
         })?;
-        check("run.rtol", r.rtol, "in [1e-12, 1e-2]", |v| {
-            (1e-12..=1e-2).contains(&v)
+        check("run.rtol", r.rtol, "in [1e-12, 1e-3]", |v| {
+            (1e-12..=1e-3).contains(&v)
         })?;
+        self.method()?;
+        self.output()?;
+        self.max_steps()?;
+        check(
+            "run.output_step_deg",
+            r.output_step_deg,
+            "finite and > 0",
+            |v| v > 0.0,
+        )?;
         check(
             "run.event_tolerance_s",
             r.event_tolerance_s,
             "finite and > 0",
             |v| v > 0.0,
         )?;
-        check("run.max_step_deg", r.max_step_deg, "in (0, 10]", |v| {
-            v > 0.0 && v <= 10.0
+        check("run.max_step_deg", r.max_step_deg, "in (0, 30]", |v| {
+            v > 0.0 && v <= 30.0
         })?;
         for a in &r.profile_angles_deg {
             check("run.profile_angles_deg (each)", *a, "in [0, 360]", |v| {

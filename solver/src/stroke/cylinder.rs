@@ -111,6 +111,18 @@ impl Compressor {
         0.5 * s + (2.0 * theta).sin() / (8.0 * (l * l - 0.25 * s * s).sqrt())
     }
 
+    /// `(V, dV/dt)` at crank angle theta with one `sin_cos`, m^3 and m^3/s.
+    pub fn volume_and_rate(&self, theta: f64) -> (f64, f64) {
+        let (s, c) = theta.sin_cos();
+        let l = self.rod_ratio;
+        let root = (l * l - 0.25 * s * s).sqrt();
+        let x = l + 0.5 * (1.0 - c) - root;
+        // sin(2 theta) = 2 s c.
+        let dx = 0.5 * s + 2.0 * s * c / (8.0 * root);
+        let a = self.piston_area() * self.stroke;
+        (a * (self.clearance_ratio + x), self.omega * a * dx)
+    }
+
     /// Cylinder volume `V = A_c S (alpha + x/S)` at crank angle theta (rad), m^3.
     pub fn volume(&self, theta: f64) -> f64 {
         self.piston_area() * self.stroke * (self.clearance_ratio + self.displacement_ratio(theta))
@@ -223,7 +235,28 @@ pub fn valve_mass_flow(
     m_c: f64,
     v: f64,
 ) -> f64 {
-    let a = throat_area(r_inner, lift);
+    mass_flow_through(c, c_d, throat_area(r_inner, lift), p_c, m_c, v)
+}
+
+/// The lift where the curtain area `2 pi R_i z` reaches the port area: `R_i/2`, m.
+pub fn full_throat_lift(r_inner: f64) -> f64 {
+    0.5 * r_inner
+}
+
+/// Throat area of one branch of Eq. 19, extended past the kink at
+/// `z = R_i/2`: the curtain `2 pi R_i max(z, 0)` (`full = false`) or the port
+/// `pi R_i^2`, m^2. Like the spring stop, the integrator keeps one branch
+/// per step and switches at the located event.
+pub fn throat_area_branch(r_inner: f64, lift: f64, full: bool) -> f64 {
+    if full {
+        PI * r_inner * r_inner
+    } else {
+        2.0 * PI * r_inner * lift.max(0.0)
+    }
+}
+
+/// Mass flow through a throat of area `a` (negative: backflow), kg/s.
+pub fn mass_flow_through(c: &Compressor, c_d: f64, a: f64, p_c: f64, m_c: f64, v: f64) -> f64 {
     if a == 0.0 {
         return 0.0;
     }
@@ -285,6 +318,9 @@ mod tests {
             let d = 1e-6;
             let fd = (c.volume(th + d) - c.volume(th - d)) / (2.0 * d) * c.omega;
             assert!((c.volume_rate(th) / fd - 1.0).abs() < 1e-8);
+            let (v, r) = c.volume_and_rate(th);
+            assert!((v / c.volume(th) - 1.0).abs() < 1e-15);
+            assert!((r / c.volume_rate(th) - 1.0).abs() < 1e-14);
         }
         assert!((c.sealed_pressure(0.0) - 5e5).abs() < 1e-9);
         let th = c.ideal_opening_angle();

@@ -73,6 +73,24 @@ pub trait FilmForceModel {
         Ok(())
     }
 
+    /// `dF/dhdot` at a state when the model knows it exactly (the full film:
+    /// `-c(h)`, by linearity), else None (the integrator differences it).
+    fn rate_derivative(
+        &mut self,
+        gap: f64,
+        gap_rate: f64,
+        p_s: f64,
+        p_c: f64,
+    ) -> Result<Option<f64>, SolverError> {
+        let _ = (gap, gap_rate, p_s, p_c);
+        Ok(None)
+    }
+
+    /// Whether the force depends on a film history (`jfo`).
+    fn has_history(&self) -> bool {
+        false
+    }
+
     /// Restarts the history: a full film at rest at `gap` at time `t`.
     fn reset(&mut self, t: f64, gap: f64, p_s: f64, p_c: f64) -> Result<(), SolverError> {
         let _ = (t, gap, p_s, p_c);
@@ -276,6 +294,23 @@ impl FilmForceModel for FemFilm {
 
     fn name(&self) -> &'static str {
         "fem"
+    }
+
+    fn rate_derivative(
+        &mut self,
+        gap: f64,
+        _gap_rate: f64,
+        _p_s: f64,
+        _p_c: f64,
+    ) -> Result<Option<f64>, SolverError> {
+        if self.cavitating.is_some() {
+            return Ok(None);
+        }
+        Ok(Some(-self.damping(gap)?))
+    }
+
+    fn has_history(&self) -> bool {
+        self.jfo.is_some()
     }
 
     fn force_at(

@@ -5,11 +5,16 @@
 //!   rupture criteria.
 //! * [`cylinder`]: slider-crank, Eq. 18, the filling model and orifice flow.
 //! * [`film_model`]: the film force law the valve sees (FEM or closed form).
-//! * [`integrator`]: the time integrators and their error control.
+//! * [`integrator`]: the time integrators (Radau IIA(5), Dopri5, SDIRK2)
+//!   with error control and dense output.
+//! * [`systems`]: the ODEs of the moving phases (film intact, ruptured).
+//! * [`events`]: event location and peaks on the dense output.
 //! * [`simulation`]: the coupled stroke: phases, events, outputs.
 
 pub mod cylinder;
+pub mod events;
 pub mod film_model;
 pub mod integrator;
 pub mod simulation;
+mod systems;
 pub mod valve;

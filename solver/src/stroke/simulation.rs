@@ -1,33 +1,126 @@
 //! One suction stroke from TDC (SPEC sections 5–7): the valve on its film,
-//! film rupture, the filling cylinder, seat impacts; implicit in time with
-//! event location.
+//! film rupture, the filling cylinder, seat impacts.
 //!
-//! Phases:
+//! Phases, each a function below:
 //! 1. *Resting on the film* (`z = 0`, sealed cylinder, Eq. 18) while the net
-//!    force `F_g + F_s(h_0) - F_0` is closing; the opening instant is found
-//!    by bisection on that force.
-//! 2. *Moving on the intact film*, state `(z, v)`:
-//!    `m v' = F_film(h_0 + z, v) - F_k(z) - F_0`. Events: rupture (damping
-//!    ratio or gap), return to the seat (the film absorbs the impact: the
-//!    valve stops and rests again), the spring stop.
-//! 3. *Ruptured*, state `(z, v, P_c, M, Q)` with `Q = integral mdot dt`:
-//!    `F = C_F A_p (P_s - P_c)`, the filling model of SPEC section 6. Events:
-//!    seat impacts (`v -> -e v`, re-seating below 1 mm/s while the force is
-//!    closing), the stop, `P_c = P_s` (the orifice flux has an infinite slope
-//!    there), and re-opening from the seat.
+//!    force `F_g + F_s(h_0) - F_0` is closing ([`Simulation::rest_on_film`]):
+//!    exact; the opening instant is bracketed on a 0.05 degree scan and
+//!    bisected to the event tolerance.
+//! 2. *Moving on the intact film*, `y = (z, v)`: Radau IIA(5) (stiff:
+//!    `c(h)/m ~ 1e6 1/s`). Events: rupture (damping ratio or gap), return to
+//!    the seat (the film absorbs the impact: the valve stops and rests
+//!    again), the spring stop.
+//! 3. *Ruptured and free*, `y = (z, v, P_c, M, Q)` with `Q = integral mdot dt`:
+//!    Dopri5 by default. Events: seat impacts (`v -> -e v`, re-seating below
+//!    1 mm/s while the force is closing), the stop, `P_c = P_s` (the orifice
+//!    flux has an infinite slope there), the throat's full opening.
 //!
-//! Each event is located by re-stepping from the last accepted state to the
-//! trial time (Illinois regula falsi on the event function) until the
-//! bracket is below the event tolerance; the integrator restarts there.
+//! The spring stop and the throat's full opening are kinks: a step keeps
+//! the law of the side it started on and the kink is an event, so that no
+//! step (and no interpolant) straddles one.
+//! 4. *Ruptured and seated* ([`Simulation::rest_on_seat`]): exact, `P V^n`
+//!    constant, until the gas force opens the valve again.
+//!
+//! Phases 2 and 3 share [`Simulation::fly`]: adaptive steps, events located
+//! on the dense output of each accepted step ([`super::events`]), output
+//! rows and peaks taken from the same interpolant, a restart after every
+//! event ([`Simulation::handle_event`]).
 
-use crate::stroke::cylinder::{self, Compressor};
-use crate::stroke::film_model::{FilmForceModel, Profile};
-use crate::stroke::integrator::{IntegratorSettings, IntegratorStats, OdeSystem, Sdirk2};
-use crate::stroke::valve::{RuptureCriterion, Valve};
+use std::str::FromStr;
+
+use super::cylinder::{self, Compressor};
+use super::events::{self, Samples, Watch};
+use super::film_model::{FilmForceModel, Profile};
+use super::integrator::{self, IntegratorStats, Method, StepSettings, Stepper, Tolerances};
+use super::systems::{Branches, FilmSystem, FreeSystem};
+use super::valve::{RuptureCriterion, Valve};
 use crate::SolverError;
 
 /// Re-seating threshold of SPEC section 5: rebounds slower than this stop.
 pub const RESEAT_SPEED: f64 = 1e-3;
+
+/// Scan step of the resting phases for the opening force, degrees.
+const REST_SCAN_DEG: f64 = 0.05;
+
+/// Interior points of every step where events and peaks are sampled on the
+/// dense output.
+const STEP_SAMPLES: usize = 4;
+
+/// Which rows a run reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OutputMode {
+    /// A row every `output_step_deg` of crank from the dense output, plus
+    /// rows at every event.
+    Grid,
+    /// A row per accepted step and event.
+    Steps,
+    /// No rows (the summary only; studies).
+    None,
+}
+
+impl FromStr for OutputMode {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "grid" => Ok(Self::Grid),
+            "steps" => Ok(Self::Steps),
+            "none" => Ok(Self::None),
+            other => Err(format!(
+                "output must be \"grid\", \"steps\" or \"none\", got {other:?}"
+            )),
+        }
+    }
+}
+
+/// The integrators of the two moving phases.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StrokeMethod {
+    /// Radau IIA(5) on the film, Dopri5 after rupture (the default).
+    RadauDopri,
+    /// Radau IIA(5) in both phases.
+    Radau,
+    /// The order-2 SDIRK in both phases (for comparison).
+    Sdirk2,
+}
+
+impl StrokeMethod {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::RadauDopri => "radau5-dopri5",
+            Self::Radau => "radau5",
+            Self::Sdirk2 => "sdirk2",
+        }
+    }
+
+    fn film_phase(self) -> Method {
+        match self {
+            Self::RadauDopri | Self::Radau => Method::Radau5,
+            Self::Sdirk2 => Method::Sdirk2,
+        }
+    }
+
+    fn free_phase(self) -> Method {
+        match self {
+            Self::RadauDopri => Method::Dopri5,
+            Self::Radau => Method::Radau5,
+            Self::Sdirk2 => Method::Sdirk2,
+        }
+    }
+}
+
+impl FromStr for StrokeMethod {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "radau5-dopri5" => Ok(Self::RadauDopri),
+            "radau5" => Ok(Self::Radau),
+            "sdirk2" => Ok(Self::Sdirk2),
+            other => Err(format!(
+                "method must be \"radau5-dopri5\", \"radau5\" or \"sdirk2\", got {other:?}"
+            )),
+        }
+    }
+}
 
 /// What to simulate.
 pub struct Simulation<'a> {
@@ -48,8 +141,12 @@ pub struct Simulation<'a> {
     pub event_tolerance: f64,
     /// Largest step, degrees of crank.
     pub max_step_deg: f64,
-    /// A fixed step (s), for order studies; events are still located.
-    pub fixed_step: Option<f64>,
+    pub method: StrokeMethod,
+    pub output: OutputMode,
+    /// Crank-angle spacing of the grid output, degrees.
+    pub output_step_deg: f64,
+    /// Step attempts (accepted and rejected) before the run fails.
+    pub max_steps: usize,
 }
 
 /// One output row.
@@ -82,10 +179,12 @@ pub struct Summary {
     /// paper's delay (the valve is open once off its seat and free of the film).
     pub delay_deg: Option<f64>,
     pub first_impact_deg: Option<f64>,
+    /// Peaks up to the first impact, found on the dense output.
     pub max_velocity_first_opening: f64,
     pub max_spring_force_first_opening: f64,
     pub max_spring_force: f64,
     pub min_cylinder_pressure: f64,
+    /// `P_c` at 180 degrees (dense output).
     pub cylinder_pressure_at_bdc: Option<f64>,
     /// Last crank angle where the valve came to rest on its seat after rupture.
     pub closing_deg: Option<f64>,
@@ -94,85 +193,108 @@ pub struct Summary {
     pub rejected_steps: usize,
     pub events: usize,
     pub newton_iterations: usize,
+    pub rhs_evaluations: usize,
+    pub jacobian_evaluations: usize,
     /// `|M - M_rupture - integral mdot dt| / M` at the end.
     pub mass_balance_error: f64,
     pub end_deg: f64,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Phase {
+    /// Film intact, valve at rest on it.
     Resting,
+    /// Film intact, valve moving.
     Film,
-    Free { seated: bool },
+    /// Ruptured, valve off its seat.
+    Free,
+    /// Ruptured, valve on its seat.
+    Seated,
 }
 
-struct FilmSystem<'s, 'a> {
-    sim: &'s mut Simulation<'a>,
-}
-
-impl OdeSystem for FilmSystem<'_, '_> {
-    fn dim(&self) -> usize {
-        2
-    }
-    fn rhs(&mut self, t: f64, y: &[f64], out: &mut [f64]) -> Result<(), SolverError> {
-        let s = &mut *self.sim;
-        let p_c = s.compressor.sealed_pressure(s.compressor.omega * t);
-        let gap = s.initial_gap + y[0];
-        if gap.is_nan() || gap <= 0.0 {
-            return Err(SolverError::Parameter {
-                name: "film gap during the step (m)",
-                requirement: "> 0",
-                value: gap,
-            });
+impl Phase {
+    fn name(self) -> &'static str {
+        match self {
+            Phase::Resting => "film intact, resting",
+            Phase::Film => "film intact",
+            Phase::Free => "ruptured",
+            Phase::Seated => "ruptured, seated",
         }
-        let f = s.film.as_mut().map_or(Ok(0.0), |m| {
-            m.force_at(t, gap, y[1], s.compressor.p_suction, p_c)
-                .map(|f| f.f_film)
-        })?;
-        out[0] = y[1];
-        out[1] = (f - s.valve.spring_force(y[0]) - s.valve.preload) / s.valve.mass;
-        Ok(())
     }
-}
 
-struct FreeSystem<'s, 'a> {
-    sim: &'s Simulation<'a>,
-    seated: bool,
-}
-
-impl OdeSystem for FreeSystem<'_, '_> {
-    fn dim(&self) -> usize {
-        5
+    fn film_intact(self) -> bool {
+        matches!(self, Phase::Resting | Phase::Film)
     }
-    fn rhs(&mut self, t: f64, y: &[f64], out: &mut [f64]) -> Result<(), SolverError> {
-        let (c, v) = (&self.sim.compressor, &self.sim.valve);
-        let th = c.omega * t;
-        let (vol, vrate) = (c.volume(th), c.volume_rate(th));
-        let (p, m) = (y[2], y[3]);
-        let lift = if self.seated { 0.0 } else { y[0] };
-        let mdot =
-            cylinder::valve_mass_flow(c, v.discharge_coefficient, v.port_radius, lift, p, m, vol);
-        let (dm, dp) = cylinder::filling_rates(c, mdot, p, m, vol, vrate);
-        if self.seated {
-            out[0] = 0.0;
-            out[1] = 0.0;
-        } else {
-            out[0] = y[1];
-            out[1] =
-                (v.ruptured_gas_force(c.p_suction, p) - v.spring_force(y[0]) - v.preload) / v.mass;
+
+    /// How each event function is watched: the spring stop and `P_c = P_s`
+    /// count either way; every cheap function is also sampled inside the
+    /// step (the rupture margin, a film solve on a non-flat seat, is
+    /// monotone in the lift and needs no samples).
+    fn watch(self) -> &'static [Watch] {
+        const fn w(either_way: bool, sampled: bool) -> Watch {
+            Watch {
+                either_way,
+                sampled,
+            }
         }
-        out[2] = dp;
-        out[3] = dm;
-        out[4] = mdot;
-        Ok(())
+        const FILM: [Watch; 3] = [w(false, false), w(false, true), w(true, true)];
+        const FREE: [Watch; 4] = [w(false, true), w(true, true), w(true, true), w(true, true)];
+        match self {
+            Phase::Film => &FILM,
+            Phase::Free => &FREE,
+            Phase::Resting | Phase::Seated => &[],
+        }
     }
 }
 
-/// An event found inside a step.
-struct Hit {
-    which: usize,
+/// The evolving state of a run.
+struct Stroke {
+    phase: Phase,
     t: f64,
+    /// `(z, v)` with the film intact, `(z, v, P_c, M, Q)` after rupture.
     y: Vec<f64>,
+    summary: Summary,
+    /// Counters of the steppers that have finished.
+    stats: IntegratorStats,
+    first_opening_done: bool,
+    /// Cylinder mass at rupture.
+    m_handover: f64,
+    /// Time and pressure when the valve last came to rest after rupture:
+    /// with no flow the seated cylinder follows `P V^n = const` exactly.
+    seat_ref: (f64, f64),
+    /// Index of the next grid row and of the next profile angle.
+    next_grid: u64,
+    next_profile: usize,
+}
+
+/// Where rows and profiles go, and when.
+struct Sink<'o> {
+    on_record: &'o mut dyn FnMut(&Record) -> Result<(), SolverError>,
+    on_profile: &'o mut dyn FnMut(f64, &Profile) -> Result<(), SolverError>,
+    mode: OutputMode,
+    grid_dt: f64,
+    profiles: Vec<f64>,
+    t_bdc: f64,
+    t_end: f64,
+}
+
+impl Sink<'_> {
+    fn grid_time(&self, k: u64) -> f64 {
+        (k as f64 * self.grid_dt).min(self.t_end)
+    }
+}
+
+/// The state at a time inside the current interval.
+type StateAt<'f> = &'f dyn Fn(f64, &mut [f64]);
+
+/// An interval `(t0, t1]` of a phase: its state as a function of time and
+/// the interior samples of the step it belongs to (none for exact phases).
+#[derive(Clone, Copy)]
+struct Span<'f> {
+    t0: f64,
+    t1: f64,
+    state_at: StateAt<'f>,
+    samples: &'f [(f64, [f64; 5])],
 }
 
 impl<'a> Simulation<'a> {
@@ -182,18 +304,22 @@ impl<'a> Simulation<'a> {
         case: &crate::case::Case,
         film: Option<&'a mut dyn FilmForceModel>,
     ) -> Result<Self, SolverError> {
+        let r = &case.run;
         Ok(Self {
             compressor: case.compressor()?,
             valve: case.valve()?,
             initial_gap: case.film.initial_thickness_m,
             rupture: case.rupture()?,
             film,
-            end_deg: case.run.end_deg,
-            profile_angles_deg: case.run.profile_angles_deg.clone(),
-            rtol: case.run.rtol,
-            event_tolerance: case.run.event_tolerance_s,
-            max_step_deg: case.run.max_step_deg,
-            fixed_step: None,
+            end_deg: r.end_deg,
+            profile_angles_deg: r.profile_angles_deg.clone(),
+            rtol: r.rtol,
+            event_tolerance: r.event_tolerance_s,
+            max_step_deg: r.max_step_deg,
+            method: case.method()?,
+            output: case.output()?,
+            output_step_deg: r.output_step_deg,
+            max_steps: case.max_steps()?,
         })
     }
 
@@ -205,21 +331,32 @@ impl<'a> Simulation<'a> {
         deg.to_radians() / self.compressor.omega
     }
 
-    /// Commits a film with history (jfo) at an accepted state of the film phase.
-    fn commit_film(&mut self, t: f64, y: &[f64]) -> Result<(), SolverError> {
-        let c = self.compressor;
-        let gap = self.initial_gap + y[0];
-        if let Some(f) = self.film.as_mut() {
-            f.commit(t, gap, c.p_suction, c.sealed_pressure(c.omega * t))?;
+    /// Tolerances and step limits of a phase of dimension `dim`.
+    fn step_settings(&self, dim: usize) -> StepSettings {
+        StepSettings {
+            tolerances: Tolerances {
+                rtol: self.rtol,
+                // Lift (m), velocity (m/s), pressure (Pa), mass and flow (kg).
+                atol: [1e-11, 1e-8, 1e-3, 1e-16, 1e-16][..dim].to_vec(),
+            },
+            h_max: self.time_of_deg(self.max_step_deg),
+            h_min: 1e-15,
+            fixed_step: None,
         }
-        Ok(())
     }
 
-    fn integration_error(&self, t: f64, detail: &str) -> SolverError {
-        SolverError::Integration {
-            t,
-            crank_deg: self.deg(t),
-            detail: detail.into(),
+    /// A stepper failure with the crank angle and the phase.
+    fn phase_error(&self, e: SolverError, phase: Phase) -> SolverError {
+        match e {
+            SolverError::Step { t, detail } => SolverError::Integration {
+                t,
+                crank_deg: self.deg(t),
+                detail: format!(
+                    "{detail} (phase: {}); tighten run.rtol or lower run.max_step_deg",
+                    phase.name()
+                ),
+            },
+            other => other,
         }
     }
 
@@ -238,261 +375,590 @@ impl<'a> Simulation<'a> {
         }
     }
 
-    /// Which sign changes of each event function count: `true` for either
-    /// way (the spring stop, `P_c = P_s`), `false` for positive to
-    /// non-positive only.
-    fn either_way(phase: Phase) -> &'static [bool] {
-        match phase {
-            Phase::Resting => &[],
-            Phase::Film => &[false, false, true],
-            Phase::Free { seated: false } => &[false, true, true],
-            Phase::Free { seated: true } => &[false],
-        }
-    }
-
-    /// Event functions of a phase at `(t, y)`.
-    fn events(&mut self, phase: Phase, _t: f64, y: &[f64]) -> Result<Vec<f64>, SolverError> {
-        let v = self.valve;
-        let c = self.compressor;
-        Ok(match phase {
-            Phase::Resting => Vec::new(),
-            // rupture margin, lift (seat), distance to the stop (both ways, as a product sign)
-            Phase::Film => vec![self.zeta_margin(y[0])?, y[0], v.stop_height - y[0]],
-            Phase::Free { seated: false } => vec![y[0], v.stop_height - y[0], c.p_suction - y[2]],
-            Phase::Free { seated: true } => {
-                vec![v.preload - v.ruptured_gas_force(c.p_suction, y[2])]
-            }
+    /// Event function `k` of a moving phase at state `y`.
+    fn event(&mut self, phase: Phase, k: usize, y: &[f64]) -> Result<f64, SolverError> {
+        let h_s = self.valve.stop_height;
+        Ok(match (phase, k) {
+            // rupture margin, lift (seat), distance to the stop, P_s - P_c,
+            // distance to the full throat
+            (Phase::Film, 0) => self.zeta_margin(y[0])?,
+            (Phase::Film, 1) | (Phase::Free, 0) => y[0],
+            (Phase::Film, 2) | (Phase::Free, 1) => h_s - y[0],
+            (Phase::Free, 2) => self.compressor.p_suction - y[2],
+            (Phase::Free, 3) => cylinder::full_throat_lift(self.valve.port_radius) - y[0],
+            _ => f64::NAN,
         })
     }
 
-    #[allow(clippy::too_many_arguments)] // one step of the phase's system: all of it is needed
-    fn system_step(
-        &mut self,
-        phase: Phase,
-        stepper: &mut Sdirk2,
-        t: f64,
-        y: &[f64],
-        h: f64,
-        y_new: &mut [f64],
-        err: &mut [f64],
-    ) -> Result<bool, SolverError> {
+    fn events(&mut self, phase: Phase, y: &[f64]) -> Result<Vec<f64>, SolverError> {
+        (0..phase.watch().len())
+            .map(|k| self.event(phase, k, y))
+            .collect()
+    }
+
+    /// Lift, velocity and cylinder pressure of a phase's state.
+    fn kinematics(&self, phase: Phase, t: f64, y: &[f64]) -> (f64, f64, f64) {
         match phase {
-            Phase::Film => stepper.step(&mut FilmSystem { sim: self }, t, y, h, y_new, err),
-            Phase::Free { seated } => {
-                stepper.step(&mut FreeSystem { sim: self, seated }, t, y, h, y_new, err)
-            }
-            Phase::Resting => unreachable!("no ODE while resting"),
+            Phase::Resting => (0.0, 0.0, self.sealed_pressure(t)),
+            Phase::Film => (y[0], y[1], self.sealed_pressure(t)),
+            Phase::Free => (y[0], y[1], y[2]),
+            Phase::Seated => (0.0, 0.0, y[2]),
         }
     }
 
-    /// Advances from `(t, y)` by `tau` for event location: one step, or 2, 4,
-    /// ... 64 equal sub-steps when Newton does not converge on the whole.
-    #[allow(clippy::too_many_arguments)]
-    fn advance(
-        &mut self,
-        phase: Phase,
-        stepper: &mut Sdirk2,
-        t: f64,
-        y: &[f64],
-        tau: f64,
-        y_new: &mut [f64],
-        err: &mut [f64],
-    ) -> Result<bool, SolverError> {
-        let mut parts = 1;
-        while parts <= 64 {
-            let dt = tau / parts as f64;
-            let mut yc = y.to_vec();
-            let mut ok = true;
-            for k in 0..parts {
-                if !self.system_step(phase, stepper, t + k as f64 * dt, &yc, dt, y_new, err)? {
-                    ok = false;
-                    break;
-                }
-                yc.copy_from_slice(y_new);
-            }
-            if ok {
-                return Ok(true);
-            }
-            parts *= 2;
-        }
-        Ok(false)
-    }
-
-    /// Locates the earliest event in `(t, t + h]` given the event values at
-    /// both ends.
-    #[allow(clippy::too_many_arguments)]
-    fn locate(
-        &mut self,
-        phase: Phase,
-        stepper: &mut Sdirk2,
-        t: f64,
-        y: &[f64],
-        h: f64,
-        g0: &[f64],
-        g1: &[f64],
-    ) -> Result<Option<Hit>, SolverError> {
-        let mut best: Option<Hit> = None;
-        let mut yn = vec![0.0; y.len()];
-        let mut err = vec![0.0; y.len()];
-        let either = Self::either_way(phase);
-        for k in 0..g0.len() {
-            let down = g0[k] > 0.0 && g1[k] <= 0.0;
-            let up = either[k] && g0[k] < 0.0 && g1[k] >= 0.0;
-            if !(down || up) {
-                continue;
-            }
-            // Work with sign * g: positive at the start, non-positive after.
-            let sign = if down { 1.0 } else { -1.0 };
-            let (mut lo, mut hi) = (0.0, h);
-            let (mut glo, mut ghi) = (sign * g0[k], sign * g1[k]);
-            let mut side = 0;
-            let mut y_hi = None;
-            for _ in 0..200 {
-                if hi - lo <= self.event_tolerance {
-                    break;
-                }
-                let mut tau = (lo * ghi - hi * glo) / (ghi - glo);
-                if !(tau > lo && tau < hi) {
-                    tau = 0.5 * (lo + hi);
-                }
-                if !self.advance(phase, stepper, t, y, tau, &mut yn, &mut err)? {
-                    return Err(self.integration_error(
-                        t + tau,
-                        "Newton did not converge while locating an event; tighten run.rtol or lower run.max_step_deg",
-                    ));
-                }
-                let g = sign * self.events(phase, t + tau, &yn)?[k];
-                if g > 0.0 {
-                    lo = tau;
-                    glo = g;
-                    if side == -1 {
-                        ghi *= 0.5;
-                    }
-                    side = -1;
-                } else {
-                    hi = tau;
-                    ghi = g;
-                    y_hi = Some(yn.clone());
-                    if side == 1 {
-                        glo *= 0.5;
-                    }
-                    side = 1;
-                }
-            }
-            let y_at = match y_hi {
-                Some(v) => v,
-                None => {
-                    if !self.advance(phase, stepper, t, y, hi, &mut yn, &mut err)? {
-                        return Err(self.integration_error(
-                            t + hi,
-                            "Newton did not converge while locating an event; tighten run.rtol or lower run.max_step_deg",
-                        ));
-                    }
-                    yn.clone()
-                }
-            };
-            if best.as_ref().is_none_or(|b| t + hi < b.t) {
-                best = Some(Hit {
-                    which: k,
-                    t: t + hi,
-                    y: y_at,
-                });
-            }
-        }
-        Ok(best)
+    fn sealed_pressure(&self, t: f64) -> f64 {
+        self.compressor.sealed_pressure(self.compressor.omega * t)
     }
 
     fn record(&mut self, phase: Phase, t: f64, y: &[f64]) -> Result<Record, SolverError> {
         let c = self.compressor;
         let v = self.valve;
-        let th = c.omega * t;
+        let (z, vel, p_c) = self.kinematics(phase, t, y);
         let mut r = Record {
             t,
-            crank_deg: th.to_degrees(),
+            crank_deg: self.deg(t),
+            lift: z,
+            velocity: vel,
+            film_gap: self.initial_gap + z,
+            p_cyl: p_c,
+            f_spring: v.spring_force(z),
+            film_intact: phase.film_intact(),
             ..Default::default()
         };
-        match phase {
-            Phase::Resting | Phase::Film => {
-                let (z, vel) = if phase == Phase::Film {
-                    (y[0], y[1])
-                } else {
-                    (0.0, 0.0)
-                };
-                let p_c = c.sealed_pressure(th);
-                r.lift = z;
-                r.velocity = vel;
-                r.film_gap = self.initial_gap + z;
-                r.p_cyl = p_c;
-                r.m_cyl = c.mass_at_handover(c.p_discharge, 0.0);
-                r.film_intact = true;
-                if let Some(f) = self.film.as_mut() {
-                    let ff = f.force_at(t, r.film_gap, vel, c.p_suction, p_c)?;
-                    r.f_gas = ff.f_gas;
-                    r.f_surface = ff.f_surface;
-                    r.f_viscous = ff.f_viscous;
-                    r.cavity_fraction = ff.cavity_fraction;
-                }
-                r.f_spring = v.spring_force(z);
+        if phase.film_intact() {
+            r.m_cyl = c.mass_at_handover(c.p_discharge, 0.0);
+            if let Some(f) = self.film.as_mut() {
+                let ff = f.force_at(t, r.film_gap, vel, c.p_suction, p_c)?;
+                r.f_gas = ff.f_gas;
+                r.f_surface = ff.f_surface;
+                r.f_viscous = ff.f_viscous;
+                r.cavity_fraction = ff.cavity_fraction;
             }
-            Phase::Free { seated } => {
-                let z = if seated { 0.0 } else { y[0] };
-                r.lift = z;
-                r.velocity = if seated { 0.0 } else { y[1] };
-                r.film_gap = self.initial_gap + z;
-                r.p_cyl = y[2];
-                r.m_cyl = y[3];
-                r.f_gas = v.ruptured_gas_force(c.p_suction, y[2]);
-                r.f_spring = v.spring_force(z);
-                r.mdot = cylinder::valve_mass_flow(
-                    &c,
-                    v.discharge_coefficient,
-                    v.port_radius,
-                    z,
-                    y[2],
-                    y[3],
-                    c.volume(th),
-                );
-            }
+        } else {
+            let th = c.omega * t;
+            r.m_cyl = y[3];
+            r.f_gas = v.ruptured_gas_force(c.p_suction, p_c);
+            r.mdot = cylinder::valve_mass_flow(
+                &c,
+                v.discharge_coefficient,
+                v.port_radius,
+                z,
+                p_c,
+                y[3],
+                c.volume(th),
+            );
         }
         Ok(r)
     }
 
-    /// Runs the stroke; `on_record` gets every accepted step and event,
-    /// `on_profile` the film profiles at the requested angles.
+    /// Emits the row of `(t, y)` unless rows are off.
+    fn row(&mut self, sink: &mut Sink, phase: Phase, t: f64, y: &[f64]) -> Result<(), SolverError> {
+        if sink.mode == OutputMode::None {
+            return Ok(());
+        }
+        let r = self.record(phase, t, y)?;
+        (sink.on_record)(&r)
+    }
+
+    /// Updates the summary's extremes with one state.
+    fn observe_point(&self, st: &mut Stroke, phase: Phase, t: f64, y: &[f64]) {
+        let (z, vel, p) = self.kinematics(phase, t, y);
+        let s = &mut st.summary;
+        s.min_cylinder_pressure = s.min_cylinder_pressure.min(p);
+        let f_k = self.valve.spring_force(z);
+        s.max_spring_force = s.max_spring_force.max(f_k);
+        if !st.first_opening_done {
+            s.max_velocity_first_opening = s.max_velocity_first_opening.max(vel);
+            s.max_spring_force_first_opening = s.max_spring_force_first_opening.max(f_k);
+        }
+    }
+
+    /// Everything the interval `(t0, t1]` of a phase contributes: grid (or
+    /// step) rows, film profiles, the pressure at BDC and the extremes of
+    /// the summary, all from `state_at`.
+    fn sample_interval(
+        &mut self,
+        st: &mut Stroke,
+        sink: &mut Sink,
+        phase: Phase,
+        span: Span,
+    ) -> Result<(), SolverError> {
+        let Span {
+            t0, t1, state_at, ..
+        } = span;
+        let mut y = vec![0.0; st.y.len()];
+        let slack = 1e-12 * t1.abs().max(1e-9);
+        if sink.mode == OutputMode::Grid {
+            while sink.grid_time(st.next_grid) <= t1 + slack {
+                let t = sink.grid_time(st.next_grid);
+                st.next_grid += 1;
+                if t <= t0 - slack {
+                    continue;
+                }
+                state_at(t, &mut y);
+                self.row(sink, phase, t, &y)?;
+                if t >= sink.t_end {
+                    break;
+                }
+            }
+        } else if sink.mode == OutputMode::Steps {
+            state_at(t1, &mut y);
+            self.row(sink, phase, t1, &y)?;
+        }
+        while st.next_profile < sink.profiles.len() && sink.profiles[st.next_profile] <= t1 + slack
+        {
+            let t = sink.profiles[st.next_profile];
+            st.next_profile += 1;
+            if phase.film_intact() {
+                state_at(t, &mut y);
+                self.profile(sink, phase, t, &y)?;
+            }
+        }
+        if st.summary.cylinder_pressure_at_bdc.is_none() && sink.t_bdc <= t1 + slack {
+            state_at(sink.t_bdc, &mut y);
+            st.summary.cylinder_pressure_at_bdc = Some(self.kinematics(phase, sink.t_bdc, &y).2);
+        }
+        self.observe_interval(st, phase, span);
+        Ok(())
+    }
+
+    /// Peaks of velocity (before the first impact) and lift, and the
+    /// minimum pressure, over `[t0, t1]` on the dense output, from the
+    /// step's interior samples.
+    fn observe_interval(&self, st: &mut Stroke, phase: Phase, span: Span) {
+        let Span {
+            t0,
+            t1,
+            state_at,
+            samples,
+        } = span;
+        let dim = st.y.len();
+        let mut y1 = [0.0; 5];
+        state_at(t1, &mut y1[..dim]);
+        self.observe_point(st, phase, t1, &y1[..dim]);
+        if matches!(phase, Phase::Resting | Phase::Seated) || t1 <= t0 {
+            return; // exact phases: z = v = 0 and a monotone pressure
+        }
+        let mut y0 = [0.0; 5];
+        state_at(t0, &mut y0[..dim]);
+        let mut ts = vec![t0];
+        ts.extend(samples.iter().map(|s| s.0).filter(|t| *t < t1));
+        ts.push(t1);
+        let states: Vec<&[f64; 5]> = std::iter::once(&y0)
+            .chain(samples.iter().filter(|s| s.0 < t1).map(|s| &s.1))
+            .chain(std::iter::once(&y1))
+            .collect();
+        let peak = |k: usize, sign: f64| {
+            let v: Vec<f64> = states.iter().map(|y| sign * y[k]).collect();
+            let f = |t: f64| {
+                let mut y = [0.0; 5];
+                state_at(t, &mut y[..dim]);
+                sign * y[k]
+            };
+            sign * events::maximum(f, &ts, &v).1
+        };
+        let z = peak(0, 1.0);
+        let f_k = self.valve.spring_force(z);
+        let first = !st.first_opening_done;
+        let v = if first { peak(1, 1.0) } else { 0.0 };
+        let p = if phase == Phase::Free {
+            peak(2, -1.0)
+        } else {
+            f64::INFINITY
+        };
+        let s = &mut st.summary;
+        s.max_spring_force = s.max_spring_force.max(f_k);
+        s.min_cylinder_pressure = s.min_cylinder_pressure.min(p);
+        if first {
+            s.max_velocity_first_opening = s.max_velocity_first_opening.max(v);
+            s.max_spring_force_first_opening = s.max_spring_force_first_opening.max(f_k);
+        }
+    }
+
+    fn profile(
+        &mut self,
+        sink: &mut Sink,
+        phase: Phase,
+        t: f64,
+        y: &[f64],
+    ) -> Result<(), SolverError> {
+        let rec = self.record(phase, t, y)?;
+        if let Some(f) = self.film.as_mut() {
+            if let Some(p) = f.profile(
+                rec.film_gap,
+                rec.velocity,
+                self.compressor.p_suction,
+                rec.p_cyl,
+            )? {
+                (sink.on_profile)(rec.crank_deg, &p)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Commits a film with history (jfo) at an accepted state of the film phase.
+    fn commit_film(&mut self, t: f64, y: &[f64]) -> Result<(), SolverError> {
+        let c = self.compressor;
+        let gap = self.initial_gap + y[0];
+        if let Some(f) = self.film.as_mut() {
+            f.commit(t, gap, c.p_suction, c.sealed_pressure(c.omega * t))?;
+        }
+        Ok(())
+    }
+
+    /// Phase 1: at rest on the film until the opening force turns positive.
+    fn rest_on_film(&mut self, st: &mut Stroke, sink: &mut Sink) -> Result<(), SolverError> {
+        let c = self.compressor;
+        let open_force = |s: &mut Self, t: f64| -> Result<f64, SolverError> {
+            let p_c = c.sealed_pressure(c.omega * t);
+            let f = match s.film.as_mut() {
+                Some(m) => m.force(s.initial_gap, 0.0, c.p_suction, p_c)?.f_film,
+                None => s.valve.ruptured_gas_force(c.p_suction, p_c),
+            };
+            Ok(f - s.valve.preload)
+        };
+        let scan = self.time_of_deg(REST_SCAN_DEG);
+        let rest: StateAt = &|_, y: &mut [f64]| y.fill(0.0);
+        while st.t < sink.t_end {
+            let t1 = (st.t + scan).min(sink.t_end);
+            if open_force(self, t1)? > 0.0 {
+                let (mut lo, mut hi) = (st.t, t1);
+                while hi - lo > self.event_tolerance {
+                    let mid = 0.5 * (lo + hi);
+                    if open_force(self, mid)? > 0.0 {
+                        hi = mid
+                    } else {
+                        lo = mid
+                    }
+                }
+                self.sample_interval(
+                    st,
+                    sink,
+                    Phase::Resting,
+                    Span {
+                        t0: st.t,
+                        t1: hi,
+                        state_at: rest,
+                        samples: &[],
+                    },
+                )?;
+                st.t = hi;
+                st.phase = Phase::Film;
+                st.y = vec![0.0, 0.0];
+                st.summary.events += 1;
+                if let Some(f) = self.film.as_mut() {
+                    f.reset(
+                        hi,
+                        self.initial_gap,
+                        c.p_suction,
+                        c.sealed_pressure(c.omega * hi),
+                    )?;
+                }
+                st.summary.lift_off_deg.get_or_insert(self.deg(hi));
+                return self.row(sink, Phase::Film, hi, &[0.0, 0.0]);
+            }
+            self.sample_interval(
+                st,
+                sink,
+                Phase::Resting,
+                Span {
+                    t0: st.t,
+                    t1,
+                    state_at: rest,
+                    samples: &[],
+                },
+            )?;
+            st.t = t1;
+        }
+        Ok(())
+    }
+
+    /// Phase 4: seated after rupture until the gas force opens the valve.
+    fn rest_on_seat(&mut self, st: &mut Stroke, sink: &mut Sink) -> Result<(), SolverError> {
+        let c = self.compressor;
+        let (ts, ps) = st.seat_ref;
+        let p_at =
+            move |t: f64| ps * (c.volume(c.omega * ts) / c.volume(c.omega * t)).powf(c.exponent);
+        let reopen =
+            |s: &Self, t: f64| s.valve.ruptured_gas_force(c.p_suction, p_at(t)) - s.valve.preload;
+        let (m, q) = (st.y[3], st.y[4]);
+        let seated = move |t: f64, y: &mut [f64]| {
+            y.copy_from_slice(&[0.0, 0.0, p_at(t), m, q]);
+        };
+        let scan = self.time_of_deg(REST_SCAN_DEG);
+        while st.t < sink.t_end {
+            let t1 = (st.t + scan).min(sink.t_end);
+            if reopen(self, t1) > 0.0 {
+                let (mut lo, mut hi) = (st.t, t1);
+                while hi - lo > self.event_tolerance {
+                    let mid = 0.5 * (lo + hi);
+                    if reopen(self, mid) > 0.0 {
+                        hi = mid
+                    } else {
+                        lo = mid
+                    }
+                }
+                self.sample_interval(
+                    st,
+                    sink,
+                    Phase::Seated,
+                    Span {
+                        t0: st.t,
+                        t1: hi,
+                        state_at: &seated,
+                        samples: &[],
+                    },
+                )?;
+                st.t = hi;
+                seated(hi, &mut st.y);
+                st.phase = Phase::Free;
+                st.summary.events += 1;
+                st.summary.closing_deg = None;
+                st.summary.lift_off_deg.get_or_insert(self.deg(hi));
+                return Ok(());
+            }
+            self.sample_interval(
+                st,
+                sink,
+                Phase::Seated,
+                Span {
+                    t0: st.t,
+                    t1,
+                    state_at: &seated,
+                    samples: &[],
+                },
+            )?;
+            st.t = t1;
+            seated(t1, &mut st.y);
+        }
+        Ok(())
+    }
+
+    /// One accepted step of the phase's system.
+    fn step(
+        &mut self,
+        phase: Phase,
+        branches: Branches,
+        stepper: &mut dyn Stepper,
+        t_stop: f64,
+    ) -> Result<(), SolverError> {
+        let r = match phase {
+            Phase::Film => stepper.step(
+                &mut FilmSystem {
+                    sim: self,
+                    branches,
+                },
+                t_stop,
+            ),
+            _ => stepper.step(
+                &mut FreeSystem {
+                    sim: self,
+                    branches,
+                },
+                t_stop,
+            ),
+        };
+        r.map_err(|e| self.phase_error(e, phase))
+    }
+
+    fn reset(
+        &mut self,
+        phase: Phase,
+        branches: Branches,
+        stepper: &mut dyn Stepper,
+        t: f64,
+        y: &[f64],
+    ) -> Result<(), SolverError> {
+        let r = match phase {
+            Phase::Film => stepper.reset(
+                &mut FilmSystem {
+                    sim: self,
+                    branches,
+                },
+                t,
+                y,
+            ),
+            _ => stepper.reset(
+                &mut FreeSystem {
+                    sim: self,
+                    branches,
+                },
+                t,
+                y,
+            ),
+        };
+        r.map_err(|e| self.phase_error(e, phase))
+    }
+
+    /// Phases 2 and 3: adaptive steps until an event or the end of the run.
+    fn fly(&mut self, st: &mut Stroke, sink: &mut Sink) -> Result<(), SolverError> {
+        let phase = st.phase;
+        let method = match phase {
+            Phase::Film => self.method.film_phase(),
+            _ => self.method.free_phase(),
+        };
+        let dim = st.y.len();
+        let mut stepper = integrator::stepper(method, dim, self.step_settings(dim));
+        let branches = Branches::at(&self.valve, st.y[0], st.y[1]);
+        self.reset(phase, branches, stepper.as_mut(), st.t, &st.y)?;
+        let mut g0 = self.events(phase, &st.y)?;
+        let watch = phase.watch();
+        let mut buf = vec![0.0; dim];
+        loop {
+            let used = st.stats.steps
+                + st.stats.rejected
+                + stepper.stats().steps
+                + stepper.stats().rejected;
+            if used >= self.max_steps {
+                st.stats += stepper.stats();
+                return Err(SolverError::Integration {
+                    t: st.t,
+                    crank_deg: self.deg(st.t),
+                    detail: format!(
+                        "the run took more than run.max_steps = {} step attempts (phase: {}); \
+                         raise run.max_steps, or check the case (a very light valve or a very stiff spring needs tiny steps)",
+                        self.max_steps,
+                        phase.name()
+                    ),
+                });
+            }
+            self.step(phase, branches, stepper.as_mut(), sink.t_end)?;
+            let (t0, t1) = (stepper.t_prev(), stepper.t());
+            let g1 = self.events(phase, stepper.y())?;
+            let dense = stepper.as_ref();
+            // Interior samples of the step, shared by events and peaks.
+            let mut states = [(0.0, [0.0; 5]); STEP_SAMPLES];
+            let mut samples = Samples::default();
+            for (j, (t, y)) in states.iter_mut().enumerate() {
+                *t = t0 + (t1 - t0) * (j + 1) as f64 / (STEP_SAMPLES + 1) as f64;
+                dense.dense(*t, &mut y[..dim]);
+                samples.t.push(*t);
+                let g: Result<Vec<f64>, _> = (0..watch.len())
+                    .map(|k| {
+                        if watch[k].sampled {
+                            self.event(phase, k, &y[..dim])
+                        } else {
+                            Ok(f64::NAN)
+                        }
+                    })
+                    .collect();
+                samples.g.push(g?);
+            }
+            let tol = self.event_tolerance;
+            let hit = events::earliest(
+                |k, t| {
+                    dense.dense(t, &mut buf);
+                    self.event(phase, k, &buf)
+                },
+                watch,
+                t0,
+                t1,
+                &g0,
+                &g1,
+                &samples,
+                tol,
+            )?;
+            let t_acc = hit.as_ref().map_or(t1, |h| h.t);
+            let mut y_acc = vec![0.0; dim];
+            dense.dense(t_acc, &mut y_acc);
+            if hit.is_none() {
+                y_acc.copy_from_slice(dense.y());
+            }
+            let state_at: StateAt = &|t, y| dense.dense(t, y);
+            self.sample_interval(
+                st,
+                sink,
+                phase,
+                Span {
+                    t0,
+                    t1: t_acc,
+                    state_at,
+                    samples: &states,
+                },
+            )?;
+            if phase == Phase::Film {
+                self.commit_film(t_acc, &y_acc)?;
+            }
+            st.t = t_acc;
+            st.y = y_acc;
+            if let Some(hit) = hit {
+                st.stats += stepper.stats();
+                st.summary.events += 1;
+                return self.handle_event(st, sink, phase, hit.which);
+            }
+            if t1 >= sink.t_end {
+                st.stats += stepper.stats();
+                return Ok(());
+            }
+            g0 = g1;
+        }
+    }
+
+    /// The state reset of an event and the row after it.
+    fn handle_event(
+        &mut self,
+        st: &mut Stroke,
+        sink: &mut Sink,
+        phase: Phase,
+        which: usize,
+    ) -> Result<(), SolverError> {
+        let c = self.compressor;
+        let t = st.t;
+        // The row just before the event.
+        if sink.mode == OutputMode::Grid {
+            let y = st.y.clone();
+            self.row(sink, phase, t, &y)?;
+        }
+        match (phase, which) {
+            (Phase::Film, 0) => {
+                // Rupture: the force jumps, the cylinder starts filling.
+                st.summary.rupture_deg = Some(self.deg(t));
+                let p = c.sealed_pressure(c.omega * t);
+                st.m_handover = c.mass_at_handover(p, c.omega * t);
+                st.y = vec![st.y[0].max(0.0), st.y[1], p, st.m_handover, 0.0];
+                st.phase = Phase::Free;
+            }
+            (Phase::Film, 1) => {
+                // Back on the seat with the film intact: it stops there.
+                st.phase = Phase::Resting;
+                st.y = vec![0.0, 0.0];
+            }
+            (Phase::Free, 0) => {
+                st.summary.impacts += 1;
+                if st.summary.first_impact_deg.is_none() {
+                    st.summary.first_impact_deg = Some(self.deg(t));
+                    st.first_opening_done = true;
+                }
+                let rebound = -self.valve.restitution * st.y[1];
+                st.y[0] = 0.0;
+                let closing =
+                    self.valve.ruptured_gas_force(c.p_suction, st.y[2]) - self.valve.preload <= 0.0;
+                if rebound < RESEAT_SPEED && closing {
+                    st.y[1] = 0.0;
+                    st.phase = Phase::Seated;
+                    st.seat_ref = (t, st.y[2]);
+                    st.summary.closing_deg = Some(self.deg(t));
+                } else {
+                    st.y[1] = rebound.max(RESEAT_SPEED);
+                }
+            }
+            _ => {} // the stop or P_c = P_s: restart only
+        }
+        let y = st.y.clone();
+        self.observe_point(st, st.phase, t, &y);
+        self.row(sink, st.phase, t, &y)
+    }
+
+    /// Runs the stroke; `on_record` gets the output rows (see
+    /// [`OutputMode`]), `on_profile` the film profiles at the requested angles.
     pub fn run(
         &mut self,
         mut on_record: impl FnMut(&Record) -> Result<(), SolverError>,
         mut on_profile: impl FnMut(f64, &Profile) -> Result<(), SolverError>,
     ) -> Result<Summary, SolverError> {
-        self.compressor.validate()?;
-        self.valve.validate()?;
-        crate::error::check(
-            "film.initial_thickness_m",
-            self.initial_gap,
-            "finite and > 0",
-            |v| v > 0.0,
-        )?;
-        crate::error::check("run.end_deg", self.end_deg, "in (0, 360]", |v| {
-            v > 0.0 && v <= 360.0
-        })?;
+        self.validate()?;
         let c = self.compressor;
         let t_end = self.time_of_deg(self.end_deg);
-        let mut summary = Summary {
-            ideal_opening_deg: c.ideal_opening_angle().to_degrees(),
-            min_cylinder_pressure: f64::INFINITY,
-            end_deg: self.end_deg,
-            ..Default::default()
-        };
-        let h_max = self.time_of_deg(self.max_step_deg);
-        let settings = IntegratorSettings {
-            rtol: self.rtol,
-            atol: vec![1e-11, 1e-8, 1e-3, 1e-16, 1e-16],
-            h_init: h_max * 1e-4,
-            h_max,
-            h_min: 1e-15,
-            fixed_step: self.fixed_step,
-            max_newton: 10,
-        };
         let mut profiles: Vec<f64> = self
             .profile_angles_deg
             .iter()
@@ -500,315 +966,114 @@ impl<'a> Simulation<'a> {
             .filter(|t| *t <= t_end)
             .collect();
         profiles.sort_by(f64::total_cmp);
-        let mut next_profile = 0;
-
-        // Ruptured from the start?
-        let ruptured_at_tdc = self.film.is_none() || self.zeta_margin(0.0)? <= 0.0;
-        let m0 = c.mass_at_handover(c.p_discharge, 0.0);
-        let (mut phase, mut y) = if ruptured_at_tdc {
-            summary.rupture_deg = Some(0.0);
-            (
-                Phase::Free { seated: true },
-                vec![0.0, 0.0, c.p_discharge, m0, 0.0],
-            )
-        } else {
-            (Phase::Resting, vec![0.0, 0.0])
+        let mut sink = Sink {
+            on_record: &mut on_record,
+            on_profile: &mut on_profile,
+            mode: self.output,
+            grid_dt: self.time_of_deg(self.output_step_deg),
+            profiles,
+            t_bdc: self.time_of_deg(180.0),
+            t_end,
         };
-        let mut m_handover = m0;
-        // Time and pressure when the valve last came to rest after rupture:
-        // with no flow the seated cylinder follows P V^n = const exactly.
-        let mut seat_ref = (0.0, c.p_discharge);
-        let mut t = 0.0;
-        let mut h = settings.h_init;
-        let mut first_opening_done = false;
-        let mut stats = IntegratorStats::default();
-        let mut stepper = Sdirk2::new(IntegratorSettings {
-            atol: settings.atol[..y.len()].to_vec(),
-            ..settings.clone()
-        });
-        let mut rec = self.record(phase, t, &y)?;
-        self.observe(&rec, &mut summary, first_opening_done);
-        on_record(&rec)?;
-
-        while t < t_end * (1.0 - 1e-15) {
-            // Profiles at their angles (film intact only).
-            while next_profile < profiles.len() && profiles[next_profile] <= t + 1e-15 {
-                next_profile += 1;
-            }
-            let t_stop = profiles
-                .get(next_profile)
-                .copied()
-                .unwrap_or(t_end)
-                .min(t_end);
-            if phase == (Phase::Free { seated: true }) {
-                let dt = self.time_of_deg(0.05);
-                let (ts, ps) = seat_ref;
-                let p_at =
-                    |t: f64| ps * (c.volume(c.omega * ts) / c.volume(c.omega * t)).powf(c.exponent);
-                let reopen = |s: &Self, t: f64| {
-                    s.valve.ruptured_gas_force(c.p_suction, p_at(t)) - s.valve.preload
-                };
-                let mut t1 = (t + dt).min(t_stop);
-                if reopen(self, t1) > 0.0 {
-                    let (mut lo, mut hi) = (t, t1);
-                    while hi - lo > self.event_tolerance {
-                        let mid = 0.5 * (lo + hi);
-                        if reopen(self, mid) > 0.0 {
-                            hi = mid
-                        } else {
-                            lo = mid
-                        }
-                    }
-                    t1 = hi;
-                    phase = Phase::Free { seated: false };
-                    summary.events += 1;
-                    summary.closing_deg = None;
-                    if summary.lift_off_deg.is_none() {
-                        summary.lift_off_deg = Some(self.deg(t1));
-                    }
-                    stats.newton_iterations += stepper.stats.newton_iterations;
-                    stepper = Sdirk2::new(IntegratorSettings {
-                        atol: settings.atol[..5].to_vec(),
-                        ..settings.clone()
-                    });
-                    h = settings.h_init;
-                }
-                t = t1;
-                y[2] = p_at(t);
-                rec = self.record(phase, t, &y)?;
-                self.observe(&rec, &mut summary, first_opening_done);
-                on_record(&rec)?;
-                continue;
-            }
-            if phase == Phase::Resting {
-                // Scan for the opening instant in steps of 0.05 degree.
-                let dt = self.time_of_deg(0.05);
-                let open_force = |s: &mut Self, t: f64| -> Result<f64, SolverError> {
-                    let p_c = c.sealed_pressure(c.omega * t);
-                    let f = match s.film.as_mut() {
-                        Some(m) => m.force(s.initial_gap, 0.0, c.p_suction, p_c)?.f_film,
-                        None => s.valve.ruptured_gas_force(c.p_suction, p_c),
-                    };
-                    Ok(f - s.valve.preload)
-                };
-                let mut t1 = (t + dt).min(t_stop);
-                if open_force(self, t1)? > 0.0 {
-                    // Bisect for the lift-off instant.
-                    let (mut lo, mut hi) = (t, t1);
-                    while hi - lo > self.event_tolerance {
-                        let mid = 0.5 * (lo + hi);
-                        if open_force(self, mid)? > 0.0 {
-                            hi = mid
-                        } else {
-                            lo = mid
-                        }
-                    }
-                    t1 = hi;
-                    phase = Phase::Film;
-                    summary.events += 1;
-                    if let Some(f) = self.film.as_mut() {
-                        f.reset(
-                            t1,
-                            self.initial_gap,
-                            c.p_suction,
-                            c.sealed_pressure(c.omega * t1),
-                        )?;
-                    }
-                    if summary.lift_off_deg.is_none() {
-                        summary.lift_off_deg = Some(self.deg(t1));
-                    }
-                }
-                t = t1;
-                // At rest on the film, and at lift-off, z = v = 0.
-                y = vec![0.0, 0.0];
-                rec = self.record(phase, t, &y)?;
-                self.observe(&rec, &mut summary, first_opening_done);
-                on_record(&rec)?;
-                self.maybe_profile(&profiles, &mut next_profile, t, &rec, &mut on_profile)?;
-                if phase == Phase::Film {
-                    stats.newton_iterations += stepper.stats.newton_iterations;
-                    stepper = Sdirk2::new(IntegratorSettings {
-                        atol: settings.atol[..2].to_vec(),
-                        ..settings.clone()
-                    });
-                    h = settings.h_init;
-                }
-                continue;
-            }
-
-            let mut h_try = match self.fixed_step {
-                Some(fs) => fs,
-                None => h,
-            }
-            .min(t_stop - t)
-            .min(settings.h_max);
-            if h_try <= 0.0 {
-                break;
-            }
-            let mut y_new = vec![0.0; y.len()];
-            let mut err = vec![0.0; y.len()];
-            let ok = self.system_step(phase, &mut stepper, t, &y, h_try, &mut y_new, &mut err)?;
-            let accepted = if !ok {
-                false
-            } else if self.fixed_step.is_some() {
-                true
-            } else {
-                let e = stepper.error_norm(&err, &y, &y_new);
-                if e <= 1.0 {
-                    h = stepper.next_step(h_try, e);
-                    true
-                } else {
-                    h = stepper.next_step(h_try, e);
-                    false
-                }
-            };
-            if !accepted {
-                stats.rejected += 1;
-                if !ok {
-                    h = h_try * 0.25;
-                }
-                if h < settings.h_min {
-                    return Err(self.integration_error(
-                        t,
-                        &format!("the step fell to {h:e} s without an accepted step"),
-                    ));
-                }
-                continue;
-            }
-            // Events inside the step?
-            let g0 = self.events(phase, t, &y)?;
-            let g1 = self.events(phase, t + h_try, &y_new)?;
-            let hit = self.locate(phase, &mut stepper, t, &y, h_try, &g0, &g1)?;
-            stats.steps += 1;
-            match hit {
-                None => {
-                    t += h_try;
-                    y = y_new;
-                    if phase == Phase::Film {
-                        self.commit_film(t, &y)?;
-                    }
-                    rec = self.record(phase, t, &y)?;
-                    self.observe(&rec, &mut summary, first_opening_done);
-                    on_record(&rec)?;
-                    self.maybe_profile(&profiles, &mut next_profile, t, &rec, &mut on_profile)?;
-                }
-                Some(hit) => {
-                    summary.events += 1;
-                    t = hit.t;
-                    y = hit.y;
-                    if phase == Phase::Film {
-                        self.commit_film(t, &y)?;
-                    }
-                    h_try = settings.h_init;
-                    h = h_try;
-                    match (phase, hit.which) {
-                        (Phase::Film, 0) => {
-                            // Rupture: the force jumps, the cylinder starts filling.
-                            rec = self.record(phase, t, &y)?;
-                            self.observe(&rec, &mut summary, first_opening_done);
-                            on_record(&rec)?;
-                            summary.rupture_deg = Some(self.deg(t));
-                            let p = c.sealed_pressure(c.omega * t);
-                            m_handover = c.mass_at_handover(p, c.omega * t);
-                            y = vec![y[0].max(0.0), y[1], p, m_handover, 0.0];
-                            phase = Phase::Free { seated: false };
-                        }
-                        (Phase::Film, 1) => {
-                            // Back on the seat with the film intact: it stops there.
-                            phase = Phase::Resting;
-                            y = vec![0.0, 0.0];
-                        }
-                        (Phase::Free { seated: false }, 0) => {
-                            summary.impacts += 1;
-                            if summary.first_impact_deg.is_none() {
-                                summary.first_impact_deg = Some(self.deg(t));
-                                first_opening_done = true;
-                            }
-                            let rebound = -self.valve.restitution * y[1];
-                            y[0] = 0.0;
-                            let closing = self.valve.ruptured_gas_force(c.p_suction, y[2])
-                                - self.valve.preload
-                                <= 0.0;
-                            if rebound < RESEAT_SPEED && closing {
-                                y[1] = 0.0;
-                                phase = Phase::Free { seated: true };
-                                seat_ref = (t, y[2]);
-                                summary.closing_deg = Some(self.deg(t));
-                            } else {
-                                y[1] = rebound.max(RESEAT_SPEED);
-                            }
-                        }
-                        (Phase::Free { seated: true }, 0) => {
-                            phase = Phase::Free { seated: false };
-                            summary.closing_deg = None;
-                            if summary.lift_off_deg.is_none() {
-                                summary.lift_off_deg = Some(self.deg(t));
-                            }
-                        }
-                        _ => {} // the stop or P_c = P_s: restart only
-                    }
-                    if matches!(phase, Phase::Film | Phase::Free { .. }) {
-                        stats.newton_iterations += stepper.stats.newton_iterations;
-                        stepper = Sdirk2::new(IntegratorSettings {
-                            atol: settings.atol[..y.len()].to_vec(),
-                            ..settings.clone()
-                        });
-                    }
-                    rec = self.record(phase, t, &y)?;
-                    self.observe(&rec, &mut summary, first_opening_done);
-                    on_record(&rec)?;
-                }
-            }
+        let m0 = c.mass_at_handover(c.p_discharge, 0.0);
+        let mut st = Stroke {
+            phase: Phase::Resting,
+            t: 0.0,
+            y: vec![0.0, 0.0],
+            summary: Summary {
+                ideal_opening_deg: c.ideal_opening_angle().to_degrees(),
+                min_cylinder_pressure: f64::INFINITY,
+                end_deg: self.end_deg,
+                ..Default::default()
+            },
+            stats: IntegratorStats::default(),
+            first_opening_done: false,
+            m_handover: m0,
+            seat_ref: (0.0, c.p_discharge),
+            next_grid: 0,
+            next_profile: 0,
+        };
+        // Ruptured from the start?
+        if self.film.is_none() || self.zeta_margin(0.0)? <= 0.0 {
+            st.summary.rupture_deg = Some(0.0);
+            st.phase = Phase::Seated;
+            st.y = vec![0.0, 0.0, c.p_discharge, m0, 0.0];
         }
-        summary.steps = stats.steps;
-        summary.rejected_steps = stats.rejected;
-        // The valve is open once it is off its seat and free of the film.
-        summary.delay_deg = match (summary.lift_off_deg, summary.rupture_deg) {
-            (Some(l), Some(r)) => Some(l.max(r) - summary.ideal_opening_deg),
+        let y0 = st.y.clone();
+        let phase0 = st.phase;
+        let start: StateAt = &|_, y| y.copy_from_slice(&y0);
+        self.sample_interval(
+            &mut st,
+            &mut sink,
+            phase0,
+            Span {
+                t0: 0.0,
+                t1: 0.0,
+                state_at: start,
+                samples: &[],
+            },
+        )?;
+        let result = self.run_phases(&mut st, &mut sink);
+        // Summary counters also when the run failed part way.
+        let s = &mut st.summary;
+        s.steps = st.stats.steps;
+        s.rejected_steps = st.stats.rejected;
+        s.newton_iterations = st.stats.newton_iterations;
+        s.rhs_evaluations = st.stats.rhs_evaluations;
+        s.jacobian_evaluations = st.stats.jacobians;
+        result?;
+        s.delay_deg = match (s.lift_off_deg, s.rupture_deg) {
+            (Some(l), Some(r)) => Some(l.max(r) - s.ideal_opening_deg),
             _ => None,
         };
-        summary.newton_iterations = stats.newton_iterations + stepper.stats.newton_iterations;
-        if let Phase::Free { .. } = phase {
-            summary.mass_balance_error = ((y[3] - m_handover) - y[4]).abs() / y[3];
+        if !st.phase.film_intact() {
+            s.mass_balance_error = ((st.y[3] - st.m_handover) - st.y[4]).abs() / st.y[3];
         }
-        Ok(summary)
+        Ok(st.summary)
     }
 
-    fn observe(&self, r: &Record, s: &mut Summary, first_opening_done: bool) {
-        s.min_cylinder_pressure = s.min_cylinder_pressure.min(r.p_cyl);
-        s.max_spring_force = s.max_spring_force.max(r.f_spring);
-        if !first_opening_done {
-            s.max_velocity_first_opening = s.max_velocity_first_opening.max(r.velocity);
-            s.max_spring_force_first_opening = s.max_spring_force_first_opening.max(r.f_spring);
-        }
-        if s.cylinder_pressure_at_bdc.is_none() && r.crank_deg >= 180.0 {
-            s.cylinder_pressure_at_bdc = Some(r.p_cyl);
-        }
-    }
-
-    fn maybe_profile(
-        &mut self,
-        profiles: &[f64],
-        next: &mut usize,
-        t: f64,
-        rec: &Record,
-        on_profile: &mut impl FnMut(f64, &Profile) -> Result<(), SolverError>,
-    ) -> Result<(), SolverError> {
-        while *next < profiles.len() && (profiles[*next] - t).abs() <= 1e-12 * t.max(1e-9) {
-            if rec.film_intact {
-                if let Some(f) = self.film.as_mut() {
-                    if let Some(p) = f.profile(
-                        rec.film_gap,
-                        rec.velocity,
-                        self.compressor.p_suction,
-                        rec.p_cyl,
-                    )? {
-                        on_profile(rec.crank_deg, &p)?;
-                    }
-                }
+    fn run_phases(&mut self, st: &mut Stroke, sink: &mut Sink) -> Result<(), SolverError> {
+        while st.t < sink.t_end * (1.0 - 1e-15) {
+            match st.phase {
+                Phase::Resting => self.rest_on_film(st, sink)?,
+                Phase::Seated => self.rest_on_seat(st, sink)?,
+                Phase::Film | Phase::Free => self.fly(st, sink)?,
             }
-            *next += 1;
         }
+        Ok(())
+    }
+
+    fn validate(&self) -> Result<(), SolverError> {
+        use crate::error::check;
+        self.compressor.validate()?;
+        self.valve.validate()?;
+        check(
+            "film.initial_thickness_m",
+            self.initial_gap,
+            "finite and > 0",
+            |v| v > 0.0,
+        )?;
+        check("run.end_deg", self.end_deg, "in (0, 360]", |v| {
+            v > 0.0 && v <= 360.0
+        })?;
+        check("run.rtol", self.rtol, "in [1e-12, 1e-3]", |v| {
+            (1e-12..=1e-3).contains(&v)
+        })?;
+        check(
+            "run.output_step_deg",
+            self.output_step_deg,
+            "finite and > 0",
+            |v| v > 0.0,
+        )?;
+        check("run.max_step_deg", self.max_step_deg, "in (0, 30]", |v| {
+            v > 0.0 && v <= 30.0
+        })?;
+        check(
+            "run.event_tolerance_s",
+            self.event_tolerance,
+            "finite and > 0",
+            |v| v > 0.0,
+        )?;
         Ok(())
     }
 }

@@ -90,6 +90,18 @@ impl Valve {
         }
     }
 
+    /// The spring law of one side of the stop, extended past it: `k_1 z`
+    /// below (`above = false`), `k_1 h_s + k_2 (z - h_s)` above, N. The
+    /// integrator keeps one branch for a whole step and switches at the
+    /// located stop event, so that no step integrates across the kink.
+    pub fn spring_force_branch(&self, lift: f64, above: bool) -> f64 {
+        if above {
+            self.k1 * self.stop_height + self.k2 * (lift - self.stop_height)
+        } else {
+            self.k1 * lift
+        }
+    }
+
     /// Gas force after rupture, `C_F A_p (P_s - P_c)`, N.
     pub fn ruptured_gas_force(&self, p_s: f64, p_c: f64) -> f64 {
         self.force_coefficient * self.port_area() * (p_s - p_c)
@@ -133,5 +145,9 @@ mod tests {
         let e = 1e-12;
         assert!((v.spring_force(1.5e-3 - e) - v.spring_force(1.5e-3 + e)).abs() < 1e-7);
         assert!((v.spring_force(2e-3) - (7.5 + 60000.0 * 0.5e-3)).abs() < 1e-12);
+        for z in [1e-4, 1.5e-3, 2e-3] {
+            assert_eq!(v.spring_force_branch(z, z > 1.5e-3), v.spring_force(z));
+        }
+        assert_eq!(v.spring_force_branch(2e-3, false), 10.0);
     }
 }
