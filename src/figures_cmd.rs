@@ -34,7 +34,7 @@ struct Trace {
 fn trace(case: &Case) -> Result<Trace, CliError> {
     let mut records = Vec::new();
     let mut profiles = Vec::new();
-    let (_, summary) = simulate(
+    let outcome = simulate(
         case,
         |r| {
             records.push(*r);
@@ -45,8 +45,11 @@ fn trace(case: &Case) -> Result<Trace, CliError> {
             Ok(())
         },
     )?;
+    if let Some(e) = outcome.error {
+        return Err(e.into());
+    }
     Ok(Trace {
-        summary,
+        summary: outcome.summary,
         records,
         profiles,
     })

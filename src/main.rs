@@ -13,6 +13,7 @@ mod plot;
 mod run_cmd;
 mod squeeze_cmd;
 mod sweep_cmd;
+mod timeseries;
 mod validate_cmd;
 
 pub use error::CliError;

@@ -10,6 +10,7 @@ use stiction_solver::stroke::simulation::{Record, Simulation, Summary};
 use stiction_solver::SolverError;
 use stiction_validation::closed_form_film::film_for_case;
 
+use crate::timeseries::{NumericCsv, PROFILE_COLUMNS, TIMESERIES_COLUMNS};
 use crate::CliError;
 
 /// Arguments shared by `run` and `case`.
@@ -166,7 +167,20 @@ pub fn summary_json(model: &str, s: &Summary, wall: f64, error: Option<String>) 
     }
 }
 
-/// Runs a case to completion, streaming records and profiles.
+/// Rows handed to the writer thread at a time.
+const ROW_BATCH: usize = 256;
+
+/// What a run produced: the film model's name, the summary (partial when
+/// the run failed) and the failure.
+pub struct Outcome {
+    pub model: String,
+    pub summary: Summary,
+    pub error: Option<SolverError>,
+}
+
+/// Runs a case, streaming records and profiles. An error here is a case
+/// that cannot start; a run that fails part way is an [`Outcome`] with the
+/// error and the summary up to it.
 pub fn simulate(
     case: &Case,
     on_record: impl FnMut(&Record) -> Result<(), SolverError>,
@@ -174,7 +188,7 @@ pub fn simulate(
         f64,
         &stiction_solver::stroke::film_model::Profile,
     ) -> Result<(), SolverError>,
-) -> Result<(String, Summary), SolverError> {
+) -> Result<Outcome, SolverError> {
     let mut model = film_for_case(case)?;
     let name = model
         .as_ref()
@@ -184,14 +198,11 @@ pub fn simulate(
         case,
         model.as_deref_mut().map(|m| m as &mut dyn FilmForceModel),
     )?;
-    let summary = sim.run(on_record, on_profile)?;
-    Ok((name, summary))
-}
-
-fn create(path: &Path) -> Result<csv::Writer<std::fs::File>, CliError> {
-    csv::Writer::from_path(path).map_err(|source| CliError::Csv {
-        path: path.display().to_string(),
-        source,
+    let (summary, result) = sim.run_partial(on_record, on_profile);
+    Ok(Outcome {
+        model: name,
+        summary,
+        error: result.err(),
     })
 }
 
@@ -201,76 +212,45 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
         path: args.out.display().to_string(),
         source,
     })?;
-    let ts_path = args.out.join("timeseries.csv");
-    let pr_path = args.out.join("profiles.csv");
-    let mut ts = create(&ts_path)?;
-    let mut pr = create(&pr_path)?;
-    fn csv_err(p: &Path) -> impl Fn(csv::Error) -> CliError + '_ {
-        move |source| CliError::Csv {
-            path: p.display().to_string(),
-            source,
-        }
-    }
-    ts.write_record([
-        "t_s",
-        "crank_deg",
-        "lift_m",
-        "velocity_m_s",
-        "film_gap_m",
-        "p_cyl_pa",
-        "m_cyl_kg",
-        "f_gas_n",
-        "f_surface_n",
-        "f_viscous_n",
-        "f_spring_n",
-        "mdot_kg_s",
-        "film_intact",
-        "cavity_fraction",
-    ])
-    .map_err(csv_err(&ts_path))?;
-    pr.write_record(["crank_deg", "r_m", "xi", "p_pa", "theta_f"])
-        .map_err(csv_err(&pr_path))?;
+    let ts = NumericCsv::create(&args.out.join("timeseries.csv"), &TIMESERIES_COLUMNS)?;
+    let mut pr = NumericCsv::create(&args.out.join("profiles.csv"), &PROFILE_COLUMNS)?;
     let start = Instant::now();
     let mut last = start;
     let r_i = case.valve.port_radius_m;
     let mut trace: Vec<(f64, f64, f64, f64)> = Vec::new();
-    let want_plot = args.plot;
-    let io_error: Option<csv::Error>;
-    let result = {
-        let ts = &mut ts;
-        let pr = &mut pr;
-        let mut ts_err: Option<csv::Error> = None;
-        let mut pr_err: Option<csv::Error> = None;
-        let r = simulate(
+    let mut pr_err: Option<std::io::Error> = None;
+    // Rows are formatted and written on a second thread while the stroke
+    // is integrated (formatting 70k floats costs as much as the stroke).
+    let (outcome, written) = std::thread::scope(|scope| {
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<Record>>(64);
+        let writer = scope.spawn(move || -> Result<(), CliError> {
+            let mut ts = ts;
+            for batch in rx {
+                for rec in &batch {
+                    ts.record(rec).map_err(|e| ts.error(e))?;
+                }
+            }
+            ts.finish()
+        });
+        let mut batch = Vec::with_capacity(ROW_BATCH);
+        let outcome = simulate(
             &case,
             |rec| {
-                let row = [
-                    format!("{:e}", rec.t),
-                    format!("{:.6}", rec.crank_deg),
-                    format!("{:e}", rec.lift),
-                    format!("{:e}", rec.velocity),
-                    format!("{:e}", rec.film_gap),
-                    format!("{:e}", rec.p_cyl),
-                    format!("{:e}", rec.m_cyl),
-                    format!("{:e}", rec.f_gas),
-                    format!("{:e}", rec.f_surface),
-                    format!("{:e}", rec.f_viscous),
-                    format!("{:e}", rec.f_spring),
-                    format!("{:e}", rec.mdot),
-                    (rec.film_intact as u8).to_string(),
-                    format!("{:e}", rec.cavity_fraction),
-                ];
-                if want_plot {
+                batch.push(*rec);
+                if batch.len() == ROW_BATCH {
+                    let full = std::mem::replace(&mut batch, Vec::with_capacity(ROW_BATCH));
+                    if tx.send(full).is_err() {
+                        // The writer stopped on an error: it is reported below.
+                        return Err(SolverError::Case("output stopped".into()));
+                    }
+                }
+                if args.plot {
                     trace.push((
                         rec.crank_deg,
                         rec.lift * 1e3,
                         rec.velocity,
                         rec.p_cyl * 1e-5,
                     ));
-                }
-                if let Err(e) = ts.write_record(&row) {
-                    ts_err = Some(e);
-                    return Err(SolverError::Case("output stopped".into()));
                 }
                 if last.elapsed().as_secs_f64() > 1.0 {
                     last = Instant::now();
@@ -282,40 +262,29 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
                 Ok(())
             },
             |deg, p| {
-                for k in 0..p.radii.len() {
-                    let row = [
-                        format!("{deg:.6}"),
-                        format!("{:e}", p.radii[k]),
-                        format!("{:e}", p.radii[k] / r_i),
-                        format!("{:e}", p.pressure[k]),
-                        format!("{:e}", p.theta[k]),
-                    ];
-                    if let Err(e) = pr.write_record(&row) {
-                        pr_err = Some(e);
-                        return Err(SolverError::Case("output stopped".into()));
-                    }
+                if let Err(e) = pr.profile(deg, p, r_i) {
+                    pr_err = Some(e);
+                    return Err(SolverError::Case("output stopped".into()));
                 }
                 Ok(())
             },
         );
-        io_error = ts_err.or(pr_err);
-        r
-    };
-    ts.flush().map_err(|source| CliError::Write {
-        path: ts_path.display().to_string(),
-        source,
-    })?;
-    pr.flush().map_err(|source| CliError::Write {
-        path: pr_path.display().to_string(),
-        source,
-    })?;
-    if let Some(e) = io_error {
-        return Err(csv_err(&ts_path)(e));
+        let _ = tx.send(batch);
+        drop(tx);
+        let written = writer
+            .join()
+            .unwrap_or_else(|_| Err(CliError::Input("the timeseries writer panicked".into())));
+        (outcome, written)
+    });
+    written?;
+    if let Some(e) = pr_err {
+        return Err(pr.error(e));
     }
+    pr.finish()?;
     let wall = start.elapsed().as_secs_f64();
     let sum_path = args.out.join("summary.json");
-    let (name, summary, error) = match result {
-        Ok((n, s)) => (n, s, None),
+    let (name, summary, error) = match outcome {
+        Ok(o) => (o.model, o.summary, o.error.map(|e| e.to_string())),
         Err(e) => (
             case.film.model.clone(),
             Summary::default(),

@@ -184,10 +184,15 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode, CliError> {
             .with_max_len(1)
             .map(|&i| {
                 let t0 = Instant::now();
-                let result = simulate(&cases[i].1, |_| Ok(()), |_, _| Ok(()));
+                // A sweep keeps summaries only: no output rows.
+                let mut case = cases[i].1.clone();
+                case.run.output = "none".into();
+                let result = simulate(&case, |_| Ok(()), |_, _| Ok(()));
                 let wall = t0.elapsed().as_secs_f64();
                 let row = match result {
-                    Ok((name, s)) => summary_json(&name, &s, wall, None),
+                    Ok(o) => {
+                        summary_json(&o.model, &o.summary, wall, o.error.map(|e| e.to_string()))
+                    }
                     Err(e) => summary_json(
                         &cases[i].1.film.model,
                         &Default::default(),

@@ -147,6 +147,8 @@ pub struct Simulation<'a> {
     pub output_step_deg: f64,
     /// Step attempts (accepted and rejected) before the run fails.
     pub max_steps: usize,
+    /// `M_cl = P_d V_c / (R_g T_d)`, the sealed cylinder's mass (set by `run`).
+    clearance_mass: f64,
 }
 
 /// One output row.
@@ -320,6 +322,7 @@ impl<'a> Simulation<'a> {
             output: case.output()?,
             output_step_deg: r.output_step_deg,
             max_steps: case.max_steps()?,
+            clearance_mass: 0.0,
         })
     }
 
@@ -426,7 +429,7 @@ impl<'a> Simulation<'a> {
             ..Default::default()
         };
         if phase.film_intact() {
-            r.m_cyl = c.mass_at_handover(c.p_discharge, 0.0);
+            r.m_cyl = self.clearance_mass;
             if let Some(f) = self.film.as_mut() {
                 let ff = f.force_at(t, r.film_gap, vel, c.p_suction, p_c)?;
                 r.f_gas = ff.f_gas;
@@ -790,7 +793,8 @@ impl<'a> Simulation<'a> {
         r.map_err(|e| self.phase_error(e, phase))
     }
 
-    /// Phases 2 and 3: adaptive steps until an event or the end of the run.
+    /// Phases 2 and 3: a new stepper, adaptive steps until an event or the
+    /// end of the run, then the event's reset.
     fn fly(&mut self, st: &mut Stroke, sink: &mut Sink) -> Result<(), SolverError> {
         let phase = st.phase;
         let method = match phase {
@@ -799,8 +803,29 @@ impl<'a> Simulation<'a> {
         };
         let dim = st.y.len();
         let mut stepper = integrator::stepper(method, dim, self.step_settings(dim));
+        let hit = self.fly_until_event(st, sink, stepper.as_mut());
+        st.stats += stepper.stats();
+        match hit? {
+            Some(which) => {
+                st.summary.events += 1;
+                self.handle_event(st, sink, phase, which)
+            }
+            None => Ok(()),
+        }
+    }
+
+    /// Steps of the current phase from `st` until an event (its index) or
+    /// the end of the run (None); `st` holds the state reached.
+    fn fly_until_event(
+        &mut self,
+        st: &mut Stroke,
+        sink: &mut Sink,
+        stepper: &mut dyn Stepper,
+    ) -> Result<Option<usize>, SolverError> {
+        let phase = st.phase;
+        let dim = st.y.len();
         let branches = Branches::at(&self.valve, st.y[0], st.y[1]);
-        self.reset(phase, branches, stepper.as_mut(), st.t, &st.y)?;
+        self.reset(phase, branches, stepper, st.t, &st.y)?;
         let mut g0 = self.events(phase, &st.y)?;
         let watch = phase.watch();
         let mut buf = vec![0.0; dim];
@@ -810,7 +835,6 @@ impl<'a> Simulation<'a> {
                 + stepper.stats().steps
                 + stepper.stats().rejected;
             if used >= self.max_steps {
-                st.stats += stepper.stats();
                 return Err(SolverError::Integration {
                     t: st.t,
                     crank_deg: self.deg(st.t),
@@ -822,10 +846,10 @@ impl<'a> Simulation<'a> {
                     ),
                 });
             }
-            self.step(phase, branches, stepper.as_mut(), sink.t_end)?;
+            self.step(phase, branches, stepper, sink.t_end)?;
             let (t0, t1) = (stepper.t_prev(), stepper.t());
             let g1 = self.events(phase, stepper.y())?;
-            let dense = stepper.as_ref();
+            let dense = &*stepper;
             // Interior samples of the step, shared by events and peaks.
             let mut states = [(0.0, [0.0; 5]); STEP_SAMPLES];
             let mut samples = Samples::default();
@@ -882,13 +906,10 @@ impl<'a> Simulation<'a> {
             st.t = t_acc;
             st.y = y_acc;
             if let Some(hit) = hit {
-                st.stats += stepper.stats();
-                st.summary.events += 1;
-                return self.handle_event(st, sink, phase, hit.which);
+                return Ok(Some(hit.which));
             }
             if t1 >= sink.t_end {
-                st.stats += stepper.stats();
-                return Ok(());
+                return Ok(None);
             }
             g0 = g1;
         }
@@ -953,10 +974,24 @@ impl<'a> Simulation<'a> {
     /// [`OutputMode`]), `on_profile` the film profiles at the requested angles.
     pub fn run(
         &mut self,
+        on_record: impl FnMut(&Record) -> Result<(), SolverError>,
+        on_profile: impl FnMut(f64, &Profile) -> Result<(), SolverError>,
+    ) -> Result<Summary, SolverError> {
+        let (summary, result) = self.run_partial(on_record, on_profile);
+        result.map(|()| summary)
+    }
+
+    /// As [`run`](Self::run), and when the run fails part way the summary
+    /// of what it did up to the failure (events, peaks, counters) beside
+    /// the error.
+    pub fn run_partial(
+        &mut self,
         mut on_record: impl FnMut(&Record) -> Result<(), SolverError>,
         mut on_profile: impl FnMut(f64, &Profile) -> Result<(), SolverError>,
-    ) -> Result<Summary, SolverError> {
-        self.validate()?;
+    ) -> (Summary, Result<(), SolverError>) {
+        if let Err(e) = self.validate() {
+            return (Summary::default(), Err(e));
+        }
         let c = self.compressor;
         let t_end = self.time_of_deg(self.end_deg);
         let mut profiles: Vec<f64> = self
@@ -976,6 +1011,7 @@ impl<'a> Simulation<'a> {
             t_end,
         };
         let m0 = c.mass_at_handover(c.p_discharge, 0.0);
+        self.clearance_mass = m0;
         let mut st = Stroke {
             phase: Phase::Resting,
             t: 0.0,
@@ -994,7 +1030,11 @@ impl<'a> Simulation<'a> {
             next_profile: 0,
         };
         // Ruptured from the start?
-        if self.film.is_none() || self.zeta_margin(0.0)? <= 0.0 {
+        let margin = match self.zeta_margin(0.0) {
+            Ok(m) => m,
+            Err(e) => return (st.summary, Err(e)),
+        };
+        if self.film.is_none() || margin <= 0.0 {
             st.summary.rupture_deg = Some(0.0);
             st.phase = Phase::Seated;
             st.y = vec![0.0, 0.0, c.p_discharge, m0, 0.0];
@@ -1002,18 +1042,15 @@ impl<'a> Simulation<'a> {
         let y0 = st.y.clone();
         let phase0 = st.phase;
         let start: StateAt = &|_, y| y.copy_from_slice(&y0);
-        self.sample_interval(
-            &mut st,
-            &mut sink,
-            phase0,
-            Span {
-                t0: 0.0,
-                t1: 0.0,
-                state_at: start,
-                samples: &[],
-            },
-        )?;
-        let result = self.run_phases(&mut st, &mut sink);
+        let span = Span {
+            t0: 0.0,
+            t1: 0.0,
+            state_at: start,
+            samples: &[],
+        };
+        let result = self
+            .sample_interval(&mut st, &mut sink, phase0, span)
+            .and_then(|()| self.run_phases(&mut st, &mut sink));
         // Summary counters also when the run failed part way.
         let s = &mut st.summary;
         s.steps = st.stats.steps;
@@ -1021,7 +1058,6 @@ impl<'a> Simulation<'a> {
         s.newton_iterations = st.stats.newton_iterations;
         s.rhs_evaluations = st.stats.rhs_evaluations;
         s.jacobian_evaluations = st.stats.jacobians;
-        result?;
         s.delay_deg = match (s.lift_off_deg, s.rupture_deg) {
             (Some(l), Some(r)) => Some(l.max(r) - s.ideal_opening_deg),
             _ => None,
@@ -1029,7 +1065,10 @@ impl<'a> Simulation<'a> {
         if !st.phase.film_intact() {
             s.mass_balance_error = ((st.y[3] - st.m_handover) - st.y[4]).abs() / st.y[3];
         }
-        Ok(st.summary)
+        if !s.min_cylinder_pressure.is_finite() {
+            s.min_cylinder_pressure = 0.0;
+        }
+        (st.summary, result)
     }
 
     fn run_phases(&mut self, st: &mut Stroke, sink: &mut Sink) -> Result<(), SolverError> {
