@@ -71,7 +71,8 @@ impl Exact for ProtheroRobinson {
 
 /// A stiff linear pair with a slow and a fast mode, the fast one driven by
 /// the slow: `y1' = -y1`, `y2' = -lambda (y2 - y1) - y1`; with
-/// `y(0) = (1, 1)`: `y1 = y2 = e^-t` for every `lambda`.
+/// `y(0) = (1, 2)`: `y1 = e^-t`, `y2 = e^-t + e^(-lambda t)` (a transient
+/// of rate `lambda`, then the slow manifold `y2 = y1`).
 #[derive(Debug, Clone, Copy)]
 pub struct StiffPair {
     pub lambda: f64,
@@ -91,7 +92,7 @@ impl OdeSystem for StiffPair {
 impl Exact for StiffPair {
     fn exact(&self, t: f64) -> Vec<f64> {
         let e = (-t).exp();
-        vec![e, e]
+        vec![e, e + (-self.lambda * t).exp()]
     }
 }
 
