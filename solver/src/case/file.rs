@@ -191,6 +191,10 @@ pub struct RunCase {
     pub event_tolerance_s: f64,
     /// Largest step, crank degrees.
     pub max_step_deg: f64,
+    /// Relative tolerance of the film phase when the film has a history
+    /// (`film.cavitation = "jfo"`): its implicit-Euler film is first order
+    /// in the step, so the valve cannot be more accurate than it.
+    pub jfo_rtol: f64,
     /// Integrators: "radau5-dopri5" (Radau IIA(5) on the film, Dopri5 after
     /// rupture), "radau5" or "sdirk2" (the former order-2 method).
     pub method: String,
@@ -211,6 +215,7 @@ impl Default for RunCase {
             // and rupture (51.9 deg) in the default case.
             profile_angles_deg: vec![30.0, 40.0, 45.0, 50.0],
             rtol: 1e-6,
+            jfo_rtol: 1e-4,
             event_tolerance_s: 1e-10,
             max_step_deg: 5.0,
             method: "radau5-dopri5".into(),
@@ -453,6 +458,9 @@ impl Case {
         })?;
         check("run.rtol", r.rtol, "in [1e-12, 1e-3]", |v| {
             (1e-12..=1e-3).contains(&v)
+        })?;
+        check("run.jfo_rtol", r.jfo_rtol, "in [1e-10, 1e-2]", |v| {
+            (1e-10..=1e-2).contains(&v)
         })?;
         self.method()?;
         self.output()?;

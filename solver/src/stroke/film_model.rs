@@ -303,10 +303,13 @@ impl FilmForceModel for FemFilm {
         _p_s: f64,
         _p_c: f64,
     ) -> Result<Option<f64>, SolverError> {
-        if self.cavitating.is_some() {
-            return Ok(None);
+        match (&self.cavitating, &self.jfo) {
+            // jfo sees the change of the lumped volumes over its step, not
+            // the rate: the force does not depend on hdot at all.
+            (Some(_), Some(_)) => Ok(Some(0.0)),
+            (Some(_), None) => Ok(None),
+            (None, _) => Ok(Some(-self.damping(gap)?)),
         }
-        Ok(Some(-self.damping(gap)?))
     }
 
     fn has_history(&self) -> bool {

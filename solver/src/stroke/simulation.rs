@@ -137,6 +137,8 @@ pub struct Simulation<'a> {
     pub profile_angles_deg: Vec<f64>,
     /// Relative tolerance of the local error.
     pub rtol: f64,
+    /// Relative tolerance of the film phase with a history film (jfo).
+    pub jfo_rtol: f64,
     /// Event location tolerance, s.
     pub event_tolerance: f64,
     /// Largest step, degrees of crank.
@@ -316,6 +318,7 @@ impl<'a> Simulation<'a> {
             end_deg: r.end_deg,
             profile_angles_deg: r.profile_angles_deg.clone(),
             rtol: r.rtol,
+            jfo_rtol: r.jfo_rtol,
             event_tolerance: r.event_tolerance_s,
             max_step_deg: r.max_step_deg,
             method: case.method()?,
@@ -334,11 +337,14 @@ impl<'a> Simulation<'a> {
         deg.to_radians() / self.compressor.omega
     }
 
-    /// Tolerances and step limits of a phase of dimension `dim`.
-    fn step_settings(&self, dim: usize) -> StepSettings {
+    /// Tolerances and step limits of a phase: `run.rtol`, or `run.jfo_rtol`
+    /// on a film with a history (its first-order film bounds the accuracy).
+    fn step_settings(&self, phase: Phase) -> StepSettings {
+        let dim = if phase.film_intact() { 2 } else { 5 };
+        let history = phase == Phase::Film && self.film.as_ref().is_some_and(|f| f.has_history());
         StepSettings {
             tolerances: Tolerances {
-                rtol: self.rtol,
+                rtol: if history { self.jfo_rtol } else { self.rtol },
                 // Lift (m), velocity (m/s), pressure (Pa), mass and flow (kg).
                 atol: [1e-11, 1e-8, 1e-3, 1e-16, 1e-16][..dim].to_vec(),
             },
@@ -802,7 +808,7 @@ impl<'a> Simulation<'a> {
             _ => self.method.free_phase(),
         };
         let dim = st.y.len();
-        let mut stepper = integrator::stepper(method, dim, self.step_settings(dim));
+        let mut stepper = integrator::stepper(method, dim, self.step_settings(phase));
         let hit = self.fly_until_event(st, sink, stepper.as_mut());
         st.stats += stepper.stats();
         match hit? {
@@ -1097,6 +1103,9 @@ impl<'a> Simulation<'a> {
         })?;
         check("run.rtol", self.rtol, "in [1e-12, 1e-3]", |v| {
             (1e-12..=1e-3).contains(&v)
+        })?;
+        check("run.jfo_rtol", self.jfo_rtol, "in [1e-10, 1e-2]", |v| {
+            (1e-10..=1e-2).contains(&v)
         })?;
         check(
             "run.output_step_deg",

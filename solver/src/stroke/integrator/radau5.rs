@@ -489,13 +489,21 @@ impl Stepper for Radau5 {
                 }
                 self.rejected_last = false;
                 self.jac_fresh = false;
-                if self.theta > self.jacobian_refresh_rate || sys.jacobian_depends_on_stage_time() {
-                    self.need_jacobian = true;
+                // Stage-time Jacobians cost a film solve per stage and
+                // column: kept while Newton contracts below 0.1 (RADAU5's
+                // advice for expensive Jacobians) and h is held.
+                let stage_time = sys.jacobian_depends_on_stage_time();
+                let refresh = if stage_time {
+                    self.jacobian_refresh_rate.max(0.1)
                 } else {
-                    let q = h_new / h;
-                    if (1.0..=1.2).contains(&q) {
-                        h_new = h; // keep the LU
-                    }
+                    self.jacobian_refresh_rate
+                };
+                if self.theta > refresh {
+                    self.need_jacobian = true;
+                } else if (1.0..=1.2).contains(&(h_new / h)) {
+                    h_new = h; // keep the LU (and the stage offsets)
+                } else if stage_time {
+                    self.need_jacobian = true;
                 }
                 self.h = h_new;
                 return Ok(());
