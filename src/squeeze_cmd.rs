@@ -121,7 +121,6 @@ pub fn run(args: &SqueezeArgs) -> Result<ExitCode, CliError> {
     let start = Instant::now();
     let mut last_report = start;
     let opt = |v: Option<f64>| v.map(|x| format!("{x:e}")).unwrap_or_default();
-    let total = (args.t_end / args.dt).ceil();
     let mut write_error: Option<csv::Error> = None;
     let result = squeeze::run(params, settings, &run, |r| {
         let rec = [
@@ -180,8 +179,8 @@ pub fn run(args: &SqueezeArgs) -> Result<ExitCode, CliError> {
     );
     let _ = writeln!(
         out,
-        "  {} QP iterations in all ({} steps estimated)",
-        summary.qp_iterations, total
+        "  {} QP iterations in all over {} steps",
+        summary.qp_iterations, summary.steps
     );
     Ok(ExitCode::SUCCESS)
 }

@@ -110,6 +110,20 @@ pub struct SqueezeRun {
 /// Largest number of steps a run may take.
 pub const MAX_STEPS: usize = 10_000_000;
 
+/// Steps of length `dt` that cover `t_end`, the last one shorter if need
+/// be: `ceil(t_end/dt)`, except that a quotient within round-off of a whole
+/// number is that number (0.004 / 1e-6 is 4000.0000000000005, which must
+/// not add a step of length 0).
+pub fn step_count(t_end: f64, dt: f64) -> f64 {
+    let q = t_end / dt;
+    let n = q.round();
+    if (q - n).abs() <= 1e-9 * n.max(1.0) {
+        n.max(1.0)
+    } else {
+        q.ceil()
+    }
+}
+
 /// One output row.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SqueezeRecord {
@@ -152,7 +166,7 @@ pub fn run(
         v > 0.0
     })?;
     run.motion.validate(run.t_end)?;
-    let steps_f = (run.t_end / run.dt).ceil();
+    let steps_f = step_count(run.t_end, run.dt);
     if steps_f > MAX_STEPS as f64 {
         return Err(SolverError::Parameter {
             name: "number of steps t_end/dt",
@@ -252,4 +266,44 @@ pub fn run(
         on_record(&rec)?;
     }
     Ok(summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{QpMethod, QpSettings};
+
+    #[test]
+    fn a_quotient_at_round_off_of_a_whole_number_adds_no_empty_step() {
+        assert!(0.004 / 1e-6 > 4000.0); // 4000.0000000000005
+        assert_eq!(step_count(0.004, 1e-6), 4000.0);
+        assert_eq!(step_count(1.0, 0.3), 4.0);
+        assert_eq!(step_count(1e-3, 1e-3), 1.0);
+        // The run that failed with "dt must be > 0, got 0" on its last step.
+        let sine = SqueezeRun {
+            motion: GapMotion::Sine {
+                h0: 25.4e-6,
+                amplitude: 0.6,
+                frequency: 100.0,
+            },
+            p_suction: 2e5,
+            p_cylinder: 1.8e5,
+            dt: 1e-6,
+            t_end: 0.004,
+            model: CavitationModel::Jfo,
+            p_cav: 3e4,
+            qp: QpSettings {
+                method: QpMethod::ActiveSet,
+                ..Default::default()
+            },
+        };
+        let params = FilmParams::new(7e-3, 8.4e-3, 0.38);
+        let mut rows = 0;
+        let s = run(params, FilmSettings::default().elements(20), &sine, |_| {
+            rows += 1;
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!((s.steps, rows), (4000, 4001));
+    }
 }
