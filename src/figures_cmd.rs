@@ -360,10 +360,94 @@ pub fn run(args: &FiguresArgs) -> Result<ExitCode, CliError> {
         &series,
     )?;
     traces.clear();
+    work_precision(dir, &base, args.quick)?;
     println!(
-        "figures: 10 figures (PNG, SVG, CSV) in {:.1} s -> {}",
+        "figures: 11 figures (PNG, SVG, CSV) in {:.1} s -> {}",
         start.elapsed().as_secs_f64(),
         dir.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// The simulation alone (no rows, no profiles) of `case`, best of
+/// `repeats` wall times, and its summary.
+fn timed(case: &Case, repeats: usize) -> Result<(f64, Summary), CliError> {
+    let mut c = case.clone();
+    c.run.output = "none".into();
+    c.run.profile_angles_deg.clear();
+    let mut best = f64::INFINITY;
+    let mut summary = Summary::default();
+    for _ in 0..repeats {
+        let t0 = Instant::now();
+        let o = simulate(&c, |_| Ok(()), |_, _| Ok(()))?;
+        best = best.min(t0.elapsed().as_secs_f64());
+        if let Some(e) = o.error {
+            return Err(e.into());
+        }
+        summary = o.summary;
+    }
+    Ok((best, summary))
+}
+
+/// Fig. 10: error of the rupture angle (deg) and of the first-opening peak
+/// velocity (relative) against the simulation's run time, for each
+/// integrator over a range of rtol, against the converged run (Radau IIA(5)
+/// and Dopri5 at rtol 1e-11, events to 1e-13 s). Runs one at a time, so
+/// that the times are not shared with other work.
+fn work_precision(dir: &Path, base: &Case, quick: bool) -> Result<(), CliError> {
+    let set = |sets: &[String]| with(base, sets);
+    let reference = timed(
+        &set(&[
+            "run.rtol=1e-11".into(),
+            "run.event_tolerance_s=1e-13".into(),
+        ])?,
+        1,
+    )?
+    .1;
+    let (Some(r_ref), v_ref) = (reference.rupture_deg, reference.max_velocity_first_opening) else {
+        return Err(CliError::Input("the reference run did not rupture".into()));
+    };
+    let methods: [(&str, &[f64]); 3] = if quick {
+        [
+            ("radau5-dopri5", &[1e-4, 1e-6]),
+            ("radau5", &[1e-4, 1e-6]),
+            ("sdirk2", &[1e-4]),
+        ]
+    } else {
+        [
+            ("radau5-dopri5", &[1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9]),
+            ("radau5", &[1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9]),
+            ("sdirk2", &[1e-4, 1e-5, 1e-6, 1e-7]),
+        ]
+    };
+    let mut series = Vec::new();
+    for (method, rtols) in methods {
+        let (mut rupture, mut velocity) = (Vec::new(), Vec::new());
+        for rtol in rtols {
+            let case = set(&[format!("run.method={method}"), format!("run.rtol={rtol}")])?;
+            let (wall, s) = timed(&case, if quick { 1 } else { 3 })?;
+            let er = s.rupture_deg.map_or(f64::NAN, |r| (r - r_ref).abs());
+            let ev = (s.max_velocity_first_opening / v_ref - 1.0).abs();
+            println!(
+                "  fig10 {method} rtol {rtol:e}: {:.3} ms, {} steps, {} rhs, rupture error {er:.2e} deg, peak velocity error {ev:.2e}",
+                wall * 1e3,
+                s.steps,
+                s.rhs_evaluations
+            );
+            // Errors at round-off are drawn at 1e-14 (a log scale has no 0).
+            let lg = |e: f64| e.max(1e-14).log10();
+            rupture.push((wall.log10(), lg(er)));
+            velocity.push((wall.log10(), lg(ev)));
+        }
+        series.push((format!("rupture angle (deg) / {method}"), rupture));
+        series.push((format!("peak velocity (rel) / {method}"), velocity));
+    }
+    figure(
+        dir,
+        "fig10_work_precision",
+        "Work and precision of the stroke's integrators (default case, FEM film)",
+        "log10 simulation time (s)",
+        "log10 error against the converged run",
+        &series,
+    )
 }

@@ -199,7 +199,7 @@ fn events_are_located_on_the_dense_output() {
                 let t = t0 + (t1 - t0) * j as f64 / 5.0;
                 s.dense(t, &mut buf);
                 samples.t.push(t);
-                samples.g.push(vec![buf[0]]);
+                samples.g.push(buf[0]);
             }
             let dense = &*s;
             let hit = events::earliest(

@@ -170,7 +170,7 @@ fn figures_are_written_with_their_data() {
     let (code, out, err) =
         common::stiction(&["figures", "--quick", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("10 figures"), "{out}");
+    assert!(out.contains("11 figures"), "{out}");
     let names = [
         "fig2_lift_vs_viscosity",
         "fig3_lift_velocity",
@@ -181,6 +181,7 @@ fn figures_are_written_with_their_data() {
         "fig7_peak_spring_force_vs_area_ratio",
         "fig8_delay_vs_cavitation_pressure",
         "fig9_mesh_convergence",
+        "fig10_work_precision",
     ];
     for n in names {
         let png = std::fs::read(dir.join(format!("{n}.png"))).unwrap();

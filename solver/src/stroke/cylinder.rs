@@ -100,8 +100,8 @@ impl Compressor {
     /// `x/S = lambda + (1 - cos theta)/2 - sqrt(lambda^2 - sin^2(theta)/4)`.
     pub fn displacement_ratio(&self, theta: f64) -> f64 {
         let l = self.rod_ratio;
-        let s = theta.sin();
-        l + 0.5 * (1.0 - theta.cos()) - (l * l - 0.25 * s * s).sqrt()
+        let (s, c) = theta.sin_cos();
+        l + 0.5 * (1.0 - c) - (l * l - 0.25 * s * s).sqrt()
     }
 
     /// `d(x/S)/dtheta = sin(theta)/2 + sin(2 theta) / (8 sqrt(lambda^2 - sin^2/4))`.
@@ -202,20 +202,21 @@ pub fn critical_ratio(n: f64) -> f64 {
 /// `G = C_d sqrt(2n/(n-1) P_up rho_up r^(2/n) (1 - r^((n-1)/n)))`, `r = P_down/P_up`,
 /// and the choked value `C_d sqrt(n P_up rho_up) (2/(n+1))^((n+1)/(2(n-1)))`
 /// for `r <= (2/(n+1))^(n/(n-1))`. Zero for `r >= 1`.
+///
+/// With `q = r^(1/n)` one power serves both: `r^(2/n) = q^2`,
+/// `r^((n-1)/n) = r/q`, and the flow is choked where `r/q <= 2/(n+1)`
+/// (the critical ratio raised to `(n-1)/n`).
 pub fn orifice_flux(p_up: f64, rho_up: f64, p_down: f64, n: f64, c_d: f64) -> f64 {
     let r = p_down / p_up;
     if r >= 1.0 {
         return 0.0;
     }
-    if r <= critical_ratio(n) {
+    let q = r.powf(1.0 / n);
+    let s = r / q;
+    if s <= 2.0 / (n + 1.0) {
         c_d * (n * p_up * rho_up).sqrt() * (2.0 / (n + 1.0)).powf((n + 1.0) / (2.0 * (n - 1.0)))
     } else {
-        c_d * (2.0 * n / (n - 1.0)
-            * p_up
-            * rho_up
-            * r.powf(2.0 / n)
-            * (1.0 - r.powf((n - 1.0) / n)))
-        .sqrt()
+        c_d * (2.0 * n / (n - 1.0) * p_up * rho_up * q * q * (1.0 - s)).sqrt()
     }
 }
 
@@ -336,6 +337,25 @@ mod tests {
         let b = orifice_flux(2e5, 2.0, 2e5 * rc * (1.0 + 1e-12), n, 0.7);
         assert!((a / b - 1.0).abs() < 1e-9, "{a} {b}");
         assert_eq!(orifice_flux(2e5, 2.0, 2e5, n, 0.7), 0.0);
+        // The one-power form against Eqs. 20 and 21 as printed.
+        for r in [0.1, 0.5, rc * 0.999, rc * 1.001, 0.8, 0.999999] {
+            let literal = if r <= rc {
+                0.7 * (n * 2e5 * 2.0f64).sqrt()
+                    * (2.0 / (n + 1.0)).powf((n + 1.0) / (2.0 * (n - 1.0)))
+            } else {
+                0.7 * (2.0 * n / (n - 1.0)
+                    * 2e5
+                    * 2.0
+                    * r.powf(2.0 / n)
+                    * (1.0 - r.powf((n - 1.0) / n)))
+                .sqrt()
+            };
+            let g = orifice_flux(2e5, 2.0, 2e5 * r, n, 0.7);
+            assert!(
+                (g / literal - 1.0).abs() < 1e-13,
+                "r = {r}: {g} vs {literal}"
+            );
+        }
         assert!(orifice_flux(2e5, 2.0, 1.9e5, n, 0.7) > 0.0);
     }
 

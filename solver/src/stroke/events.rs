@@ -82,12 +82,25 @@ pub struct Watch {
     pub sampled: bool,
 }
 
-/// The interior samples of a step: times and event values (`NaN` for
-/// functions that are not sampled).
+/// The interior samples of a step: times and event values, row-major (all
+/// functions of sample `j`, then of `j + 1`; `NaN` for functions that are
+/// not sampled). Kept across steps, so that no step allocates.
 #[derive(Debug, Clone, Default)]
 pub struct Samples {
     pub t: Vec<f64>,
-    pub g: Vec<Vec<f64>>,
+    pub g: Vec<f64>,
+}
+
+impl Samples {
+    pub fn clear(&mut self) {
+        self.t.clear();
+        self.g.clear();
+    }
+
+    /// Event `k` at sample `j`.
+    pub fn value(&self, j: usize, k: usize) -> f64 {
+        self.g[j * (self.g.len() / self.t.len().max(1)) + k]
+    }
 }
 
 /// The earliest event of the step `[t0, t1]`, with event values `g0`, `g1`
@@ -129,7 +142,7 @@ pub fn earliest(
             let (tb, hb) = if j == interior {
                 (t1, scale(t1, g1[k]))
             } else {
-                (samples.t[j], scale(samples.t[j], samples.g[j][k]))
+                (samples.t[j], scale(samples.t[j], samples.value(j, k)))
             };
             if let Some(sign) = crossing(ha, hb, w.either_way) {
                 let t = illinois(&mut h, ta, tb, ha, hb, sign, tol)?;
@@ -220,7 +233,7 @@ mod tests {
         let t: Vec<f64> = (1..=n)
             .map(|j| t0 + (t1 - t0) * j as f64 / (n + 1) as f64)
             .collect();
-        let g = t.iter().map(|&t| vec![g(t)]).collect();
+        let g = t.iter().map(|&t| g(t)).collect();
         Samples { t, g }
     }
 

@@ -39,12 +39,19 @@ use crate::SolverError;
 /// Re-seating threshold of SPEC section 5: rebounds slower than this stop.
 pub const RESEAT_SPEED: f64 = 1e-3;
 
-/// Scan step of the resting phases for the opening force, degrees.
-const REST_SCAN_DEG: f64 = 0.05;
+/// Scan step of the resting phases for the opening force, degrees: the
+/// bracket that bisection then narrows to the event tolerance. The force
+/// changes sign once in a resting phase of the default case (the sealed
+/// pressure falls monotonically before BDC); a window of opening shorter
+/// than this would be missed.
+const REST_SCAN_DEG: f64 = 0.25;
 
 /// Interior points of every step where events and peaks are sampled on the
 /// dense output.
 const STEP_SAMPLES: usize = 4;
+
+/// Event functions of a phase, at most.
+const MAX_EVENTS: usize = 4;
 
 /// Which rows a run reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -399,10 +406,13 @@ impl<'a> Simulation<'a> {
         })
     }
 
-    fn events(&mut self, phase: Phase, y: &[f64]) -> Result<Vec<f64>, SolverError> {
-        (0..phase.watch().len())
-            .map(|k| self.event(phase, k, y))
-            .collect()
+    /// The phase's event functions at `y` (the first `watch().len()` entries).
+    fn events(&mut self, phase: Phase, y: &[f64]) -> Result<[f64; MAX_EVENTS], SolverError> {
+        let mut g = [f64::NAN; MAX_EVENTS];
+        for (k, gk) in g.iter_mut().enumerate().take(phase.watch().len()) {
+            *gk = self.event(phase, k, y)?;
+        }
+        Ok(g)
     }
 
     /// Lift, velocity and cylinder pressure of a phase's state.
@@ -550,21 +560,31 @@ impl<'a> Simulation<'a> {
         }
         let mut y0 = [0.0; 5];
         state_at(t0, &mut y0[..dim]);
-        let mut ts = vec![t0];
-        ts.extend(samples.iter().map(|s| s.0).filter(|t| *t < t1));
-        ts.push(t1);
-        let states: Vec<&[f64; 5]> = std::iter::once(&y0)
-            .chain(samples.iter().filter(|s| s.0 < t1).map(|s| &s.1))
-            .chain(std::iter::once(&y1))
-            .collect();
+        // t0, the samples before t1, t1 (an event can end the step early).
+        let mut ts = [0.0; STEP_SAMPLES + 2];
+        let mut states = [&y0; STEP_SAMPLES + 2];
+        let mut n = 1;
+        ts[0] = t0;
+        for (t, y) in samples.iter().filter(|s| s.0 < t1) {
+            ts[n] = *t;
+            states[n] = y;
+            n += 1;
+        }
+        ts[n] = t1;
+        states[n] = &y1;
+        let (ts, states) = (&ts[..=n], &states[..=n]);
         let peak = |k: usize, sign: f64| {
-            let v: Vec<f64> = states.iter().map(|y| sign * y[k]).collect();
+            let mut v = [0.0; STEP_SAMPLES + 2];
+            for (vi, y) in v.iter_mut().zip(states) {
+                *vi = sign * y[k];
+            }
+            let v = &v[..ts.len()];
             let f = |t: f64| {
                 let mut y = [0.0; 5];
                 state_at(t, &mut y[..dim]);
                 sign * y[k]
             };
-            sign * events::maximum(f, &ts, &v).1
+            sign * events::maximum(f, ts, v).1
         };
         let z = peak(0, 1.0);
         let f_k = self.valve.spring_force(z);
@@ -835,6 +855,7 @@ impl<'a> Simulation<'a> {
         let mut g0 = self.events(phase, &st.y)?;
         let watch = phase.watch();
         let mut buf = vec![0.0; dim];
+        let mut samples = Samples::default();
         loop {
             let used = st.stats.steps
                 + st.stats.rejected
@@ -858,21 +879,19 @@ impl<'a> Simulation<'a> {
             let dense = &*stepper;
             // Interior samples of the step, shared by events and peaks.
             let mut states = [(0.0, [0.0; 5]); STEP_SAMPLES];
-            let mut samples = Samples::default();
+            samples.clear();
             for (j, (t, y)) in states.iter_mut().enumerate() {
                 *t = t0 + (t1 - t0) * (j + 1) as f64 / (STEP_SAMPLES + 1) as f64;
                 dense.dense(*t, &mut y[..dim]);
                 samples.t.push(*t);
-                let g: Result<Vec<f64>, _> = (0..watch.len())
-                    .map(|k| {
-                        if watch[k].sampled {
-                            self.event(phase, k, &y[..dim])
-                        } else {
-                            Ok(f64::NAN)
-                        }
-                    })
-                    .collect();
-                samples.g.push(g?);
+                for (k, w) in watch.iter().enumerate() {
+                    let g = if w.sampled {
+                        self.event(phase, k, &y[..dim])?
+                    } else {
+                        f64::NAN
+                    };
+                    samples.g.push(g);
+                }
             }
             let tol = self.event_tolerance;
             let hit = events::earliest(
@@ -883,8 +902,8 @@ impl<'a> Simulation<'a> {
                 watch,
                 t0,
                 t1,
-                &g0,
-                &g1,
+                &g0[..watch.len()],
+                &g1[..watch.len()],
                 &samples,
                 tol,
             )?;
