@@ -204,6 +204,30 @@ fn bad_case_files_name_the_key_and_the_value() {
             write("h.toml", "[valve]\nrestitution = 1.5\n"),
             "valve.restitution must be in [0, 1], got 1.5",
         ),
+        (
+            write("i.toml", "[run]\nrtol = 1e-1\n"),
+            "run.rtol must be in [1e-12, 1e-3], got 0.1",
+        ),
+        (
+            write("j.toml", "[run]\noutput_step_deg = 0\n"),
+            "run.output_step_deg must be finite and > 0, got 0",
+        ),
+        (
+            write("k.toml", "[run]\noutput = \"rows\"\n"),
+            "run.output must be \"grid\", \"steps\" or \"none\", got \"rows\"",
+        ),
+        (
+            write("l.toml", "[run]\nmax_steps = 2.5\n"),
+            "run.max_steps must be a whole number in [1, 1e12], got 2.5",
+        ),
+        (
+            write("m.toml", "[run]\nmethod = \"rk4\"\n"),
+            "run.method must be \"radau5-dopri5\", \"radau5\" or \"sdirk2\", got \"rk4\"",
+        ),
+        (
+            write("n.toml", "[run]\njfo_rtol = 0\n"),
+            "run.jfo_rtol must be in [1e-10, 1e-2], got 0",
+        ),
     ];
     for (path, expect) in &cases {
         let (code, _, err) = common::stiction(&["run", path, "--out", dir.to_str().unwrap()]);
@@ -386,4 +410,112 @@ fn cavitation_shortens_the_delay_and_jfo_follows_reynolds_while_the_film_dilates
     );
     assert!((dr - dj).abs() < 0.05, "{dr} vs {dj}");
     assert!(num(&j, "mass_balance_error") < 1e-8);
+}
+
+#[test]
+fn a_run_over_its_step_budget_stops_with_a_clear_error_and_keeps_its_outputs() {
+    // A 1e-9 kg valve on the 60 kN/m stop spring rings at 8e6 rad/s: without
+    // a budget the run would take minutes of tiny steps.
+    let dir = out_dir("budget");
+    let (code, _, err) = common::stiction(&[
+        "run",
+        "--set",
+        "valve.mass_kg=1e-9",
+        "--set",
+        "run.max_steps=20000",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("run.max_steps = 20000")
+            && err.contains("crank")
+            && err.contains("phase: ruptured"),
+        "{err}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert!(summary["error"].as_str().unwrap().contains("run.max_steps"));
+    // The summary holds what the run did before the budget ran out.
+    assert!(num(&summary, "rupture_deg") > 50.0, "{summary}");
+    assert!(num(&summary, "steps") + num(&summary, "rejected_steps") >= 20000.0 - 1.0);
+    let rows = std::fs::read_to_string(dir.join("timeseries.csv"))
+        .unwrap()
+        .lines()
+        .count();
+    assert!(rows > 1000, "{rows} rows");
+}
+
+#[test]
+fn grid_and_step_outputs_hold_the_same_stroke() {
+    // The grid rows come from the dense output: every 0.05 deg plus two rows
+    // per event; the step rows are the accepted steps. Both end at 240 deg
+    // and agree at the events.
+    let grid = out_dir("grid");
+    let steps = out_dir("steps");
+    for (d, mode) in [(&grid, "grid"), (&steps, "steps")] {
+        let (code, _, err) = common::stiction(&[
+            "run",
+            "--set",
+            &format!("run.output={mode}"),
+            "--out",
+            d.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+    }
+    let crank = |d: &PathBuf| -> Vec<f64> {
+        std::fs::read_to_string(d.join("timeseries.csv"))
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+            .collect()
+    };
+    let (g, s) = (crank(&grid), crank(&steps));
+    // 240 / 0.05 + 1 grid rows, and 2 per event (32 events) at most.
+    assert!(g.len() >= 4801 && g.len() <= 4801 + 64, "{}", g.len());
+    assert!(g.windows(2).all(|w| w[1] >= w[0]), "grid rows in order");
+    assert_eq!(g.last(), s.last());
+    assert_eq!(*g.last().unwrap(), 240.0);
+}
+
+#[test]
+fn the_default_settings_meet_the_accuracy_targets_against_the_converged_run() {
+    use stiction_solver::stroke::simulation::{Simulation, Summary};
+    let summary = |sets: &[&str]| -> Summary {
+        let mut case = stiction_solver::case::Case::default();
+        case.run.output = "none".into();
+        for s in sets {
+            case.set(s).unwrap();
+        }
+        let mut film = stiction_validation::closed_form_film::film_for_case(&case)
+            .unwrap()
+            .unwrap();
+        Simulation::from_case(&case, Some(film.as_mut()))
+            .unwrap()
+            .run(|_| Ok(()), |_, _| Ok(()))
+            .unwrap()
+    };
+    let s = summary(&[]);
+    let r = summary(&["run.rtol=1e-11", "run.event_tolerance_s=1e-13"]);
+    let d = |a: Option<f64>, b: Option<f64>| (a.unwrap() - b.unwrap()).abs();
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    let errors = [
+        d(s.rupture_deg, r.rupture_deg),
+        d(s.first_impact_deg, r.first_impact_deg),
+        d(s.closing_deg, r.closing_deg),
+        rel(s.max_velocity_first_opening, r.max_velocity_first_opening),
+        rel(
+            s.max_spring_force_first_opening,
+            r.max_spring_force_first_opening,
+        ),
+    ];
+    println!("errors {errors:?}, {} steps", s.steps);
+    // Measured: 1.7e-7, 2.6e-6, 6.1e-6 deg; 2.7e-7, 5.3e-7 (BENCHMARKS.md).
+    for (e, target) in errors.iter().zip([1e-4, 2e-4, 1e-3, 1e-5, 1e-5]) {
+        assert!(*e <= target, "{errors:?}");
+    }
+    assert_eq!((s.impacts, r.impacts), (15, 15));
+    // 41,273 steps with the first integrator; the issue asks for 20x fewer.
+    assert!(s.steps < 41_273 / 20, "{} steps", s.steps);
 }
