@@ -1,4 +1,4 @@
-//! The whole default stroke (SPEC section 7, TDC to 240 deg), the
+//! The whole default stroke (docs/model.md, the representative case, TDC to 240 deg), the
 //! simulation alone (no output rows, no profiles):
 //!
 //! * `default_run`: the closed-form film, the FEM film on 40 and 200 P1

@@ -1,5 +1,5 @@
 //! Mesh convergence of the `reynolds` cavitation model against the
-//! semi-analytic free boundary (SPEC section 4):
+//! semi-analytic free boundary (docs/model.md, cavitation):
 //! `cargo run --release --example cavity_convergence`.
 use stiction_solver::{CavitatingFilm, FilmSettings, QpMethod, QpSettings};
 use stiction_validation::cavity::ReynoldsCavity;

@@ -86,6 +86,7 @@ fn figure(
         .map(|(l, p)| Series {
             label: l,
             points: p,
+            dashed: false,
         })
         .collect();
     line_chart(&dir.join(name), title, x, y, &s)

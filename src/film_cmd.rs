@@ -11,7 +11,7 @@ use stiction_validation::closed_form::FlatFilm;
 use crate::land::LandArgs;
 use crate::CliError;
 
-/// One film solve. Defaults are the representative case of SPEC section 7
+/// One film solve. Defaults are the representative case of docs/model.md, the representative case
 /// (R_i = 7 mm, X = 1.2, h = 25.4 um, 400 cSt oil at 950 kg/m^3) squeezed
 /// open at 1 mm/s with equal port and cylinder pressures of 0.2 MPa.
 #[derive(Debug, Args)]

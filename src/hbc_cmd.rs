@@ -8,7 +8,7 @@ use stiction_solver::chamber::{Chamber, HbcCase};
 use crate::plot::{line_chart, Series};
 use crate::CliError;
 
-/// The helical blade compressor chamber (SPEC section 9).
+/// The helical blade compressor chamber (docs/model.md, the helical blade chamber).
 #[derive(Debug, Args)]
 pub struct HbcArgs {
     /// A TOML file with an [hbc] table (default: the embedded geometry, see README).
@@ -102,10 +102,12 @@ pub fn run(args: &HbcArgs) -> Result<ExitCode, CliError> {
             Series {
                 label: "(A) V1 only",
                 points: &a,
+                dashed: false,
             },
             Series {
                 label: "(B) V1 + V2 (groove)",
                 points: &b,
+                dashed: false,
             },
         ],
     )?;
@@ -127,10 +129,12 @@ pub fn run(args: &HbcArgs) -> Result<ExitCode, CliError> {
             Series {
                 label: "(A) V1 only",
                 points: &pa,
+                dashed: false,
             },
             Series {
                 label: "(B) V1 + V2 (groove)",
                 points: &pb,
+                dashed: false,
             },
         ],
     )?;

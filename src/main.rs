@@ -40,7 +40,7 @@ enum Command {
     Figures(figures_cmd::FiguresArgs),
     /// Merges shard tables of a sweep back together in case order.
     Merge(sweep_cmd::MergeArgs),
-    /// Prints the case (default: SPEC section 7) as TOML, with any --set applied.
+    /// Prints the case (default: docs/model.md, the representative case) as TOML, with any --set applied.
     Case(run_cmd::ShowCaseArgs),
     /// One quasi-static film solve (full film, or reynolds cavitation):
     /// pressures, forces, damping, the cavity.
@@ -48,7 +48,7 @@ enum Command {
     /// A prescribed gap motion (ramp or sinusoid) with fixed pressures:
     /// the film's force, cavity and oil volume over time, as CSV.
     Squeeze(squeeze_cmd::SqueezeArgs),
-    /// The helical blade compressor chamber (SPEC section 9): V1, V2 and
+    /// The helical blade compressor chamber (docs/model.md, the helical blade chamber): V1, V2 and
     /// the pressure along the rotation, with P-theta and P-V plots.
     Hbc(hbc_cmd::HbcArgs),
     /// Runs the validation suite and prints the convergence table; exits 1

@@ -16,6 +16,10 @@ static REGISTER: Once = Once::new();
 pub struct Series<'a> {
     pub label: &'a str,
     pub points: &'a [(f64, f64)],
+    /// Drawn dashed (a fitted line, a curve that coincides with another).
+    /// A dashed curve with an empty label takes the colour of the curve
+    /// before it and has no legend entry (the fit of that curve).
+    pub dashed: bool,
 }
 
 fn register() {
@@ -61,6 +65,7 @@ fn draw<DB: DrawingBackend>(
     x_label: &str,
     y_label: &str,
     series: &[Series],
+    legend: SeriesLabelPosition,
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
@@ -94,41 +99,68 @@ where
         .y_label_formatter(&ylab)
         .draw()
         .map_err(|x| e(&x))?;
-    for (i, s) in series.iter().enumerate() {
-        let color = Palette99::pick(i).to_rgba();
-        chart
-            .draw_series(LineSeries::new(
-                s.points
-                    .iter()
-                    .copied()
-                    .filter(|p| p.0.is_finite() && p.1.is_finite()),
-                color.stroke_width(2),
-            ))
-            .map_err(|x| e(&x))?
-            .label(s.label)
-            .legend(move |(x, y)| {
+    let mut next = 0;
+    for s in series {
+        let companion = s.dashed && s.label.is_empty() && next > 0;
+        if !companion {
+            next += 1;
+        }
+        let color = Palette99::pick(next - 1).to_rgba();
+        let points = s
+            .points
+            .iter()
+            .copied()
+            .filter(|p| p.0.is_finite() && p.1.is_finite());
+        let drawn = if s.dashed {
+            chart.draw_series(DashedLineSeries::new(points, 9, 6, color.stroke_width(2)))
+        } else {
+            chart.draw_series(LineSeries::new(points, color.stroke_width(2)))
+        };
+        let drawn = drawn.map_err(|x| e(&x))?;
+        if !companion {
+            drawn.label(s.label).legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
             });
+        }
     }
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 17))
-        .position(SeriesLabelPosition::UpperRight)
+        .position(legend)
         .draw()
         .map_err(|x| e(&x))?;
     root.present().map_err(|x| e(&x))?;
     Ok(())
 }
 
-/// Writes `base.png` and `base.svg` (1000 x 650 px).
+/// Writes `base.png` and `base.svg` (1000 x 650 px), legend upper right.
 pub fn line_chart(
     base: &Path,
     title: &str,
     x_label: &str,
     y_label: &str,
     series: &[Series],
+) -> Result<(), CliError> {
+    line_chart_at(
+        base,
+        title,
+        x_label,
+        y_label,
+        series,
+        SeriesLabelPosition::UpperRight,
+    )
+}
+
+/// [`line_chart`] with the legend at `legend`.
+pub fn line_chart_at(
+    base: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    legend: SeriesLabelPosition,
 ) -> Result<(), CliError> {
     register();
     let png = base.with_extension("png");
@@ -141,6 +173,7 @@ pub fn line_chart(
         x_label,
         y_label,
         series,
+        legend.clone(),
     )
     .map_err(|m| fail(&png, m))?;
     draw(
@@ -149,6 +182,7 @@ pub fn line_chart(
         x_label,
         y_label,
         series,
+        legend,
     )
     .map_err(|m| fail(&svg, m))?;
     Ok(())

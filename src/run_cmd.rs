@@ -16,7 +16,7 @@ use crate::CliError;
 /// Arguments shared by `run` and `case`.
 #[derive(Debug, Args)]
 pub struct CaseArgs {
-    /// A TOML case file (default: the embedded case of SPEC section 7).
+    /// A TOML case file (default: the embedded case of docs/model.md, the representative case).
     case: Option<PathBuf>,
     /// Override one value: `table.key=value` (a TOML value; a bare word is a string). Repeatable.
     #[arg(long = "set", value_name = "TABLE.KEY=VALUE")]
@@ -318,14 +318,17 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
                 crate::plot::Series {
                     label: "lift (mm)",
                     points: &l,
+                    dashed: false,
                 },
                 crate::plot::Series {
                     label: "velocity (m/s)",
                     points: &v,
+                    dashed: false,
                 },
                 crate::plot::Series {
                     label: "cylinder pressure (bar)",
                     points: &p,
+                    dashed: false,
                 },
             ],
         )?;

@@ -10,7 +10,7 @@ use crate::land::LandArgs;
 use crate::CliError;
 
 /// A prescribed gap motion with fixed boundary pressures. Defaults: the
-/// representative land (SPEC section 7) oscillating 25.4 um +- 60 % at
+/// representative land (docs/model.md, the representative case) oscillating 25.4 um +- 60 % at
 /// 100 Hz for two periods, P_s = 0.2 MPa, P_c = 0.18 MPa, the
 /// mass-conserving jfo model with p_cav = 30 kPa.
 #[derive(Debug, Args)]

@@ -1,4 +1,4 @@
-//! The cavitation models (SPEC section 4) against the semi-analytic free
+//! The cavitation models (docs/model.md, cavitation) against the semi-analytic free
 //! boundary, the full film, each other, and their conservation properties.
 
 use proptest::prelude::*;

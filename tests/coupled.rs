@@ -1,4 +1,4 @@
-//! The coupled suction stroke (SPEC sections 5–7).
+//! The coupled suction stroke (docs/model.md, valve dynamics to the representative case).
 
 mod common;
 
@@ -58,7 +58,7 @@ fn without_a_film_the_valve_opens_at_the_ideal_angle() {
 fn default_case_reproduces_spec_section_7_and_fem_agrees_with_the_closed_form() {
     let fem = run("fem", &[]);
     let cf = run("cf", &["film.model=closed-form"]);
-    // SPEC section 7: delay 26.5 deg, peak velocity 5.7 m/s, about 0.9 P_s at
+    // docs/model.md, the representative case: delay 26.5 deg, peak velocity 5.7 m/s, about 0.9 P_s at
     // BDC, closes about 40 deg after BDC, several bounces.
     assert!((num(&fem, "delay_deg") - 26.5).abs() < 0.1, "{fem}");
     assert!((num(&fem, "max_velocity_first_opening_m_s") - 5.7).abs() < 0.05);

@@ -1,4 +1,4 @@
-//! The finite-element film against the closed forms of SPEC section 3 on
+//! The finite-element film against the closed forms of docs/model.md, closed forms on
 //! random flat-seat inputs, exact linearity, and the non-flat seats.
 
 use proptest::prelude::*;
@@ -139,7 +139,7 @@ fn squeeze() -> FilmState {
 
 #[test]
 fn representative_case_at_512_elements() {
-    // SPEC section 7 geometry, hdot = 1 mm/s. P1: the viscous force error is
+    // docs/model.md, the representative case geometry, hdot = 1 mm/s. P1: the viscous force error is
     // the P1 interpolation error of the parabolic squeeze pressure, 1.0/N^2
     // (measured 3.823e-6 at N = 512, 9.558e-7 at N = 1024); the gas force is
     // far better (2.1e-8). P2 is at round-off (measured 1.1e-12).

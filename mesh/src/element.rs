@@ -2,7 +2,7 @@
 //! functions `phi_a = (b - r)/(b - a)`, `phi_b = (r - a)/(b - a)`.
 //!
 //! The axisymmetric weak form carries the Jacobian `r` of polar coordinates
-//! in every integral (SPEC section 2); for P1 these integrals are
+//! in every integral (docs/model.md, the film); for P1 these integrals are
 //! polynomials and are evaluated exactly here.
 
 /// `(integral_a^b r phi_a dr, integral_a^b r phi_b dr)

@@ -1,5 +1,5 @@
 //! Radial meshes, continuous piecewise-linear (P1) elements and assembly for
-//! the axisymmetric Reynolds film of SPEC section 2.
+//! the axisymmetric Reynolds film of docs/model.md, the film.
 //!
 //! Everything here is geometry and linear algebra structure; the physics
 //! (gap, viscosity, boundary pressures) lives in `stiction-solver`.

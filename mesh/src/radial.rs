@@ -1,4 +1,4 @@
-//! Radial meshes of the seat land `[R_i, R_o]` (SPEC section 2).
+//! Radial meshes of the seat land `[R_i, R_o]` (docs/model.md, the film).
 
 use crate::MeshError;
 

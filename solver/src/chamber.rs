@@ -1,4 +1,4 @@
-//! The helical blade compressor chamber (Fujiwara et al.; SPEC section 9):
+//! The helical blade compressor chamber (Fujiwara et al.; docs/model.md, the helical blade chamber):
 //! the chamber volume between two blade turns, the groove volume connected
 //! to it, and the polytropic pressure along the rotation.
 //!

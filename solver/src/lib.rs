@@ -2,11 +2,11 @@
 //!
 //! * [`film`]: the oil film as a PDE: the radial Reynolds equation, its
 //!   finite elements and sparse solve, seat profiles, cavitation as a QP
-//!   (SPEC sections 2–4), prescribed-motion squeeze runs.
+//!   (docs/model.md, the film to cavitation), prescribed-motion squeeze runs.
 //! * [`stroke`]: one suction stroke: valve, cylinder, the film force law
-//!   the valve sees, time integration with events (SPEC sections 5–7).
-//! * [`case`]: TOML case files, defaults = SPEC section 7, `--set` overrides.
-//! * [`chamber`]: the helical blade compressor chamber (SPEC section 9).
+//!   the valve sees, time integration with events (docs/model.md, valve dynamics to the representative case).
+//! * [`case`]: TOML case files, defaults = docs/model.md, the representative case, `--set` overrides.
+//! * [`chamber`]: the helical blade compressor chamber (docs/model.md, the helical blade chamber).
 //!
 //! The types most callers need are re-exported here.
 

@@ -1,5 +1,5 @@
 //! Semi-analytic free-boundary solution of the `reynolds` (Swift–Stieber)
-//! cavitation model, flat seat, dilating film (SPEC section 4).
+//! cavitation model, flat seat, dilating film (docs/model.md, cavitation).
 //!
 //! Full film near both rims, a cavity `a <= r <= b` with `p = p_cav` and
 //! `dp/dr = 0` at both edges. In each full-film zone `(r p')' = s r`,
@@ -13,7 +13,8 @@
 //! `P_in = p_cav + (s/4)(R_i^2 - a^2) + (s a^2/2) ln(a/R_i)`,
 //! `P_o  = p_cav + (s/4)(R_o^2 - b^2) - (s b^2/2) ln(R_o/b)`.
 //!
-//! (SPEC section 4 prints `+ (s b^2/2) ln(R_o/b)` in the second; the
+//! (A first statement of this model printed `+ (s b^2/2) ln(R_o/b)` in the
+//! second; the
 //! derivation above, which makes `p - p_cav = s b^2 eta^2/2 + O(eta^3)` with
 //! `R_o = b(1 + eta)` a tangent touch, gives the minus sign, and the finite
 //! element solution converges to it.) The first residual is increasing in
@@ -69,7 +70,7 @@ fn bisect(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
 
 impl ReynoldsCavity {
     /// The opening case of the validation suite: the representative land
-    /// (SPEC section 7) opening at 5 mm/s with P_s = 0.2 MPa, P_c = 0.15 MPa
+    /// (docs/model.md, the representative case) opening at 5 mm/s with P_s = 0.2 MPa, P_c = 0.15 MPa
     /// and p_cav = 30 kPa; the full film would fall to about -3 bar.
     pub fn opening_case() -> Self {
         Self {

@@ -1,11 +1,11 @@
-//! The closed forms of SPEC section 3 (flat seat, full film), evaluated
+//! The closed forms of docs/model.md, closed forms (flat seat, full film), evaluated
 //! without cancellation so that they are references to the last digit.
 //!
 //! Notation: `X = R_o/R_i`, `eps = X - 1`, `ell = ln(X)/eps` (computed with
 //! `ln_1p`), `xi = r/R_i`, `L(xi) = ln(xi)/ln(X)`.
 //!
 //! The printed brackets of Eqs. 13–15 cancel catastrophically as `X -> 1`
-//! (SPEC section 3: two digits lost at `X = 1.2`, six at `X = 1.01`). Each is
+//! (docs/model.md, closed forms: two digits lost at `X = 1.2`, six at `X = 1.01`). Each is
 //! rewritten as `(power series in eps) / ell`, whose series has positive or
 //! alternating, rapidly decaying terms, and is summed for `eps <= 1/2`; the
 //! printed form is used above that, where it is well conditioned.
@@ -56,7 +56,7 @@ pub fn phi_v(x: f64) -> f64 {
 }
 
 /// `X^2 - (X^2 - 1)/(2 ln X)`, the outer-meniscus bracket of `F_s`
-/// (SPEC section 3). Series numerator:
+/// (docs/model.md, closed forms). Series numerator:
 /// `2 eps + sum_{k>=2} 4 (-1)^k eps^k / ((k-1) k (k+1))`, over `2 ell`.
 pub fn outer_meniscus_bracket(x: f64) -> f64 {
     let eps = x - 1.0;
@@ -185,7 +185,7 @@ pub fn stefan_force(r_outer: f64, viscosity: f64, gap: f64, gap_rate: f64) -> f6
 }
 
 /// `F_v / F_Stefan = 1 - X^-4 - (1 - X^-2)^2 / ln X` at fixed `R_o`
-/// (SPEC section 3): the approach to Stefan's disc is only logarithmic.
+/// (docs/model.md, closed forms): the approach to Stefan's disc is only logarithmic.
 pub fn stefan_ratio(x: f64) -> f64 {
     let y = 1.0 / (x * x);
     1.0 - y * y - (1.0 - y).powi(2) / x.ln()
@@ -196,7 +196,7 @@ pub fn phi_v_narrow(x: f64) -> f64 {
     4.0 / 3.0 * (x - 1.0).powi(3)
 }
 
-/// Full-film damping ratio `zeta = c / (2 sqrt(k_1 m))` (SPEC section 5).
+/// Full-film damping ratio `zeta = c / (2 sqrt(k_1 m))` (docs/model.md, valve dynamics).
 pub fn damping_ratio(damping: f64, k1: f64, mass: f64) -> f64 {
     damping / (2.0 * (k1 * mass).sqrt())
 }

@@ -1,4 +1,4 @@
-//! The closed forms of SPEC section 3 as a film force law for the coupled
+//! The closed forms of docs/model.md, closed forms as a film force law for the coupled
 //! run (`film.model = "closed-form"`): flat seat, full film.
 
 use stiction_solver::case::{Case, FilmForceKind};

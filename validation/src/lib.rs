@@ -1,6 +1,6 @@
 //! Validation of the stiction film solver.
 //!
-//! * [`closed_form`]: SPEC section 3 (Eqs. 10, 13, 14, 15, 17, corrected)
+//! * [`closed_form`]: docs/model.md, closed forms (Eqs. 10, 13, 14, 15, 17, corrected)
 //!   evaluated without cancellation; Stefan and narrow-land limits.
 //! * [`cavity`]: the semi-analytic free-boundary solution of the
 //!   `reynolds` cavitation model (flat seat, dilating film).

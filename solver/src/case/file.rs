@@ -1,5 +1,5 @@
 //! Case files (TOML): every parameter of a coupled run, with the
-//! representative case of SPEC section 7 as the default. Unknown keys are
+//! representative case of docs/model.md, the representative case as the default. Unknown keys are
 //! an error; values are checked with messages that name the key.
 
 use std::f64::consts::PI;
@@ -116,7 +116,7 @@ pub struct FilmCase {
     pub contact_angle_deg: f64,
     /// Meniscus jump at the port edge too.
     pub inner_meniscus: bool,
-    /// "fem" (the PDE) or "closed-form" (SPEC section 3).
+    /// "fem" (the PDE) or "closed-form" (docs/model.md, closed forms).
     pub model: String,
     /// Elements of the FEM film.
     pub elements: usize,

@@ -1,5 +1,5 @@
 //! Case files (TOML): the tables and keys of a run, their defaults (the
-//! representative case of SPEC section 7) and checks, and `--set
+//! representative case of docs/model.md, the representative case) and checks, and `--set
 //! table.key=value` overrides.
 //!
 //! * [`file`]: the case tables, their defaults and the checked model data

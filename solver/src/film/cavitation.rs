@@ -1,4 +1,4 @@
-//! Cavitation in the film as a complementarity problem (SPEC section 4).
+//! Cavitation in the film as a complementarity problem (docs/model.md, cavitation).
 //!
 //! At every interior node `p >= p_cav`, `theta_f <= 1` and
 //! `(p - p_cav)(1 - theta_f) = 0`. With `w = p - p_cav` both models are the

@@ -1,4 +1,4 @@
-//! The full-film Reynolds solve (SPEC section 2): the Reynolds assembly.
+//! The full-film Reynolds solve (docs/model.md, the film): the Reynolds assembly.
 //!
 //! On `R_i < r < R_o` the incompressible film obeys
 //! `dh/dt = (1/r) d/dr (r h^3/(12 mu) dp/dr)`. Multiplying by `r phi_i` and
@@ -42,7 +42,7 @@ pub struct FilmParams {
     pub surface_tension: f64,
     /// Contact angle `beta`, degrees.
     pub contact_angle_deg: f64,
-    /// Apply the meniscus jump at the port edge too (SPEC section 2).
+    /// Apply the meniscus jump at the port edge too (docs/model.md, the film).
     pub inner_meniscus: bool,
 }
 

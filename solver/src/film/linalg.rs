@@ -1,7 +1,7 @@
 //! Linear algebra for the P1 Reynolds system.
 //!
 //! The interior-node stiffness `K_II` is symmetric positive definite and
-//! tridiagonal (SPEC section 2). [`TridiagonalCholesky`] factors it with
+//! tridiagonal (docs/model.md, the film). [`TridiagonalCholesky`] factors it with
 //! faer's simplicial sparse Cholesky: the symbolic analysis (elimination
 //! tree, pattern of `L`) is computed once per mesh, and every numeric
 //! factorisation reuses it and a workspace owned by the solver object, so

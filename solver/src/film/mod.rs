@@ -1,4 +1,4 @@
-//! The oil film between valve and seat (SPEC sections 2–4): the radial
+//! The oil film between valve and seat (docs/model.md, the film to cavitation): the radial
 //! Reynolds equation, its finite-element assembly and solve, the seat
 //! profile, cavitation as a bound-constrained QP, and prescribed-motion
 //! squeeze runs.
@@ -9,8 +9,8 @@
 //! * [`seat`]: seat profiles `s(r)` (flat, cone, relief groove).
 //! * [`linalg`]: the sparse Cholesky of the interior-node stiffness (faer,
 //!   symbolic analysis done once) and the Thomas reference sweep.
-//! * [`cavitation`]: the `reynolds` and `jfo` cavitation models (SPEC
-//!   section 4) as bound-constrained QPs.
+//! * [`cavitation`]: the `reynolds` and `jfo` cavitation models
+//!   (docs/model.md, cavitation) as bound-constrained QPs.
 //! * [`qp`]: the bound-constrained QP of cavitation, solved by clarabel
 //!   (reference) or a warm-started active-set method (exact, fast).
 //! * [`squeeze`]: prescribed gap motion with fixed pressures, any model.

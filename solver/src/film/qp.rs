@@ -1,4 +1,4 @@
-//! The bound-constrained convex QP of the cavitation models (SPEC section 4):
+//! The bound-constrained convex QP of the cavitation models (docs/model.md, cavitation):
 //!
 //! `min 1/2 w^T K w + q^T w  subject to  w >= 0`,
 //!

@@ -1,4 +1,4 @@
-//! The Reynolds assembly: the discrete operator of SPEC section 2.
+//! The Reynolds assembly: the discrete operator of docs/model.md, the film.
 //!
 //! Weak form of `dh/dt = (1/r) d/dr (r h^3/(12 mu) dp/dr)`: for every test
 //! function `v` vanishing at both rims,
@@ -146,7 +146,7 @@ impl ReynoldsOperator {
 
     /// Lumped film volume per vertex over `2 pi`, `V_i = integral r phi_i h dr
     /// = h_v w_i + integral r phi_i s dr` (P1 hats `phi_i`), m^3 / rad: the
-    /// `M_i h_i` of SPEC section 4, exact for any seat profile.
+    /// `M_i h_i` of docs/model.md, cavitation, exact for any seat profile.
     pub fn nodal_volume(&self, gap: f64, out: &mut [f64]) {
         let n = self.mesh.elements();
         out[..=n].copy_from_slice(&self.seat_volume);

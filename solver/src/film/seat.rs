@@ -1,4 +1,4 @@
-//! Seat profiles `s(r) >= 0` (SPEC section 1): the film gap is
+//! Seat profiles `s(r) >= 0` (docs/model.md, geometry): the film gap is
 //! `h(r, t) = h_v(t) + s(r)` with `h_v` the rigid valve's gap over a flat seat.
 
 use std::fmt;
@@ -18,7 +18,7 @@ pub const MAX_GROOVE_ASPECT: f64 = 1.0;
 /// The seat profile under the valve.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Seat {
-    /// `s = 0`: uniform gap; every closed form of SPEC section 3 applies.
+    /// `s = 0`: uniform gap; every closed form of docs/model.md, closed forms applies.
     Flat,
     /// A coned seat, `s = (r - R_i) tan(angle)`, opening toward the rim.
     Cone { angle_deg: f64 },

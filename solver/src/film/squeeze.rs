@@ -1,5 +1,5 @@
 //! Prescribed gap motion with fixed boundary pressures: the squeeze-film
-//! research case where the cavitation models differ (SPEC section 4).
+//! research case where the cavitation models differ (docs/model.md, cavitation).
 //!
 //! `none` and `reynolds` are quasi-static: each output time solves the film
 //! at `h(t)` with `dh/dt` from the motion. `jfo` steps the film state
@@ -228,7 +228,7 @@ pub fn run(
                         // A full film at t = 0; its pressure is the
                         // complementarity solution at the initial rate, which
                         // is also what the first jfo step from a full film
-                        // gives (SPEC section 4).
+                        // gives (docs/model.md, cavitation).
                         c.reset_full_film(st.gap)?;
                         let s0 = c.solve_reynolds(&st)?;
                         rec.f_film = s0.f_film;

@@ -1,4 +1,4 @@
-//! The cylinder (SPEC section 6): slider-crank kinematics, the sealed
+//! The cylinder (docs/model.md, cylinder): slider-crank kinematics, the sealed
 //! polytropic re-expansion (Eq. 18) and the perfect-gas filling model with
 //! the valve's orifice flow (Eqs. 19–21).
 
@@ -187,7 +187,7 @@ impl Compressor {
 
 /// The polytropic law of a closed gas volume: `P = P_ref (V_ref / V)^n`, Pa.
 /// Shared by the reciprocating cylinder (Eq. 18) and the helical-blade
-/// chamber (SPEC section 9).
+/// chamber (docs/model.md, the helical blade chamber).
 pub fn polytropic_pressure(p_ref: f64, v_ref: f64, v: f64, n: f64) -> f64 {
     p_ref * (v_ref / v).powf(n)
 }

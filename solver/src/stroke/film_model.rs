@@ -1,7 +1,7 @@
 //! The film as the valve sees it: a force law `F(h, hdot, P_s, P_c)` and the
 //! full-film damping `c(h)` of the rupture criterion. The finite-element
-//! film ([`FemFilm`]) is one implementation; the closed forms of SPEC
-//! section 3 are another (in `stiction-validation`).
+//! film ([`FemFilm`]) is one implementation; the closed forms (docs/model.md,
+//! closed forms) are another (in `stiction-validation`).
 
 use crate::film::cavitation::{CavitatingFilm, CavitationModel};
 use crate::film::qp::QpSettings;
@@ -10,7 +10,7 @@ use crate::{FilmParams, FilmSettings, FilmSolver, FilmState, SolverError};
 /// Film force on the valve, N (positive: opening).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FilmForce {
-    /// The split of SPEC section 2 (full film only; with cavitation `f_gas`
+    /// The split of docs/model.md, the film (full film only; with cavitation `f_gas`
     /// carries the whole film force and the other two are 0).
     pub f_gas: f64,
     pub f_surface: f64,
@@ -109,7 +109,7 @@ struct JfoHistory {
 /// or `jfo` (mass-conserving; its film fraction advances with the
 /// integrator's accepted steps: trial states inside a step are implicit
 /// Euler steps from the committed state, a rejected step leaves the
-/// committed state alone, an accepted one commits it; SPEC section 4).
+/// committed state alone, an accepted one commits it; docs/model.md, cavitation).
 #[derive(Debug)]
 pub struct FemFilm {
     full: FilmSolver,

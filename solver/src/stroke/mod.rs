@@ -1,4 +1,4 @@
-//! One suction stroke (SPEC sections 5–7): the valve on its film, film
+//! One suction stroke (docs/model.md, valve dynamics to the representative case): the valve on its film, film
 //! rupture, the filling cylinder and seat impacts, integrated in time.
 //!
 //! * [`valve`]: the two-stage spring, the gas force after rupture and the

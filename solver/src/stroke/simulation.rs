@@ -1,4 +1,4 @@
-//! One suction stroke from TDC (SPEC sections 5–7): the valve on its film,
+//! One suction stroke from TDC (docs/model.md, valve dynamics to the representative case): the valve on its film,
 //! film rupture, the filling cylinder, seat impacts.
 //!
 //! Phases, each a function below:
@@ -36,7 +36,7 @@ use super::systems::{Branches, FilmSystem, FreeSystem};
 use super::valve::{RuptureCriterion, Valve};
 use crate::SolverError;
 
-/// Re-seating threshold of SPEC section 5: rebounds slower than this stop.
+/// Re-seating threshold of docs/model.md, valve dynamics: rebounds slower than this stop.
 pub const RESEAT_SPEED: f64 = 1e-3;
 
 /// Scan step of the resting phases for the opening force, degrees: the

@@ -7,7 +7,7 @@
 //!   `-c(h)`, by linearity); the lift column is a finite difference.
 //! * Ruptured, `y = (z, v, P_c, M, Q)` with `Q = integral mdot dt`:
 //!   `m v' = C_F A_p (P_s - P_c) - F_k(z) - F_0` and the filling model of
-//!   SPEC section 6 (the seated valve is an exact phase of its own).
+//!   docs/model.md, cylinder (the seated valve is an exact phase of its own).
 //!
 //! The spring stop and the throat's full opening are kinks of the right-hand
 //! side; each step keeps the branch it started on ([`Branches`]) and the

@@ -1,4 +1,4 @@
-//! The valve (SPEC section 5): a rigid disc on a two-stage spring, its film
+//! The valve (docs/model.md, valve dynamics): a rigid disc on a two-stage spring, its film
 //! and its rupture criterion.
 
 use std::f64::consts::PI;
@@ -81,7 +81,7 @@ impl Valve {
     }
 
     /// Continuous two-stage spring: `k_1 z` up to the stop, then
-    /// `k_1 h_s + k_2 (z - h_s)` (SPEC section 5), N.
+    /// `k_1 h_s + k_2 (z - h_s)` (docs/model.md, valve dynamics), N.
     pub fn spring_force(&self, lift: f64) -> f64 {
         if lift <= self.stop_height {
             self.k1 * lift

@@ -1,4 +1,4 @@
-//! The film cases: the closed forms of SPEC section 3 (flat seat) and the
+//! The film cases: the closed forms of docs/model.md, closed forms (flat seat) and the
 //! cone and groove seats against the quadrature reference, each for P1 and
 //! P2 over a sequence of meshes.
 

@@ -1,6 +1,6 @@
 //! The validation suite run by `stiction validate`, by case family:
 //!
-//! * [`film_cases`]: every closed form of SPEC section 3 against the
+//! * [`film_cases`]: every closed form of docs/model.md, closed forms against the
 //!   finite-element solver (P1 and P2), and the seats without a closed form
 //!   against the quadrature reference.
 //! * [`limits`]: the narrow-land and Stefan limits of the closed forms.
@@ -25,7 +25,7 @@ pub use cavitation::{cavitation_series, sine_squeeze, CAVITY_ELEMENTS};
 pub use film_cases::{cases, run_case, Case, Quantity, Reference};
 pub use limits::{narrow_land_series, stefan_limit_series};
 
-/// The representative geometry of SPEC section 7: `R_i = 7 mm`, `X = 1.2`,
+/// The representative geometry of docs/model.md, the representative case: `R_i = 7 mm`, `X = 1.2`,
 /// `h_0 = 25.4 um`, 400 cSt at 950 kg/m^3.
 pub const R_I: f64 = 7e-3;
 pub const X: f64 = 1.2;
