@@ -1,9 +1,11 @@
-//! Line charts as PNG and SVG with plotters, drawn with the DejaVu Sans
-//! font shipped in `assets/fonts` (registered at first use), so that the
-//! figures render the same on every machine without system fonts.
+//! Line charts as SVG (plotters) and PNG (the same SVG rasterised by resvg,
+//! anti-aliased, at twice the nominal size), drawn with the DejaVu Sans font
+//! shipped in `assets/fonts` (registered at first use, for plotters' text
+//! layout and for resvg's text), so that the figures render the same on
+//! every machine without system fonts.
 
 use std::path::Path;
-use std::sync::Once;
+use std::sync::{Arc, Once, OnceLock};
 
 use plotters::prelude::*;
 
@@ -59,20 +61,25 @@ fn bounds(series: &[Series]) -> (f64, f64, f64, f64) {
     (x0, x1, y0, y1)
 }
 
-fn draw<DB: DrawingBackend>(
-    root: DrawingArea<DB, plotters::coord::Shift>,
-    title: &str,
+/// Draws one chart into `area`: axes, curves, legend.
+#[allow(clippy::too_many_arguments)] // one chart: its area, texts, curves and legend
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    caption: Option<&str>,
     x_label: &str,
     y_label: &str,
     series: &[Series],
     legend: SeriesLabelPosition,
+    x_range: Option<(f64, f64)>,
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
     let e = |x: &dyn std::fmt::Display| x.to_string();
-    root.fill(&WHITE).map_err(|x| e(&x))?;
-    let (x0, x1, y0, y1) = bounds(series);
+    let (mut x0, mut x1, y0, y1) = bounds(series);
+    if let Some((a, b)) = x_range {
+        (x0, x1) = (a, b);
+    }
     // Tick labels with as many decimals as the range needs, and no "-0".
     let decimals = (2.0 - (y1 - y0).log10().floor()).clamp(0.0, 8.0) as usize;
     let ylab = move |v: &f64| {
@@ -83,8 +90,11 @@ where
             s
         }
     };
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 26))
+    let mut builder = ChartBuilder::on(area);
+    if let Some(c) = caption {
+        builder.caption(c, ("sans-serif", 26));
+    }
+    let mut chart = builder
         .margin(18)
         .x_label_area_size(55)
         .y_label_area_size(95)
@@ -131,8 +141,63 @@ where
         .position(legend)
         .draw()
         .map_err(|x| e(&x))?;
-    root.present().map_err(|x| e(&x))?;
     Ok(())
+}
+
+/// The font database of the PNG rasteriser: the shipped DejaVu Sans, also
+/// as the generic `sans-serif` the SVG asks for.
+fn font_database() -> Arc<resvg::usvg::fontdb::Database> {
+    static DB: OnceLock<Arc<resvg::usvg::fontdb::Database>> = OnceLock::new();
+    DB.get_or_init(|| {
+        let mut db = resvg::usvg::fontdb::Database::new();
+        db.load_font_data(FONT.to_vec());
+        db.set_sans_serif_family("DejaVu Sans");
+        Arc::new(db)
+    })
+    .clone()
+}
+
+/// Draws with `paint` into an SVG of `size` pixels, writes `base.svg`, and
+/// rasterises the same SVG to `base.png` at twice the size.
+fn render(
+    base: &Path,
+    size: (u32, u32),
+    paint: impl FnOnce(&DrawingArea<SVGBackend, plotters::coord::Shift>) -> Result<(), String>,
+) -> Result<(), CliError> {
+    register();
+    let png = base.with_extension("png");
+    let svg_path = base.with_extension("svg");
+    let fail =
+        |p: &Path, msg: String| CliError::Input(format!("cannot draw {}: {msg}", p.display()));
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE)
+            .map_err(|x| fail(&svg_path, x.to_string()))?;
+        paint(&root).map_err(|m| fail(&svg_path, m))?;
+        root.present().map_err(|x| fail(&svg_path, x.to_string()))?;
+    }
+    std::fs::write(&svg_path, &svg).map_err(|source| CliError::Write {
+        path: svg_path.display().to_string(),
+        source,
+    })?;
+    let mut opt = resvg::usvg::Options {
+        font_family: "DejaVu Sans".into(),
+        ..Default::default()
+    };
+    opt.fontdb = font_database();
+    let tree = resvg::usvg::Tree::from_str(&svg, &opt).map_err(|x| fail(&png, x.to_string()))?;
+    let scale = 2.0;
+    let (w, h) = (size.0 * 2, size.1 * 2);
+    let mut pixmap = resvg::tiny_skia::Pixmap::new(w, h)
+        .ok_or_else(|| fail(&png, format!("cannot allocate {w} x {h} pixels")))?;
+    pixmap.fill(resvg::tiny_skia::Color::WHITE);
+    resvg::render(
+        &tree,
+        resvg::tiny_skia::Transform::from_scale(scale, scale),
+        &mut pixmap.as_mut(),
+    );
+    pixmap.save_png(&png).map_err(|x| fail(&png, x.to_string()))
 }
 
 /// Writes `base.png` and `base.svg` (1000 x 650 px), legend upper right.
@@ -162,28 +227,54 @@ pub fn line_chart_at(
     series: &[Series],
     legend: SeriesLabelPosition,
 ) -> Result<(), CliError> {
-    register();
-    let png = base.with_extension("png");
-    let svg = base.with_extension("svg");
-    let fail =
-        |p: &Path, msg: String| CliError::Input(format!("cannot draw {}: {msg}", p.display()));
-    draw(
-        BitMapBackend::new(&png, (1000, 650)).into_drawing_area(),
-        title,
-        x_label,
-        y_label,
-        series,
-        legend.clone(),
-    )
-    .map_err(|m| fail(&png, m))?;
-    draw(
-        SVGBackend::new(&svg, (1000, 650)).into_drawing_area(),
-        title,
-        x_label,
-        y_label,
-        series,
-        legend,
-    )
-    .map_err(|m| fail(&svg, m))?;
-    Ok(())
+    render(base, (1000, 650), |root| {
+        draw_panel(root, Some(title), x_label, y_label, series, legend, None)
+    })
+}
+
+/// One panel of a stacked chart: its y-axis label and curves.
+pub struct Panel<'a> {
+    pub y_label: &'a str,
+    pub series: Vec<Series<'a>>,
+}
+
+/// Panels stacked on one shared x-axis range (each with its own y-axis
+/// and units), `base.png` and `base.svg`, 1000 px wide, 260 px per panel.
+pub fn stacked_chart(
+    base: &Path,
+    title: &str,
+    x_label: &str,
+    panels: &[Panel],
+) -> Result<(), CliError> {
+    let all: Vec<&Series> = panels.iter().flat_map(|p| p.series.iter()).collect();
+    let (mut x0, mut x1) = (f64::INFINITY, f64::NEG_INFINITY);
+    for s in &all {
+        for &(x, _) in s.points {
+            if x.is_finite() {
+                x0 = x0.min(x);
+                x1 = x1.max(x);
+            }
+        }
+    }
+    if x1.is_nan() || x0.is_nan() || x1 <= x0 {
+        (x0, x1) = (0.0, 1.0);
+    }
+    let height = 60 + 260 * panels.len() as u32;
+    render(base, (1000, height), |root| {
+        let e = |x: &dyn std::fmt::Display| x.to_string();
+        let root = root.titled(title, ("sans-serif", 26)).map_err(|x| e(&x))?;
+        let areas = root.split_evenly((panels.len(), 1));
+        for (area, p) in areas.iter().zip(panels) {
+            draw_panel(
+                area,
+                None,
+                x_label,
+                p.y_label,
+                &p.series,
+                SeriesLabelPosition::UpperRight,
+                Some((x0, x1)),
+            )?;
+        }
+        Ok(())
+    })
 }

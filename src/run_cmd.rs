@@ -217,7 +217,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let start = Instant::now();
     let mut last = start;
     let r_i = case.valve.port_radius_m;
-    let mut trace: Vec<(f64, f64, f64, f64)> = Vec::new();
+    let mut trace: Vec<[f64; 5]> = Vec::new();
     let mut pr_err: Option<std::io::Error> = None;
     // Rows are formatted and written on a second thread while the stroke
     // is integrated (formatting 70k floats costs as much as the stroke).
@@ -245,12 +245,20 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
                     }
                 }
                 if args.plot {
-                    trace.push((
+                    // The force on the valve: the film's while it is intact,
+                    // the gas force C_F A_p (P_s - P_c) after rupture.
+                    let force = if rec.film_intact {
+                        rec.f_gas + rec.f_surface + rec.f_viscous
+                    } else {
+                        rec.f_gas
+                    };
+                    trace.push([
                         rec.crank_deg,
                         rec.lift * 1e3,
                         rec.velocity,
                         rec.p_cyl * 1e-5,
-                    ));
+                        force,
+                    ]);
                 }
                 if last.elapsed().as_secs_f64() > 1.0 {
                     last = Instant::now();
@@ -305,36 +313,62 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
         )));
     }
     if args.plot {
-        let pick = |k: usize| -> Vec<(f64, f64)> {
-            trace.iter().map(|t| (t.0, [t.1, t.2, t.3][k])).collect()
-        };
-        let (l, v, p) = (pick(0), pick(1), pick(2));
-        crate::plot::line_chart(
+        plot_run(
             &args.out.join("run"),
-            "Suction stroke",
-            "crank angle (deg)",
-            "lift (mm); velocity (m/s); cylinder pressure (bar)",
-            &[
-                crate::plot::Series {
-                    label: "lift (mm)",
-                    points: &l,
-                    dashed: false,
-                },
-                crate::plot::Series {
-                    label: "velocity (m/s)",
-                    points: &v,
-                    dashed: false,
-                },
-                crate::plot::Series {
-                    label: "cylinder pressure (bar)",
-                    points: &p,
-                    dashed: false,
-                },
-            ],
+            &trace,
+            case.compressor.suction_pressure_pa,
         )?;
     }
     print_summary(&json, &args.out);
     Ok(ExitCode::SUCCESS)
+}
+
+/// `run.png` / `run.svg`: lift, velocity, cylinder and suction pressure,
+/// and the force on the valve, stacked on one crank-angle axis.
+fn plot_run(base: &Path, trace: &[[f64; 5]], p_suction: f64) -> Result<(), CliError> {
+    use crate::plot::{stacked_chart, Panel, Series};
+    let pick = |k: usize| -> Vec<(f64, f64)> { trace.iter().map(|t| (t[0], t[k])).collect() };
+    let (lift, velocity, p_cyl, force) = (pick(1), pick(2), pick(3), pick(4));
+    let ends = [
+        trace.first().map_or(0.0, |t| t[0]),
+        trace.last().map_or(0.0, |t| t[0]),
+    ];
+    let p_s: Vec<(f64, f64)> = ends.iter().map(|&x| (x, p_suction * 1e-5)).collect();
+    let curve = |label, points| Series {
+        label,
+        points,
+        dashed: false,
+    };
+    stacked_chart(
+        base,
+        "Suction stroke",
+        "crank angle (deg)",
+        &[
+            Panel {
+                y_label: "lift (mm)",
+                series: vec![curve("lift", &lift)],
+            },
+            Panel {
+                y_label: "velocity (m/s)",
+                series: vec![curve("velocity", &velocity)],
+            },
+            Panel {
+                y_label: "pressure (bar)",
+                series: vec![
+                    curve("cylinder", &p_cyl),
+                    Series {
+                        label: "suction",
+                        points: &p_s,
+                        dashed: true,
+                    },
+                ],
+            },
+            Panel {
+                y_label: "force on the valve (N)",
+                series: vec![curve("film (intact), then gas (ruptured)", &force)],
+            },
+        ],
+    )
 }
 
 fn print_summary(s: &SummaryJson, out: &Path) {
