@@ -81,57 +81,15 @@ fn figure(
         path: path.display().to_string(),
         source,
     })?;
-    // A curve that lies on an earlier one is dashed, and its legend says so.
-    let labels: Vec<(String, bool)> = series
-        .iter()
-        .enumerate()
-        .map(|(i, (l, _))| match coincides_with(series, i) {
-            Some((j, d)) => (
-                format!("{l} (dashed: on {} to {d:.1e} of the range)", series[j].0),
-                true,
-            ),
-            None => (l.clone(), false),
-        })
-        .collect();
     let s: Vec<Series> = series
         .iter()
-        .zip(&labels)
-        .map(|((_, p), (l, dashed))| Series {
+        .map(|(l, p)| Series {
             label: l,
             points: p,
-            dashed: *dashed,
+            dashed: false,
         })
         .collect();
     line_chart(&dir.join(name), title, x, y, &s)
-}
-
-/// The first earlier series that curve `i` lies on — same abscissae, every
-/// ordinate within 1e-3 of the figure's y-range — with the largest
-/// difference relative to that range.
-fn coincides_with(series: &[(String, Vec<(f64, f64)>)], i: usize) -> Option<(usize, f64)> {
-    let ys = series.iter().flat_map(|s| s.1.iter().map(|p| p.1));
-    let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
-        (a.min(y), b.max(y))
-    });
-    let range = hi - lo;
-    if range.is_nan() || range <= 0.0 {
-        return None;
-    }
-    let (_, pi) = &series[i];
-    (0..i).find_map(|j| {
-        let pj = &series[j].1;
-        if pj.len() != pi.len() || pi.len() < 2 {
-            return None;
-        }
-        let mut worst: f64 = 0.0;
-        for (a, b) in pi.iter().zip(pj) {
-            if a.0 != b.0 {
-                return None;
-            }
-            worst = worst.max((a.1 - b.1).abs() / range);
-        }
-        (worst <= 1e-3).then_some((j, worst))
-    })
 }
 
 fn with(base: &Case, sets: &[String]) -> Result<Case, CliError> {

@@ -107,6 +107,8 @@ where
         .label_style(("sans-serif", 17))
         .axis_desc_style(("sans-serif", 19))
         .y_label_formatter(&ylab)
+        // No minor grid: cleaner figures, and PNGs a fifth of the size.
+        .light_line_style(TRANSPARENT)
         .draw()
         .map_err(|x| e(&x))?;
     let mut next = 0;
@@ -197,7 +199,23 @@ fn render(
         resvg::tiny_skia::Transform::from_scale(scale, scale),
         &mut pixmap.as_mut(),
     );
-    pixmap.save_png(&png).map_err(|x| fail(&png, x.to_string()))
+    write_rgb_png(&png, w, h, pixmap.data()).map_err(|m| fail(&png, m))
+}
+
+/// Writes opaque RGBA pixels as an RGB PNG at the best compression.
+fn write_rgb_png(path: &Path, w: u32, h: u32, rgba: &[u8]) -> Result<(), String> {
+    let rgb: Vec<u8> = rgba
+        .chunks_exact(4)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect();
+    let file = std::fs::File::create(path).map_err(|e| e.to_string())?;
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w, h);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::Best);
+    enc.set_filter(png::FilterType::Paeth);
+    let mut writer = enc.write_header().map_err(|e| e.to_string())?;
+    writer.write_image_data(&rgb).map_err(|e| e.to_string())
 }
 
 /// Writes `base.png` and `base.svg` (1000 x 650 px), legend upper right.
@@ -227,8 +245,54 @@ pub fn line_chart_at(
     series: &[Series],
     legend: SeriesLabelPosition,
 ) -> Result<(), CliError> {
+    // A curve that lies on an earlier one is dashed, and its legend says so.
+    let labels: Vec<Option<String>> = (0..series.len())
+        .map(|i| {
+            coincides_with(series, i).map(|(j, d)| {
+                format!(
+                    "{} (dashed: on {} to {d:.1e} of the range)",
+                    series[i].label, series[j].label
+                )
+            })
+        })
+        .collect();
+    let shown: Vec<Series> = series
+        .iter()
+        .zip(&labels)
+        .map(|(s, l)| Series {
+            label: l.as_deref().unwrap_or(s.label),
+            points: s.points,
+            dashed: s.dashed || l.is_some(),
+        })
+        .collect();
     render(base, (1000, 650), |root| {
-        draw_panel(root, Some(title), x_label, y_label, series, legend, None)
+        draw_panel(root, Some(title), x_label, y_label, &shown, legend, None)
+    })
+}
+
+/// The first earlier curve that curve `i` lies on — same abscissae, every
+/// ordinate within 1e-3 of the chart's y-range — and the largest difference
+/// relative to that range. Fitted companions (no label) take no part.
+fn coincides_with(series: &[Series], i: usize) -> Option<(usize, f64)> {
+    let (_, _, lo, hi) = bounds(series);
+    let range = hi - lo;
+    let pi = series[i].points;
+    if series[i].label.is_empty() || range.is_nan() || range <= 0.0 || pi.len() < 2 {
+        return None;
+    }
+    (0..i).find_map(|j| {
+        let pj = series[j].points;
+        if series[j].label.is_empty() || pj.len() != pi.len() {
+            return None;
+        }
+        let mut worst: f64 = 0.0;
+        for (a, b) in pi.iter().zip(pj) {
+            if a.0 != b.0 {
+                return None;
+            }
+            worst = worst.max((a.1 - b.1).abs() / range);
+        }
+        (worst <= 1e-3).then_some((j, worst))
     })
 }
 
