@@ -227,15 +227,7 @@ fn write_report(report: &Report, base: &Path) -> Result<(), CliError> {
                     .map(|o| format!("{o:.2}"))
                     .unwrap_or_else(|| "-".into());
                 let check = if k + 1 == s.rows.len() {
-                    let fit = s
-                        .fitted_order
-                        .map(|o| format!(" (fit {o:.2})"))
-                        .unwrap_or_default();
-                    if s.passed {
-                        format!("pass{fit}")
-                    } else {
-                        format!("**FAIL**{fit}: {}", s.detail)
-                    }
+                    s.verdict()
                 } else {
                     String::new()
                 };

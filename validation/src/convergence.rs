@@ -227,6 +227,21 @@ impl Series {
     }
 }
 
+impl Series {
+    /// "pass (fit p)" or "FAIL (fit p): why", the table's check column.
+    pub fn verdict(&self) -> String {
+        let fit = self
+            .fitted_order
+            .map(|o| format!(" (fit {o:.2})"))
+            .unwrap_or_default();
+        if self.passed {
+            format!("pass{fit}")
+        } else {
+            format!("FAIL{fit}: {}", self.detail)
+        }
+    }
+}
+
 /// Renders series as a plain-text convergence table.
 pub fn table(series: &[Series]) -> String {
     use std::fmt::Write;
@@ -243,15 +258,7 @@ pub fn table(series: &[Series]) -> String {
                 .map(|o| format!("{o:.2}"))
                 .unwrap_or_else(|| "-".into());
             let check = if k + 1 == s.rows.len() {
-                let fit = s
-                    .fitted_order
-                    .map(|o| format!(" (fit {o:.2})"))
-                    .unwrap_or_default();
-                if s.passed {
-                    format!("pass{fit}")
-                } else {
-                    format!("FAIL{fit}: {}", s.detail)
-                }
+                s.verdict()
             } else {
                 String::new()
             };
