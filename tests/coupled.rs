@@ -519,3 +519,83 @@ fn the_default_settings_meet_the_accuracy_targets_against_the_converged_run() {
     // 41,273 steps with the first integrator; the issue asks for 20x fewer.
     assert!(s.steps < 41_273 / 20, "{} steps", s.steps);
 }
+
+/// The default case's summary with overrides, by the library.
+fn library_summary(sets: &[&str]) -> stiction_solver::stroke::simulation::Summary {
+    let mut case = stiction_solver::case::Case::default();
+    case.run.output = "none".into();
+    for s in sets {
+        case.set(s).unwrap();
+    }
+    let mut film = stiction_validation::closed_form_film::film_for_case(&case).unwrap();
+    stiction_solver::stroke::simulation::Simulation::from_case(
+        &case,
+        film.as_deref_mut().map(|f| f as &mut dyn FilmForceModel),
+    )
+    .unwrap()
+    .run(|_| Ok(()), |_, _| Ok(()))
+    .unwrap()
+}
+
+#[test]
+fn capacity_metrics_match_hand_calculations() {
+    let case = stiction_solver::case::Case::default();
+    let c = case.compressor().unwrap();
+    let (p_s, p_d, n): (f64, f64, f64) = (2e5, 5e5, 1.16);
+    // M_cl = P_d V_c / (R_g T_d), T_d = T_s (P_d/P_s)^((n-1)/n).
+    let a_c = std::f64::consts::PI * 0.04f64.powi(2) / 4.0;
+    let v_c = 0.05 * a_c * 0.032;
+    let t_d = 253.0 * (p_d / p_s).powf((n - 1.0) / n);
+    let m_cl = p_d * v_c / (85.2 * t_d);
+    let ideal = 1.0 - 0.05 * ((p_d / p_s).powf(1.0 / n) - 1.0);
+    let s = library_summary(&[]);
+    assert!(
+        (s.clearance_mass / m_cl - 1.0).abs() < 1e-14,
+        "{}",
+        s.clearance_mass
+    );
+    assert!((s.ideal_volumetric_efficiency / ideal - 1.0).abs() < 1e-14);
+    assert!((ideal - 0.93984).abs() < 1e-5, "{ideal}");
+    let swept = p_s / (85.2 * 253.0) * a_c * 0.032;
+    assert!((s.volumetric_efficiency - (s.trapped_mass - m_cl) / swept).abs() < 1e-14);
+    assert_eq!(s.inducted_mass, s.trapped_mass - s.clearance_mass);
+
+    // Sealed throughout (the film never ruptures): from lift-off at the
+    // ideal angle to 120 deg, W = P_s (V1 - V0) - P_d V_c^n (V1^(1-n) - V0^(1-n))/(1-n).
+    let s = library_summary(&["rupture.criterion=never", "run.end_deg=120"]);
+    let v = |deg: f64| c.volume(deg.to_radians());
+    let (v0, v1) = (v(s.lift_off_deg.unwrap()), v(120.0));
+    let w = p_s * (v1 - v0) - p_d * v_c.powf(n) * (v1.powf(1.0 - n) - v0.powf(1.0 - n)) / (1.0 - n);
+    println!("sealed suction loss {} J, exact {w} J", s.suction_loss);
+    assert!(
+        (s.suction_loss / w - 1.0).abs() < 1e-9,
+        "{} vs {w}",
+        s.suction_loss
+    );
+    assert_eq!(s.trapped_mass, m_cl);
+}
+
+#[test]
+fn stiction_costs_capacity_and_work() {
+    // Measured: volumetric efficiency 0.876 / 0.874 / 0.861 / 0.830 and
+    // suction loss 1.72 / 1.90 / 2.64 / 3.93 J at 0 (no film) / 100 / 400 /
+    // 1000 cSt; the ideal is 0.940 (no film and no throttling).
+    let mut prev = (f64::INFINITY, 0.0);
+    for nu in ["0", "100", "400", "1000"] {
+        let s = library_summary(&[&format!("film.viscosity_cst={nu}")]);
+        println!(
+            "{nu} cSt: eta_v {:.4}, suction loss {:.4} J",
+            s.volumetric_efficiency, s.suction_loss
+        );
+        assert!(s.volumetric_efficiency < s.ideal_volumetric_efficiency);
+        assert!(
+            s.volumetric_efficiency < prev.0 && s.suction_loss > prev.1,
+            "{nu} cSt"
+        );
+        if nu == "0" {
+            // Throttling alone: within 10 % of the ideal.
+            assert!(s.volumetric_efficiency > 0.9 * s.ideal_volumetric_efficiency);
+        }
+        prev = (s.volumetric_efficiency, s.suction_loss);
+    }
+}

@@ -179,6 +179,18 @@ impl Compressor {
         p * self.volume(theta) / (self.gas_constant * t_c)
     }
 
+    /// The ideal volumetric efficiency (no film, no throttling):
+    /// `1 - alpha ((P_d/P_s)^(1/n) - 1)`.
+    pub fn ideal_volumetric_efficiency(&self) -> f64 {
+        1.0 - self.clearance_ratio
+            * ((self.p_discharge / self.p_suction).powf(1.0 / self.exponent) - 1.0)
+    }
+
+    /// The swept volume's mass at suction conditions, `rho_s A_c S`, kg.
+    pub fn swept_mass(&self) -> f64 {
+        self.suction_density() * self.piston_area() * self.stroke
+    }
+
     /// Suction gas density rho_s = P_s/(R_g T_s), kg/m^3.
     pub fn suction_density(&self) -> f64 {
         self.p_suction / (self.gas_constant * self.t_suction)

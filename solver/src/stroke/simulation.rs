@@ -209,6 +209,18 @@ pub struct Summary {
     /// `|M - M_rupture - integral mdot dt| / M` at the end.
     pub mass_balance_error: f64,
     pub end_deg: f64,
+    /// Capacity (docs/model.md, capacity metrics): the clearance gas
+    /// `M_cl = P_d V_c/(R_g T_d)`, the trapped mass at the last closing (or
+    /// at the end of the run), the inducted mass `M_close - M_cl`, kg.
+    pub clearance_mass: f64,
+    pub trapped_mass: f64,
+    pub inducted_mass: f64,
+    /// `M_ind / (rho_s A_c S)` and its ideal `1 - alpha ((P_d/P_s)^(1/n) - 1)`.
+    pub volumetric_efficiency: f64,
+    pub ideal_volumetric_efficiency: f64,
+    /// `integral (P_s - P_c) dV` from the first opening to the last closing
+    /// (or the end), J: the work lost to throttling and to the late opening.
+    pub suction_loss: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -276,6 +288,10 @@ struct Stroke {
     /// Index of the next grid row and of the next profile angle.
     next_grid: u64,
     next_profile: usize,
+    /// `integral (P_s - P_c) dV` since the first opening, and its value at
+    /// the last closing, J.
+    suction_work: f64,
+    suction_work_at_close: Option<f64>,
 }
 
 /// Where rows and profiles go, and when.
@@ -537,8 +553,46 @@ impl<'a> Simulation<'a> {
             state_at(sink.t_bdc, &mut y);
             st.summary.cylinder_pressure_at_bdc = Some(self.kinematics(phase, sink.t_bdc, &y).2);
         }
+        if st.summary.lift_off_deg.is_some() {
+            st.suction_work += self.suction_work(phase, span);
+        }
         self.observe_interval(st, phase, span);
         Ok(())
+    }
+
+    /// `integral_{t0}^{t1} (P_s - P_c) V' dt` on the interval's state, by the
+    /// 4-point Gauss-Legendre rule (the dense output is a polynomial of
+    /// degree 3 or 4 on a step; exact phases are smooth over a scan step).
+    fn suction_work(&self, phase: Phase, span: Span) -> f64 {
+        const X: [f64; 4] = [
+            -0.861_136_311_594_052_6,
+            -0.339_981_043_584_856_3,
+            0.339_981_043_584_856_3,
+            0.861_136_311_594_052_6,
+        ];
+        const W: [f64; 4] = [
+            0.347_854_845_137_453_8,
+            0.652_145_154_862_546_1,
+            0.652_145_154_862_546_1,
+            0.347_854_845_137_453_8,
+        ];
+        let (mid, half) = (0.5 * (span.t0 + span.t1), 0.5 * (span.t1 - span.t0));
+        if half <= 0.0 {
+            return 0.0;
+        }
+        let c = &self.compressor;
+        let mut y = [0.0; 5];
+        let dim = if phase.film_intact() { 2 } else { 5 };
+        X.iter()
+            .zip(W)
+            .map(|(x, w)| {
+                let t = mid + half * x;
+                (span.state_at)(t, &mut y[..dim]);
+                let p = self.kinematics(phase, t, &y[..dim]).2;
+                w * (c.p_suction - p) * c.volume_rate(c.omega * t)
+            })
+            .sum::<f64>()
+            * half
     }
 
     /// Peaks of velocity (before the first impact) and lift, and the
@@ -743,6 +797,7 @@ impl<'a> Simulation<'a> {
                 st.phase = Phase::Free;
                 st.summary.events += 1;
                 st.summary.closing_deg = None;
+                st.suction_work_at_close = None;
                 st.summary.lift_off_deg.get_or_insert(self.deg(hi));
                 return Ok(());
             }
@@ -984,6 +1039,7 @@ impl<'a> Simulation<'a> {
                     st.phase = Phase::Seated;
                     st.seat_ref = (t, st.y[2]);
                     st.summary.closing_deg = Some(self.deg(t));
+                    st.suction_work_at_close = Some(st.suction_work);
                 } else {
                     st.y[1] = rebound.max(RESEAT_SPEED);
                 }
@@ -1053,6 +1109,8 @@ impl<'a> Simulation<'a> {
             seat_ref: (0.0, c.p_discharge),
             next_grid: 0,
             next_profile: 0,
+            suction_work: 0.0,
+            suction_work_at_close: None,
         };
         // Ruptured from the start?
         let margin = match self.zeta_margin(0.0) {
@@ -1093,6 +1151,14 @@ impl<'a> Simulation<'a> {
         if !s.min_cylinder_pressure.is_finite() {
             s.min_cylinder_pressure = 0.0;
         }
+        // Capacity: seated after the last closing there is no flow, so the
+        // mass at the end is the mass at the closing.
+        s.clearance_mass = m0;
+        s.trapped_mass = if st.phase.film_intact() { m0 } else { st.y[3] };
+        s.inducted_mass = s.trapped_mass - s.clearance_mass;
+        s.volumetric_efficiency = s.inducted_mass / c.swept_mass();
+        s.ideal_volumetric_efficiency = c.ideal_volumetric_efficiency();
+        s.suction_loss = st.suction_work_at_close.unwrap_or(st.suction_work);
         (st.summary, result)
     }
 
