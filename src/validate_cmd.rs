@@ -221,25 +221,11 @@ fn write_report(report: &Report, base: &Path) -> Result<(), CliError> {
         let _ = writeln!(md, "| case | quantity | N | error | order | check |");
         let _ = writeln!(md, "|---|---|---|---|---|---|");
         for s in &members {
-            for (k, r) in s.rows.iter().enumerate() {
-                let order = r
-                    .order
-                    .map(|o| format!("{o:.2}"))
-                    .unwrap_or_else(|| "-".into());
-                let check = if k + 1 == s.rows.len() {
-                    s.verdict()
-                } else {
-                    String::new()
-                };
-                let (case, q) = if k == 0 {
-                    (s.case.as_str(), s.quantity.as_str())
-                } else {
-                    ("", "")
-                };
+            for r in s.table_rows() {
                 let _ = writeln!(
                     md,
-                    "| {case} | {q} | {} | {:.3e} | {order} | {check} |",
-                    r.elements, r.error
+                    "| {} | {} | {} | {:.3e} | {} | {} |",
+                    r.case, r.quantity, r.elements, r.error, r.order, r.check
                 );
             }
         }

@@ -227,7 +227,44 @@ impl Series {
     }
 }
 
+/// One row of a convergence table: the case and quantity on a series' first
+/// row, the verdict on its last.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableRow<'a> {
+    pub case: &'a str,
+    pub quantity: &'a str,
+    pub elements: usize,
+    pub error: f64,
+    /// The observed order from the row before, or "-".
+    pub order: String,
+    pub check: String,
+}
+
 impl Series {
+    /// The rows of this series in a convergence table.
+    pub fn table_rows(&self) -> Vec<TableRow<'_>> {
+        let last = self.rows.len().saturating_sub(1);
+        self.rows
+            .iter()
+            .enumerate()
+            .map(|(k, r)| TableRow {
+                case: if k == 0 { &self.case } else { "" },
+                quantity: if k == 0 { &self.quantity } else { "" },
+                elements: r.elements,
+                error: r.error,
+                order: r
+                    .order
+                    .map(|o| format!("{o:.2}"))
+                    .unwrap_or_else(|| "-".into()),
+                check: if k == last {
+                    self.verdict()
+                } else {
+                    String::new()
+                },
+            })
+            .collect()
+    }
+
     /// "pass (fit p)" or "FAIL (fit p): why", the table's check column.
     pub fn verdict(&self) -> String {
         let fit = self
@@ -252,25 +289,11 @@ pub fn table(series: &[Series]) -> String {
         "case", "quantity", "N", "error", "order"
     );
     for s in series {
-        for (k, r) in s.rows.iter().enumerate() {
-            let order = r
-                .order
-                .map(|o| format!("{o:.2}"))
-                .unwrap_or_else(|| "-".into());
-            let check = if k + 1 == s.rows.len() {
-                s.verdict()
-            } else {
-                String::new()
-            };
-            let (case, q) = if k == 0 {
-                (s.case.as_str(), s.quantity.as_str())
-            } else {
-                ("", "")
-            };
+        for r in s.table_rows() {
             let _ = writeln!(
                 out,
-                "{case:<26} {q:<26} {:>6} {:>12.3e} {order:>7}  {check}",
-                r.elements, r.error
+                "{:<26} {:<26} {:>6} {:>12.3e} {:>7}  {}",
+                r.case, r.quantity, r.elements, r.error, r.order, r.check
             );
         }
     }
