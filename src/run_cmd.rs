@@ -240,10 +240,11 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let r_i = case.valve.port_radius_m;
     let mut trace: Vec<[f64; 5]> = Vec::new();
     let mut pr_err: Option<std::io::Error> = None;
+    let mut rows = 0u64;
     // Rows are formatted and written on a second thread while the stroke
-    // is integrated (formatting 70k floats costs as much as the stroke).
+    // is integrated (formatting 70k floats costs more than the stroke).
+    let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<Record>>(64);
     let (outcome, written) = std::thread::scope(|scope| {
-        let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<Record>>(64);
         let writer = scope.spawn(move || -> Result<(), CliError> {
             let mut ts = ts;
             for batch in rx {
@@ -281,7 +282,8 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
                         force,
                     ]);
                 }
-                if last.elapsed().as_secs_f64() > 1.0 {
+                rows += 1;
+                if rows % 1024 == 0 && last.elapsed().as_secs_f64() > 1.0 {
                     last = Instant::now();
                     eprintln!(
                         "run: crank {:.1} deg of {}",

@@ -4,7 +4,7 @@
 //! angles to 1e-6 degree.
 
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use stiction_solver::stroke::film_model::Profile;
@@ -33,70 +33,55 @@ pub const TIMESERIES_COLUMNS: [&str; 14] = [
 /// The columns of `profiles.csv`.
 pub const PROFILE_COLUMNS: [&str; 5] = ["crank_deg", "r_m", "xi", "p_pa", "theta_f"];
 
-/// A buffered CSV file of numbers.
-pub struct NumericCsv {
-    out: BufWriter<File>,
-    path: PathBuf,
+/// Bytes gathered before a write to the file.
+const CHUNK: usize = 1 << 16;
+
+/// Rows of numbers formatted into a byte buffer.
+#[derive(Default)]
+pub struct Rows {
     num: ryu::Buffer,
-    line: Vec<u8>,
+    bytes: Vec<u8>,
 }
 
-impl NumericCsv {
-    /// Creates the file and writes the header.
-    pub fn create(path: &Path, columns: &[&str]) -> Result<Self, CliError> {
-        let file = File::create(path).map_err(|source| CliError::Write {
-            path: path.display().to_string(),
-            source,
-        })?;
-        let mut w = Self {
-            out: BufWriter::with_capacity(1 << 16, file),
-            path: path.to_path_buf(),
-            num: ryu::Buffer::new(),
-            line: Vec::with_capacity(512),
-        };
-        let header = columns.join(",") + "\n";
-        w.out.write_all(header.as_bytes()).map_err(|e| w.error(e))?;
-        Ok(w)
-    }
-
-    /// The error of a failed write, naming the file.
-    pub fn error(&self, source: std::io::Error) -> CliError {
-        CliError::Write {
-            path: self.path.display().to_string(),
-            source,
-        }
-    }
-
+impl Rows {
     fn number(&mut self, x: f64) {
-        self.line.extend_from_slice(self.num.format(x).as_bytes());
-        self.line.push(b',');
+        self.bytes.extend_from_slice(self.num.format(x).as_bytes());
+        self.bytes.push(b',');
     }
 
-    /// A crank angle to six decimals, by integer formatting: core::fmt's
-    /// exact float path costs as much as all other fields together.
+    /// A crank angle to six decimals, digit by digit: core::fmt's exact
+    /// float path cost as much as all other fields together, and its
+    /// integer path still a tenth.
     fn degrees(&mut self, x: f64) {
         let micro = (x.abs() * 1e6).round() as u64;
-        let sign = if x < 0.0 && micro > 0 { "-" } else { "" };
-        let _ = write!(
-            self.line,
-            "{sign}{}.{:06},",
-            micro / 1_000_000,
-            micro % 1_000_000
-        );
+        if x < 0.0 && micro > 0 {
+            self.bytes.push(b'-');
+        }
+        let mut digits = [0u8; 20];
+        let mut n = micro;
+        let mut k = digits.len();
+        // At least seven digits: "0.000000".
+        while n > 0 || digits.len() - k < 7 {
+            k -= 1;
+            digits[k] = b'0' + (n % 10) as u8;
+            n /= 10;
+        }
+        let point = digits.len() - 6;
+        self.bytes.extend_from_slice(&digits[k..point]);
+        self.bytes.push(b'.');
+        self.bytes.extend_from_slice(&digits[point..]);
+        self.bytes.push(b',');
     }
 
-    /// Ends the row (replaces the last comma) and writes it.
-    fn end_row(&mut self) -> std::io::Result<()> {
-        if let Some(last) = self.line.last_mut() {
+    /// Ends the row: the last comma becomes the newline.
+    fn end_row(&mut self) {
+        if let Some(last) = self.bytes.last_mut() {
             *last = b'\n';
         }
-        self.out.write_all(&self.line)?;
-        self.line.clear();
-        Ok(())
     }
 
     /// One row of `timeseries.csv`.
-    pub fn record(&mut self, rec: &Record) -> std::io::Result<()> {
+    pub fn record(&mut self, rec: &Record) {
         self.number(rec.t);
         self.degrees(rec.crank_deg);
         for x in [
@@ -113,26 +98,120 @@ impl NumericCsv {
         ] {
             self.number(x);
         }
-        self.line
+        self.bytes
             .extend_from_slice(if rec.film_intact { b"1," } else { b"0," });
         self.number(rec.cavity_fraction);
-        self.end_row()
+        self.end_row();
     }
 
     /// The rows of one film profile in `profiles.csv`.
-    pub fn profile(&mut self, crank_deg: f64, p: &Profile, r_inner: f64) -> std::io::Result<()> {
+    pub fn profile(&mut self, crank_deg: f64, p: &Profile, r_inner: f64) {
         for k in 0..p.radii.len() {
             self.degrees(crank_deg);
             for x in [p.radii[k], p.radii[k] / r_inner, p.pressure[k], p.theta[k]] {
                 self.number(x);
             }
-            self.end_row()?;
+            self.end_row();
+        }
+    }
+}
+
+/// A CSV file of numbers: rows are formatted straight into one buffer that
+/// goes to the file in chunks (no second copy per row).
+pub struct NumericCsv {
+    out: File,
+    path: PathBuf,
+    rows: Rows,
+}
+
+impl NumericCsv {
+    /// Creates the file and writes the header.
+    pub fn create(path: &Path, columns: &[&str]) -> Result<Self, CliError> {
+        let file = File::create(path).map_err(|source| CliError::Write {
+            path: path.display().to_string(),
+            source,
+        })?;
+        let mut rows = Rows {
+            bytes: Vec::with_capacity(CHUNK + 1024),
+            ..Default::default()
+        };
+        rows.bytes.extend_from_slice(columns.join(",").as_bytes());
+        rows.bytes.push(b'\n');
+        Ok(Self {
+            out: file,
+            path: path.to_path_buf(),
+            rows,
+        })
+    }
+
+    /// The error of a failed write, naming the file.
+    pub fn error(&self, source: std::io::Error) -> CliError {
+        CliError::Write {
+            path: self.path.display().to_string(),
+            source,
+        }
+    }
+
+    /// Writes the buffer once it holds a chunk.
+    fn spill(&mut self) -> std::io::Result<()> {
+        if self.rows.bytes.len() >= CHUNK {
+            self.out.write_all(&self.rows.bytes)?;
+            self.rows.bytes.clear();
         }
         Ok(())
     }
 
-    /// Flushes the file.
+    /// One row of `timeseries.csv`.
+    pub fn record(&mut self, rec: &Record) -> std::io::Result<()> {
+        self.rows.record(rec);
+        self.spill()
+    }
+
+    /// The rows of one film profile in `profiles.csv`.
+    pub fn profile(&mut self, crank_deg: f64, p: &Profile, r_inner: f64) -> std::io::Result<()> {
+        self.rows.profile(crank_deg, p, r_inner);
+        self.spill()
+    }
+
+    /// Writes what is left and flushes the file.
     pub fn finish(mut self) -> Result<(), CliError> {
-        self.out.flush().map_err(|e| self.error(e))
+        let rest = std::mem::take(&mut self.rows.bytes);
+        self.out
+            .write_all(&rest)
+            .and_then(|()| self.out.flush())
+            .map_err(|e| self.error(e))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crank_angles_have_six_decimals() {
+        let mut w = Rows::default();
+        for x in [0.0, 0.05, 25.4640976, 240.0, -0.0000004, -1.5, 359.9999996] {
+            w.degrees(x);
+            w.end_row();
+        }
+        let text = String::from_utf8(w.bytes).unwrap();
+        let text = format!("d\n{text}");
+        let expect = [
+            "0.000000",
+            "0.050000",
+            "25.464098",
+            "240.000000",
+            "0.000000",
+            "-1.500000",
+            "360.000000",
+        ];
+        let got: Vec<&str> = text.lines().skip(1).collect();
+        assert_eq!(got, expect);
+        for (g, x) in got
+            .iter()
+            .zip([0.0, 0.05, 25.4640976, 240.0, -0.0000004, -1.5, 359.9999996])
+        {
+            assert_eq!(*g, format!("{:.6}", x).replace("-0.000000", "0.000000"));
+        }
     }
 }
