@@ -12,6 +12,7 @@ mod land;
 mod plot;
 mod run_cmd;
 mod squeeze_cmd;
+mod stats_cmd;
 mod sweep_cmd;
 mod timeseries;
 mod validate_cmd;
@@ -40,6 +41,9 @@ enum Command {
     Figures(figures_cmd::FiguresArgs),
     /// Merges shard tables of a sweep back together in case order.
     Merge(sweep_cmd::MergeArgs),
+    /// Statistics of every numeric column of a study table over the rows that
+    /// succeeded: n, mean, sd (n - 1), standard error, 5/50/95 % quantiles.
+    Stats(stats_cmd::StatsArgs),
     /// Prints the case (default: docs/model.md, the representative case) as TOML, with any --set applied.
     Case(run_cmd::ShowCaseArgs),
     /// One quasi-static film solve (full film, or reynolds cavitation):
@@ -63,6 +67,7 @@ fn main() -> ExitCode {
         Command::Case(args) => run_cmd::show(&args),
         Command::Sweep(args) => sweep_cmd::run(&args),
         Command::Merge(args) => sweep_cmd::merge(&args),
+        Command::Stats(args) => stats_cmd::run(&args),
         Command::Figures(args) => figures_cmd::run(&args),
         Command::Film(args) => film_cmd::run(&args),
         Command::Squeeze(args) => squeeze_cmd::run(&args),

@@ -226,3 +226,47 @@ fn run_plot_draws_the_stroke() {
     assert!(svg.contains("crank angle (deg)") && svg.contains("velocity (m/s)"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn stats_of_a_study_table_skip_failed_rows_and_text_columns() {
+    let dir = std::env::temp_dir().join(format!("stiction-stats-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let table = dir.join("t.csv");
+    // A failed row (its value must not count), a text column, an index.
+    std::fs::write(
+        &table,
+        "case,film_model,delay_deg,error\n0,fem,3.5,\n1,fem,-1.25,\n2,fem,99,QP failed\n3,fem,10.0,\n4,fem,7.75,\n",
+    )
+    .unwrap();
+    let out = dir.join("stats.json");
+    let (code, stdout, err) = common::stiction(&[
+        "stats",
+        table.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("5 rows, 1 failed"), "{stdout}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let m = &v["metrics"];
+    assert!(m.get("case").is_none() && m.get("film_model").is_none() && m.get("error").is_none());
+    let d = &m["delay_deg"];
+    // numpy on [3.5, -1.25, 10.0, 7.75]: mean 5.0, std(ddof=1)
+    // 4.962358310319802, quantile [0.05, 0.5, 0.95] = [-0.5375, 5.625, 9.6625].
+    let close = |k: &str, x: f64| {
+        let got = d[k].as_f64().unwrap();
+        assert!((got - x).abs() < 1e-12, "{k}: {got} vs {x}");
+    };
+    close("mean", 5.0);
+    close("sd", 4.962358310319802);
+    close("se", 4.962358310319802 / 2.0);
+    close("q05", -0.5375);
+    close("q50", 5.625);
+    close("q95", 9.6625);
+    assert_eq!((d["n"].as_u64(), d["failed"].as_u64()), (Some(4), Some(1)));
+    let (code, _, err) = common::stiction(&["stats", dir.join("missing.csv").to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("missing.csv"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

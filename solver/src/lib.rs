@@ -4,9 +4,13 @@
 //!   finite elements and sparse solve, seat profiles, cavitation as a QP
 //!   (docs/model.md, the film to cavitation), prescribed-motion squeeze runs.
 //! * [`stroke`]: one suction stroke: valve, cylinder, the film force law
-//!   the valve sees, time integration with events (docs/model.md, valve dynamics to the representative case).
-//! * [`case`]: TOML case files, defaults = docs/model.md, the representative case, `--set` overrides.
-//! * [`chamber`]: the helical blade compressor chamber (docs/model.md, the helical blade chamber).
+//!   the valve sees, time integration with events (docs/model.md, valve
+//!   dynamics to capacity metrics).
+//! * [`case`]: TOML case files with the representative case of
+//!   docs/model.md as defaults, and `--set` overrides.
+//! * [`chamber`]: the helical blade compressor chamber (docs/model.md, the
+//!   helical blade chamber).
+//! * [`study`]: statistics over the runs of a study (sweeps, Monte Carlo).
 //!
 //! The types most callers need are re-exported here.
 
@@ -18,6 +22,7 @@ pub mod chamber;
 mod error;
 pub mod film;
 pub mod stroke;
+pub mod study;
 
 pub use error::SolverError;
 pub use film::cavitation::{CavitatingFilm, CavitationModel, CavitationSolution};
