@@ -8,7 +8,7 @@
 //! `[0.2, 10]`), and the order-4 continuous extension of Dormand & Prince
 //! (Shampine's coefficients) as dense output.
 
-use super::{initial_step, step_error, IntegratorStats, Method, OdeSystem, StepSettings, Stepper};
+use super::{initial_step, IntegratorStats, Method, OdeSystem, StepSettings, Stepper};
 use crate::SolverError;
 
 const C2: f64 = 1.0 / 5.0;
@@ -165,27 +165,9 @@ impl Stepper for Dopri5 {
         let expo = 0.2 - BETA * 0.75;
         let mut last_error: Option<SolverError> = None;
         loop {
-            let remaining = t_stop - self.t;
-            let mut h = match self.settings.fixed_step {
-                Some(hf) => hf,
-                None => self.h.min(self.settings.h_max),
-            };
-            let last = h * 1.0001 >= remaining;
-            if last {
-                h = remaining;
-            }
-            if h.is_nan() || h <= 0.0 || (h < self.settings.h_min && !last) {
-                if let Some(e) = last_error {
-                    return Err(e);
-                }
-                return Err(step_error(
-                    self.t,
-                    format!(
-                        "the step fell to {h:e} s (below {:e} s) without an accepted step",
-                        self.settings.h_min
-                    ),
-                ));
-            }
+            let (h, last) = self
+                .settings
+                .next_step(self.t, self.h, t_stop, &mut last_error)?;
             let err = match self.attempt(sys, h) {
                 Ok(e) => e,
                 Err(e) if self.settings.fixed_step.is_none() => {

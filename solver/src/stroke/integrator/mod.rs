@@ -91,6 +91,46 @@ pub struct StepSettings {
     pub fixed_step: Option<f64>,
 }
 
+impl StepSettings {
+    /// The next step from `t` toward `t_stop`: the fixed step, or `wanted`
+    /// capped by `h_max`. A step that reaches within 1e-4 of `t_stop` lands
+    /// on it exactly (the flag: this is the last step). A step that is not
+    /// finite and positive, or below `h_min` other than that last sliver,
+    /// fails with [`Self::underflow`].
+    pub(crate) fn next_step(
+        &self,
+        t: f64,
+        wanted: f64,
+        t_stop: f64,
+        last_error: &mut Option<SolverError>,
+    ) -> Result<(f64, bool), SolverError> {
+        let remaining = t_stop - t;
+        let mut h = self.fixed_step.unwrap_or(wanted.min(self.h_max));
+        let last = h * 1.0001 >= remaining;
+        if last {
+            h = remaining;
+        }
+        if h.is_nan() || h <= 0.0 || (h < self.h_min && !last) {
+            return Err(self.underflow(t, h, last_error.take()));
+        }
+        Ok((h, last))
+    }
+
+    /// The failure of a step that fell to `h` without being accepted: the
+    /// model's own error when a trial failed in it, else the step size.
+    pub(crate) fn underflow(&self, t: f64, h: f64, last_error: Option<SolverError>) -> SolverError {
+        last_error.unwrap_or_else(|| {
+            step_error(
+                t,
+                format!(
+                    "the step fell to {h:e} s (below {:e} s) without an accepted step",
+                    self.h_min
+                ),
+            )
+        })
+    }
+}
+
 /// Counters of a stepper since its creation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct IntegratorStats {

@@ -346,19 +346,6 @@ impl Radau5 {
         }
         Ok(err)
     }
-
-    fn fail(&self, h: f64, last: Option<SolverError>) -> SolverError {
-        match last {
-            Some(e) => e,
-            None => step_error(
-                self.t,
-                format!(
-                    "the step fell to {h:e} s (below {:e} s) without an accepted step",
-                    self.settings.h_min
-                ),
-            ),
-        }
-    }
 }
 
 impl Stepper for Radau5 {
@@ -389,19 +376,9 @@ impl Stepper for Radau5 {
         let n = self.n;
         let mut last_error: Option<SolverError> = None;
         loop {
-            let remaining = t_stop - self.t;
-            let mut h = match self.settings.fixed_step {
-                Some(hf) => hf,
-                None => self.h.min(self.settings.h_max),
-            };
-            // The last step lands on t_stop exactly.
-            let last = h * 1.0001 >= remaining;
-            if last {
-                h = remaining;
-            }
-            if h.is_nan() || h <= 0.0 || (h < self.settings.h_min && !last) {
-                return Err(self.fail(h, last_error));
-            }
+            let (h, last) = self
+                .settings
+                .next_step(self.t, self.h, t_stop, &mut last_error)?;
             if self.need_jacobian {
                 self.refresh_jacobian(sys, h)?;
             }
@@ -444,7 +421,7 @@ impl Stepper for Radau5 {
                         self.need_jacobian = true;
                     }
                     if self.h < self.settings.h_min {
-                        return Err(self.fail(self.h, last_error));
+                        return Err(self.settings.underflow(self.t, self.h, last_error));
                     }
                     continue;
                 }
@@ -516,7 +493,7 @@ impl Stepper for Radau5 {
                 self.need_jacobian = true;
             }
             if self.h < self.settings.h_min {
-                return Err(self.fail(self.h, last_error));
+                return Err(self.settings.underflow(self.t, self.h, last_error));
             }
         }
     }

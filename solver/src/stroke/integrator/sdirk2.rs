@@ -171,23 +171,9 @@ impl Stepper for Sdirk2 {
         let mut err = vec![0.0; n];
         let mut last_error = None;
         loop {
-            let remaining = t_stop - self.t;
-            let mut h = match self.settings.fixed_step {
-                Some(hf) => hf,
-                None => self.h.min(self.settings.h_max),
-            };
-            let last = h * 1.0001 >= remaining;
-            if last {
-                h = remaining;
-            }
-            if h.is_nan() || h <= 0.0 || (h < self.settings.h_min && !last) {
-                return Err(last_error.unwrap_or_else(|| {
-                    step_error(
-                        self.t,
-                        format!("the step fell to {h:e} s without an accepted step"),
-                    )
-                }));
-            }
+            let (h, last) = self
+                .settings
+                .next_step(self.t, self.h, t_stop, &mut last_error)?;
             let ok = match self.try_step(sys, h, &mut y_new, &mut err) {
                 Ok(ok) => ok,
                 Err(e) => {
