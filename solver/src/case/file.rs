@@ -10,7 +10,7 @@ use crate::error::check;
 use crate::film::cavitation::CavitationModel;
 use crate::film::qp::{QpMethod, QpSettings};
 use crate::stroke::cylinder::Compressor;
-use crate::stroke::simulation::{OutputMode, StrokeMethod};
+use crate::stroke::simulation::{check_run_settings, OutputMode, RunSettings, StrokeMethod};
 use crate::stroke::valve::{RuptureCriterion, Valve};
 use crate::{ElementOrder, FilmParams, FilmSettings, Seat, SolverError};
 
@@ -453,33 +453,17 @@ impl Case {
             self.film()?;
         }
         let r = &self.run;
-        check("run.end_deg", r.end_deg, "in (0, 360]", |v| {
-            v > 0.0 && v <= 360.0
-        })?;
-        check("run.rtol", r.rtol, "in [1e-12, 1e-3]", |v| {
-            (1e-12..=1e-3).contains(&v)
-        })?;
-        check("run.jfo_rtol", r.jfo_rtol, "in [1e-10, 1e-2]", |v| {
-            (1e-10..=1e-2).contains(&v)
+        check_run_settings(&RunSettings {
+            end_deg: r.end_deg,
+            rtol: r.rtol,
+            jfo_rtol: r.jfo_rtol,
+            output_step_deg: r.output_step_deg,
+            event_tolerance_s: r.event_tolerance_s,
+            max_step_deg: r.max_step_deg,
         })?;
         self.method()?;
         self.output()?;
         self.max_steps()?;
-        check(
-            "run.output_step_deg",
-            r.output_step_deg,
-            "finite and > 0",
-            |v| v > 0.0,
-        )?;
-        check(
-            "run.event_tolerance_s",
-            r.event_tolerance_s,
-            "finite and > 0",
-            |v| v > 0.0,
-        )?;
-        check("run.max_step_deg", r.max_step_deg, "in (0, 30]", |v| {
-            v > 0.0 && v <= 30.0
-        })?;
         for a in &r.profile_angles_deg {
             check("run.profile_angles_deg (each)", *a, "in [0, 360]", |v| {
                 (0.0..=360.0).contains(&v)

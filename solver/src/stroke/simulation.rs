@@ -963,10 +963,11 @@ impl<'a> Simulation<'a> {
                 tol,
             )?;
             let t_acc = hit.as_ref().map_or(t1, |h| h.t);
-            let mut y_acc = vec![0.0; dim];
-            dense.dense(t_acc, &mut y_acc);
-            if hit.is_none() {
-                y_acc.copy_from_slice(dense.y());
+            // The state where the step is accepted: the interpolant at an
+            // event, else the step's own end.
+            let mut y_acc = dense.y().to_vec();
+            if hit.is_some() {
+                dense.dense(t_acc, &mut y_acc);
             }
             let state_at: StateAt = &|t, y| dense.dense(t, y);
             self.sample_interval(
@@ -1183,30 +1184,55 @@ impl<'a> Simulation<'a> {
             "finite and > 0",
             |v| v > 0.0,
         )?;
-        check("run.end_deg", self.end_deg, "in (0, 360]", |v| {
-            v > 0.0 && v <= 360.0
+        check_run_settings(&RunSettings {
+            end_deg: self.end_deg,
+            rtol: self.rtol,
+            jfo_rtol: self.jfo_rtol,
+            output_step_deg: self.output_step_deg,
+            event_tolerance_s: self.event_tolerance,
+            max_step_deg: self.max_step_deg,
         })?;
-        check("run.rtol", self.rtol, "in [1e-12, 1e-3]", |v| {
-            (1e-12..=1e-3).contains(&v)
-        })?;
-        check("run.jfo_rtol", self.jfo_rtol, "in [1e-10, 1e-2]", |v| {
-            (1e-10..=1e-2).contains(&v)
-        })?;
-        check(
-            "run.output_step_deg",
-            self.output_step_deg,
-            "finite and > 0",
-            |v| v > 0.0,
-        )?;
-        check("run.max_step_deg", self.max_step_deg, "in (0, 30]", |v| {
-            v > 0.0 && v <= 30.0
-        })?;
-        check(
-            "run.event_tolerance_s",
-            self.event_tolerance,
-            "finite and > 0",
-            |v| v > 0.0,
-        )?;
         Ok(())
     }
+}
+
+/// The numeric `[run]` settings of a simulation, for [`check_run_settings`].
+pub(crate) struct RunSettings {
+    pub end_deg: f64,
+    pub rtol: f64,
+    pub jfo_rtol: f64,
+    pub output_step_deg: f64,
+    pub event_tolerance_s: f64,
+    pub max_step_deg: f64,
+}
+
+/// The admissible ranges of the `[run]` settings, checked alike by the case
+/// file and by the simulation; messages name the case key.
+pub(crate) fn check_run_settings(r: &RunSettings) -> Result<(), SolverError> {
+    use crate::error::check;
+    check("run.end_deg", r.end_deg, "in (0, 360]", |v| {
+        v > 0.0 && v <= 360.0
+    })?;
+    check("run.rtol", r.rtol, "in [1e-12, 1e-3]", |v| {
+        (1e-12..=1e-3).contains(&v)
+    })?;
+    check("run.jfo_rtol", r.jfo_rtol, "in [1e-10, 1e-2]", |v| {
+        (1e-10..=1e-2).contains(&v)
+    })?;
+    check(
+        "run.output_step_deg",
+        r.output_step_deg,
+        "finite and > 0",
+        |v| v > 0.0,
+    )?;
+    check(
+        "run.event_tolerance_s",
+        r.event_tolerance_s,
+        "finite and > 0",
+        |v| v > 0.0,
+    )?;
+    check("run.max_step_deg", r.max_step_deg, "in (0, 30]", |v| {
+        v > 0.0 && v <= 30.0
+    })?;
+    Ok(())
 }
