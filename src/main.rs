@@ -12,8 +12,7 @@ mod land;
 mod plot;
 mod run_cmd;
 mod squeeze_cmd;
-mod stats_cmd;
-mod sweep_cmd;
+mod study;
 mod timeseries;
 mod validate_cmd;
 
@@ -35,15 +34,19 @@ enum Command {
     Run(run_cmd::RunArgs),
     /// A parameter study: the product of --vary values, run in parallel, one
     /// row per case in sweep.csv.
-    Sweep(sweep_cmd::SweepArgs),
+    Sweep(study::sweep::SweepArgs),
+    /// A Monte Carlo study: case keys drawn from distributions, one row per
+    /// sample in samples.csv, with stats.json and the distributions of the
+    /// delay, the peak velocity and the volumetric efficiency.
+    Montecarlo(study::montecarlo::MonteCarloArgs),
     /// Regenerates the paper's figures (PNG, SVG and the CSV behind each)
     /// from the embedded default case.
     Figures(figures_cmd::FiguresArgs),
-    /// Merges shard tables of a sweep back together in case order.
-    Merge(sweep_cmd::MergeArgs),
+    /// Merges shard tables of a sweep or a Monte Carlo back together in case order.
+    Merge(study::merge::MergeArgs),
     /// Statistics of every numeric column of a study table over the rows that
     /// succeeded: n, mean, sd (n - 1), standard error, 5/50/95 % quantiles.
-    Stats(stats_cmd::StatsArgs),
+    Stats(study::stats::StatsArgs),
     /// Prints the case (default: docs/model.md, the representative case) as TOML, with any --set applied.
     Case(run_cmd::ShowCaseArgs),
     /// One quasi-static film solve (full film, or reynolds cavitation):
@@ -65,9 +68,10 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(args) => run_cmd::run(&args),
         Command::Case(args) => run_cmd::show(&args),
-        Command::Sweep(args) => sweep_cmd::run(&args),
-        Command::Merge(args) => sweep_cmd::merge(&args),
-        Command::Stats(args) => stats_cmd::run(&args),
+        Command::Sweep(args) => study::sweep::run(&args),
+        Command::Montecarlo(args) => study::montecarlo::run(&args),
+        Command::Merge(args) => study::merge::merge(&args),
+        Command::Stats(args) => study::stats::run(&args),
         Command::Figures(args) => figures_cmd::run(&args),
         Command::Film(args) => film_cmd::run(&args),
         Command::Squeeze(args) => squeeze_cmd::run(&args),

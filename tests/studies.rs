@@ -40,7 +40,7 @@ fn sweep_of_viscosity_and_land_ratio_shards_and_merge() {
     let (code, out, err) = common::stiction(&[&["sweep"][..], &vary, &["--out", &full]].concat());
     assert_eq!(code, 0, "{err}");
     assert!(
-        out.contains("15 of 15 cases") && out.contains("0 failed"),
+        out.contains("15 cases, 15 run now") && out.contains("0 failed"),
         "{out}"
     );
     let rows = read_csv(&Path::new(&full).join("sweep.csv"));

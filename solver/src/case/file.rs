@@ -2,6 +2,7 @@
 //! representative case of docs/model.md, the representative case as the default. Unknown keys are
 //! an error; values are checked with messages that name the key.
 
+use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
@@ -12,6 +13,8 @@ use crate::film::qp::{QpMethod, QpSettings};
 use crate::stroke::cylinder::Compressor;
 use crate::stroke::simulation::{check_run_settings, OutputMode, RunSettings, StrokeMethod};
 use crate::stroke::valve::{RuptureCriterion, Valve};
+use crate::study::dist::Distribution;
+use crate::study::montecarlo::MAX_SEED;
 use crate::{ElementOrder, FilmParams, FilmSettings, Seat, SolverError};
 
 /// `[compressor]`: geometry, speed and gas (SI).
@@ -226,6 +229,30 @@ impl Default for RunCase {
     }
 }
 
+/// `[montecarlo]`: the study `stiction montecarlo` runs on this case
+/// (its flags override these).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MonteCarloCase {
+    /// Number of samples.
+    pub samples: usize,
+    /// Seed of the sample streams, in [0, 2^63).
+    pub seed: u64,
+    /// `"table.key" = "DIST"`, DIST as `uniform:LO:HI`, `normal:MEAN:SD`,
+    /// `lognormal:MEDIAN:S` or `truncnormal:MEAN:SD:LO:HI`.
+    pub dist: BTreeMap<String, String>,
+}
+
+impl Default for MonteCarloCase {
+    fn default() -> Self {
+        Self {
+            samples: 1000,
+            seed: 0,
+            dist: BTreeMap::new(),
+        }
+    }
+}
+
 /// A whole case file.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -235,6 +262,7 @@ pub struct Case {
     pub film: FilmCase,
     pub rupture: RuptureCase,
     pub run: RunCase,
+    pub montecarlo: MonteCarloCase,
 }
 
 /// How the film force is computed.
@@ -442,6 +470,19 @@ impl Case {
         Ok(v as usize)
     }
 
+    /// The distributions of `[montecarlo.dist]`, parsed.
+    pub fn montecarlo_dists(&self) -> Result<Vec<(String, Distribution)>, SolverError> {
+        self.montecarlo
+            .dist
+            .iter()
+            .map(|(k, d)| {
+                d.parse()
+                    .map(|d| (k.clone(), d))
+                    .map_err(|e| SolverError::Case(format!("montecarlo.dist.\"{k}\": {e}")))
+            })
+            .collect()
+    }
+
     /// Checks everything that can be checked before a run.
     pub fn validate(&self) -> Result<(), SolverError> {
         self.compressor()?;
@@ -464,6 +505,13 @@ impl Case {
         self.method()?;
         self.output()?;
         self.max_steps()?;
+        self.montecarlo_dists()?;
+        check(
+            "montecarlo.seed",
+            self.montecarlo.seed as f64,
+            "in [0, 2^63)",
+            |v| v <= MAX_SEED as f64,
+        )?;
         for a in &r.profile_angles_deg {
             check("run.profile_angles_deg (each)", *a, "in [0, 360]", |v| {
                 (0.0..=360.0).contains(&v)

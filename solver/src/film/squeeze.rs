@@ -275,7 +275,9 @@ mod tests {
 
     #[test]
     fn a_quotient_at_round_off_of_a_whole_number_adds_no_empty_step() {
-        assert!(0.004 / 1e-6 > 4000.0); // 4000.0000000000005
+        // The quotient lands above the whole number: 4000.0000000000005.
+        let (t_end, dt) = std::hint::black_box((0.004, 1e-6));
+        assert!(t_end / dt > 4000.0);
         assert_eq!(step_count(0.004, 1e-6), 4000.0);
         assert_eq!(step_count(1.0, 0.3), 4.0);
         assert_eq!(step_count(1e-3, 1e-3), 1.0);

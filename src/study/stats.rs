@@ -3,7 +3,7 @@
 //! Monte Carlo sample table) over the rows that succeeded.
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::Args;
@@ -23,13 +23,13 @@ pub struct StatsArgs {
 }
 
 #[derive(Debug, Serialize)]
-struct StatsJson {
-    table: String,
-    rows: usize,
-    failed: usize,
+pub struct StatsJson {
+    pub table: String,
+    pub rows: usize,
+    pub failed: usize,
     /// Per numeric column: n, failed, mean, sd (n - 1), se, q05, q50, q95
     /// (numpy's linear quantiles).
-    metrics: BTreeMap<String, Stats>,
+    pub metrics: BTreeMap<String, Stats>,
 }
 
 /// Columns that index the study rather than measure it.
@@ -48,13 +48,40 @@ pub fn run(args: &StatsArgs) -> Result<ExitCode, CliError> {
         .iter()
         .map(str::to_string)
         .collect();
-    let error_col = header.iter().position(|h| h == "error");
-    let mut columns: Vec<Vec<Option<f64>>> = vec![Vec::new(); header.len()];
-    let mut numeric = vec![true; header.len()];
-    let (mut rows, mut failed) = (0, 0);
+    let mut rows = Vec::new();
     for record in reader.records() {
-        let record = record.map_err(csv_err)?;
-        rows += 1;
+        rows.push(
+            record
+                .map_err(csv_err)?
+                .iter()
+                .map(str::to_string)
+                .collect(),
+        );
+    }
+    let stats = table_stats(&path, &header, &rows)?;
+    print_stats(&stats);
+    if let Some(out) = &args.out {
+        write_stats(out, &stats)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The statistics of every numeric metric column of a table (index
+/// columns, text columns and `error` excluded) over its rows without an
+/// error. `name` is recorded as the table's.
+pub fn table_stats(
+    name: &str,
+    header: &[String],
+    rows: &[Vec<String>],
+) -> Result<StatsJson, CliError> {
+    if rows.is_empty() {
+        return Err(CliError::Input(format!("{name} has no rows")));
+    }
+    let error_col = header.iter().position(|h| h == "error");
+    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); header.len()];
+    let mut numeric = vec![true; header.len()];
+    let mut failed = 0;
+    for record in rows {
         if error_col.is_some_and(|c| record.get(c).is_some_and(|e| !e.trim().is_empty())) {
             failed += 1;
             continue;
@@ -62,33 +89,40 @@ pub fn run(args: &StatsArgs) -> Result<ExitCode, CliError> {
         for (k, field) in record.iter().enumerate().take(header.len()) {
             let field = field.trim();
             if field.is_empty() {
-                columns[k].push(None);
-            } else {
-                match field.parse::<f64>() {
-                    Ok(v) => columns[k].push(Some(v)),
-                    Err(_) => numeric[k] = false,
-                }
+                continue;
+            }
+            match field.parse::<f64>() {
+                Ok(v) => columns[k].push(v),
+                Err(_) => numeric[k] = false,
             }
         }
     }
-    if rows == 0 {
-        return Err(CliError::Input(format!("{path} has no rows")));
-    }
     let mut metrics = BTreeMap::new();
-    println!(
-        "{:<36} {:>6} {:>13} {:>11} {:>11} {:>13} {:>13} {:>13}",
-        "metric", "n", "mean", "sd", "se", "q05", "q50", "q95"
-    );
     for (k, name) in header.iter().enumerate() {
         if !numeric[k] || Some(k) == error_col || INDEX_COLUMNS.contains(&name.as_str()) {
             continue;
         }
-        let values: Vec<f64> = columns[k].iter().flatten().copied().collect();
-        if values.is_empty() {
+        if columns[k].is_empty() {
             continue;
         }
-        let s = Stats::of(&values, failed);
-        let f = |v: Option<f64>| v.map_or("-".into(), |x| format!("{x:.6e}"));
+        metrics.insert(name.clone(), Stats::of(&columns[k], failed));
+    }
+    Ok(StatsJson {
+        table: name.to_string(),
+        rows: rows.len(),
+        failed,
+        metrics,
+    })
+}
+
+/// The statistics as a table on stdout.
+pub fn print_stats(stats: &StatsJson) {
+    println!(
+        "{:<36} {:>6} {:>13} {:>11} {:>11} {:>13} {:>13} {:>13}",
+        "metric", "n", "mean", "sd", "se", "q05", "q50", "q95"
+    );
+    let f = |v: Option<f64>| v.map_or("-".into(), |x| format!("{x:.6e}"));
+    for (name, s) in &stats.metrics {
         println!(
             "{name:<36} {:>6} {:>13} {:>11} {:>11} {:>13} {:>13} {:>13}",
             s.n,
@@ -99,22 +133,14 @@ pub fn run(args: &StatsArgs) -> Result<ExitCode, CliError> {
             f(s.q50),
             f(s.q95)
         );
-        metrics.insert(name.clone(), s);
     }
-    println!("{rows} rows, {failed} failed");
-    if let Some(out) = &args.out {
-        let json = StatsJson {
-            table: path.clone(),
-            rows,
-            failed,
-            metrics,
-        };
-        std::fs::write(out, serde_json::to_string_pretty(&json)?).map_err(|source| {
-            CliError::Write {
-                path: out.display().to_string(),
-                source,
-            }
-        })?;
-    }
-    Ok(ExitCode::SUCCESS)
+    println!("{} rows, {} failed", stats.rows, stats.failed);
+}
+
+/// Writes the statistics as JSON.
+pub fn write_stats(out: &Path, stats: &StatsJson) -> Result<(), CliError> {
+    std::fs::write(out, serde_json::to_string_pretty(stats)?).map_err(|source| CliError::Write {
+        path: out.display().to_string(),
+        source,
+    })
 }

@@ -1,0 +1,207 @@
+//! `stiction montecarlo`: a case's keys drawn from distributions, one row
+//! per sample in `samples.csv`, run durably (see [`super::runner`]), with
+//! the statistics (`stats.json`) and the distributions of the main metrics
+//! (histogram and empirical distribution function, PNG, SVG and CSV).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::Args;
+use stiction_solver::case::Case;
+use stiction_solver::study::dist::Distribution;
+use stiction_solver::study::montecarlo::MonteCarlo;
+
+use super::runner::{self, Ending, Study, StudyCase};
+use super::stats::{print_stats, table_stats, write_stats};
+use super::sweep::{check_threads, parse_shard};
+use crate::plot::{histogram, histogram_chart};
+use crate::run_cmd::CaseArgs;
+use crate::CliError;
+
+/// The metrics whose distributions are drawn, with their axis labels.
+pub const FIGURE_METRICS: [(&str, &str); 3] = [
+    ("delay_deg", "opening delay (crank deg)"),
+    (
+        "max_velocity_first_opening_m_s",
+        "peak valve velocity, first opening (m/s)",
+    ),
+    ("volumetric_efficiency", "volumetric efficiency"),
+];
+
+#[derive(Debug, Args)]
+pub struct MonteCarloArgs {
+    #[command(flatten)]
+    case: CaseArgs,
+    /// `table.key=DIST`: DIST is `uniform:LO:HI`, `normal:MEAN:SD`,
+    /// `lognormal:MEDIAN:S` (ln x ~ N(ln MEDIAN, S^2)) or
+    /// `truncnormal:MEAN:SD:LO:HI`. Repeatable; adds to (or replaces a key
+    /// of) the case file's [montecarlo.dist] table. Every value a
+    /// distribution can draw must be valid for its key.
+    #[arg(long = "dist", value_name = "TABLE.KEY=DIST")]
+    dist: Vec<String>,
+    /// Number of samples (default: montecarlo.samples of the case, 1000).
+    #[arg(long)]
+    samples: Option<usize>,
+    /// Seed: sample i is drawn from the stream (seed, i) alone (default:
+    /// montecarlo.seed of the case, 0).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Run only the samples i with i mod N = K (`K/N`), for batch arrays;
+    /// `stiction merge` puts the shards' samples.csv together.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// Worker threads (default: all cores); each sample runs on one thread.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Run only the samples the output folder lacks (after an
+    /// interruption); the study must be the one the folder was started with.
+    #[arg(long)]
+    resume: bool,
+    /// Output directory: samples.csv, stats.json and the figures; while
+    /// running, study.json and samples.partial.csv (the finished samples).
+    #[arg(long, default_value = "out/montecarlo")]
+    out: PathBuf,
+}
+
+/// `table.key=DIST`.
+fn parse_dist(spec: &str) -> Result<(String, Distribution), CliError> {
+    let (key, dist) = spec.split_once('=').ok_or_else(|| {
+        CliError::Input(format!(
+            "--dist {spec:?}: expected table.key=DIST, e.g. film.viscosity_cst=uniform:100:1000"
+        ))
+    })?;
+    let d: Distribution = dist
+        .parse()
+        .map_err(|e| CliError::Input(format!("--dist {}: {e}", key.trim())))?;
+    Ok((key.trim().to_string(), d))
+}
+
+/// The study's definition from the case's [montecarlo] table and the flags.
+fn definition(args: &MonteCarloArgs, case: &Case) -> Result<MonteCarlo, CliError> {
+    let mut dists = case.montecarlo_dists()?;
+    for spec in &args.dist {
+        let (key, d) = parse_dist(spec)?;
+        dists.retain(|(k, _)| *k != key);
+        dists.push((key, d));
+    }
+    Ok(MonteCarlo::new(
+        args.samples.unwrap_or(case.montecarlo.samples),
+        args.seed.unwrap_or(case.montecarlo.seed),
+        dists,
+    )?)
+}
+
+pub fn run(args: &MonteCarloArgs) -> Result<ExitCode, CliError> {
+    // Everything is checked before anything runs: the definition, every
+    // distribution's support against its key, and every sample's case.
+    let mut base = args.case.load()?;
+    let mc = definition(args, &base)?;
+    base.montecarlo = Default::default();
+    let shard = args.shard.as_deref().map(parse_shard).transpose()?;
+    check_threads(args.threads)?;
+    mc.check_support(&base)?;
+    let cases = (0..mc.samples())
+        .filter(|i| shard.is_none_or(|(k, n)| i % n == k))
+        .map(|i| {
+            mc.case(&base, i).map(|(params, case)| StudyCase {
+                index: i,
+                params,
+                case,
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let definition = serde_json::json!({
+        "case": serde_json::to_value(&base)?,
+        "samples": mc.samples(),
+        "seed": mc.seed(),
+        "dist": mc.dists().iter().map(|(k, d)| (k.clone(), serde_json::Value::String(d.to_string()))).collect::<serde_json::Map<_, _>>(),
+        "shard": shard.map(|(k, n)| format!("{k}/{n}")),
+    });
+    let study = Study {
+        kind: "montecarlo",
+        table: "samples.csv",
+        index_column: "sample",
+        param_columns: mc.dists().iter().map(|(k, _)| k.clone()).collect(),
+        definition,
+        cases,
+    };
+    let ending = runner::run(&study, &args.out, args.resume, args.threads)?;
+    let code = runner::conclude("montecarlo", &ending, shard);
+    if let Ending::Complete(report) = &ending {
+        let stats = table_stats(
+            &report.table.display().to_string(),
+            &report.header,
+            &report.rows,
+        )?;
+        print_stats(&stats);
+        write_stats(&args.out.join("stats.json"), &stats)?;
+        distribution_figures(&args.out, &report.header, &report.rows, "")?;
+    }
+    Ok(code)
+}
+
+/// For each of [`FIGURE_METRICS`]: `NAME.csv` (series `count` at the bin
+/// centres, series `ecdf` at the sorted values) and the chart, over the
+/// rows without an error. `prefix` starts each file name.
+pub fn distribution_figures(
+    dir: &Path,
+    header: &[String],
+    rows: &[Vec<String>],
+    prefix: &str,
+) -> Result<(), CliError> {
+    let error_col = header.iter().position(|h| h == "error");
+    for (metric, label) in FIGURE_METRICS {
+        let Some(col) = header.iter().position(|h| h == metric) else {
+            continue;
+        };
+        let mut values: Vec<f64> = rows
+            .iter()
+            .filter(|r| error_col.is_none_or(|c| r[c].is_empty()))
+            .filter_map(|r| r[col].parse::<f64>().ok())
+            .filter(|v| v.is_finite())
+            .collect();
+        if values.is_empty() {
+            continue;
+        }
+        values.sort_by(f64::total_cmp);
+        let n = values.len();
+        let ecdf: Vec<(f64, f64)> = values
+            .iter()
+            .enumerate()
+            .map(|(i, &x)| (x, (i + 1) as f64 / n as f64))
+            .collect();
+        let bins = histogram(&values);
+        let name = format!("{prefix}{metric}");
+        let path = dir.join(format!("{name}.csv"));
+        let csv_err = |source| CliError::Csv {
+            path: path.display().to_string(),
+            source,
+        };
+        let mut w = csv::Writer::from_path(&path).map_err(csv_err)?;
+        w.write_record(["series", "x", "y"]).map_err(csv_err)?;
+        for &(a, b, c) in &bins {
+            w.write_record([
+                "count".into(),
+                format!("{:e}", 0.5 * (a + b)),
+                c.to_string(),
+            ])
+            .map_err(csv_err)?;
+        }
+        for &(x, f) in &ecdf {
+            w.write_record(["ecdf".into(), format!("{x:e}"), format!("{f:e}")])
+                .map_err(csv_err)?;
+        }
+        w.flush().map_err(|source| CliError::Write {
+            path: path.display().to_string(),
+            source,
+        })?;
+        histogram_chart(
+            &dir.join(&name),
+            &format!("{label}: {n} samples"),
+            label,
+            &bins,
+            &ecdf,
+        )?;
+    }
+    Ok(())
+}

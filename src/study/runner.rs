@@ -1,0 +1,563 @@
+//! Runs the cases of a study (a sweep, a Monte Carlo) so that no finished
+//! case is ever lost.
+//!
+//! The output folder holds, while the study runs:
+//!
+//! * `study.json`: the study's definition (base case, varied or drawn keys,
+//!   sample count, seed, shard), for `--resume` to check against;
+//! * `TABLE.partial.csv`: one row per finished case, in the order they
+//!   finish, each written and flushed to the operating system as its case
+//!   ends (so a killed process loses only the cases still running) and
+//!   synced to disk at most once a second (so a machine crash loses at most
+//!   the last second).
+//!
+//! When every case has finished, the rows are written in case order to
+//! `TABLE.csv.tmp`, synced, and renamed to `TABLE.csv` (readers never see a
+//! half-written table), and the partial table is removed. SIGINT or SIGTERM
+//! stops the study from starting new cases; it waits for the running ones,
+//! keeps the partial table and returns [`Ending::Interrupted`] (the program
+//! exits with 130). A second signal exits at once: the partial table holds
+//! every case that had finished.
+
+use std::collections::{BTreeMap, HashSet};
+use std::fs::{File, OpenOptions};
+use std::io::{IsTerminal, Read, Seek, SeekFrom, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Mutex, OnceLock};
+use std::time::Instant;
+
+use rayon::prelude::*;
+use serde_json::Value;
+use stiction_solver::case::Case;
+
+use crate::run_cmd::{simulate, summary_json, SummaryJson};
+use crate::CliError;
+
+/// A study: what its rows are called and the cases it runs.
+pub struct Study {
+    /// "sweep" or "montecarlo".
+    pub kind: &'static str,
+    /// The final table's file name ("sweep.csv", "samples.csv").
+    pub table: &'static str,
+    /// The first column: "case" or "sample".
+    pub index_column: &'static str,
+    /// The varied or drawn keys, one column each after the index.
+    pub param_columns: Vec<String>,
+    /// Everything that defines the rows, compared by `--resume`.
+    pub definition: Value,
+    /// The cases of this run (a shard's share of the study), by index.
+    pub cases: Vec<StudyCase>,
+}
+
+/// One case of a study.
+pub struct StudyCase {
+    pub index: usize,
+    /// The values of the varied or drawn keys, as set.
+    pub params: Vec<String>,
+    pub case: Case,
+}
+
+/// How a study run ended.
+pub enum Ending {
+    /// Every case has a row; the table is in place.
+    Complete(Report),
+    /// A signal stopped it; the partial table holds the finished cases.
+    Interrupted(Report),
+}
+
+/// What a study run did.
+pub struct Report {
+    /// The final table (or, when interrupted, the partial one).
+    pub table: PathBuf,
+    /// Cases of this run: total, finished before this run, run now, failed
+    /// (with an error in the table).
+    pub cases: usize,
+    pub resumed: usize,
+    pub ran: usize,
+    pub failed: usize,
+    pub elapsed_s: f64,
+    /// Time spent writing, flushing and syncing rows as they finished.
+    pub durability_s: f64,
+    /// The table's header and rows in case order (complete runs only).
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<String>>,
+}
+
+/// Set by the first SIGINT or SIGTERM.
+static STOP: AtomicBool = AtomicBool::new(false);
+
+fn install_signal_handler() -> Result<(), CliError> {
+    static INSTALLED: OnceLock<Result<(), String>> = OnceLock::new();
+    INSTALLED
+        .get_or_init(|| {
+            ctrlc::set_handler(|| {
+                if STOP.swap(true, Ordering::SeqCst) {
+                    // Second signal: every finished case is already on disk.
+                    std::process::exit(130);
+                }
+                eprintln!(
+                    "\nstopping: no new cases start; waiting for the running ones \
+                     (signal again to stop at once)"
+                );
+            })
+            .map_err(|e| e.to_string())
+        })
+        .clone()
+        .map_err(|e| CliError::Input(format!("cannot install the signal handler: {e}")))
+}
+
+fn write_err(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
+    move |source| CliError::Write {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+/// The columns of every study table.
+pub fn header(index_column: &str, params: &[String]) -> Vec<String> {
+    let mut h = vec![index_column.to_string()];
+    h.extend(params.iter().cloned());
+    let blank = summary_json("", &Default::default(), 0.0, None);
+    h.extend(blank.columns().into_iter().map(|(k, _)| k.to_string()));
+    h.push("error".into());
+    h
+}
+
+/// One case's summary (no output rows), whatever happens: a case that
+/// cannot start or fails part way is a row with its error.
+fn run_case(case: &Case) -> SummaryJson {
+    let t0 = Instant::now();
+    let mut case = case.clone();
+    case.run.output = "none".into();
+    let result = simulate(&case, |_| Ok(()), |_, _| Ok(()));
+    let wall = t0.elapsed().as_secs_f64();
+    match result {
+        Ok(o) => summary_json(&o.model, &o.summary, wall, o.error.map(|e| e.to_string())),
+        Err(e) => summary_json(
+            &case.film.model,
+            &Default::default(),
+            wall,
+            Some(e.to_string()),
+        ),
+    }
+}
+
+fn row(c: &StudyCase, s: &SummaryJson) -> Vec<String> {
+    let mut r = vec![c.index.to_string()];
+    r.extend(c.params.iter().cloned());
+    r.extend(s.columns().into_iter().map(|(_, v)| v));
+    r.push(s.error.clone().unwrap_or_default());
+    r
+}
+
+/// The partial table, opened for appending: rows are flushed one by one.
+struct Appender {
+    file: File,
+    path: PathBuf,
+    last_sync: Instant,
+    busy_s: f64,
+}
+
+impl Appender {
+    fn append(&mut self, row: &[String]) -> Result<(), CliError> {
+        let t0 = Instant::now();
+        let mut w = csv::WriterBuilder::new().from_writer(Vec::with_capacity(512));
+        w.write_record(row).map_err(|source| CliError::Csv {
+            path: self.path.display().to_string(),
+            source,
+        })?;
+        let bytes = w
+            .into_inner()
+            .map_err(|e| CliError::Input(format!("{}: {e}", self.path.display())))?;
+        // One write per row: a kill leaves whole rows (or a torn last one,
+        // which resuming discards).
+        self.file.write_all(&bytes).map_err(write_err(&self.path))?;
+        if self.last_sync.elapsed().as_secs_f64() >= 1.0 {
+            self.file.sync_data().map_err(write_err(&self.path))?;
+            self.last_sync = Instant::now();
+        }
+        self.busy_s += t0.elapsed().as_secs_f64();
+        Ok(())
+    }
+}
+
+/// The rows of a (partial or final) table whose index is one of `wanted`,
+/// as long as its header is `header`. A torn last line is cut off the file
+/// (`truncate`) so that appending continues on a line of its own.
+fn read_rows(
+    path: &Path,
+    header: &[String],
+    wanted: &HashSet<usize>,
+    truncate: bool,
+) -> Result<BTreeMap<usize, Vec<String>>, CliError> {
+    let mut rows = BTreeMap::new();
+    if !path.exists() {
+        return Ok(rows);
+    }
+    let mut file = OpenOptions::new()
+        .read(true)
+        .write(truncate)
+        .open(path)
+        .map_err(write_err(path))?;
+    let mut text = Vec::new();
+    file.read_to_end(&mut text).map_err(write_err(path))?;
+    let whole = text.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
+    if truncate && whole < text.len() {
+        file.set_len(whole as u64).map_err(write_err(path))?;
+        file.seek(SeekFrom::End(0)).map_err(write_err(path))?;
+    }
+    let mut reader = csv::ReaderBuilder::new()
+        .flexible(true)
+        .from_reader(&text[..whole]);
+    let found: Vec<String> = reader
+        .headers()
+        .map_err(|source| CliError::Csv {
+            path: path.display().to_string(),
+            source,
+        })?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    if found != header {
+        return Err(CliError::Input(format!(
+            "{} has other columns than this study's table; was it written by another version of stiction?",
+            path.display()
+        )));
+    }
+    for rec in reader.records().flatten() {
+        if rec.len() != header.len() {
+            continue;
+        }
+        if let Some(i) = rec.get(0).and_then(|v| v.parse::<usize>().ok()) {
+            if wanted.contains(&i) {
+                rows.entry(i)
+                    .or_insert_with(|| rec.iter().map(str::to_string).collect());
+            }
+        }
+    }
+    Ok(rows)
+}
+
+/// `a.b.c = value` for every leaf of a JSON value.
+fn flatten(prefix: &str, v: &Value, out: &mut BTreeMap<String, String>) {
+    match v {
+        Value::Object(m) => {
+            for (k, x) in m {
+                let p = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                flatten(&p, x, out);
+            }
+        }
+        Value::Array(a) => {
+            out.insert(format!("{prefix}.len"), a.len().to_string());
+            for (i, x) in a.iter().enumerate() {
+                flatten(&format!("{prefix}.{i}"), x, out);
+            }
+        }
+        other => {
+            out.insert(prefix.to_string(), other.to_string());
+        }
+    }
+}
+
+/// The differences between two study definitions, one line each.
+fn differences(old: &Value, new: &Value) -> Vec<String> {
+    let (mut a, mut b) = (BTreeMap::new(), BTreeMap::new());
+    flatten("", old, &mut a);
+    flatten("", new, &mut b);
+    let keys: std::collections::BTreeSet<&String> = a.keys().chain(b.keys()).collect();
+    keys.into_iter()
+        .filter(|k| a.get(*k) != b.get(*k))
+        .map(|k| {
+            let show = |m: &BTreeMap<String, String>| m.get(k).cloned().unwrap_or("(none)".into());
+            format!("{k}: {} in the folder, {} now", show(&a), show(&b))
+        })
+        .collect()
+}
+
+/// Live progress: a bar on a terminal, a line every 2 s otherwise.
+struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    done: AtomicUsize,
+    total: usize,
+    kind: &'static str,
+    start: Instant,
+    last_line: Mutex<Instant>,
+}
+
+impl Progress {
+    fn new(kind: &'static str, total: usize) -> Self {
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let b = indicatif::ProgressBar::new(total as u64);
+            b.set_style(
+                indicatif::ProgressStyle::with_template(&format!(
+                    "{kind} [{{bar:40}}] {{pos}}/{{len}} cases, {{elapsed}} elapsed, eta {{eta}}"
+                ))
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            b
+        });
+        Self {
+            bar,
+            done: AtomicUsize::new(0),
+            total,
+            kind,
+            start: Instant::now(),
+            last_line: Mutex::new(Instant::now()),
+        }
+    }
+
+    fn tick(&self) {
+        let n = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+        if let Some(b) = &self.bar {
+            b.inc(1);
+        } else if let Ok(mut l) = self.last_line.lock() {
+            if l.elapsed().as_secs_f64() > 2.0 || n == self.total {
+                *l = Instant::now();
+                eprintln!(
+                    "{}: {n}/{} cases done, {:.1} s",
+                    self.kind,
+                    self.total,
+                    self.start.elapsed().as_secs_f64()
+                );
+            }
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
+
+/// Writes `path` atomically: a synced temporary file renamed over it.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".tmp");
+    let tmp = PathBuf::from(tmp);
+    let mut f = File::create(&tmp).map_err(write_err(&tmp))?;
+    f.write_all(bytes).map_err(write_err(&tmp))?;
+    f.sync_all().map_err(write_err(&tmp))?;
+    std::fs::rename(&tmp, path).map_err(write_err(path))
+}
+
+/// A table as CSV bytes.
+pub fn csv_bytes(header: &[String], rows: &[Vec<String>]) -> Result<Vec<u8>, CliError> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let err = |e: csv::Error| CliError::Input(format!("CSV: {e}"));
+    w.write_record(header).map_err(err)?;
+    for r in rows {
+        w.write_record(r).map_err(err)?;
+    }
+    w.into_inner()
+        .map_err(|e| CliError::Input(format!("CSV: {e}")))
+}
+
+/// Runs the cases of `study` that `out` lacks (all of them unless
+/// `resume`), on `threads` threads (default: all cores).
+pub fn run(
+    study: &Study,
+    out: &Path,
+    resume: bool,
+    threads: Option<usize>,
+) -> Result<Ending, CliError> {
+    install_signal_handler()?;
+    std::fs::create_dir_all(out).map_err(write_err(out))?;
+    let final_path = out.join(study.table);
+    let partial_path = out.join(study.table.replace(".csv", ".partial.csv"));
+    let def_path = out.join("study.json");
+    let header = header(study.index_column, &study.param_columns);
+    let wanted: HashSet<usize> = study.cases.iter().map(|c| c.index).collect();
+    let definition = serde_json::json!({ "kind": study.kind, "definition": study.definition });
+
+    let mut done: BTreeMap<usize, Vec<String>> = BTreeMap::new();
+    let stored: Option<Value> = std::fs::read_to_string(&def_path)
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok());
+    match (resume, stored) {
+        (true, Some(old)) => {
+            let diff = differences(&old, &definition);
+            if !diff.is_empty() {
+                const SHOWN: usize = 8;
+                let more = diff.len().saturating_sub(SHOWN);
+                return Err(CliError::Input(format!(
+                    "--resume: {} holds another study; what differs:\n  {}{}",
+                    out.display(),
+                    diff[..diff.len().min(SHOWN)].join("\n  "),
+                    if more > 0 {
+                        format!("\n  ... and {more} more")
+                    } else {
+                        String::new()
+                    }
+                )));
+            }
+            done = read_rows(&final_path, &header, &wanted, false)?;
+            done.extend(read_rows(&partial_path, &header, &wanted, true)?);
+        }
+        (true, None) if partial_path.exists() || final_path.exists() => {
+            return Err(CliError::Input(format!(
+                "--resume: {} has no readable study.json, so its rows cannot be checked \
+                 against this study; delete the folder's tables to start over",
+                out.display()
+            )));
+        }
+        (false, _) if partial_path.exists() => {
+            return Err(CliError::Input(format!(
+                "{} holds an unfinished study ({}); pass --resume to finish it, or delete it to start over",
+                out.display(),
+                partial_path.display()
+            )));
+        }
+        _ => {
+            if final_path.exists() {
+                std::fs::remove_file(&final_path).map_err(write_err(&final_path))?;
+            }
+            write_atomically(
+                &def_path,
+                serde_json::to_string_pretty(&definition)?.as_bytes(),
+            )?;
+        }
+    }
+    let resumed = done.len();
+    if !partial_path.exists() {
+        write_atomically(&partial_path, &csv_bytes(&header, &[])?)?;
+    }
+    let file = OpenOptions::new()
+        .append(true)
+        .open(&partial_path)
+        .map_err(write_err(&partial_path))?;
+    let appender = Mutex::new(Appender {
+        file,
+        path: partial_path.clone(),
+        last_sync: Instant::now(),
+        busy_s: 0.0,
+    });
+    let todo: Vec<&StudyCase> = study
+        .cases
+        .iter()
+        .filter(|c| !done.contains_key(&c.index))
+        .collect();
+    let progress = Progress::new(study.kind, todo.len());
+    let work = || {
+        todo.par_iter()
+            // One case per task: run times differ by 10x between cases, and
+            // chunks of adjacent cases would leave a core idle at the end.
+            .with_max_len(1)
+            .map(|c| {
+                if STOP.load(Ordering::SeqCst) {
+                    return Ok(None);
+                }
+                let r = row(c, &run_case(&c.case));
+                appender
+                    .lock()
+                    .map_err(|_| CliError::Input("a study worker panicked".into()))?
+                    .append(&r)?;
+                progress.tick();
+                Ok(Some((c.index, r)))
+            })
+            .collect::<Result<Vec<_>, CliError>>()
+    };
+    let new_rows = match threads {
+        Some(t) => rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .map_err(|e| CliError::Input(format!("thread pool: {e}")))?
+            .install(work),
+        None => work(),
+    };
+    progress.finish();
+    let new_rows = new_rows?;
+    let app = appender
+        .into_inner()
+        .map_err(|_| CliError::Input("a study worker panicked".into()))?;
+    app.file.sync_data().map_err(write_err(&partial_path))?;
+    let ran = new_rows.iter().flatten().count();
+    done.extend(new_rows.into_iter().flatten());
+    let error_col = header.len() - 1;
+    let failed = done.values().filter(|r| !r[error_col].is_empty()).count();
+    let mut report = Report {
+        table: partial_path.clone(),
+        cases: study.cases.len(),
+        resumed,
+        ran,
+        failed,
+        elapsed_s: progress.start.elapsed().as_secs_f64(),
+        durability_s: app.busy_s,
+        header,
+        rows: Vec::new(),
+    };
+    if done.len() < study.cases.len() {
+        return Ok(Ending::Interrupted(report));
+    }
+    report.rows = done.into_values().collect();
+    write_atomically(&final_path, &csv_bytes(&report.header, &report.rows)?)?;
+    std::fs::remove_file(&partial_path).map_err(write_err(&partial_path))?;
+    report.table = final_path;
+    Ok(Ending::Complete(report))
+}
+
+/// The command line of this process with `--resume`, for the message of an
+/// interrupted study.
+fn resume_command() -> String {
+    let mut args: Vec<String> = std::env::args().collect();
+    if !args.iter().any(|a| a == "--resume") {
+        args.push("--resume".into());
+    }
+    args.iter()
+        .map(|a| {
+            if a.chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+".contains(c))
+            {
+                a.clone()
+            } else {
+                format!("'{}'", a.replace('\'', "'\\''"))
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// Prints how a study run ended; 130 if a signal stopped it.
+pub fn conclude(
+    kind: &str,
+    ending: &Ending,
+    shard: Option<(usize, usize)>,
+) -> std::process::ExitCode {
+    let shard = shard
+        .map(|(k, n)| format!(" (shard {k}/{n})"))
+        .unwrap_or_default();
+    match ending {
+        Ending::Complete(r) => {
+            println!(
+                "{kind}: {} cases{shard}, {} run now{} in {:.2} s ({} failed; rows flushed in {:.1} ms) -> {}",
+                r.cases,
+                r.ran,
+                if r.resumed > 0 {
+                    format!(", {} from the interrupted run", r.resumed)
+                } else {
+                    String::new()
+                },
+                r.elapsed_s,
+                r.failed,
+                1e3 * r.durability_s,
+                r.table.display()
+            );
+            std::process::ExitCode::SUCCESS
+        }
+        Ending::Interrupted(r) => {
+            eprintln!(
+                "{kind} interrupted: {} of {} cases{shard} finished, kept in {}\nresume with:\n  {}",
+                r.resumed + r.ran,
+                r.cases,
+                r.table.display(),
+                resume_command()
+            );
+            std::process::ExitCode::from(130)
+        }
+    }
+}
