@@ -7,10 +7,12 @@ use rayon::prelude::*;
 use stiction_solver::case::Case;
 use stiction_solver::stroke::film_model::Profile;
 use stiction_solver::stroke::simulation::{Record, Summary};
+use stiction_solver::study::montecarlo::MonteCarlo;
 use stiction_validation::suite;
 
-use crate::plot::{line_chart, Series};
+use crate::plot::{line_chart, stacked_chart, Panel, Series, SeriesLabelPosition};
 use crate::run_cmd::simulate;
+use crate::study::montecarlo::distribution_figure;
 use crate::CliError;
 
 /// Regenerates the paper's figures (and two it could not draw) from the
@@ -362,8 +364,10 @@ pub fn run(args: &FiguresArgs) -> Result<ExitCode, CliError> {
     )?;
     traces.clear();
     work_precision(dir, &base, args.quick)?;
+    delay_distribution(dir, &base, args.quick)?;
+    cost_of_stiction(dir, &base, args.quick)?;
     println!(
-        "figures: 11 figures (PNG, SVG, CSV) in {:.1} s -> {}",
+        "figures: 13 figures (PNG, SVG, CSV) in {:.1} s -> {}",
         start.elapsed().as_secs_f64(),
         dir.display()
     );
@@ -450,5 +454,134 @@ fn work_precision(dir: &Path, base: &Case, quick: bool) -> Result<(), CliError> 
         "log10 simulation time (s)",
         "log10 error against the converged run",
         &series,
+    )
+}
+
+/// The summaries of `cases` (no output rows), in parallel.
+fn summaries(cases: &[Case]) -> Result<Vec<Summary>, CliError> {
+    cases
+        .par_iter()
+        .map(|c| {
+            let mut c = c.clone();
+            c.run.output = "none".into();
+            c.run.profile_angles_deg.clear();
+            let o = simulate(&c, |_| Ok(()), |_, _| Ok(()))?;
+            match o.error {
+                Some(e) => Err(e.into()),
+                None => Ok(o.summary),
+            }
+        })
+        .collect()
+}
+
+/// Fig. 11: the opening delay over a Monte Carlo of the oil left on the
+/// seat: film thickness lognormal (median 25.4 um, s = 0.3), viscosity
+/// uniform on [100, 1000] cSt; 1000 samples (40 with --quick), seed 1.
+fn delay_distribution(dir: &Path, base: &Case, quick: bool) -> Result<(), CliError> {
+    let dists = [
+        ("film.initial_thickness_m", "lognormal:25.4e-6:0.3"),
+        ("film.viscosity_cst", "uniform:100:1000"),
+    ]
+    .iter()
+    .map(|(k, d)| Ok((k.to_string(), d.parse()?)))
+    .collect::<Result<Vec<_>, stiction_solver::SolverError>>()?;
+    let mc = MonteCarlo::new(if quick { 40 } else { 1000 }, 1, dists)?;
+    mc.check_support(base)?;
+    let cases = (0..mc.samples())
+        .map(|i| mc.case(base, i).map(|(_, c)| c))
+        .collect::<Result<Vec<_>, _>>()?;
+    let delays: Vec<f64> = summaries(&cases)?
+        .iter()
+        .filter_map(|s| s.delay_deg)
+        .collect();
+    distribution_figure(
+        dir,
+        "fig11_delay_distribution",
+        "Fig. 11: opening delay over the oil left on the seat",
+        "opening delay (crank deg); h0 lognormal (median 25.4 um, s 0.3), viscosity uniform 100-1000 cSt",
+        &delays,
+    )
+}
+
+/// Fig. 12: what stiction costs the compressor: volumetric efficiency and
+/// suction loss against the oil's viscosity, with the no-film run (zero
+/// viscosity) as a line.
+fn cost_of_stiction(dir: &Path, base: &Case, quick: bool) -> Result<(), CliError> {
+    let nus: Vec<f64> = if quick {
+        vec![100.0, 500.0, 1000.0]
+    } else {
+        (1..=20).map(|i| 50.0 * i as f64).collect()
+    };
+    let mut cases = vec![with(base, &["film.viscosity_cst=0".into()])?];
+    for nu in &nus {
+        cases.push(with(base, &[format!("film.viscosity_cst={nu}")])?);
+    }
+    let s = summaries(&cases)?;
+    let (none, film) = (&s[0], &s[1..]);
+    let curve = |f: &dyn Fn(&Summary) -> f64| -> Vec<(f64, f64)> {
+        nus.iter().zip(film).map(|(nu, s)| (*nu, f(s))).collect()
+    };
+    let flat = |v: f64| vec![(nus[0], v), (nus[nus.len() - 1], v)];
+    let eta = curve(&|s| s.volumetric_efficiency);
+    let loss = curve(&|s| s.suction_loss);
+    let eta0 = flat(none.volumetric_efficiency);
+    let loss0 = flat(none.suction_loss);
+    let path = dir.join("fig12_cost_of_stiction.csv");
+    let csv_err = |source| CliError::Csv {
+        path: path.display().to_string(),
+        source,
+    };
+    let mut w = csv::Writer::from_path(&path).map_err(csv_err)?;
+    w.write_record(["series", "viscosity_cst", "y"])
+        .map_err(csv_err)?;
+    for (name, pts) in [
+        ("volumetric_efficiency", &eta),
+        ("volumetric_efficiency (no film)", &eta0),
+        ("suction_loss_j", &loss),
+        ("suction_loss_j (no film)", &loss0),
+    ] {
+        for (x, y) in pts.iter() {
+            w.write_record([name.to_string(), format!("{x:e}"), format!("{y:e}")])
+                .map_err(csv_err)?;
+        }
+    }
+    w.flush().map_err(|source| CliError::Write {
+        path: path.display().to_string(),
+        source,
+    })?;
+    let panel = |y_label, with_film, without, legend| Panel {
+        y_label,
+        legend,
+        series: vec![
+            Series {
+                label: "with the oil film",
+                points: with_film,
+                dashed: false,
+            },
+            Series {
+                label: "no film (zero viscosity)",
+                points: without,
+                dashed: true,
+            },
+        ],
+    };
+    stacked_chart(
+        &dir.join("fig12_cost_of_stiction"),
+        "Fig. 12: the cost of stiction, against the oil's viscosity",
+        "kinematic viscosity (cSt)",
+        &[
+            panel(
+                "volumetric efficiency",
+                &eta,
+                &eta0,
+                SeriesLabelPosition::LowerLeft,
+            ),
+            panel(
+                "suction loss per stroke (J)",
+                &loss,
+                &loss0,
+                SeriesLabelPosition::UpperLeft,
+            ),
+        ],
     )
 }

@@ -7,6 +7,7 @@
 use std::path::Path;
 use std::sync::{Arc, Once, OnceLock};
 
+pub use plotters::prelude::SeriesLabelPosition;
 use plotters::prelude::*;
 
 use crate::CliError;
@@ -96,6 +97,8 @@ where
     }
     let mut chart = builder
         .margin(18)
+        // Room for the last x tick label, centred on the right edge.
+        .margin_right(36)
         .x_label_area_size(55)
         .y_label_area_size(95)
         .build_cartesian_2d(x0..x1, y0..y1)
@@ -296,10 +299,12 @@ fn coincides_with(series: &[Series], i: usize) -> Option<(usize, f64)> {
     })
 }
 
-/// One panel of a stacked chart: its y-axis label and curves.
+/// One panel of a stacked chart: its y-axis label, curves and where its
+/// legend goes.
 pub struct Panel<'a> {
     pub y_label: &'a str,
     pub series: Vec<Series<'a>>,
+    pub legend: SeriesLabelPosition,
 }
 
 /// Panels stacked on one shared x-axis range (each with its own y-axis
@@ -335,7 +340,7 @@ pub fn stacked_chart(
                 x_label,
                 p.y_label,
                 &p.series,
-                SeriesLabelPosition::UpperRight,
+                p.legend.clone(),
                 Some((x0, x1)),
             )?;
         }

@@ -349,7 +349,8 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
 /// `run.png` / `run.svg`: lift, velocity, cylinder and suction pressure,
 /// and the force on the valve, stacked on one crank-angle axis.
 fn plot_run(base: &Path, trace: &[[f64; 5]], p_suction: f64) -> Result<(), CliError> {
-    use crate::plot::{stacked_chart, Panel, Series};
+    use crate::plot::{stacked_chart, Panel, Series, SeriesLabelPosition};
+
     let pick = |k: usize| -> Vec<(f64, f64)> { trace.iter().map(|t| (t[0], t[k])).collect() };
     let (lift, velocity, p_cyl, force) = (pick(1), pick(2), pick(3), pick(4));
     let ends = [
@@ -370,10 +371,12 @@ fn plot_run(base: &Path, trace: &[[f64; 5]], p_suction: f64) -> Result<(), CliEr
             Panel {
                 y_label: "lift (mm)",
                 series: vec![curve("lift", &lift)],
+                legend: SeriesLabelPosition::UpperRight,
             },
             Panel {
                 y_label: "velocity (m/s)",
                 series: vec![curve("velocity", &velocity)],
+                legend: SeriesLabelPosition::UpperRight,
             },
             Panel {
                 y_label: "pressure (bar)",
@@ -385,10 +388,12 @@ fn plot_run(base: &Path, trace: &[[f64; 5]], p_suction: f64) -> Result<(), CliEr
                         dashed: true,
                     },
                 ],
+                legend: SeriesLabelPosition::UpperRight,
             },
             Panel {
                 y_label: "force on the valve (N)",
                 series: vec![curve("film (intact), then gas (ruptured)", &force)],
+                legend: SeriesLabelPosition::UpperRight,
             },
         ],
     )

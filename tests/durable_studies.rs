@@ -172,6 +172,7 @@ fn slow_sweep(out: &Path) -> Vec<String> {
 }
 
 /// Starts `args`, waits until the partial table has `rows` finished rows.
+#[allow(clippy::zombie_processes)] // the caller kills or waits for it
 fn start_and_wait(args: &[String], partial: &Path, rows: usize) -> std::process::Child {
     let mut child = Command::new(env!("CARGO_BIN_EXE_stiction"))
         .args(args)

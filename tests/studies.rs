@@ -170,7 +170,7 @@ fn figures_are_written_with_their_data() {
     let (code, out, err) =
         common::stiction(&["figures", "--quick", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("11 figures"), "{out}");
+    assert!(out.contains("13 figures"), "{out}");
     let names = [
         "fig2_lift_vs_viscosity",
         "fig3_lift_velocity",
@@ -208,6 +208,48 @@ fn figures_are_written_with_their_data() {
             );
         }
     }
+    // The delay distribution: counts that add up to the samples, an
+    // empirical distribution function rising to 1.
+    let rows = read_csv(&dir.join("fig11_delay_distribution.csv"));
+    let (mut count, mut last_f) = (0.0, 0.0);
+    for r in &rows[1..] {
+        let y: f64 = r[2].parse().unwrap();
+        match r[0].as_str() {
+            "count" => count += y,
+            "ecdf" => {
+                assert!(y > last_f);
+                last_f = y;
+            }
+            other => panic!("fig11: series {other}"),
+        }
+    }
+    assert_eq!((count, last_f), (40.0, 1.0));
+    assert!(std::fs::metadata(dir.join("fig11_delay_distribution.png")).is_ok());
+    // The cost of stiction: below the no-film efficiency and above its
+    // suction loss, and worse with viscosity.
+    let rows = read_csv(&dir.join("fig12_cost_of_stiction.csv"));
+    let series = |name: &str| -> Vec<f64> {
+        rows[1..]
+            .iter()
+            .filter(|r| r[0] == name)
+            .map(|r| r[2].parse().unwrap())
+            .collect()
+    };
+    let (eta, eta0) = (
+        series("volumetric_efficiency"),
+        series("volumetric_efficiency (no film)"),
+    );
+    let (loss, loss0) = (series("suction_loss_j"), series("suction_loss_j (no film)"));
+    assert_eq!(eta.len(), 3);
+    assert!(
+        eta.windows(2).all(|w| w[1] < w[0]) && eta[0] < eta0[0],
+        "{eta:?} {eta0:?}"
+    );
+    assert!(
+        loss.windows(2).all(|w| w[1] > w[0]) && loss[0] > loss0[0],
+        "{loss:?} {loss0:?}"
+    );
+    assert!(std::fs::metadata(dir.join("fig12_cost_of_stiction.svg")).is_ok());
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -154,54 +154,67 @@ pub fn distribution_figures(
         let Some(col) = header.iter().position(|h| h == metric) else {
             continue;
         };
-        let mut values: Vec<f64> = rows
+        let values: Vec<f64> = rows
             .iter()
             .filter(|r| error_col.is_none_or(|c| r[c].is_empty()))
             .filter_map(|r| r[col].parse::<f64>().ok())
-            .filter(|v| v.is_finite())
             .collect();
-        if values.is_empty() {
-            continue;
-        }
-        values.sort_by(f64::total_cmp);
-        let n = values.len();
-        let ecdf: Vec<(f64, f64)> = values
-            .iter()
-            .enumerate()
-            .map(|(i, &x)| (x, (i + 1) as f64 / n as f64))
-            .collect();
-        let bins = histogram(&values);
-        let name = format!("{prefix}{metric}");
-        let path = dir.join(format!("{name}.csv"));
-        let csv_err = |source| CliError::Csv {
-            path: path.display().to_string(),
-            source,
-        };
-        let mut w = csv::Writer::from_path(&path).map_err(csv_err)?;
-        w.write_record(["series", "x", "y"]).map_err(csv_err)?;
-        for &(a, b, c) in &bins {
-            w.write_record([
-                "count".into(),
-                format!("{:e}", 0.5 * (a + b)),
-                c.to_string(),
-            ])
-            .map_err(csv_err)?;
-        }
-        for &(x, f) in &ecdf {
-            w.write_record(["ecdf".into(), format!("{x:e}"), format!("{f:e}")])
-                .map_err(csv_err)?;
-        }
-        w.flush().map_err(|source| CliError::Write {
-            path: path.display().to_string(),
-            source,
-        })?;
-        histogram_chart(
-            &dir.join(&name),
-            &format!("{label}: {n} samples"),
-            label,
-            &bins,
-            &ecdf,
-        )?;
+        distribution_figure(dir, &format!("{prefix}{metric}"), label, label, &values)?;
     }
     Ok(())
+}
+
+/// `name.csv` (series `count` at the bin centres, series `ecdf` at the
+/// sorted values) and `name.png`/`name.svg`: the histogram of the finite
+/// `values` above their empirical distribution function. Nothing is drawn
+/// without a finite value.
+pub fn distribution_figure(
+    dir: &Path,
+    name: &str,
+    title: &str,
+    x_label: &str,
+    values: &[f64],
+) -> Result<(), CliError> {
+    let mut values: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+    if values.is_empty() {
+        return Ok(());
+    }
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    let ecdf: Vec<(f64, f64)> = values
+        .iter()
+        .enumerate()
+        .map(|(i, &x)| (x, (i + 1) as f64 / n as f64))
+        .collect();
+    let bins = histogram(&values);
+    let path = dir.join(format!("{name}.csv"));
+    let csv_err = |source| CliError::Csv {
+        path: path.display().to_string(),
+        source,
+    };
+    let mut w = csv::Writer::from_path(&path).map_err(csv_err)?;
+    w.write_record(["series", "x", "y"]).map_err(csv_err)?;
+    for &(a, b, c) in &bins {
+        w.write_record([
+            "count".into(),
+            format!("{:e}", 0.5 * (a + b)),
+            c.to_string(),
+        ])
+        .map_err(csv_err)?;
+    }
+    for &(x, f) in &ecdf {
+        w.write_record(["ecdf".into(), format!("{x:e}"), format!("{f:e}")])
+            .map_err(csv_err)?;
+    }
+    w.flush().map_err(|source| CliError::Write {
+        path: path.display().to_string(),
+        source,
+    })?;
+    histogram_chart(
+        &dir.join(name),
+        &format!("{title}: {n} samples"),
+        x_label,
+        &bins,
+        &ecdf,
+    )
 }
