@@ -408,6 +408,7 @@ pub fn histogram_chart(
         let (upper, lower) = root.split_vertically(360);
         let mut chart = ChartBuilder::on(&upper)
             .margin(18)
+            .margin_right(36)
             .x_label_area_size(40)
             .y_label_area_size(95)
             .build_cartesian_2d(x0..x1, 0.0..top)
@@ -455,7 +456,8 @@ pub fn histogram_chart(
             x_label,
             "fraction of samples <= x",
             &panel,
-            SeriesLabelPosition::LowerRight,
+            // An ECDF rises from lower left to upper right: upper left is free.
+            SeriesLabelPosition::UpperLeft,
             Some((x0, x1)),
         )
     })

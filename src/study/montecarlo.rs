@@ -7,13 +7,14 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::Args;
+use rayon::prelude::*;
 use stiction_solver::case::Case;
 use stiction_solver::study::dist::Distribution;
 use stiction_solver::study::montecarlo::MonteCarlo;
 
 use super::runner::{self, Ending, Study, StudyCase};
 use super::stats::{print_stats, table_stats, write_stats};
-use super::sweep::{check_threads, parse_shard};
+use super::sweep::parse_shard;
 use crate::plot::{histogram, histogram_chart};
 use crate::run_cmd::CaseArgs;
 use crate::CliError;
@@ -92,16 +93,22 @@ fn definition(args: &MonteCarloArgs, case: &Case) -> Result<MonteCarlo, CliError
 }
 
 pub fn run(args: &MonteCarloArgs) -> Result<ExitCode, CliError> {
+    runner::in_pool(args.threads, || montecarlo(args))
+}
+
+fn montecarlo(args: &MonteCarloArgs) -> Result<ExitCode, CliError> {
     // Everything is checked before anything runs: the definition, every
     // distribution's support against its key, and every sample's case.
     let mut base = args.case.load()?;
     let mc = definition(args, &base)?;
     base.montecarlo = Default::default();
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
-    check_threads(args.threads)?;
     mc.check_support(&base)?;
-    let cases = (0..mc.samples())
+    let selected: Vec<usize> = (0..mc.samples())
         .filter(|i| shard.is_none_or(|(k, n)| i % n == k))
+        .collect();
+    let cases = selected
+        .into_par_iter()
         .map(|i| {
             mc.case(&base, i).map(|(params, case)| StudyCase {
                 index: i,
@@ -125,7 +132,7 @@ pub fn run(args: &MonteCarloArgs) -> Result<ExitCode, CliError> {
         definition,
         cases,
     };
-    let ending = runner::run(&study, &args.out, args.resume, args.threads)?;
+    let ending = runner::run(&study, &args.out, args.resume)?;
     let code = runner::conclude("montecarlo", &ending, shard);
     if let Ending::Complete(report) = &ending {
         let stats = table_stats(
@@ -150,18 +157,17 @@ pub fn distribution_figures(
     prefix: &str,
 ) -> Result<(), CliError> {
     let error_col = header.iter().position(|h| h == "error");
-    for (metric, label) in FIGURE_METRICS {
+    FIGURE_METRICS.par_iter().try_for_each(|(metric, label)| {
         let Some(col) = header.iter().position(|h| h == metric) else {
-            continue;
+            return Ok(());
         };
         let values: Vec<f64> = rows
             .iter()
             .filter(|r| error_col.is_none_or(|c| r[c].is_empty()))
             .filter_map(|r| r[col].parse::<f64>().ok())
             .collect();
-        distribution_figure(dir, &format!("{prefix}{metric}"), label, label, &values)?;
-    }
-    Ok(())
+        distribution_figure(dir, &format!("{prefix}{metric}"), label, label, &values)
+    })
 }
 
 /// `name.csv` (series `count` at the bin centres, series `ecdf` at the

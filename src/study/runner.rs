@@ -77,7 +77,9 @@ pub struct Report {
     pub ran: usize,
     pub failed: usize,
     pub elapsed_s: f64,
-    /// Time spent writing, flushing and syncing rows as they finished.
+    /// Time spent on durability: writing and flushing each row as its case
+    /// finished, the syncs, and writing, syncing and renaming the final
+    /// table.
     pub durability_s: f64,
     /// The table's header and rows in case order (complete runs only).
     pub header: Vec<String>,
@@ -359,13 +361,8 @@ pub fn csv_bytes(header: &[String], rows: &[Vec<String>]) -> Result<Vec<u8>, Cli
 }
 
 /// Runs the cases of `study` that `out` lacks (all of them unless
-/// `resume`), on `threads` threads (default: all cores).
-pub fn run(
-    study: &Study,
-    out: &Path,
-    resume: bool,
-    threads: Option<usize>,
-) -> Result<Ending, CliError> {
+/// `resume`), in the current rayon pool (see [`in_pool`]).
+pub fn run(study: &Study, out: &Path, resume: bool) -> Result<Ending, CliError> {
     install_signal_handler()?;
     std::fs::create_dir_all(out).map_err(write_err(out))?;
     let final_path = out.join(study.table);
@@ -462,20 +459,20 @@ pub fn run(
             })
             .collect::<Result<Vec<_>, CliError>>()
     };
-    let new_rows = match threads {
-        Some(t) => rayon::ThreadPoolBuilder::new()
-            .num_threads(t)
-            .build()
-            .map_err(|e| CliError::Input(format!("thread pool: {e}")))?
-            .install(work),
-        None => work(),
-    };
+    let new_rows = work();
     progress.finish();
     let new_rows = new_rows?;
     let app = appender
         .into_inner()
         .map_err(|_| CliError::Input("a study worker panicked".into()))?;
-    app.file.sync_data().map_err(write_err(&partial_path))?;
+    let complete = done.len() + new_rows.iter().flatten().count() == study.cases.len();
+    let t0 = Instant::now();
+    if !complete {
+        // What is kept for --resume must be on disk; a complete study's rows
+        // go to disk in the final table instead.
+        app.file.sync_data().map_err(write_err(&partial_path))?;
+    }
+    let busy_s = app.busy_s + t0.elapsed().as_secs_f64();
     let ran = new_rows.iter().flatten().count();
     done.extend(new_rows.into_iter().flatten());
     let error_col = header.len() - 1;
@@ -487,7 +484,7 @@ pub fn run(
         ran,
         failed,
         elapsed_s: progress.start.elapsed().as_secs_f64(),
-        durability_s: app.busy_s,
+        durability_s: busy_s,
         header,
         rows: Vec::new(),
     };
@@ -495,8 +492,11 @@ pub fn run(
         return Ok(Ending::Interrupted(report));
     }
     report.rows = done.into_values().collect();
+    let t0 = Instant::now();
     write_atomically(&final_path, &csv_bytes(&report.header, &report.rows)?)?;
     std::fs::remove_file(&partial_path).map_err(write_err(&partial_path))?;
+    report.durability_s += t0.elapsed().as_secs_f64();
+    report.elapsed_s = progress.start.elapsed().as_secs_f64();
     report.table = final_path;
     Ok(Ending::Complete(report))
 }
@@ -522,6 +522,24 @@ fn resume_command() -> String {
         .join(" ")
 }
 
+/// Runs `body` on a pool of `threads` threads (default: rayon's global pool,
+/// all cores): a study's setup, its cases and its figures all use the
+/// threads the user gave it.
+pub fn in_pool<T: Send>(
+    threads: Option<usize>,
+    body: impl FnOnce() -> Result<T, CliError> + Send,
+) -> Result<T, CliError> {
+    match threads {
+        Some(0) => Err(CliError::Input("--threads must be at least 1".into())),
+        Some(t) => rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .map_err(|e| CliError::Input(format!("thread pool: {e}")))?
+            .install(body),
+        None => body(),
+    }
+}
+
 /// Prints how a study run ended; 130 if a signal stopped it.
 pub fn conclude(
     kind: &str,
@@ -534,7 +552,7 @@ pub fn conclude(
     match ending {
         Ending::Complete(r) => {
             println!(
-                "{kind}: {} cases{shard}, {} run now{} in {:.2} s ({} failed; rows flushed in {:.1} ms) -> {}",
+                "{kind}: {} cases{shard}, {} run now{} in {:.2} s ({} failed; durability {:.1} ms) -> {}",
                 r.cases,
                 r.ran,
                 if r.resumed > 0 {

@@ -142,6 +142,10 @@ fn product(base: &Case, axes: &[Axis]) -> Result<Vec<(Vec<String>, Case)>, CliEr
 }
 
 pub fn run(args: &SweepArgs) -> Result<ExitCode, CliError> {
+    runner::in_pool(args.threads, || sweep(args))
+}
+
+fn sweep(args: &SweepArgs) -> Result<ExitCode, CliError> {
     // Everything is checked before anything runs.
     let base = args.case.load()?;
     let axes: Vec<Axis> = args
@@ -150,7 +154,6 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode, CliError> {
         .map(|v| parse_axis(v))
         .collect::<Result<_, _>>()?;
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
-    check_threads(args.threads)?;
     let cases = product(&base, &axes)?;
     let definition = serde_json::json!({
         "case": serde_json::to_value(&base)?,
@@ -174,14 +177,6 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode, CliError> {
             })
             .collect(),
     };
-    let ending = runner::run(&study, &args.out, args.resume, args.threads)?;
+    let ending = runner::run(&study, &args.out, args.resume)?;
     Ok(runner::conclude("sweep", &ending, shard))
-}
-
-/// `--threads` must be at least 1.
-pub fn check_threads(threads: Option<usize>) -> Result<(), CliError> {
-    if threads == Some(0) {
-        return Err(CliError::Input("--threads must be at least 1".into()));
-    }
-    Ok(())
 }
