@@ -260,6 +260,28 @@ fn a_study_killed_part_way_and_resumed_equals_the_uninterrupted_one() {
 }
 
 #[test]
+fn sigterm_stops_a_study_like_sigint() {
+    let dir = temp("sigterm");
+    let out = dir.join("sw");
+    let args = slow_sweep(&out);
+    let child = start_and_wait(&args, &out.join("sweep.partial.csv"), 2);
+    let status = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let done = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&done.stderr);
+    assert_eq!(done.status.code(), Some(130), "{err}");
+    assert!(
+        err.contains("sweep interrupted") && err.contains("--resume"),
+        "{err}"
+    );
+    assert!(out.join("sweep.partial.csv").exists() && !out.join("sweep.csv").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn sigint_stops_a_study_with_130_and_says_how_to_resume() {
     let dir = temp("sigint");
     let out = dir.join("mc");
