@@ -49,7 +49,7 @@ pub struct FilmArgs {
 }
 
 #[derive(Debug, Serialize)]
-struct Forces {
+pub struct Forces {
     f_gas_n: f64,
     f_surface_n: f64,
     f_viscous_n: f64,
@@ -57,8 +57,9 @@ struct Forces {
     damping_n_s_m: f64,
 }
 
+/// What `stiction film --json` prints.
 #[derive(Debug, Serialize)]
-struct Output {
+pub struct Output {
     elements: usize,
     order: String,
     grading: f64,
@@ -101,6 +102,17 @@ struct Profile<'a> {
 }
 
 pub fn run(args: &FilmArgs) -> Result<ExitCode, CliError> {
+    let out = solve(args)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        print_human(&out);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The film solve of `args` (and its profile file, if asked for).
+pub fn solve(args: &FilmArgs) -> Result<Output, CliError> {
     let (params, settings) = args.land.film()?;
     let model: CavitationModel = args.cavitation.parse().map_err(CliError::Input)?;
     let method: QpMethod = args.qp.parse().map_err(CliError::Input)?;
@@ -189,12 +201,7 @@ pub fn run(args: &FilmArgs) -> Result<ExitCode, CliError> {
             write_profile(path, &prof, params.r_inner, None)?;
         }
     }
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
-    } else {
-        print_human(&out);
-    }
-    Ok(ExitCode::SUCCESS)
+    Ok(out)
 }
 
 fn print_human(o: &Output) {

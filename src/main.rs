@@ -4,19 +4,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-mod error;
-mod figures_cmd;
-mod film_cmd;
-mod hbc_cmd;
-mod land;
-mod plot;
-mod run_cmd;
-mod squeeze_cmd;
-mod study;
-mod timeseries;
-mod validate_cmd;
-
-pub use error::CliError;
+use stiction::{figures_cmd, film_cmd, hbc_cmd, run_cmd, squeeze_cmd, study, validate_cmd};
 
 /// Suction-valve stiction with the oil film resolved as a radial
 /// finite-element Reynolds problem (SI units throughout, pressures absolute).

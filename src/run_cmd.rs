@@ -26,22 +26,28 @@ pub struct CaseArgs {
 impl CaseArgs {
     /// The case, with the overrides applied and checked.
     pub fn load(&self) -> Result<Case, CliError> {
-        let mut case = match &self.case {
-            Some(path) => {
-                let text = std::fs::read_to_string(path).map_err(|e| {
-                    CliError::Input(format!("cannot read case file {}: {e}", path.display()))
-                })?;
-                Case::from_toml(&text)
-                    .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?
-            }
-            None => Case::default(),
-        };
-        for s in &self.set {
-            case.set(s)?;
-        }
-        case.validate()?;
-        Ok(case)
+        load_case(self.case.as_deref(), &self.set)
     }
+}
+
+/// The case of a TOML file (default: the embedded case) with `table.key=value`
+/// overrides applied, checked.
+pub fn load_case(path: Option<&Path>, sets: &[String]) -> Result<Case, CliError> {
+    let mut case = match path {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| {
+                CliError::Input(format!("cannot read case file {}: {e}", path.display()))
+            })?;
+            Case::from_toml(&text)
+                .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?
+        }
+        None => Case::default(),
+    };
+    for s in sets {
+        case.set(s)?;
+    }
+    case.validate()?;
+    Ok(case)
 }
 
 #[derive(Debug, Args)]

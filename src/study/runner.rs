@@ -145,6 +145,16 @@ fn run_case(case: &Case) -> SummaryJson {
     }
 }
 
+/// The rows of `cases` in memory (no files, no signals), in case order, in
+/// the current rayon pool: the Python package's studies.
+pub fn rows_in_memory(cases: &[StudyCase]) -> Vec<Vec<String>> {
+    cases
+        .par_iter()
+        .with_max_len(1)
+        .map(|c| row(c, &run_case(&c.case)))
+        .collect()
+}
+
 fn row(c: &StudyCase, s: &SummaryJson) -> Vec<String> {
     let mut r = vec![c.index.to_string()];
     r.extend(c.params.iter().cloned());

@@ -118,7 +118,7 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), CliError> {
 }
 
 /// The cases of the product, in order (last axis fastest), each with its values.
-fn product(base: &Case, axes: &[Axis]) -> Result<Vec<(Vec<String>, Case)>, CliError> {
+pub fn product(base: &Case, axes: &[Axis]) -> Result<Vec<(Vec<String>, Case)>, CliError> {
     let mut out = vec![(Vec::new(), base.clone())];
     for axis in axes {
         let mut next = Vec::with_capacity(out.len() * axis.values.len());

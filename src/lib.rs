@@ -1,0 +1,26 @@
+//! The `stiction` program as a library: each command's arguments and its
+//! work, so that the command line (`src/main.rs`) and the Python package
+//! (`python/`) run the same code and report the same errors.
+//!
+//! * [`run_cmd`]: one suction stroke (`stiction run`, `stiction case`);
+//! * [`film_cmd`]: one quasi-static film solve (`stiction film`);
+//! * [`study`]: sweeps, Monte Carlo, merge and stats, run durably;
+//! * [`figures_cmd`], [`validate_cmd`], [`squeeze_cmd`], [`hbc_cmd`]: the
+//!   figures, the validation suite, prescribed squeezes, the helical blade
+//!   chamber;
+//! * [`plot`], [`timeseries`]: charts and CSV output;
+//! * [`error`]: the program's one error type.
+
+pub mod error;
+pub mod figures_cmd;
+pub mod film_cmd;
+pub mod hbc_cmd;
+pub mod land;
+pub mod plot;
+pub mod run_cmd;
+pub mod squeeze_cmd;
+pub mod study;
+pub mod timeseries;
+pub mod validate_cmd;
+
+pub use error::CliError;
