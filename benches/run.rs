@@ -93,5 +93,36 @@ fn cavitating_run(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, default_run, cavitating_run);
+/// The default case as `stiction run` and `stiction.run()` compute it:
+/// the 0.05-degree output grid and the four film profiles, kept in memory
+/// (no files): the reference of the Python package's 1.1x target.
+fn default_run_with_outputs(c: &mut Criterion) {
+    let mut g = c.benchmark_group("default_run_with_outputs");
+    g.sample_size(50);
+    let case = Case::default();
+    g.bench_function("fem_200_grid_profiles", |b| {
+        b.iter(|| {
+            let mut model = film_for_case(&case).unwrap().unwrap();
+            let mut sim = Simulation::from_case(&case, Some(model.as_mut())).unwrap();
+            let mut rows = Vec::new();
+            let mut profiles = Vec::new();
+            let s = sim
+                .run(
+                    |r| {
+                        rows.push(*r);
+                        Ok(())
+                    },
+                    |deg, p| {
+                        profiles.push((deg, p.clone()));
+                        Ok(())
+                    },
+                )
+                .unwrap();
+            black_box((s, rows, profiles))
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, default_run, cavitating_run, default_run_with_outputs);
 criterion_main!(benches);

@@ -1,0 +1,338 @@
+//! `stiction._native`: the library crates behind the Python package. The
+//! public API (and its documentation) is `stiction/__init__.py`; this layer
+//! runs the same code as the command line and hands back JSON text (the
+//! exact keys of the CLI's files) and numpy arrays (the time series, with no
+//! Python object per element). Every computation runs with the GIL
+//! released, and every error is a Python exception: nothing panics across
+//! the boundary.
+
+use std::path::Path;
+use std::time::Instant;
+
+use clap::Parser;
+use numpy::{IntoPyArray, PyArray1};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use stiction::film_cmd::{self, FilmArgs};
+use stiction::run_cmd::{load_case, simulate, summary_json};
+use stiction::study::runner::{header, in_pool, rows_in_memory, StudyCase};
+use stiction::study::sweep::{product, Axis};
+use stiction::timeseries::{PROFILE_COLUMNS, TIMESERIES_COLUMNS};
+use stiction::CliError;
+use stiction_solver::case::Case;
+use stiction_solver::stroke::film_model::Profile;
+use stiction_solver::stroke::simulation::Record;
+use stiction_solver::study::dist::Distribution;
+use stiction_solver::study::montecarlo::MonteCarlo;
+
+fn value_error(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// A JSON value as the TOML value `--set` would be given.
+fn toml_literal(key: &str, v: &serde_json::Value) -> Result<String, CliError> {
+    let bad = || CliError::Input(format!("{key}: {v} is not a case value"));
+    let t: toml::Value = match v {
+        serde_json::Value::Null | serde_json::Value::Object(_) => return Err(bad()),
+        other => toml::Value::try_from(other).map_err(|_| bad())?,
+    };
+    Ok(t.to_string())
+}
+
+/// `{"table.key": value}` as `table.key=value` assignments.
+fn assignments(json: Option<&str>) -> Result<Vec<String>, CliError> {
+    let Some(json) = json else {
+        return Ok(Vec::new());
+    };
+    let map: serde_json::Map<String, serde_json::Value> =
+        serde_json::from_str(json).map_err(|e| CliError::Input(format!("set: {e}")))?;
+    map.iter()
+        .map(|(k, v)| Ok(format!("{k}={}", toml_literal(k, v)?)))
+        .collect()
+}
+
+/// The case: a dict (as JSON), a TOML file, or the default; then the
+/// overrides, then the checks, as `--set` on the command line.
+fn case_of(
+    case_json: Option<&str>,
+    case_path: Option<&str>,
+    sets_json: Option<&str>,
+) -> Result<Case, CliError> {
+    let sets = assignments(sets_json)?;
+    match case_json {
+        Some(json) => {
+            let mut case: Case =
+                serde_json::from_str(json).map_err(|e| CliError::Input(format!("case: {e}")))?;
+            for s in &sets {
+                case.set(s)?;
+            }
+            case.validate()?;
+            Ok(case)
+        }
+        None => load_case(case_path.map(Path::new), &sets),
+    }
+}
+
+/// The default case as JSON (the tables and keys of the TOML case file).
+#[pyfunction]
+fn default_case_json() -> PyResult<String> {
+    serde_json::to_string(&Case::default()).map_err(value_error)
+}
+
+/// A TOML case file as JSON, checked.
+#[pyfunction]
+fn load_case_json(path: &str) -> PyResult<String> {
+    let case = load_case(Some(Path::new(path)), &[]).map_err(value_error)?;
+    serde_json::to_string(&case).map_err(value_error)
+}
+
+/// A case (as JSON) as TOML, checked.
+#[pyfunction]
+fn case_toml(case_json: &str) -> PyResult<String> {
+    let case = case_of(Some(case_json), None, None).map_err(value_error)?;
+    Ok(case.to_toml())
+}
+
+type Columns<'py> = Vec<(&'static str, Bound<'py, PyAny>)>;
+
+/// The time series as numpy arrays, one per column of timeseries.csv.
+fn timeseries<'py>(py: Python<'py>, records: &[Record]) -> Columns<'py> {
+    let col = |f: fn(&Record) -> f64| -> Bound<'py, PyAny> {
+        records
+            .iter()
+            .map(f)
+            .collect::<Vec<f64>>()
+            .into_pyarray(py)
+            .into_any()
+    };
+    let intact: Bound<'py, PyArray1<bool>> = records
+        .iter()
+        .map(|r| r.film_intact)
+        .collect::<Vec<bool>>()
+        .into_pyarray(py);
+    let arrays = [
+        col(|r| r.t),
+        col(|r| r.crank_deg),
+        col(|r| r.lift),
+        col(|r| r.velocity),
+        col(|r| r.film_gap),
+        col(|r| r.p_cyl),
+        col(|r| r.m_cyl),
+        col(|r| r.f_gas),
+        col(|r| r.f_surface),
+        col(|r| r.f_viscous),
+        col(|r| r.f_spring),
+        col(|r| r.mdot),
+        intact.into_any(),
+        col(|r| r.cavity_fraction),
+    ];
+    TIMESERIES_COLUMNS.iter().copied().zip(arrays).collect()
+}
+
+/// The film profiles as numpy arrays, the columns of profiles.csv.
+fn profiles<'py>(py: Python<'py>, profiles: &[(f64, Profile)], r_inner: f64) -> Columns<'py> {
+    let mut cols: [Vec<f64>; 5] = Default::default();
+    for (deg, p) in profiles {
+        for k in 0..p.radii.len() {
+            cols[0].push(*deg);
+            cols[1].push(p.radii[k]);
+            cols[2].push(p.radii[k] / r_inner);
+            cols[3].push(p.pressure[k]);
+            cols[4].push(p.theta[k]);
+        }
+    }
+    PROFILE_COLUMNS
+        .iter()
+        .copied()
+        .zip(cols.map(|c| c.into_pyarray(py).into_any()))
+        .collect()
+}
+
+/// One stroke: (summary JSON, time series, profiles, the error of a run
+/// that stopped part way).
+#[pyfunction]
+#[pyo3(signature = (case_json=None, case_path=None, sets_json=None))]
+#[allow(clippy::type_complexity)] // one tuple the Python layer unpacks
+fn run<'py>(
+    py: Python<'py>,
+    case_json: Option<&str>,
+    case_path: Option<&str>,
+    sets_json: Option<&str>,
+) -> PyResult<(String, Columns<'py>, Columns<'py>, Option<String>)> {
+    let (case, records, profs, summary, error) = py
+        .detach(|| -> Result<_, CliError> {
+            let case = case_of(case_json, case_path, sets_json)?;
+            let start = Instant::now();
+            let mut records: Vec<Record> = Vec::new();
+            let mut profs: Vec<(f64, Profile)> = Vec::new();
+            let outcome = simulate(
+                &case,
+                |r| {
+                    records.push(*r);
+                    Ok(())
+                },
+                |deg, p| {
+                    profs.push((deg, p.clone()));
+                    Ok(())
+                },
+            )?;
+            let wall = start.elapsed().as_secs_f64();
+            let error = outcome.error.map(|e| e.to_string());
+            let summary = summary_json(&outcome.model, &outcome.summary, wall, error.clone());
+            let summary = serde_json::to_string(&summary)?;
+            Ok((case, records, profs, summary, error))
+        })
+        .map_err(value_error)?;
+    Ok((
+        summary,
+        timeseries(py, &records),
+        profiles(py, &profs, case.valve.port_radius_m),
+        error,
+    ))
+}
+
+#[derive(Parser)]
+#[command(name = "stiction film", no_binary_name = true)]
+struct FilmCli {
+    #[command(flatten)]
+    args: FilmArgs,
+}
+
+/// One film solve from command-line flags: `stiction film --json`'s object.
+#[pyfunction]
+fn film(py: Python<'_>, argv: Vec<String>) -> PyResult<String> {
+    py.detach(|| -> Result<String, CliError> {
+        let cli = FilmCli::try_parse_from(&argv).map_err(|e| {
+            // clap's message without its usage footer.
+            let text = e.to_string();
+            let first = text
+                .lines()
+                .next()
+                .unwrap_or("")
+                .trim_start_matches("error: ");
+            CliError::Input(first.to_string())
+        })?;
+        Ok(serde_json::to_string(&film_cmd::solve(&cli.args)?)?)
+    })
+    .map_err(value_error)
+}
+
+/// A study's rows: (header, rows as the strings of the CSV table).
+type Table = (Vec<String>, Vec<Vec<String>>);
+
+/// The product of `vary_json` (`{"table.key": [values]}`, in order),
+/// its rows as in sweep.csv.
+#[pyfunction]
+#[pyo3(signature = (vary_json, case_json=None, case_path=None, sets_json=None, threads=None))]
+fn sweep(
+    py: Python<'_>,
+    vary_json: &str,
+    case_json: Option<&str>,
+    case_path: Option<&str>,
+    sets_json: Option<&str>,
+    threads: Option<usize>,
+) -> PyResult<Table> {
+    py.detach(|| {
+        in_pool(threads, || {
+            let base = case_of(case_json, case_path, sets_json)?;
+            let vary: serde_json::Map<String, serde_json::Value> = serde_json::from_str(vary_json)
+                .map_err(|e| CliError::Input(format!("vary: {e}")))?;
+            let mut axes = Vec::new();
+            for (key, values) in &vary {
+                let list = values.as_array().ok_or_else(|| {
+                    CliError::Input(format!(
+                        "vary {key}: expected a list of values, got {values}"
+                    ))
+                })?;
+                if list.is_empty() {
+                    return Err(CliError::Input(format!("vary {key}: no values")));
+                }
+                let values = list
+                    .iter()
+                    .map(|v| toml_literal(key, v))
+                    .collect::<Result<Vec<_>, _>>()?;
+                axes.push(Axis {
+                    key: key.clone(),
+                    values,
+                });
+            }
+            let cases: Vec<StudyCase> = product(&base, &axes)?
+                .into_iter()
+                .enumerate()
+                .map(|(index, (params, case))| StudyCase {
+                    index,
+                    params,
+                    case,
+                })
+                .collect();
+            let params: Vec<String> = axes.iter().map(|a| a.key.clone()).collect();
+            Ok((header("case", &params), rows_in_memory(&cases)))
+        })
+    })
+    .map_err(value_error)
+}
+
+/// A Monte Carlo study (`dist_json`: `{"table.key": "DIST"}`), its rows as
+/// in samples.csv.
+#[pyfunction]
+#[pyo3(signature = (dist_json, samples, seed, case_json=None, case_path=None, sets_json=None, threads=None))]
+#[allow(clippy::too_many_arguments)] // the keyword arguments of stiction.montecarlo
+fn montecarlo(
+    py: Python<'_>,
+    dist_json: &str,
+    samples: usize,
+    seed: u64,
+    case_json: Option<&str>,
+    case_path: Option<&str>,
+    sets_json: Option<&str>,
+    threads: Option<usize>,
+) -> PyResult<Table> {
+    py.detach(|| {
+        in_pool(threads, || {
+            let mut base = case_of(case_json, case_path, sets_json)?;
+            let given: serde_json::Map<String, serde_json::Value> = serde_json::from_str(dist_json)
+                .map_err(|e| CliError::Input(format!("dist: {e}")))?;
+            let mut dists = Vec::new();
+            for (key, d) in &given {
+                let text = d.as_str().ok_or_else(|| {
+                    CliError::Input(format!(
+                        "dist {key}: expected a string such as \"uniform:100:1000\", got {d}"
+                    ))
+                })?;
+                let d: Distribution = text
+                    .parse()
+                    .map_err(|e| CliError::Input(format!("dist {key}: {e}")))?;
+                dists.push((key.clone(), d));
+            }
+            let mc = MonteCarlo::new(samples, seed, dists)?;
+            base.montecarlo = Default::default();
+            mc.check_support(&base)?;
+            use rayon::prelude::*;
+            let cases = (0..mc.samples())
+                .into_par_iter()
+                .map(|i| {
+                    mc.case(&base, i).map(|(params, case)| StudyCase {
+                        index: i,
+                        params,
+                        case,
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            let params: Vec<String> = mc.dists().iter().map(|(k, _)| k.clone()).collect();
+            Ok((header("sample", &params), rows_in_memory(&cases)))
+        })
+    })
+    .map_err(value_error)
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(default_case_json, m)?)?;
+    m.add_function(wrap_pyfunction!(load_case_json, m)?)?;
+    m.add_function(wrap_pyfunction!(case_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(film, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(montecarlo, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,275 @@
+"""stiction: suction-valve stiction with the oil film resolved as a PDE.
+
+The valve/seat oil film is solved as an axisymmetric Reynolds problem
+(finite elements), coupled to the valve's motion and the filling cylinder
+over one suction stroke. This package is a thin layer over the Rust library
+that the ``stiction`` command line runs: the same code, the same keys, the
+same error messages. Units are SI throughout; pressures are absolute.
+
+Main entry points:
+
+- :func:`run` one suction stroke -> :class:`Run` (summary, time series as
+  numpy arrays, film profiles);
+- :func:`film` one quasi-static film solve (``stiction film --json``);
+- :func:`sweep` and :func:`montecarlo` studies over many strokes, in
+  parallel, one row per case;
+- :func:`default_case`, :func:`load_case`, :func:`case_toml` case files as
+  nested dicts.
+
+Every computation releases the GIL, so Python threads run cases in
+parallel.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _native
+
+__all__ = [
+    "Run",
+    "RunError",
+    "case_toml",
+    "default_case",
+    "film",
+    "load_case",
+    "montecarlo",
+    "run",
+    "sweep",
+]
+
+CaseLike = Union[Mapping[str, Any], str, "os.PathLike[str]", None]
+
+
+class RunError(RuntimeError):
+    """A stroke that stopped part way (a film solve or the integrator
+    failed). ``run`` holds what was computed up to the failure: its
+    ``summary`` (with the ``error`` key set) and the time series so far."""
+
+    def __init__(self, message: str, run: "Run") -> None:
+        super().__init__(message)
+        self.run = run
+
+
+class Run:
+    """The result of :func:`run`.
+
+    Attributes:
+        summary: the keys of ``summary.json`` (angles in crank degrees from
+            TDC, SI units; ``wall_time_s`` is the simulation's run time).
+        timeseries: column name -> numpy array, the columns of
+            ``timeseries.csv`` (``t_s``, ``crank_deg``, ``lift_m``,
+            ``velocity_m_s``, ``film_gap_m``, ``p_cyl_pa``, ``m_cyl_kg``,
+            ``f_gas_n``, ``f_surface_n``, ``f_viscous_n``, ``f_spring_n``,
+            ``mdot_kg_s``, ``film_intact`` (bool), ``cavity_fraction``) at
+            full double precision (the CSV rounds ``crank_deg`` to 1e-6).
+        profiles: column name -> numpy array, the columns of
+            ``profiles.csv`` (``crank_deg``, ``r_m``, ``xi`` = r/R_i,
+            ``p_pa``, ``theta_f``), one block of rows per profile angle.
+    """
+
+    def __init__(
+        self,
+        summary: Dict[str, Any],
+        timeseries: Dict[str, np.ndarray],
+        profiles: Dict[str, np.ndarray],
+    ) -> None:
+        self.summary = summary
+        self.timeseries = timeseries
+        self.profiles = profiles
+
+    def to_pandas(self) -> "Any":
+        """The time series as a ``pandas.DataFrame`` (one column per
+        time-series column). Raises ImportError if pandas is not installed."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the env
+            raise ImportError(
+                "Run.to_pandas() needs pandas: pip install pandas "
+                "(the time series is also in Run.timeseries as numpy arrays)"
+            ) from e
+        return pd.DataFrame(self.timeseries)
+
+    def __repr__(self) -> str:
+        s = self.summary
+        return (
+            f"Run(film_model={s.get('film_model')!r}, rupture_deg={s.get('rupture_deg')}, "
+            f"delay_deg={s.get('delay_deg')}, rows={len(self.timeseries.get('t_s', []))}, "
+            f"error={s.get('error')!r})"
+        )
+
+
+def _case_args(case: CaseLike, set: Optional[Mapping[str, Any]]) -> Dict[str, Optional[str]]:
+    """The native layer's case arguments: a dict as JSON, a path, or None."""
+    out: Dict[str, Optional[str]] = {"case_json": None, "case_path": None, "sets_json": None}
+    if case is None:
+        pass
+    elif isinstance(case, Mapping):
+        out["case_json"] = json.dumps(case)
+    elif isinstance(case, (str, os.PathLike)):
+        out["case_path"] = os.fspath(case)
+    else:
+        raise TypeError(
+            f"case must be a dict, a path to a TOML case file, or None; got {type(case).__name__}"
+        )
+    if set is not None:
+        if not isinstance(set, Mapping):
+            raise TypeError(f"set must be a dict of 'table.key' to value; got {type(set).__name__}")
+        out["sets_json"] = json.dumps(dict(set))
+    return out
+
+
+def default_case() -> Dict[str, Any]:
+    """The embedded default case (the representative case of the docs) as a
+    nested dict: tables and keys exactly as in the TOML case file."""
+    return json.loads(_native.default_case_json())
+
+
+def load_case(path: Union[str, "os.PathLike[str]"]) -> Dict[str, Any]:
+    """A TOML case file as a nested dict (missing keys take their defaults).
+    Raises ValueError naming the key for unknown keys or bad values."""
+    return json.loads(_native.load_case_json(os.fspath(path)))
+
+
+def case_toml(case: Mapping[str, Any]) -> str:
+    """A case dict as the text of a TOML case file (checked first)."""
+    return _native.case_toml(json.dumps(case))
+
+
+def run(case: CaseLike = None, *, set: Optional[Mapping[str, Any]] = None) -> Run:
+    """Simulates one suction stroke from TDC: the valve on its film, film
+    rupture, the filling cylinder and the seat impacts (``stiction run``).
+
+    Args:
+        case: a case dict (as :func:`default_case` returns, possibly
+            partial: missing tables and keys take their defaults), a path to
+            a TOML case file, or None for the default case.
+        set: overrides as on the command line's ``--set``:
+            ``{"film.viscosity_cst": 1000, "film.model": "closed-form"}``
+            (kinematic viscosity in cSt, lengths in m, pressures in Pa).
+
+    Returns:
+        a :class:`Run`.
+
+    Raises:
+        ValueError: an unknown table or key, or a value out of its range;
+            the message is the command line's and names key and value.
+        RunError: the stroke stopped part way; ``err.run`` holds the partial
+            results.
+    """
+    summary, ts, prof, error = _native.run(**_case_args(case, set))
+    result = Run(json.loads(summary), dict(ts), dict(prof))
+    if error is not None:
+        raise RunError(f"the run stopped: {error}", result)
+    return result
+
+
+_FILM_KEYS = (
+    "ri", "x", "ro", "h", "hdot", "viscosity", "ps", "pc", "sigma", "beta",
+    "inner_meniscus", "nodes", "grading", "order", "seat", "cavitation", "p_cav", "qp",
+)
+
+
+def film(**kw: Any) -> Dict[str, Any]:
+    """One quasi-static film solve; the keys of ``stiction film --json``.
+
+    Keyword arguments are the command's flags with underscores (defaults in
+    brackets): ``ri`` port radius, m [7e-3]; ``x`` land ratio R_o/R_i [1.2]
+    or ``ro`` outer radius, m; ``h`` gap, m [25.4e-6]; ``hdot`` gap rate,
+    m/s [1e-3]; ``viscosity`` dynamic, Pa s [0.38]; ``ps``, ``pc`` port and
+    cylinder pressures, Pa [2e5]; ``sigma`` surface tension, N/m [0];
+    ``beta`` contact angle, deg [0]; ``inner_meniscus`` (bool); ``nodes``
+    elements [200]; ``grading`` [1]; ``order`` "p1" | "p2"; ``seat`` "flat"
+    | "cone:DEG" | "groove:R1:R2:DEPTH"; ``cavitation`` "none" |
+    "reynolds"; ``p_cav`` Pa [30e3]; ``qp`` "clarabel" | "active-set".
+
+    Raises ValueError (the command line's message) for an unknown keyword
+    or a bad value.
+    """
+    argv: List[str] = []
+    for key, value in kw.items():
+        if key not in _FILM_KEYS:
+            raise ValueError(
+                f"film() got an unknown keyword {key!r}; expected one of {', '.join(_FILM_KEYS)}"
+            )
+        flag = "--" + key.replace("_", "-")
+        if isinstance(value, bool):
+            if key != "inner_meniscus":
+                raise ValueError(f"film(): {key} takes a number or a string, got {value!r}")
+            if value:
+                argv.append(flag)
+        else:
+            argv.append(f"{flag}={value}")
+    return json.loads(_native.film(argv))
+
+
+def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> List[Dict[str, Any]]:
+    """CSV-table rows as dicts: whole numbers as int, other numbers as
+    float, empty fields as None, text as str."""
+
+    def value(field: str) -> Any:
+        if field == "":
+            return None
+        try:
+            return int(field)
+        except ValueError:
+            pass
+        try:
+            return float(field)
+        except ValueError:
+            return field
+
+    return [{h: value(f) for h, f in zip(header, r)} for r in rows]
+
+
+def sweep(
+    vary: Mapping[str, Sequence[Any]],
+    case: CaseLike = None,
+    *,
+    set: Optional[Mapping[str, Any]] = None,
+    threads: Optional[int] = None,
+) -> List[Dict[str, Any]]:
+    """A parameter study: the product of ``vary`` (``{"table.key": [values]}``,
+    the last key varying fastest), run in parallel on ``threads`` threads
+    (default: all cores). One dict per case, the columns of ``sweep.csv``:
+    ``case``, the varied keys, every summary metric, ``error`` (None unless
+    the case failed). Every case is checked before anything runs."""
+    def values(v: Any) -> Any:
+        # Lists, tuples, ranges and numpy arrays become lists of plain
+        # numbers; anything else goes as it is (and is refused by name).
+        if isinstance(v, (str, bytes, Mapping)) or not hasattr(v, "__iter__"):
+            return v
+        return [x.item() if hasattr(x, "item") else x for x in v]
+
+    header, rows = _native.sweep(
+        json.dumps({k: values(v) for k, v in vary.items()}),
+        threads=threads,
+        **_case_args(case, set),
+    )
+    return _table(header, rows)
+
+
+def montecarlo(
+    dist: Mapping[str, str],
+    case: CaseLike = None,
+    *,
+    set: Optional[Mapping[str, Any]] = None,
+    samples: int = 1000,
+    seed: int = 0,
+    threads: Optional[int] = None,
+) -> List[Dict[str, Any]]:
+    """A Monte Carlo study: ``dist`` maps case keys to distributions,
+    ``uniform:LO:HI``, ``normal:MEAN:SD``, ``lognormal:MEDIAN:S`` or
+    ``truncnormal:MEAN:SD:LO:HI``. Sample i is drawn from the stream
+    (seed, i) alone: the rows equal ``stiction montecarlo``'s samples.csv
+    for the same study. One dict per sample: ``sample``, each drawn key,
+    every summary metric, ``error``. A distribution whose support leaves its
+    key's valid range is a ValueError before anything runs."""
+    header, rows = _native.montecarlo(
+        json.dumps(dict(dist)), samples, seed, threads=threads, **_case_args(case, set)
+    )
+    return _table(header, rows)
