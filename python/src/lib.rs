@@ -10,7 +10,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use clap::Parser;
-use numpy::{IntoPyArray, PyArray1};
+use numpy::IntoPyArray;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use stiction::film_cmd::{self, FilmArgs};
@@ -95,38 +95,66 @@ fn case_toml(case_json: &str) -> PyResult<String> {
 
 type Columns<'py> = Vec<(&'static str, Bound<'py, PyAny>)>;
 
-/// The time series as numpy arrays, one per column of timeseries.csv.
-fn timeseries<'py>(py: Python<'py>, records: &[Record]) -> Columns<'py> {
-    let col = |f: fn(&Record) -> f64| -> Bound<'py, PyAny> {
-        records
-            .iter()
-            .map(f)
-            .collect::<Vec<f64>>()
-            .into_pyarray(py)
-            .into_any()
-    };
-    let intact: Bound<'py, PyArray1<bool>> = records
-        .iter()
-        .map(|r| r.film_intact)
-        .collect::<Vec<bool>>()
-        .into_pyarray(py);
-    let arrays = [
-        col(|r| r.t),
-        col(|r| r.crank_deg),
-        col(|r| r.lift),
-        col(|r| r.velocity),
-        col(|r| r.film_gap),
-        col(|r| r.p_cyl),
-        col(|r| r.m_cyl),
-        col(|r| r.f_gas),
-        col(|r| r.f_surface),
-        col(|r| r.f_viscous),
-        col(|r| r.f_spring),
-        col(|r| r.mdot),
-        intact.into_any(),
-        col(|r| r.cavity_fraction),
-    ];
-    TIMESERIES_COLUMNS.iter().copied().zip(arrays).collect()
+/// The time series, gathered column by column as the run goes (no record
+/// buffer beside them); the vectors become the numpy arrays' buffers.
+struct TimeSeries {
+    /// The numeric columns of timeseries.csv but film_intact, in order.
+    cols: [Vec<f64>; 13],
+    intact: Vec<bool>,
+}
+
+impl TimeSeries {
+    fn with_capacity(n: usize) -> Self {
+        Self {
+            cols: std::array::from_fn(|_| Vec::with_capacity(n)),
+            intact: Vec::with_capacity(n),
+        }
+    }
+
+    fn push(&mut self, r: &Record) {
+        let row = [
+            r.t,
+            r.crank_deg,
+            r.lift,
+            r.velocity,
+            r.film_gap,
+            r.p_cyl,
+            r.m_cyl,
+            r.f_gas,
+            r.f_surface,
+            r.f_viscous,
+            r.f_spring,
+            r.mdot,
+            r.cavity_fraction,
+        ];
+        for (c, x) in self.cols.iter_mut().zip(row) {
+            c.push(x);
+        }
+        self.intact.push(r.film_intact);
+    }
+
+    /// One numpy array per column of timeseries.csv (film_intact as bool).
+    fn into_arrays(self, py: Python<'_>) -> Columns<'_> {
+        let [t, crank, lift, vel, gap, p_cyl, m_cyl, f_gas, f_surf, f_visc, f_spring, mdot, cav] =
+            self.cols.map(|c| c.into_pyarray(py).into_any());
+        let arrays = [
+            t,
+            crank,
+            lift,
+            vel,
+            gap,
+            p_cyl,
+            m_cyl,
+            f_gas,
+            f_surf,
+            f_visc,
+            f_spring,
+            mdot,
+            self.intact.into_pyarray(py).into_any(),
+            cav,
+        ];
+        TIMESERIES_COLUMNS.iter().copied().zip(arrays).collect()
+    }
 }
 
 /// The film profiles as numpy arrays, the columns of profiles.csv.
@@ -159,16 +187,22 @@ fn run<'py>(
     case_path: Option<&str>,
     sets_json: Option<&str>,
 ) -> PyResult<(String, Columns<'py>, Columns<'py>, Option<String>)> {
-    let (case, records, profs, summary, error) = py
+    let (case, series, profs, summary, error) = py
         .detach(|| -> Result<_, CliError> {
             let case = case_of(case_json, case_path, sets_json)?;
             let start = Instant::now();
-            let mut records: Vec<Record> = Vec::new();
+            // The grid's rows and a margin for the events: one allocation.
+            let expected = case.run.end_deg / case.run.output_step_deg + 512.0;
+            let mut series = TimeSeries::with_capacity(if case.run.output == "grid" {
+                expected.min(1e7) as usize
+            } else {
+                1024
+            });
             let mut profs: Vec<(f64, Profile)> = Vec::new();
             let outcome = simulate(
                 &case,
                 |r| {
-                    records.push(*r);
+                    series.push(r);
                     Ok(())
                 },
                 |deg, p| {
@@ -180,12 +214,12 @@ fn run<'py>(
             let error = outcome.error.map(|e| e.to_string());
             let summary = summary_json(&outcome.model, &outcome.summary, wall, error.clone());
             let summary = serde_json::to_string(&summary)?;
-            Ok((case, records, profs, summary, error))
+            Ok((case, series, profs, summary, error))
         })
         .map_err(value_error)?;
     Ok((
         summary,
-        timeseries(py, &records),
+        series.into_arrays(py),
         profiles(py, &profs, case.valve.port_radius_m),
         error,
     ))
