@@ -124,5 +124,10 @@ fn default_run_with_outputs(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, default_run, cavitating_run, default_run_with_outputs);
+criterion_group!(
+    benches,
+    default_run,
+    cavitating_run,
+    default_run_with_outputs
+);
 criterion_main!(benches);

@@ -15,6 +15,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use stiction::film_cmd::{self, FilmArgs};
 use stiction::run_cmd::{load_case, simulate, summary_json};
+use stiction::study::montecarlo::sample_cases;
 use stiction::study::runner::{header, in_pool, rows_in_memory, StudyCase};
 use stiction::study::sweep::{product, Axis};
 use stiction::timeseries::{PROFILE_COLUMNS, TIMESERIES_COLUMNS};
@@ -340,18 +341,7 @@ fn montecarlo(
             }
             let mc = MonteCarlo::new(samples, seed, dists)?;
             base.montecarlo = Default::default();
-            mc.check_support(&base)?;
-            use rayon::prelude::*;
-            let cases = (0..mc.samples())
-                .into_par_iter()
-                .map(|i| {
-                    mc.case(&base, i).map(|(params, case)| StudyCase {
-                        index: i,
-                        params,
-                        case,
-                    })
-                })
-                .collect::<Result<Vec<_>, _>>()?;
+            let cases = sample_cases(&mc, &base, None)?;
             let params: Vec<String> = mc.dists().iter().map(|(k, _)| k.clone()).collect();
             Ok((header("sample", &params), rows_in_memory(&cases)))
         })

@@ -103,20 +103,7 @@ fn montecarlo(args: &MonteCarloArgs) -> Result<ExitCode, CliError> {
     let mc = definition(args, &base)?;
     base.montecarlo = Default::default();
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
-    mc.check_support(&base)?;
-    let selected: Vec<usize> = (0..mc.samples())
-        .filter(|i| shard.is_none_or(|(k, n)| i % n == k))
-        .collect();
-    let cases = selected
-        .into_par_iter()
-        .map(|i| {
-            mc.case(&base, i).map(|(params, case)| StudyCase {
-                index: i,
-                params,
-                case,
-            })
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let cases = sample_cases(&mc, &base, shard)?;
     let definition = serde_json::json!({
         "case": serde_json::to_value(&base)?,
         "samples": mc.samples(),
@@ -145,6 +132,30 @@ fn montecarlo(args: &MonteCarloArgs) -> Result<ExitCode, CliError> {
         distribution_figures(&args.out, &report.header, &report.rows, "")?;
     }
     Ok(code)
+}
+
+/// The cases of the samples `i` of `shard` (every sample without one),
+/// built from `base` (its [montecarlo] table cleared by the caller) and
+/// checked in parallel, after the supports are checked against the keys.
+pub fn sample_cases(
+    mc: &MonteCarlo,
+    base: &Case,
+    shard: Option<(usize, usize)>,
+) -> Result<Vec<StudyCase>, CliError> {
+    mc.check_support(base)?;
+    let selected: Vec<usize> = (0..mc.samples())
+        .filter(|i| shard.is_none_or(|(k, n)| i % n == k))
+        .collect();
+    Ok(selected
+        .into_par_iter()
+        .map(|i| {
+            mc.case(base, i).map(|(params, case)| StudyCase {
+                index: i,
+                params,
+                case,
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?)
 }
 
 /// For each of [`FIGURE_METRICS`]: `NAME.csv` (series `count` at the bin
