@@ -10,6 +10,9 @@ pub enum MeshError {
     /// Fewer than two elements: no interior node, no system to solve.
     #[error("the mesh needs at least 2 elements, got {0}")]
     TooFewElements(usize),
+    /// Too few angular divisions of an annulus.
+    #[error("the angular divisions n_phi must be >= 8, got {0}")]
+    TooFewAngles(usize),
     /// Grading ratio below one, or not finite.
     #[error("grading ratio G must be finite and >= 1 (largest / smallest element), got {0}")]
     BadGrading(f64),

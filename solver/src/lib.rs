@@ -3,6 +3,9 @@
 //! * [`film`]: the oil film as a PDE: the radial Reynolds equation, its
 //!   finite elements and sparse solve, seat profiles, cavitation as a QP
 //!   (docs/model.md, the film to cavitation), prescribed-motion squeeze runs.
+//! * [`film2d`]: the film under a tilting valve: Reynolds on the whole
+//!   annular land, its loads and 3 x 3 damping matrix (docs/model.md, the
+//!   2-D film).
 //! * [`stroke`]: one suction stroke: valve, cylinder, the film force law
 //!   the valve sees, time integration with events (docs/model.md, valve
 //!   dynamics to capacity metrics).
@@ -21,6 +24,7 @@ pub mod case;
 pub mod chamber;
 mod error;
 pub mod film;
+pub mod film2d;
 pub mod stroke;
 pub mod study;
 

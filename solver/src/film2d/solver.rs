@@ -1,0 +1,621 @@
+//! The 2-D film solver: assembly of `K_II` and the four right-hand sides
+//! on the polar Q1 mesh, faer's sparse Cholesky (symbolic analysis once per
+//! mesh, numeric factorisation per pose into owned workspaces), and the
+//! loads `F`, `M_x`, `M_y` and damping matrix by linearity.
+
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymbolicCholeskyRaw,
+    SymmetricOrdering,
+};
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, MatMut, Par, Side};
+use stiction_mesh::annulus::{CellPoint, RULE_POINTS};
+use stiction_mesh::quadrature::GaussLegendre;
+use stiction_mesh::AnnulusMesh;
+
+use super::{Film2dParams, Pose};
+use crate::SolverError;
+
+/// Mesh and factorisation settings of the 2-D film.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Film2dSettings {
+    /// Radial cells (>= 2).
+    pub n_r: usize,
+    /// Angular cells (>= 8).
+    pub n_phi: usize,
+    /// Grading toward both rims, as the 1-D mesh (>= 1).
+    pub grading: f64,
+    /// Fill-reducing ordering (true: AMD; false: the natural ring order).
+    pub amd: bool,
+    /// Force faer's simplicial (Some(false)) or supernodal (Some(true))
+    /// factorisation; None lets faer choose by its flop ratio.
+    pub supernodal: Option<bool>,
+}
+
+impl Default for Film2dSettings {
+    fn default() -> Self {
+        Self {
+            n_r: 32,
+            n_phi: 128,
+            grading: 1.0,
+            amd: true,
+            supernodal: None,
+        }
+    }
+}
+
+/// A solve at one pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Film2dSolution {
+    /// Nodal pressures at the pose's rates (every node, ring by ring), Pa.
+    pub pressure: Vec<f64>,
+    /// `F = A_p (P_s - P_c) + integral (p - P_c) dA`, N.
+    pub force: f64,
+    /// `M_x = integral (p - P_c) x dA`, `M_y = integral (p - P_c) y dA`, N m.
+    pub moment_x: f64,
+    pub moment_y: f64,
+    /// `C_ij = -dQ_i/dqdot_j`, rows `F, M_x, M_y`, columns `hdot_v, adot_x,
+    /// adot_y` (N s/m, N s, N m s).
+    pub damping: [[f64; 3]; 3],
+    /// The smallest nodal pressure, Pa.
+    pub p_min: f64,
+}
+
+const NONE: usize = usize::MAX;
+
+/// The 2-D Reynolds solver on one mesh.
+pub struct Film2dSolver {
+    mesh: AnnulusMesh,
+    params: Film2dParams,
+    settings: Film2dSettings,
+    /// Interior unknowns: rings 1..n_r-1.
+    n: usize,
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    values: Vec<f64>,
+    /// Per cell, per local pair `(a, b)` (`4 a + b`): the CSC slot of an
+    /// interior-interior upper entry, or NONE.
+    slots: Vec<[usize; 16]>,
+    /// The quadrature points of ring `i`'s cell at angle index 0.
+    rules: Vec<Vec<CellPoint>>,
+    /// `cos, sin` at the angular Gauss points of every angular cell.
+    trig: Vec<[(f64, f64); RULE_POINTS]>,
+    /// `g_k[node] = integral N_node w_k dA`, `w = (1, x, y)`.
+    load: [Vec<f64>; 3],
+    symbolic: SymbolicCholesky<usize>,
+    l_values: Vec<f64>,
+    work: MemBuffer,
+    /// Four right-hand sides, column after column (lift, unit rates).
+    rhs: Vec<f64>,
+}
+
+impl std::fmt::Debug for Film2dSolver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Film2dSolver")
+            .field("n_r", &self.mesh.n_r())
+            .field("n_phi", &self.mesh.n_phi())
+            .field("unknowns", &self.n)
+            .field("factor_nnz", &self.factor_nnz())
+            .finish()
+    }
+}
+
+impl Film2dSolver {
+    /// The mesh, the pattern of `K_II`, the ordering and the symbolic
+    /// factorisation, and every workspace.
+    pub fn new(params: Film2dParams, settings: Film2dSettings) -> Result<Self, SolverError> {
+        params.validate()?;
+        let mesh = AnnulusMesh::new(
+            params.r_inner,
+            params.r_outer,
+            settings.n_r,
+            settings.n_phi,
+            settings.grading,
+        )?;
+        let (n_r, n_phi) = (mesh.n_r(), mesh.n_phi());
+        let n = (n_r - 1) * n_phi;
+        let unknown = |node: usize| {
+            let ring = node / n_phi;
+            (ring > 0 && ring < n_r).then(|| node - n_phi)
+        };
+        // The upper triangle's pattern, column by column.
+        let mut columns: Vec<Vec<usize>> = vec![Vec::with_capacity(9); n];
+        for i in 0..n_r {
+            for j in 0..n_phi {
+                let nodes = mesh.cell_nodes(i, j);
+                for &a in &nodes {
+                    for &b in &nodes {
+                        if let (Some(ia), Some(ib)) = (unknown(a), unknown(b)) {
+                            if ia <= ib {
+                                columns[ib].push(ia);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        let mut row_idx = Vec::new();
+        col_ptr.push(0);
+        for c in &mut columns {
+            c.sort_unstable();
+            c.dedup();
+            row_idx.extend_from_slice(c);
+            col_ptr.push(row_idx.len());
+        }
+        let mut slots = Vec::with_capacity(n_r * n_phi);
+        for i in 0..n_r {
+            for j in 0..n_phi {
+                let nodes = mesh.cell_nodes(i, j);
+                let mut s = [NONE; 16];
+                for (la, &a) in nodes.iter().enumerate() {
+                    for (lb, &b) in nodes.iter().enumerate() {
+                        if let (Some(ia), Some(ib)) = (unknown(a), unknown(b)) {
+                            if ia <= ib {
+                                let col = &row_idx[col_ptr[ib]..col_ptr[ib + 1]];
+                                // The pattern was built from these pairs.
+                                if let Ok(k) = col.binary_search(&ia) {
+                                    s[4 * la + lb] = col_ptr[ib] + k;
+                                }
+                            }
+                        }
+                    }
+                }
+                slots.push(s);
+            }
+        }
+        let gauss = GaussLegendre::new(RULE_POINTS);
+        let rules: Vec<Vec<CellPoint>> = (0..n_r).map(|i| mesh.cell_rule(i, 0, &gauss)).collect();
+        let dphi = mesh.dphi();
+        let offsets: Vec<f64> = rules[0][..RULE_POINTS].iter().map(|p| p.phi).collect();
+        let trig: Vec<[(f64, f64); RULE_POINTS]> = (0..n_phi)
+            .map(|j| {
+                std::array::from_fn(|q| {
+                    let (s, c) = (j as f64 * dphi + offsets[q]).sin_cos();
+                    (c, s)
+                })
+            })
+            .collect();
+        let mut load = [
+            vec![0.0; mesh.nodes()],
+            vec![0.0; mesh.nodes()],
+            vec![0.0; mesh.nodes()],
+        ];
+        for i in 0..n_r {
+            for j in 0..n_phi {
+                let nodes = mesh.cell_nodes(i, j);
+                for (q, p) in rules[i].iter().enumerate() {
+                    let (c, s) = trig[j][q % RULE_POINTS];
+                    let w = [p.weight, p.weight * p.r * c, p.weight * p.r * s];
+                    for (la, &a) in nodes.iter().enumerate() {
+                        for k in 0..3 {
+                            load[k][a] += w[k] * p.n[la];
+                        }
+                    }
+                }
+            }
+        }
+        let pattern = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
+        let symbolic = factorize_symbolic_cholesky(
+            pattern,
+            Side::Upper,
+            if settings.amd {
+                SymmetricOrdering::Amd
+            } else {
+                SymmetricOrdering::Identity
+            },
+            CholeskySymbolicParams {
+                supernodal_flop_ratio_threshold: match settings.supernodal {
+                    Some(true) => SupernodalThreshold::FORCE_SUPERNODAL,
+                    Some(false) => SupernodalThreshold::FORCE_SIMPLICIAL,
+                    None => SupernodalThreshold::AUTO,
+                },
+                ..Default::default()
+            },
+        )
+        .map_err(|e| SolverError::Factorization(format!("symbolic analysis: {e:?}")))?;
+        let work = MemBuffer::new(StackReq::any_of(&[
+            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+            symbolic.solve_in_place_scratch::<f64>(4, Par::Seq),
+        ]));
+        let nnz = row_idx.len();
+        Ok(Self {
+            l_values: vec![0.0; symbolic.len_val()],
+            symbolic,
+            work,
+            rhs: vec![0.0; 4 * n],
+            values: vec![0.0; nnz],
+            mesh,
+            params,
+            settings,
+            n,
+            col_ptr,
+            row_idx,
+            slots,
+            rules,
+            trig,
+            load,
+        })
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &AnnulusMesh {
+        &self.mesh
+    }
+
+    /// The settings the solver was built with.
+    pub fn settings(&self) -> &Film2dSettings {
+        &self.settings
+    }
+
+    /// Interior unknowns.
+    pub fn unknowns(&self) -> usize {
+        self.n
+    }
+
+    /// Stored entries of the Cholesky factor `L`.
+    pub fn factor_nnz(&self) -> usize {
+        self.symbolic.len_val()
+    }
+
+    /// "supernodal" or "simplicial": what faer chose (or was told).
+    pub fn factorization_kind(&self) -> &'static str {
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(_) => "simplicial",
+            SymbolicCholeskyRaw::Supernodal(_) => "supernodal",
+        }
+    }
+
+    /// `g_k = integral N w_k dA` for `w = (1, x, y)` over every node: the
+    /// loads of a nodal pressure field are `g_k . (p - P_c)`.
+    pub fn load_vectors(&self) -> &[Vec<f64>; 3] {
+        &self.load
+    }
+
+    /// The Dirichlet pressure of a boundary node.
+    fn boundary_pressure(&self, pose: &Pose, node: usize) -> f64 {
+        let (r, phi) = self.mesh.position(node);
+        let jump = self.params.meniscus() / pose.gap_at(r, phi);
+        if node < self.mesh.n_phi() {
+            pose.p_suction
+                - if self.params.inner_meniscus {
+                    jump
+                } else {
+                    0.0
+                }
+        } else {
+            pose.p_cylinder - jump
+        }
+    }
+
+    /// Assembles `K_II` (into the CSC values) and the four right-hand
+    /// sides: `-K_ID p_D`, and `-b` of a unit `hdot_v`, `adot_x`, `adot_y`.
+    fn assemble(&mut self, pose: &Pose) {
+        let (n_r, n_phi, n) = (self.mesh.n_r(), self.mesh.n_phi(), self.n);
+        self.values.iter_mut().for_each(|v| *v = 0.0);
+        self.rhs.iter_mut().for_each(|v| *v = 0.0);
+        let c12 = 1.0 / (12.0 * self.params.viscosity);
+        for i in 0..n_r {
+            for j in 0..n_phi {
+                let nodes = self.mesh.cell_nodes(i, j);
+                let mut ke = [0.0; 16];
+                let mut be = [[0.0; 4]; 3];
+                for (q, p) in self.rules[i].iter().enumerate() {
+                    let (c, s) = self.trig[j][q % RULE_POINTS];
+                    let h = pose.gap + p.r * (pose.tilt_x * c + pose.tilt_y * s);
+                    let k = h * h * h * c12 * p.weight;
+                    let inv_r2 = 1.0 / (p.r * p.r);
+                    for a in 0..4 {
+                        for b in a..4 {
+                            ke[4 * a + b] += k
+                                * (p.dn_dr[a] * p.dn_dr[b] + p.dn_dphi[a] * p.dn_dphi[b] * inv_r2);
+                        }
+                        let w = p.weight * p.n[a];
+                        be[0][a] += w;
+                        be[1][a] += w * p.r * c;
+                        be[2][a] += w * p.r * s;
+                    }
+                }
+                for a in 0..4 {
+                    for b in 0..a {
+                        ke[4 * a + b] = ke[4 * b + a];
+                    }
+                }
+                let slots = &self.slots[i * n_phi + j];
+                for (la, &a) in nodes.iter().enumerate() {
+                    let ring = a / n_phi;
+                    if ring == 0 || ring == n_r {
+                        continue;
+                    }
+                    let ia = a - n_phi;
+                    for (lb, &b) in nodes.iter().enumerate() {
+                        let ring_b = b / n_phi;
+                        if ring_b == 0 || ring_b == n_r {
+                            self.rhs[ia] -= ke[4 * la + lb] * self.boundary_pressure(pose, b);
+                        } else if slots[4 * la + lb] != NONE {
+                            self.values[slots[4 * la + lb]] += ke[4 * la + lb];
+                        }
+                    }
+                    for k in 0..3 {
+                        self.rhs[(k + 1) * n + ia] -= be[k][la];
+                    }
+                }
+            }
+        }
+    }
+
+    /// The pressures, loads and damping at `pose`.
+    pub fn solve(&mut self, pose: &Pose) -> Result<Film2dSolution, SolverError> {
+        pose.validate(self.params.r_outer)?;
+        self.assemble(pose);
+        let n = self.n;
+        let pattern =
+            SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
+        let a = SparseColMatRef::new(pattern, &self.values);
+        let llt = self
+            .symbolic
+            .factorize_numeric_llt(
+                &mut self.l_values,
+                a,
+                Side::Upper,
+                Default::default(),
+                Par::Seq,
+                MemStack::new(&mut self.work),
+                Default::default(),
+            )
+            .map_err(|e| SolverError::Factorization(format!("{e:?}")))?;
+        llt.solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(&mut self.rhs, n, 4),
+            Par::Seq,
+            MemStack::new(&mut self.work),
+        );
+        let n_phi = self.mesh.n_phi();
+        let nodes = self.mesh.nodes();
+        // The lift solution with its boundary values, and the three rate
+        // responses (zero on the boundary), as nodal fields.
+        let mut fields = vec![vec![0.0; nodes]; 4];
+        for node in 0..nodes {
+            let ring = node / n_phi;
+            if ring == 0 || ring == self.mesh.n_r() {
+                fields[0][node] = self.boundary_pressure(pose, node);
+            } else {
+                for k in 0..4 {
+                    fields[k][node] = self.rhs[k * n + node - n_phi];
+                }
+            }
+        }
+        let dot = |g: &[f64], f: &[f64], shift: f64| -> f64 {
+            g.iter().zip(f).map(|(g, p)| g * (p - shift)).sum()
+        };
+        let gas = self.params.port_area() * (pose.p_suction - pose.p_cylinder);
+        let mut lift = [0.0; 3];
+        let mut damping = [[0.0; 3]; 3];
+        for i in 0..3 {
+            lift[i] =
+                dot(&self.load[i], &fields[0], pose.p_cylinder) + if i == 0 { gas } else { 0.0 };
+            for k in 0..3 {
+                damping[i][k] = -dot(&self.load[i], &fields[k + 1], 0.0);
+            }
+        }
+        let rates = [pose.gap_rate, pose.tilt_rate_x, pose.tilt_rate_y];
+        let loads: Vec<f64> = (0..3)
+            .map(|i| lift[i] - (0..3).map(|k| damping[i][k] * rates[k]).sum::<f64>())
+            .collect();
+        let pressure: Vec<f64> = (0..nodes)
+            .map(|m| fields[0][m] + (0..3).map(|k| rates[k] * fields[k + 1][m]).sum::<f64>())
+            .collect();
+        let p_min = pressure.iter().copied().fold(f64::INFINITY, f64::min);
+        Ok(Film2dSolution {
+            pressure,
+            force: loads[0],
+            moment_x: loads[1],
+            moment_y: loads[2],
+            damping,
+            p_min,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn params() -> Film2dParams {
+        Film2dParams {
+            r_inner: 7e-3,
+            r_outer: 8.4e-3,
+            viscosity: 0.38,
+            surface_tension: 0.0,
+            contact_angle_deg: 0.0,
+            inner_meniscus: false,
+        }
+    }
+
+    fn solver(n_r: usize, n_phi: usize) -> Film2dSolver {
+        Film2dSolver::new(
+            params(),
+            Film2dSettings {
+                n_r,
+                n_phi,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    }
+
+    const H: f64 = 25.4e-6;
+
+    fn pose(gap_rate: f64, tilt_rate_x: f64, p_suction: f64) -> Pose {
+        Pose {
+            gap: H,
+            gap_rate,
+            tilt_rate_x,
+            p_suction,
+            p_cylinder: 2e5,
+            ..Default::default()
+        }
+    }
+
+    /// Relative error of the gas force, the viscous force and the lift
+    /// damping against docs/model.md's closed forms (Eqs. 13, 15, 17).
+    fn axisymmetric_errors(n_r: usize) -> [f64; 3] {
+        let mut s = solver(n_r, 16);
+        let gas = s.solve(&pose(0.0, 0.0, 2.2e5)).unwrap();
+        let visc = s.solve(&pose(1e-3, 0.0, 2e5)).unwrap();
+        let (ri, x, mu): (f64, f64, f64) = (7e-3, 1.2, 0.38);
+        let lnx = x.ln();
+        let fg = PI * ri * ri * 0.2e5 * (x * x - 1.0) / (2.0 * lnx);
+        let bracket = 1.0 - x.powi(4) + (x * x - 1.0).powi(2) / lnx;
+        let c = -3.0 * PI * mu * ri.powi(4) / (2.0 * H.powi(3)) * bracket;
+        [
+            (gas.force / fg - 1.0).abs(),
+            (visc.force / (-c * 1e-3) - 1.0).abs(),
+            (visc.damping[0][0] / c - 1.0).abs(),
+        ]
+    }
+
+    /// Measured: at 64 radial cells the gas force is within 1.4e-6 and the
+    /// viscous force and lift damping within 2.5e-4 (second order: 1.0e-3
+    /// at 32). The angular mesh plays no part for axisymmetric data.
+    #[test]
+    fn no_tilt_matches_the_axisymmetric_closed_forms_at_second_order() {
+        let coarse = axisymmetric_errors(32);
+        let fine = axisymmetric_errors(64);
+        assert!(fine[0] < 2e-6, "gas force {fine:?}");
+        assert!(fine[1] < 3e-4 && fine[2] < 3e-4, "viscous {fine:?}");
+        let order = (coarse[1] / fine[1]).log2();
+        assert!((1.9..2.1).contains(&order), "order {order}");
+    }
+
+    /// `M_x = -C_22 adot_x`, `C_22 = pi mu (R_o^2 - R_i^2)^3 / (8 h^3)`;
+    /// measured 3.9e-3 at 16 x 64 and 9.8e-4 at 32 x 128 (order 2.0). The
+    /// tilt rate adds no force and the lift rate no moment: C is diagonal.
+    #[test]
+    fn tilt_rate_damping_matches_its_closed_form_at_second_order() {
+        let c22 = PI * 0.38 * (8.4e-3f64.powi(2) - 7e-3f64.powi(2)).powi(3) / (8.0 * H.powi(3));
+        let err = |n_r, n_phi| {
+            let sol = solver(n_r, n_phi).solve(&pose(1e-3, 0.5, 2.2e5)).unwrap();
+            for i in 0..3 {
+                for k in 0..3 {
+                    if i != k {
+                        assert!(
+                            sol.damping[i][k].abs() < 1e-9 * sol.damping[1][1],
+                            "C_{i}{k}"
+                        );
+                    }
+                }
+            }
+            assert!((sol.damping[2][2] / sol.damping[1][1] - 1.0).abs() < 1e-12);
+            assert!((sol.moment_x / (-0.5 * sol.damping[1][1]) - 1.0).abs() < 1e-12);
+            (sol.damping[1][1] / c22 - 1.0).abs()
+        };
+        let (coarse, fine) = (err(16, 64), err(32, 128));
+        assert!(fine < 1.2e-3, "{fine:e}");
+        let order = (coarse / fine).log2();
+        assert!((1.9..2.1).contains(&order), "order {order}");
+    }
+
+    #[test]
+    fn tilted_damping_is_symmetric_and_rotates_with_the_tilt() {
+        let mut s = solver(16, 64);
+        let base = Pose {
+            gap: 25.4e-6,
+            tilt_x: 1.5e-3,
+            gap_rate: 1e-3,
+            p_suction: 2.2e5,
+            p_cylinder: 2e5,
+            ..Default::default()
+        };
+        let a = s.solve(&base).unwrap();
+        for i in 0..3 {
+            for k in 0..3 {
+                assert!(
+                    (a.damping[i][k] - a.damping[k][i]).abs() < 1e-10 * a.damping[1][1],
+                    "C_{i}{k}"
+                );
+            }
+        }
+        // A tilt along y: the answer of a tilt along x turned by 90 deg.
+        let b = s
+            .solve(&Pose {
+                tilt_x: 0.0,
+                tilt_y: 1.5e-3,
+                ..base
+            })
+            .unwrap();
+        let rel = |x: f64, y: f64| (x - y).abs() / a.damping[0][0].abs().max(1e-300);
+        assert!((a.force - b.force).abs() < 1e-10 * a.force.abs());
+        assert!((a.moment_x - b.moment_y).abs() < 1e-9 * a.moment_x.abs());
+        assert!(rel(a.damping[0][1], b.damping[0][2]) < 1e-10);
+        assert!(rel(a.damping[1][1], b.damping[2][2]) < 1e-10);
+        // The valve touching the seat is an error.
+        let e = s
+            .solve(&Pose {
+                tilt_x: 4e-3,
+                ..base
+            })
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("the valve touches the seat"), "{e}");
+    }
+
+    /// Axisymmetric data: the 2-D solution is the 1-D P1 solution on the
+    /// same radial mesh (Q1 reduces to P1 in r; both integrate exactly),
+    /// meniscus jumps at both edges included.
+    #[test]
+    fn reduces_to_the_one_dimensional_solver_for_axisymmetric_data() {
+        use crate::{FilmParams, FilmSettings, FilmSolver, FilmState};
+        let p = Film2dParams {
+            surface_tension: 0.03,
+            contact_angle_deg: 20.0,
+            inner_meniscus: true,
+            ..params()
+        };
+        let mut s2 = Film2dSolver::new(
+            p,
+            Film2dSettings {
+                n_r: 24,
+                n_phi: 32,
+                grading: 2.0,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let sol2 = s2.solve(&pose(-2e-3, 0.0, 2.3e5)).unwrap();
+        let fp = FilmParams::new(7e-3, 8.4e-3, 0.38)
+            .meniscus(0.03, 20.0)
+            .inner_meniscus(true);
+        let mut s1 =
+            FilmSolver::new(fp, FilmSettings::default().elements(24).grading(2.0)).unwrap();
+        let sol1 = s1
+            .solve(&FilmState {
+                gap: H,
+                gap_rate: -2e-3,
+                p_suction: 2.3e5,
+                p_cylinder: 2e5,
+            })
+            .unwrap();
+        let n_phi = 32;
+        let scale = sol1.pressure.iter().fold(0.0f64, |m, p| m.max(p.abs()));
+        for (i, p1) in sol1.pressure.iter().enumerate() {
+            for j in 0..n_phi {
+                let p2 = sol2.pressure[i * n_phi + j];
+                assert!(
+                    (p2 - p1).abs() < 1e-12 * scale,
+                    "ring {i}, angle {j}: {p2} vs {p1}"
+                );
+            }
+        }
+        assert!(
+            (sol2.force / sol1.f_film - 1.0).abs() < 1e-11,
+            "{} vs {}",
+            sol2.force,
+            sol1.f_film
+        );
+        assert!((sol2.damping[0][0] / sol1.damping - 1.0).abs() < 1e-11);
+    }
+}
