@@ -4,6 +4,7 @@
 //!
 //! * [`run_cmd`]: one suction stroke (`stiction run`, `stiction case`);
 //! * [`film_cmd`]: one quasi-static film solve (`stiction film`);
+//! * [`film2d_cmd`]: the film under a tilting valve (`stiction film2d`);
 //! * [`study`]: sweeps, Monte Carlo, merge and stats, run durably;
 //! * [`figures_cmd`], [`validate_cmd`], [`squeeze_cmd`], [`hbc_cmd`]: the
 //!   figures, the validation suite, prescribed squeezes, the helical blade
@@ -13,6 +14,7 @@
 
 pub mod error;
 pub mod figures_cmd;
+pub mod film2d_cmd;
 pub mod film_cmd;
 pub mod hbc_cmd;
 pub mod land;

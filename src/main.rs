@@ -4,7 +4,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use stiction::{figures_cmd, film_cmd, hbc_cmd, run_cmd, squeeze_cmd, study, validate_cmd};
+use stiction::{
+    figures_cmd, film2d_cmd, film_cmd, hbc_cmd, run_cmd, squeeze_cmd, study, validate_cmd,
+};
 
 /// Suction-valve stiction with the oil film resolved as a radial
 /// finite-element Reynolds problem (SI units throughout, pressures absolute).
@@ -40,6 +42,9 @@ enum Command {
     /// One quasi-static film solve (full film, or reynolds cavitation):
     /// pressures, forces, damping, the cavity.
     Film(film_cmd::FilmArgs),
+    /// The film under a tilting valve: Reynolds on the whole annular land
+    /// (flat seat, full film), loads, moments and the 3 x 3 damping matrix.
+    Film2d(film2d_cmd::Film2dArgs),
     /// A prescribed gap motion (ramp or sinusoid) with fixed pressures:
     /// the film's force, cavity and oil volume over time, as CSV.
     Squeeze(squeeze_cmd::SqueezeArgs),
@@ -62,6 +67,7 @@ fn main() -> ExitCode {
         Command::Stats(args) => study::stats::run(&args),
         Command::Figures(args) => figures_cmd::run(&args),
         Command::Film(args) => film_cmd::run(&args),
+        Command::Film2d(args) => film2d_cmd::run(&args),
         Command::Squeeze(args) => squeeze_cmd::run(&args),
         Command::Hbc(args) => hbc_cmd::run(&args),
         Command::Validate(args) => validate_cmd::run(&args),

@@ -18,7 +18,7 @@
 
 mod solver;
 
-pub use solver::{Film2dSettings, Film2dSolution, Film2dSolver};
+pub use solver::{nested_dissection, Film2dSettings, Film2dSolution, Film2dSolver, Ordering2d};
 
 use crate::error::check;
 use crate::SolverError;

@@ -4,6 +4,7 @@
 //! loads `F`, `M_x`, `M_y` and damping matrix by linearity.
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymbolicCholeskyRaw,
     SymmetricOrdering,
@@ -18,6 +19,74 @@ use stiction_mesh::AnnulusMesh;
 use super::{Film2dParams, Pose};
 use crate::SolverError;
 
+/// How the unknowns are ordered for the Cholesky factorisation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Ordering2d {
+    /// Geometric nested dissection of the polar grid (default): the ring
+    /// is cut into two strips by two radial lines, then each strip
+    /// recursively across its longer side; separators are numbered last.
+    NestedDissection,
+    /// faer's approximate minimum degree.
+    Amd,
+    /// Ring by ring, as the nodes are numbered (no reordering).
+    Natural,
+}
+
+impl Ordering2d {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::NestedDissection => "nested-dissection",
+            Self::Amd => "amd",
+            Self::Natural => "natural",
+        }
+    }
+}
+
+/// The nested-dissection order of the unknowns of an `m`-ring by `n_phi`
+/// periodic grid (unknown `(i, j)` at `i n_phi + j`), with a 9-point
+/// stencil: a whole grid line separates the two sides. Returns
+/// `(forward, inverse)`: `forward[k]` is the unknown placed `k`-th.
+pub fn nested_dissection(m: usize, n_phi: usize) -> (Vec<usize>, Vec<usize>) {
+    fn rect(i0: usize, i1: usize, j0: usize, j1: usize, n_phi: usize, out: &mut Vec<usize>) {
+        let (di, dj) = (i1 - i0, j1 - j0);
+        if di == 0 || dj == 0 {
+            return;
+        }
+        if di * dj <= 16 || di.min(dj) <= 1 {
+            for i in i0..i1 {
+                for j in j0..j1 {
+                    out.push(i * n_phi + j);
+                }
+            }
+            return;
+        }
+        if dj >= di {
+            let jm = j0 + dj / 2;
+            rect(i0, i1, j0, jm, n_phi, out);
+            rect(i0, i1, jm + 1, j1, n_phi, out);
+            out.extend((i0..i1).map(|i| i * n_phi + jm));
+        } else {
+            let im = i0 + di / 2;
+            rect(i0, im, j0, j1, n_phi, out);
+            rect(im + 1, i1, j0, j1, n_phi, out);
+            out.extend((j0..j1).map(|j| im * n_phi + j));
+        }
+    }
+    let mut fwd = Vec::with_capacity(m * n_phi);
+    // Two radial lines, at j = 0 and j = n_phi / 2, cut the periodic ring.
+    let half = n_phi / 2;
+    rect(0, m, 1, half, n_phi, &mut fwd);
+    rect(0, m, half + 1, n_phi, n_phi, &mut fwd);
+    for j in [0, half] {
+        fwd.extend((0..m).map(|i| i * n_phi + j));
+    }
+    let mut inv = vec![0; fwd.len()];
+    for (k, &u) in fwd.iter().enumerate() {
+        inv[u] = k;
+    }
+    (fwd, inv)
+}
+
 /// Mesh and factorisation settings of the 2-D film.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Film2dSettings {
@@ -27,10 +96,11 @@ pub struct Film2dSettings {
     pub n_phi: usize,
     /// Grading toward both rims, as the 1-D mesh (>= 1).
     pub grading: f64,
-    /// Fill-reducing ordering (true: AMD; false: the natural ring order).
-    pub amd: bool,
+    /// Fill-reducing ordering of the unknowns.
+    pub ordering: Ordering2d,
     /// Force faer's simplicial (Some(false)) or supernodal (Some(true))
-    /// factorisation; None lets faer choose by its flop ratio.
+    /// factorisation; None lets faer choose by its flop ratio (which picks
+    /// simplicial at 64 x 256, three times slower there: see BENCHMARKS.md).
     pub supernodal: Option<bool>,
 }
 
@@ -40,8 +110,8 @@ impl Default for Film2dSettings {
             n_r: 32,
             n_phi: 128,
             grading: 1.0,
-            amd: true,
-            supernodal: None,
+            ordering: Ordering2d::NestedDissection,
+            supernodal: Some(true),
         }
     }
 }
@@ -65,6 +135,20 @@ pub struct Film2dSolution {
 
 const NONE: usize = usize::MAX;
 
+/// The local pairs `(a, b)`, `a <= b`, of a cell's symmetric 4 x 4 matrix.
+const UPPER_PAIRS: [(usize, usize); 10] = [
+    (0, 0),
+    (0, 1),
+    (0, 2),
+    (0, 3),
+    (1, 1),
+    (1, 2),
+    (1, 3),
+    (2, 2),
+    (2, 3),
+    (3, 3),
+];
+
 /// The 2-D Reynolds solver on one mesh.
 pub struct Film2dSolver {
     mesh: AnnulusMesh,
@@ -82,6 +166,16 @@ pub struct Film2dSolver {
     rules: Vec<Vec<CellPoint>>,
     /// `cos, sin` at the angular Gauss points of every angular cell.
     trig: Vec<[(f64, f64); RULE_POINTS]>,
+    /// `cos, sin` at the node angles.
+    node_trig: Vec<(f64, f64)>,
+    /// Per ring, per quadrature point, per upper pair: `w (N_a,r N_b,r +
+    /// N_a,phi N_b,phi / r^2) / (12 mu)`; the cell matrix is the sum of
+    /// these times `h^3`.
+    stiffness: Vec<Vec<[f64; 10]>>,
+    /// `-b` of a unit `hdot_v`, `adot_x`, `adot_y` at the unknowns.
+    rate_rhs: Vec<f64>,
+    /// Dirichlet pressures of the two boundary rings at the current pose.
+    bc: Vec<f64>,
     /// `g_k[node] = integral N_node w_k dA`, `w = (1, x, y)`.
     load: [Vec<f64>; 3],
     symbolic: SymbolicCholesky<usize>,
@@ -197,14 +291,48 @@ impl Film2dSolver {
                 }
             }
         }
+        let c12 = 1.0 / (12.0 * params.viscosity);
+        let stiffness: Vec<Vec<[f64; 10]>> = rules
+            .iter()
+            .map(|points| {
+                points
+                    .iter()
+                    .map(|p| {
+                        let inv_r2 = 1.0 / (p.r * p.r);
+                        UPPER_PAIRS.map(|(a, b)| {
+                            p.weight
+                                * c12
+                                * (p.dn_dr[a] * p.dn_dr[b] + p.dn_dphi[a] * p.dn_dphi[b] * inv_r2)
+                        })
+                    })
+                    .collect()
+            })
+            .collect();
+        // -b_k = -integral w_k N dA at the unknowns, w = (1, x, y): the load
+        // vectors' interior part.
+        let mut rate_rhs = vec![0.0; 3 * n];
+        for k in 0..3 {
+            for m in 0..n {
+                rate_rhs[k * n + m] = -load[k][m + n_phi];
+            }
+        }
+        let node_trig: Vec<(f64, f64)> = (0..n_phi)
+            .map(|j| {
+                let (s, c) = (j as f64 * dphi).sin_cos();
+                (c, s)
+            })
+            .collect();
         let pattern = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
+        let (fwd, inv) = nested_dissection(n_r - 1, n_phi);
         let symbolic = factorize_symbolic_cholesky(
             pattern,
             Side::Upper,
-            if settings.amd {
-                SymmetricOrdering::Amd
-            } else {
-                SymmetricOrdering::Identity
+            match settings.ordering {
+                Ordering2d::NestedDissection => {
+                    SymmetricOrdering::Custom(PermRef::new_checked(&fwd, &inv, n))
+                }
+                Ordering2d::Amd => SymmetricOrdering::Amd,
+                Ordering2d::Natural => SymmetricOrdering::Identity,
             },
             CholeskySymbolicParams {
                 supernodal_flop_ratio_threshold: match settings.supernodal {
@@ -236,6 +364,10 @@ impl Film2dSolver {
             slots,
             rules,
             trig,
+            node_trig,
+            stiffness,
+            rate_rhs,
+            bc: vec![0.0; 2 * n_phi],
             load,
         })
     }
@@ -274,55 +406,63 @@ impl Film2dSolver {
         &self.load
     }
 
-    /// The Dirichlet pressure of a boundary node.
-    fn boundary_pressure(&self, pose: &Pose, node: usize) -> f64 {
-        let (r, phi) = self.mesh.position(node);
-        let jump = self.params.meniscus() / pose.gap_at(r, phi);
-        if node < self.mesh.n_phi() {
-            pose.p_suction
-                - if self.params.inner_meniscus {
-                    jump
-                } else {
-                    0.0
-                }
+    /// The Dirichlet pressures of the port-edge ring and the rim ring at
+    /// `pose`, `2 n_phi` values (ring 0, then ring n_r).
+    fn boundary_pressures(&mut self, pose: &Pose) {
+        let n_phi = self.mesh.n_phi();
+        let (ri, ro) = (self.params.r_inner, self.params.r_outer);
+        let m = self.params.meniscus();
+        for j in 0..n_phi {
+            let (c, s) = self.node_trig[j];
+            let tilt = pose.tilt_x * c + pose.tilt_y * s;
+            let inner = if self.params.inner_meniscus {
+                m / (pose.gap + ri * tilt)
+            } else {
+                0.0
+            };
+            self.bc[j] = pose.p_suction - inner;
+            self.bc[n_phi + j] = pose.p_cylinder - m / (pose.gap + ro * tilt);
+        }
+    }
+
+    /// The Dirichlet value of boundary node `node` (from [`Self::boundary_pressures`]).
+    fn bc_of(&self, node: usize) -> f64 {
+        let n_phi = self.mesh.n_phi();
+        if node < n_phi {
+            self.bc[node]
         } else {
-            pose.p_cylinder - jump
+            self.bc[n_phi + node % n_phi]
         }
     }
 
     /// Assembles `K_II` (into the CSC values) and the four right-hand
-    /// sides: `-K_ID p_D`, and `-b` of a unit `hdot_v`, `adot_x`, `adot_y`.
+    /// sides: `-K_ID p_D`, and `-b` of a unit `hdot_v`, `adot_x`, `adot_y`
+    /// (pose-independent, copied). Only `h^3` at the quadrature points
+    /// depends on the pose: the products of shape derivatives and weights
+    /// are kept per ring.
     fn assemble(&mut self, pose: &Pose) {
         let (n_r, n_phi, n) = (self.mesh.n_r(), self.mesh.n_phi(), self.n);
         self.values.iter_mut().for_each(|v| *v = 0.0);
-        self.rhs.iter_mut().for_each(|v| *v = 0.0);
-        let c12 = 1.0 / (12.0 * self.params.viscosity);
+        self.rhs[..n].iter_mut().for_each(|v| *v = 0.0);
+        self.rhs[n..].copy_from_slice(&self.rate_rhs);
+        self.boundary_pressures(pose);
         for i in 0..n_r {
+            let points = &self.rules[i];
+            let stiff = &self.stiffness[i];
             for j in 0..n_phi {
-                let nodes = self.mesh.cell_nodes(i, j);
                 let mut ke = [0.0; 16];
-                let mut be = [[0.0; 4]; 3];
-                for (q, p) in self.rules[i].iter().enumerate() {
+                for (q, p) in points.iter().enumerate() {
                     let (c, s) = self.trig[j][q % RULE_POINTS];
                     let h = pose.gap + p.r * (pose.tilt_x * c + pose.tilt_y * s);
-                    let k = h * h * h * c12 * p.weight;
-                    let inv_r2 = 1.0 / (p.r * p.r);
-                    for a in 0..4 {
-                        for b in a..4 {
-                            ke[4 * a + b] += k
-                                * (p.dn_dr[a] * p.dn_dr[b] + p.dn_dphi[a] * p.dn_dphi[b] * inv_r2);
-                        }
-                        let w = p.weight * p.n[a];
-                        be[0][a] += w;
-                        be[1][a] += w * p.r * c;
-                        be[2][a] += w * p.r * s;
+                    let h3 = h * h * h;
+                    for (k, &(a, b)) in UPPER_PAIRS.iter().enumerate() {
+                        ke[4 * a + b] += h3 * stiff[q][k];
                     }
                 }
-                for a in 0..4 {
-                    for b in 0..a {
-                        ke[4 * a + b] = ke[4 * b + a];
-                    }
+                for &(a, b) in &UPPER_PAIRS {
+                    ke[4 * b + a] = ke[4 * a + b];
                 }
+                let nodes = self.mesh.cell_nodes(i, j);
                 let slots = &self.slots[i * n_phi + j];
                 for (la, &a) in nodes.iter().enumerate() {
                     let ring = a / n_phi;
@@ -333,13 +473,10 @@ impl Film2dSolver {
                     for (lb, &b) in nodes.iter().enumerate() {
                         let ring_b = b / n_phi;
                         if ring_b == 0 || ring_b == n_r {
-                            self.rhs[ia] -= ke[4 * la + lb] * self.boundary_pressure(pose, b);
+                            self.rhs[ia] -= ke[4 * la + lb] * self.bc_of(b);
                         } else if slots[4 * la + lb] != NONE {
                             self.values[slots[4 * la + lb]] += ke[4 * la + lb];
                         }
-                    }
-                    for k in 0..3 {
-                        self.rhs[(k + 1) * n + ia] -= be[k][la];
                     }
                 }
             }
@@ -380,7 +517,7 @@ impl Film2dSolver {
         for node in 0..nodes {
             let ring = node / n_phi;
             if ring == 0 || ring == self.mesh.n_r() {
-                fields[0][node] = self.boundary_pressure(pose, node);
+                fields[0][node] = self.bc_of(node);
             } else {
                 for k in 0..4 {
                     fields[k][node] = self.rhs[k * n + node - n_phi];

@@ -1,0 +1,75 @@
+//! The 2-D film under a tilting valve: a repeated full-film solve (new pose
+//! each call: assembly, numeric factorisation, four right-hand sides, loads)
+//! at 64 x 256 cells (16,128 unknowns) and at 4x the size (128 x 512),
+//! with faer's supernodal and simplicial Cholesky, AMD ordering, and the
+//! natural ring order for comparison. The symbolic analysis is done once,
+//! outside the timing.
+//!
+//! Run: `cargo bench --bench film2d`.
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use stiction_solver::film2d::{Film2dParams, Film2dSettings, Film2dSolver, Ordering2d, Pose};
+
+fn params() -> Film2dParams {
+    Film2dParams {
+        r_inner: 7e-3,
+        r_outer: 8.4e-3,
+        viscosity: 0.38,
+        surface_tension: 0.03,
+        contact_angle_deg: 0.0,
+        inner_meniscus: false,
+    }
+}
+
+fn repeated_solve(c: &mut Criterion) {
+    let mut g = c.benchmark_group("film2d_repeated_solve");
+    g.sample_size(20);
+    for (n_r, n_phi) in [(64usize, 256usize), (128, 512)] {
+        for (name, ordering, supernodal) in [
+            ("nd_supernodal", Ordering2d::NestedDissection, Some(true)),
+            ("nd_simplicial", Ordering2d::NestedDissection, Some(false)),
+            ("amd_supernodal", Ordering2d::Amd, Some(true)),
+            ("amd_simplicial", Ordering2d::Amd, Some(false)),
+            ("natural_supernodal", Ordering2d::Natural, Some(true)),
+        ] {
+            let mut solver = Film2dSolver::new(
+                params(),
+                Film2dSettings {
+                    n_r,
+                    n_phi,
+                    grading: 1.0,
+                    ordering,
+                    supernodal,
+                },
+            )
+            .unwrap();
+            eprintln!(
+                "{n_r}x{n_phi} {name}: {} unknowns, factor nnz {}",
+                solver.unknowns(),
+                solver.factor_nnz()
+            );
+            let mut k = 0u32;
+            g.bench_function(format!("{n_r}x{n_phi}_{name}"), |b| {
+                b.iter(|| {
+                    k += 1;
+                    let t = 1e-3 * (k % 7) as f64 / 7.0;
+                    let pose = Pose {
+                        gap: 25.4e-6,
+                        tilt_x: t,
+                        tilt_y: 0.5 * t,
+                        gap_rate: 1e-3,
+                        tilt_rate_x: 0.1,
+                        tilt_rate_y: 0.0,
+                        p_suction: 2.2e5,
+                        p_cylinder: 2e5,
+                    };
+                    black_box(solver.solve(&pose).unwrap().force)
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, repeated_solve);
+criterion_main!(benches);
