@@ -252,9 +252,16 @@ pub fn line_chart_at(
     let labels: Vec<Option<String>> = (0..series.len())
         .map(|i| {
             coincides_with(series, i).map(|(j, d)| {
+                // The other curve by its name alone (its own notes, such as
+                // a fitted slope, would double the legend's width).
+                let other = series[j]
+                    .label
+                    .split(" (")
+                    .next()
+                    .unwrap_or(series[j].label);
                 format!(
-                    "{} (dashed: on {} to {d:.1e} of the range)",
-                    series[i].label, series[j].label
+                    "{} (dashed: on {other} to {d:.1e} of the range)",
+                    series[i].label
                 )
             })
         })

@@ -47,7 +47,7 @@ pub fn run(args: &ValidateArgs) -> Result<ExitCode, CliError> {
 }
 
 /// The case families of the report, in order: (title, file stem, what they check).
-const FAMILIES: [(&str, &str, &str); 6] = [
+const FAMILIES: [(&str, &str, &str); 7] = [
     (
         "Closed forms, P1 elements",
         "closed_forms_p1",
@@ -78,6 +78,11 @@ const FAMILIES: [(&str, &str, &str); 6] = [
         "jfo",
         "The mass-conserving film: oil balance per step and first order in time.",
     ),
+    (
+        "The film under a tilting valve (2-D)",
+        "film2d",
+        "Q1 on exact polar cells, n_phi = 4 n_r: the level valve against the closed forms (F, C_11, C_22), a tilted valve with a pressure difference and meniscus against 256 x 1024 cells, the symmetry of the damping matrix and the exact reduction to the 1-D solver. N is n_r.",
+    ),
 ];
 
 /// The family (index into [`FAMILIES`]) of a validation case.
@@ -90,6 +95,8 @@ fn family(case: &str) -> usize {
         4
     } else if case.starts_with("jfo-") {
         5
+    } else if case.starts_with("film2d") {
+        6
     } else if case.contains("[p2]") {
         1
     } else {
@@ -207,7 +214,13 @@ fn write_report(report: &Report, base: &Path) -> Result<(), CliError> {
                 "log10 N (elements, 1/(X - 1) or time steps)",
                 "log10 error",
                 &curves,
-                SeriesLabelPosition::LowerLeft,
+                // Errors fall to the right; the 2-D family's long labels
+                // would span the lower edge, so its legend sits top right.
+                if *stem == "film2d" {
+                    SeriesLabelPosition::UpperRight
+                } else {
+                    SeriesLabelPosition::LowerLeft
+                },
             )?;
             let _ = writeln!(md, "![{title}: error against N]({dir_name}/{stem}.png)\n");
             let _ = writeln!(

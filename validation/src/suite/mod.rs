@@ -6,6 +6,8 @@
 //! * [`limits`]: the narrow-land and Stefan limits of the closed forms.
 //! * [`cavitation`]: the `reynolds` free boundary, the full film's return
 //!   and the `jfo` oil balance and time order.
+//! * [`film2d`]: the film under a tilting valve against the closed forms,
+//!   a finer mesh, and the 1-D solver.
 //!
 //! Tolerances and minimum orders come from the measured convergence of each
 //! case (see BENCHMARKS.md, "Validation"): P1 with exact integration gives
@@ -13,6 +15,7 @@
 //! round-off floor take no part in the order check.
 
 mod cavitation;
+mod film2d;
 mod film_cases;
 mod limits;
 
@@ -22,6 +25,7 @@ use stiction_solver::{ElementOrder, SolverError};
 use crate::convergence::Series;
 
 pub use cavitation::{cavitation_series, sine_squeeze, CAVITY_ELEMENTS};
+pub use film2d::{film2d_series, FILM2D_REFERENCE_RINGS, FILM2D_RINGS};
 pub use film_cases::{cases, run_case, Case, Quantity, Reference};
 pub use limits::{narrow_land_series, stefan_limit_series};
 
@@ -59,6 +63,7 @@ pub fn run() -> Result<Report, SolverError> {
     series.push(narrow_land_series());
     series.push(stefan_limit_series());
     series.extend(cavitation_series()?);
+    series.extend(film2d_series()?);
     let passed = series.iter().all(|s| s.passed);
     Ok(Report { series, passed })
 }
