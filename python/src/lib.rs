@@ -13,6 +13,7 @@ use clap::Parser;
 use numpy::IntoPyArray;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use stiction::film2d_cmd::{self, Film2dArgs};
 use stiction::film_cmd::{self, FilmArgs};
 use stiction::run_cmd::{load_case, simulate, summary_json};
 use stiction::study::montecarlo::sample_cases;
@@ -237,17 +238,36 @@ struct FilmCli {
 #[pyfunction]
 fn film(py: Python<'_>, argv: Vec<String>) -> PyResult<String> {
     py.detach(|| -> Result<String, CliError> {
-        let cli = FilmCli::try_parse_from(&argv).map_err(|e| {
-            // clap's message without its usage footer.
-            let text = e.to_string();
-            let first = text
-                .lines()
-                .next()
-                .unwrap_or("")
-                .trim_start_matches("error: ");
-            CliError::Input(first.to_string())
-        })?;
+        let cli = FilmCli::try_parse_from(&argv).map_err(flag_error)?;
         Ok(serde_json::to_string(&film_cmd::solve(&cli.args)?)?)
+    })
+    .map_err(value_error)
+}
+
+#[derive(Parser)]
+#[command(name = "stiction film2d", no_binary_name = true)]
+struct Film2dCli {
+    #[command(flatten)]
+    args: Film2dArgs,
+}
+
+/// clap's message without its usage footer, as a CLI error.
+fn flag_error(e: clap::Error) -> CliError {
+    let text = e.to_string();
+    let first = text
+        .lines()
+        .next()
+        .unwrap_or("")
+        .trim_start_matches("error: ");
+    CliError::Input(first.to_string())
+}
+
+/// One 2-D film solve from command-line flags: `stiction film2d --json`'s object.
+#[pyfunction]
+fn film2d(py: Python<'_>, argv: Vec<String>) -> PyResult<String> {
+    py.detach(|| -> Result<String, CliError> {
+        let cli = Film2dCli::try_parse_from(&argv).map_err(flag_error)?;
+        Ok(serde_json::to_string(&film2d_cmd::solve(&cli.args)?)?)
     })
     .map_err(value_error)
 }
@@ -356,6 +376,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(case_toml, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(film, m)?)?;
+    m.add_function(wrap_pyfunction!(film2d, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(montecarlo, m)?)?;
     Ok(())

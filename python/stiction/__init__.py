@@ -36,6 +36,7 @@ __all__ = [
     "case_toml",
     "default_case",
     "film",
+    "film2d",
     "load_case",
     "montecarlo",
     "run",
@@ -174,6 +175,23 @@ _FILM_KEYS = (
 )
 
 
+def _flags(name: str, keys: Sequence[str], switches: Sequence[str], kw: Mapping[str, Any]) -> List[str]:
+    """Keyword arguments as the command's flags (underscores to dashes)."""
+    argv: List[str] = []
+    for key, value in kw.items():
+        if key not in keys:
+            raise ValueError(f"{name}() got an unknown keyword {key!r}; expected one of {', '.join(keys)}")
+        flag = "--" + key.replace("_", "-")
+        if isinstance(value, bool):
+            if key not in switches:
+                raise ValueError(f"{name}(): {key} takes a number or a string, got {value!r}")
+            if value:
+                argv.append(flag)
+        else:
+            argv.append(f"{flag}={value}")
+    return argv
+
+
 def film(**kw: Any) -> Dict[str, Any]:
     """One quasi-static film solve; the keys of ``stiction film --json``.
 
@@ -190,21 +208,35 @@ def film(**kw: Any) -> Dict[str, Any]:
     Raises ValueError (the command line's message) for an unknown keyword
     or a bad value.
     """
-    argv: List[str] = []
-    for key, value in kw.items():
-        if key not in _FILM_KEYS:
-            raise ValueError(
-                f"film() got an unknown keyword {key!r}; expected one of {', '.join(_FILM_KEYS)}"
-            )
-        flag = "--" + key.replace("_", "-")
-        if isinstance(value, bool):
-            if key != "inner_meniscus":
-                raise ValueError(f"film(): {key} takes a number or a string, got {value!r}")
-            if value:
-                argv.append(flag)
-        else:
-            argv.append(f"{flag}={value}")
+    argv = _flags("film", _FILM_KEYS, ("inner_meniscus",), kw)
     return json.loads(_native.film(argv))
+
+
+_FILM2D_KEYS = (
+    "ri", "x", "ro", "h", "ax", "ay", "hdot", "axdot", "aydot", "viscosity", "ps", "pc",
+    "sigma", "beta", "inner_meniscus", "nr", "nphi", "cavitation",
+)
+
+
+def film2d(**kw: Any) -> Dict[str, Any]:
+    """One solve of the film under a tilting valve (flat seat, full film);
+    the keys of ``stiction film2d --json``: ``f_film_n``, ``moment_x_n_m``,
+    ``moment_y_n_m``, ``damping_matrix`` (rows F, M_x, M_y; columns hdot_v,
+    adot_x, adot_y), ``p_min_pa``, ``unknowns``, ``factor_nnz``,
+    ``closed_form`` (level valve) and more.
+
+    Keyword arguments are the command's flags with underscores (defaults in
+    brackets): ``ri`` [7e-3] and ``x`` [1.2] or ``ro`` (m); ``h`` centre gap,
+    m [25.4e-6]; ``ax``, ``ay`` tilt slopes, rad [0] (the gap is
+    h + ax x + ay y); ``hdot`` m/s [1e-3]; ``axdot``, ``aydot`` rad/s [0];
+    ``viscosity`` Pa s [0.38]; ``ps``, ``pc`` Pa [2e5]; ``sigma`` N/m,
+    ``beta`` deg [0]; ``inner_meniscus`` (bool); ``nr``, ``nphi`` cells
+    [32, 128]; ``cavitation`` "none".
+
+    Raises ValueError (the command line's message) for an unknown keyword,
+    a bad value, or a pose in which the valve touches the seat.
+    """
+    return json.loads(_native.film2d(_flags("film2d", _FILM2D_KEYS, ("inner_meniscus",), kw)))
 
 
 def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> List[Dict[str, Any]]:

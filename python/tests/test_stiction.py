@@ -152,6 +152,21 @@ def test_film_equals_the_cli_json(cli: str) -> None:
         stiction.film(cavitation="jfo")
 
 
+def test_film2d_equals_the_cli_json(cli: str) -> None:
+    flags = ["--ax", "1e-3", "--ay", "-5e-4", "--axdot", "0.2", "--nr", "8", "--nphi", "32"]
+    out = subprocess.run([cli, "film2d", "--json", *flags], check=True, capture_output=True, text=True)
+    expected = json.loads(out.stdout)
+    got = stiction.film2d(ax=1e-3, ay=-5e-4, axdot=0.2, nr=8, nphi=32)
+    for key in ("setup_s", "solve_s"):
+        expected.pop(key)
+        got.pop(key)
+    assert got == expected
+    with pytest.raises(ValueError, match="the valve touches the seat"):
+        stiction.film2d(ax=-4e-3)
+    with pytest.raises(ValueError, match="unknown keyword 'tilt'"):
+        stiction.film2d(tilt=1e-3)
+
+
 def test_sweep_and_montecarlo_rows_equal_the_cli_tables(cli: str, tmp_path: Path) -> None:
     subprocess.run(
         [cli, "sweep", "--vary", "film.viscosity_cst=100,400,1000", "--vary",
