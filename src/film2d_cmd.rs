@@ -11,6 +11,7 @@ use serde::Serialize;
 use stiction_solver::film2d::{Film2dParams, Film2dSettings, Film2dSolver, Pose};
 use stiction_validation::closed_form::FlatFilm;
 
+use crate::land::LandGeometryArgs;
 use crate::CliError;
 
 /// One 2-D film solve. Defaults are the representative case's land and oil
@@ -18,20 +19,8 @@ use crate::CliError;
 /// at 1 mm/s with equal port and cylinder pressures of 0.2 MPa.
 #[derive(Debug, Args)]
 pub struct Film2dArgs {
-    /// Port radius R_i, m.
-    #[arg(long, default_value_t = 7e-3, allow_hyphen_values = true)]
-    ri: f64,
-    /// Land ratio X = R_o/R_i (> 1).
-    #[arg(
-        long,
-        default_value_t = 1.2,
-        conflicts_with = "ro",
-        allow_hyphen_values = true
-    )]
-    x: f64,
-    /// Rim radius R_o, m (instead of --x).
-    #[arg(long, allow_hyphen_values = true)]
-    ro: Option<f64>,
+    #[command(flatten)]
+    land: LandGeometryArgs,
     /// Centre gap h_v, m (the gap is h_v + a_x x + a_y y).
     #[arg(long, default_value_t = 25.4e-6, allow_hyphen_values = true)]
     h: f64,
@@ -50,24 +39,12 @@ pub struct Film2dArgs {
     /// Tilt rate da_y/dt, rad/s.
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     aydot: f64,
-    /// Dynamic viscosity mu, Pa s.
-    #[arg(long, default_value_t = 0.38, allow_hyphen_values = true)]
-    viscosity: f64,
     /// Port (suction) pressure P_s, Pa absolute.
     #[arg(long, default_value_t = 2e5, allow_hyphen_values = true)]
     ps: f64,
     /// Cylinder pressure P_c, Pa absolute.
     #[arg(long, default_value_t = 2e5, allow_hyphen_values = true)]
     pc: f64,
-    /// Surface tension sigma, N/m (the rim jump is -2 sigma cos(beta)/h(R_o, phi)).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    sigma: f64,
-    /// Contact angle beta, degrees.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    beta: f64,
-    /// Apply the meniscus jump at the port edge too.
-    #[arg(long)]
-    inner_meniscus: bool,
     /// Radial cells n_r (>= 2).
     #[arg(long, default_value_t = 32)]
     nr: usize,
@@ -140,13 +117,14 @@ pub fn solve(args: &Film2dArgs) -> Result<Output2d, CliError> {
             args.cavitation
         )));
     }
+    let g = &args.land;
     let params = Film2dParams {
-        r_inner: args.ri,
-        r_outer: args.ro.unwrap_or(args.x * args.ri),
-        viscosity: args.viscosity,
-        surface_tension: args.sigma,
-        contact_angle_deg: args.beta,
-        inner_meniscus: args.inner_meniscus,
+        r_inner: g.r_inner(),
+        r_outer: g.r_outer(),
+        viscosity: g.viscosity(),
+        surface_tension: g.sigma(),
+        contact_angle_deg: g.beta(),
+        inner_meniscus: g.inner_meniscus,
     };
     let settings = Film2dSettings {
         n_r: args.nr,
@@ -184,7 +162,7 @@ pub fn solve(args: &Film2dArgs) -> Result<Output2d, CliError> {
             p_suction: args.ps,
             p_cylinder: args.pc,
             delta_outer: delta,
-            delta_inner: if args.inner_meniscus { delta } else { 0.0 },
+            delta_inner: if g.inner_meniscus { delta } else { 0.0 },
         };
         let span = params.r_outer.powi(2) - params.r_inner.powi(2);
         ClosedForm2d {

@@ -3,9 +3,10 @@ use stiction_solver::{ElementOrder, FilmParams, FilmSettings, Seat};
 
 use crate::CliError;
 
-/// The seat land, the oil and the mesh: shared by `film` and `squeeze`.
+/// The land's radii, the oil and its meniscus: shared by `film`, `squeeze`
+/// (through [`LandArgs`]) and `film2d`.
 #[derive(Debug, Args)]
-pub struct LandArgs {
+pub struct LandGeometryArgs {
     /// Port radius R_i, m.
     #[arg(long, default_value_t = 7e-3, allow_hyphen_values = true)]
     ri: f64,
@@ -31,7 +32,38 @@ pub struct LandArgs {
     beta: f64,
     /// Apply the meniscus jump at the port edge too.
     #[arg(long)]
-    inner_meniscus: bool,
+    pub inner_meniscus: bool,
+}
+
+impl LandGeometryArgs {
+    /// Port radius R_i, m.
+    pub fn r_inner(&self) -> f64 {
+        self.ri
+    }
+
+    /// Rim radius: --ro, or X R_i.
+    pub fn r_outer(&self) -> f64 {
+        self.ro.unwrap_or(self.x * self.ri)
+    }
+
+    pub fn viscosity(&self) -> f64 {
+        self.viscosity
+    }
+
+    pub fn sigma(&self) -> f64 {
+        self.sigma
+    }
+
+    pub fn beta(&self) -> f64 {
+        self.beta
+    }
+}
+
+/// The seat land, the oil and the 1-D mesh: shared by `film` and `squeeze`.
+#[derive(Debug, Args)]
+pub struct LandArgs {
+    #[command(flatten)]
+    geometry: LandGeometryArgs,
     /// Number of elements N (>= 2).
     #[arg(long, default_value_t = 200)]
     nodes: usize,
@@ -50,11 +82,11 @@ impl LandArgs {
     /// The film parameters and discretisation settings the flags describe.
     pub fn film(&self) -> Result<(FilmParams, FilmSettings), CliError> {
         let seat: Seat = self.seat.parse()?;
-        let r_outer = self.ro.unwrap_or(self.x * self.ri);
-        let params = FilmParams::new(self.ri, r_outer, self.viscosity)
+        let g = &self.geometry;
+        let params = FilmParams::new(g.ri, g.r_outer(), g.viscosity)
             .seat(seat)
-            .meniscus(self.sigma, self.beta)
-            .inner_meniscus(self.inner_meniscus);
+            .meniscus(g.sigma, g.beta)
+            .inner_meniscus(g.inner_meniscus);
         let order: ElementOrder = self.order.parse().map_err(CliError::Input)?;
         let settings = FilmSettings::default()
             .elements(self.nodes)
