@@ -9,6 +9,7 @@ use std::time::Instant;
 use clap::Args;
 use serde::Serialize;
 use stiction_solver::film2d::{Film2dParams, Film2dSettings, Film2dSolver, Pose};
+use stiction_solver::QpMethod;
 use stiction_validation::closed_form::FlatFilm;
 
 use crate::land::LandGeometryArgs;
@@ -51,10 +52,16 @@ pub struct Film2dArgs {
     /// Angular cells n_phi (>= 8).
     #[arg(long, default_value_t = 128)]
     nphi: usize,
-    /// Cavitation model: none (full film). The 2-D reynolds model is not
-    /// available yet.
+    /// Cavitation model: none (full film) or reynolds (Swift–Stieber,
+    /// p >= p_cav at every node, the bound-constrained QP).
     #[arg(long, default_value = "none")]
     cavitation: String,
+    /// Cavitation pressure p_cav, Pa absolute (with --cavitation reynolds).
+    #[arg(long, default_value_t = 30e3, allow_hyphen_values = true)]
+    p_cav: f64,
+    /// QP solver of the cavitation problem: clarabel (reference) or active-set.
+    #[arg(long, default_value = "clarabel")]
+    qp: String,
     /// Print one JSON object instead of the human-readable report.
     #[arg(long)]
     json: bool,
@@ -110,13 +117,16 @@ pub fn run(args: &Film2dArgs) -> Result<ExitCode, CliError> {
 
 /// The solve of `args` (and its profile file, if asked for).
 pub fn solve(args: &Film2dArgs) -> Result<Output2d, CliError> {
-    if args.cavitation != "none" {
-        return Err(CliError::Input(format!(
-            "--cavitation {:?}: film2d solves the full film only for now (--cavitation none); \
-             the 1-D film (stiction film) has the reynolds model",
-            args.cavitation
-        )));
-    }
+    let cavitating = match args.cavitation.as_str() {
+        "none" => false,
+        "reynolds" => true,
+        other => {
+            return Err(CliError::Input(format!(
+                "--cavitation must be none or reynolds, got {other:?} (jfo needs a time history: see stiction squeeze)"
+            )))
+        }
+    };
+    let method: QpMethod = args.qp.parse().map_err(CliError::Input)?;
     let g = &args.land;
     let params = Film2dParams {
         r_inner: g.r_inner(),
@@ -149,8 +159,13 @@ pub fn solve(args: &Film2dArgs) -> Result<Output2d, CliError> {
     let setup_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let sol = solver.solve(&pose)?;
+    let cav = if cavitating {
+        Some(solver.solve_reynolds(&pose, args.p_cav, method, &mut Vec::new())?)
+    } else {
+        None
+    };
     let solve_s = t1.elapsed().as_secs_f64();
-    let level = args.ax == 0.0 && args.ay == 0.0;
+    let level = args.ax == 0.0 && args.ay == 0.0 && !cavitating;
     let closed_form = level.then(|| {
         let delta = -params.meniscus() / args.h;
         let f = FlatFilm {
@@ -173,7 +188,31 @@ pub fn solve(args: &Film2dArgs) -> Result<Output2d, CliError> {
         }
     });
     if let Some(path) = &args.profile {
-        write_profile(path, &solver, &sol.pressure)?;
+        let p = cav.as_ref().map_or(&sol.pressure, |c| &c.pressure);
+        write_profile(path, &solver, p)?;
+    }
+    if let Some(c) = cav {
+        return Ok(Output2d {
+            n_r: args.nr,
+            n_phi: args.nphi,
+            r_inner_m: params.r_inner,
+            r_outer_m: params.r_outer,
+            cavitation: "reynolds".into(),
+            f_film_n: c.force,
+            moment_x_n_m: c.moment_x,
+            moment_y_n_m: c.moment_y,
+            damping_matrix: None,
+            p_min_pa: c.p_min,
+            unknowns: solver.unknowns(),
+            factor_nnz: solver.factor_nnz(),
+            ordering: solver.settings().ordering.name(),
+            factorization: solver.factorization_kind(),
+            cavitated_area_fraction: Some(c.cavitated_area_fraction),
+            qp_iterations: c.qp_iterations,
+            closed_form: None,
+            setup_s,
+            solve_s,
+        });
     }
     Ok(Output2d {
         n_r: args.nr,
@@ -223,9 +262,15 @@ fn write_profile(path: &str, solver: &Film2dSolver, p: &[f64]) -> Result<(), Cli
 
 fn print_human(o: &Output2d) {
     println!(
-        "2-D film, {} x {} cells (r x phi), R_i = {:e} m, R_o = {:e} m, full film",
-        o.n_r, o.n_phi, o.r_inner_m, o.r_outer_m
+        "2-D film, {} x {} cells (r x phi), R_i = {:e} m, R_o = {:e} m, cavitation {}",
+        o.n_r, o.n_phi, o.r_inner_m, o.r_outer_m, o.cavitation
     );
+    if let Some(f) = o.cavitated_area_fraction {
+        println!(
+            "  cavitated area fraction {f:.6} ({} QP iterations)",
+            o.qp_iterations
+        );
+    }
     println!(
         "  {} unknowns, factor nnz {} ({} ordering, {})",
         o.unknowns, o.factor_nnz, o.ordering, o.factorization

@@ -72,7 +72,18 @@ fn bad_poses_and_flags_are_errors_naming_them() {
             vec!["--x", "0.9"],
             "rim radius R_o (m) must be finite and > R_i",
         ),
-        (vec!["--cavitation", "reynolds"], "full film only for now"),
+        (
+            vec!["--cavitation", "jfo"],
+            "--cavitation must be none or reynolds",
+        ),
+        (
+            vec!["--cavitation", "reynolds", "--qp", "simplex"],
+            "simplex",
+        ),
+        (
+            vec!["--cavitation", "reynolds", "--p-cav", "-1"],
+            "cavitation pressure p_cav (Pa) must be finite and >= 0",
+        ),
         (
             vec!["--hdot", "nan"],
             "gap rate hdot_v (m/s) must be finite",
@@ -82,6 +93,35 @@ fn bad_poses_and_flags_are_errors_naming_them() {
         assert_eq!(code, 2, "{args:?}: {err}");
         assert!(err.contains(expect), "{args:?}: {err}");
     }
+}
+
+#[test]
+fn a_cavitating_tilted_film_agrees_between_the_two_qp_solvers() {
+    let args = [
+        "--cavitation",
+        "reynolds",
+        "--hdot",
+        "5e-3",
+        "--ax",
+        "1e-3",
+        "--nr",
+        "16",
+        "--nphi",
+        "64",
+    ];
+    let c = json(&[&args[..], &["--qp", "clarabel"]].concat());
+    let a = json(&[&args[..], &["--qp", "active-set"]].concat());
+    assert!(c["damping_matrix"].is_null() && c["closed_form"].is_null());
+    assert_eq!(c["p_min_pa"].as_f64(), Some(30e3));
+    let fraction = c["cavitated_area_fraction"].as_f64().unwrap();
+    assert!(fraction > 0.0 && fraction < 0.5, "{fraction}");
+    assert_eq!(c["cavitated_area_fraction"], a["cavitated_area_fraction"]);
+    let (fc, fa) = (
+        c["f_film_n"].as_f64().unwrap(),
+        a["f_film_n"].as_f64().unwrap(),
+    );
+    assert!((fc - fa).abs() < 1e-9 * fa.abs(), "{fc} vs {fa}");
+    assert!(c["qp_iterations"].as_u64().unwrap() > 0);
 }
 
 #[test]

@@ -12,12 +12,16 @@
 //! linearity.
 //!
 //! * [`Film2dParams`], [`Pose`]: the land, the oil and the valve's pose;
+//! * [`Film2dSolver::solve_reynolds`]: the `reynolds` cavitating film as a
+//!   bound-constrained QP (clarabel or the active set);
 //! * [`Film2dSolver`]: the mesh, the sparsity pattern and the symbolic
 //!   factorisation (fill-reducing AMD ordering) made once; every pose
 //!   reuses them and the solver's workspaces.
 
+mod cavitation;
 mod solver;
 
+pub use cavitation::Cavitating2dSolution;
 pub use solver::{nested_dissection, Film2dSettings, Film2dSolution, Film2dSolver, Ordering2d};
 
 use crate::error::check;

@@ -151,38 +151,41 @@ const UPPER_PAIRS: [(usize, usize); 10] = [
 
 /// The 2-D Reynolds solver on one mesh.
 pub struct Film2dSolver {
-    mesh: AnnulusMesh,
-    params: Film2dParams,
-    settings: Film2dSettings,
+    pub(super) mesh: AnnulusMesh,
+    pub(super) params: Film2dParams,
+    pub(super) settings: Film2dSettings,
     /// Interior unknowns: rings 1..n_r-1.
-    n: usize,
-    col_ptr: Vec<usize>,
-    row_idx: Vec<usize>,
-    values: Vec<f64>,
+    pub(super) n: usize,
+    pub(super) col_ptr: Vec<usize>,
+    pub(super) row_idx: Vec<usize>,
+    pub(super) values: Vec<f64>,
     /// Per cell, per local pair `(a, b)` (`4 a + b`): the CSC slot of an
     /// interior-interior upper entry, or NONE.
-    slots: Vec<[usize; 16]>,
+    pub(super) slots: Vec<[usize; 16]>,
     /// The quadrature points of ring `i`'s cell at angle index 0.
-    rules: Vec<Vec<CellPoint>>,
+    pub(super) rules: Vec<Vec<CellPoint>>,
     /// `cos, sin` at the angular Gauss points of every angular cell.
-    trig: Vec<[(f64, f64); RULE_POINTS]>,
+    pub(super) trig: Vec<[(f64, f64); RULE_POINTS]>,
     /// `cos, sin` at the node angles.
-    node_trig: Vec<(f64, f64)>,
+    pub(super) node_trig: Vec<(f64, f64)>,
     /// Per ring, per quadrature point, per upper pair: `w (N_a,r N_b,r +
     /// N_a,phi N_b,phi / r^2) / (12 mu)`; the cell matrix is the sum of
     /// these times `h^3`.
-    stiffness: Vec<Vec<[f64; 10]>>,
+    pub(super) stiffness: Vec<Vec<[f64; 10]>>,
     /// `-b` of a unit `hdot_v`, `adot_x`, `adot_y` at the unknowns.
-    rate_rhs: Vec<f64>,
+    pub(super) rate_rhs: Vec<f64>,
     /// Dirichlet pressures of the two boundary rings at the current pose.
-    bc: Vec<f64>,
+    pub(super) bc: Vec<f64>,
+    /// A floor under the Dirichlet pressures (the cavitation pressure in a
+    /// cavitating solve: a meniscus cannot pull the edge below it).
+    pub(super) bc_floor: f64,
     /// `g_k[node] = integral N_node w_k dA`, `w = (1, x, y)`.
-    load: [Vec<f64>; 3],
-    symbolic: SymbolicCholesky<usize>,
-    l_values: Vec<f64>,
-    work: MemBuffer,
+    pub(super) load: [Vec<f64>; 3],
+    pub(super) symbolic: SymbolicCholesky<usize>,
+    pub(super) l_values: Vec<f64>,
+    pub(super) work: MemBuffer,
     /// Four right-hand sides, column after column (lift, unit rates).
-    rhs: Vec<f64>,
+    pub(super) rhs: Vec<f64>,
 }
 
 impl std::fmt::Debug for Film2dSolver {
@@ -368,6 +371,7 @@ impl Film2dSolver {
             stiffness,
             rate_rhs,
             bc: vec![0.0; 2 * n_phi],
+            bc_floor: f64::NEG_INFINITY,
             load,
         })
     }
@@ -420,13 +424,13 @@ impl Film2dSolver {
             } else {
                 0.0
             };
-            self.bc[j] = pose.p_suction - inner;
-            self.bc[n_phi + j] = pose.p_cylinder - m / (pose.gap + ro * tilt);
+            self.bc[j] = (pose.p_suction - inner).max(self.bc_floor);
+            self.bc[n_phi + j] = (pose.p_cylinder - m / (pose.gap + ro * tilt)).max(self.bc_floor);
         }
     }
 
     /// The Dirichlet value of boundary node `node` (from [`Self::boundary_pressures`]).
-    fn bc_of(&self, node: usize) -> f64 {
+    pub(super) fn bc_of(&self, node: usize) -> f64 {
         let n_phi = self.mesh.n_phi();
         if node < n_phi {
             self.bc[node]
@@ -440,7 +444,7 @@ impl Film2dSolver {
     /// (pose-independent, copied). Only `h^3` at the quadrature points
     /// depends on the pose: the products of shape derivatives and weights
     /// are kept per ring.
-    fn assemble(&mut self, pose: &Pose) {
+    pub(super) fn assemble(&mut self, pose: &Pose) {
         let (n_r, n_phi, n) = (self.mesh.n_r(), self.mesh.n_phi(), self.n);
         self.values.iter_mut().for_each(|v| *v = 0.0);
         self.rhs[..n].iter_mut().for_each(|v| *v = 0.0);
