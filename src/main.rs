@@ -57,6 +57,14 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // A closed pipe on stdout (`stiction film2d | head`) ends the process
+    // as it ends any Unix tool, instead of a panic in println!.
+    #[cfg(unix)]
+    // SAFETY: resetting a signal to its default action at start-up, before
+    // any thread exists, has no memory-safety requirement.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => run_cmd::run(&args),
