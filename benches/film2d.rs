@@ -5,10 +5,14 @@
 //! natural ring order for comparison. The symbolic analysis is done once,
 //! outside the timing.
 //!
+//! `film2d_cavitating_solve`: the warm active-set `reynolds` solve at
+//! 64 x 256.
+//!
 //! Run: `cargo bench --bench film2d`.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use stiction_solver::film2d::{Film2dParams, Film2dSettings, Film2dSolver, Ordering2d, Pose};
+use stiction_solver::QpMethod;
 
 fn params() -> Film2dParams {
     Film2dParams {
@@ -71,5 +75,49 @@ fn repeated_solve(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, repeated_solve);
+/// The `reynolds` cavitating film at 64 x 256, warm: each call moves the
+/// pose a little (tilt 1.00 / 1.01 mrad, opening at 5 mm/s) and starts the
+/// active set from the previous call's.
+fn cavitating_solve(c: &mut Criterion) {
+    let mut g = c.benchmark_group("film2d_cavitating_solve");
+    g.sample_size(20);
+    let mut solver = Film2dSolver::new(
+        params(),
+        Film2dSettings {
+            n_r: 64,
+            n_phi: 256,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let pose = |k: u32| Pose {
+        gap: 25.4e-6,
+        tilt_x: if k % 2 == 0 { 1e-3 } else { 1.01e-3 },
+        tilt_y: 0.0,
+        gap_rate: 5e-3,
+        tilt_rate_x: 0.0,
+        tilt_rate_y: 0.0,
+        p_suction: 2e5,
+        p_cylinder: 2e5,
+    };
+    let mut active = Vec::new();
+    let mut k = 0u32;
+    g.bench_function("64x256_warm_active_set", |b| {
+        b.iter(|| {
+            k += 1;
+            let sol = solver
+                .solve_reynolds(&pose(k), 30e3, QpMethod::ActiveSet, &mut active)
+                .unwrap();
+            black_box((sol.force, sol.qp_iterations))
+        })
+    });
+    let sweeps = solver
+        .solve_reynolds(&pose(k + 1), 30e3, QpMethod::ActiveSet, &mut active)
+        .unwrap()
+        .qp_iterations;
+    eprintln!("64x256 warm active set: {sweeps} sweeps per call");
+    g.finish();
+}
+
+criterion_group!(benches, repeated_solve, cavitating_solve);
 criterion_main!(benches);

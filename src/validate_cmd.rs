@@ -81,7 +81,7 @@ const FAMILIES: [(&str, &str, &str); 7] = [
     (
         "The film under a tilting valve (2-D)",
         "film2d",
-        "Q1 on exact polar cells, n_phi = 4 n_r: the level valve against the closed forms (F, C_11, C_22), a tilted valve with a pressure difference and meniscus against 256 x 1024 cells, the symmetry of the damping matrix and the exact reduction to the 1-D solver. N is n_r.",
+        "Q1 on exact polar cells, n_phi = 4 n_r: the level valve against the closed forms (F, C_11, C_22), a tilted valve with a pressure difference and meniscus against 256 x 1024 cells, the symmetry of the damping matrix, the exact reduction to the 1-D solver, and a cavitating (reynolds) tilted film against 128 x 512 cells. N is n_r.",
     ),
 ];
 

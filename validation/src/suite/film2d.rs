@@ -127,7 +127,64 @@ pub fn film2d_series() -> Result<Vec<Series>, SolverError> {
     }
     out.push(symmetry_series()?);
     out.push(reduction_series()?);
+    out.extend(cavity_series()?);
     Ok(out)
+}
+
+/// Radial cells of the cavitating study's reference (`n_phi = 4 n_r`).
+pub const FILM2D_CAVITY_REFERENCE_RINGS: usize = 128;
+
+/// A tilted valve opening at 5 mm/s (a_x = 1 mrad, p_cav = 30 kPa): the
+/// force and the cavitated area fraction against 128 x 512 cells.
+/// Measured: the force converges at about order 2 (2.11, 2.19, 2.01, then
+/// 2.32 with the reference's own error; 2.0e-4 at 64 x 256), the area, a
+/// free boundary's, at about order 1 (fitted over the rows).
+fn cavity_series() -> Result<Vec<Series>, SolverError> {
+    use stiction_solver::QpMethod;
+    let solve = |n_r: usize| -> Result<(f64, f64, f64), SolverError> {
+        let mut s = solver(0.0, n_r)?;
+        let sol = s.solve_reynolds(
+            &Pose {
+                gap: H0,
+                tilt_x: 1e-3,
+                gap_rate: 5e-3,
+                p_suction: 2e5,
+                p_cylinder: 2e5,
+                ..Default::default()
+            },
+            30e3,
+            QpMethod::ActiveSet,
+            &mut Vec::new(),
+        )?;
+        Ok((s.mesh().size(), sol.force, sol.cavitated_area_fraction))
+    };
+    let (_, f_ref, a_ref) = solve(FILM2D_CAVITY_REFERENCE_RINGS)?;
+    let rows: Vec<(usize, (f64, f64, f64))> = FILM2D_RINGS
+        .iter()
+        .map(|&n| solve(n).map(|r| (n, r)))
+        .collect::<Result<_, _>>()?;
+    let force: Vec<(usize, f64, f64)> = rows
+        .iter()
+        .map(|(n, (h, f, _))| (*n, *h, (f / f_ref - 1.0).abs()))
+        .collect();
+    let area: Vec<(usize, f64, f64)> = rows
+        .iter()
+        .map(|(n, (h, _, a))| (*n, *h, (a - a_ref).abs()))
+        .collect();
+    Ok(vec![
+        Series::new(
+            "film2d-cavity [reynolds]",
+            "F_film (rel to 128 x 512)",
+            &force,
+            Criteria::fitted(1.8),
+        ),
+        Series::new(
+            "film2d-cavity [reynolds]",
+            "cavitated area fraction (abs)",
+            &area,
+            Criteria::fitted(0.8),
+        ),
+    ])
 }
 
 /// `|C_ij - C_ji| / C_22` of the tilted case on every mesh: exact.
