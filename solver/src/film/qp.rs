@@ -142,7 +142,6 @@ pub struct QpSolver {
     /// Active-set state: `true` where the bound is active; kept between
     /// calls as the warm start.
     active: Vec<bool>,
-    next_active: Vec<bool>,
     lin: TridiagonalSolver,
     mod_diag: Vec<f64>,
     mod_upper: Vec<f64>,
@@ -170,7 +169,6 @@ impl QpSolver {
             p_values: vec![0.0; 2 * n - 1],
             q_scaled: vec![0.0; n],
             active: vec![false; n],
-            next_active: vec![false; n],
             lin,
             mod_diag: vec![0.0; n],
             mod_upper: vec![0.0; n.saturating_sub(1)],
@@ -335,40 +333,15 @@ impl QpSolver {
         Ok(())
     }
 
-    /// One primal-dual active-set update from the solution `w` of the
-    /// current set (with `self.lambda` its multiplier): a bound is released
-    /// when its multiplier is clearly negative, added when `w` is clearly
-    /// negative; "clearly" is a round-off threshold, without which the
-    /// iteration could cycle on noise. Returns whether the set changed.
+    /// One primal-dual active-set update ([`update_active_set`]) from the
+    /// solution `w` of the current set, `self.lambda` its multiplier.
     fn update_active_set(&mut self, qp: &BoundQp, w: &[f64]) -> bool {
-        let wscale = w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let qscale = qp.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let (tol_w, tol_l) = (1e-13 * wscale, 1e-13 * qscale);
-        let mut changed = false;
-        for i in 0..self.n {
-            let next = if self.active[i] {
-                self.lambda[i] > -tol_l
-            } else {
-                w[i] < -tol_w
-            };
-            changed |= next != self.active[i];
-            self.next_active[i] = next;
-        }
-        std::mem::swap(&mut self.active, &mut self.next_active);
-        changed
+        update_active_set(qp.q, w, &self.lambda, &mut self.active)
     }
 
-    /// KKT to round-off: `w >= 0` off the active set, `lambda >= 0` on it.
+    /// KKT to round-off ([`kkt_holds`]) at `w`, `self.lambda`.
     fn kkt_holds(&self, qp: &BoundQp, w: &[f64]) -> bool {
-        let wscale = w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let qscale = qp.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        (0..self.n).all(|i| {
-            if self.active[i] {
-                self.lambda[i] >= -1e-12 * qscale
-            } else {
-                w[i] >= -1e-12 * wscale
-            }
-        })
+        kkt_holds(qp.q, w, &self.lambda, &self.active)
     }
 
     fn solve_active_set(&mut self, qp: &BoundQp, w: &mut [f64]) -> Result<QpInfo, SolverError> {
@@ -403,6 +376,43 @@ impl QpSolver {
             detail: "the active set kept changing".into(),
         })
     }
+}
+
+/// One primal-dual active-set update of `active` from the solution `w` of
+/// the current set and its multiplier `lambda = K w + q`: a bound is
+/// released when its multiplier is clearly negative, added when `w` is
+/// clearly negative; "clearly" is a round-off threshold, without which the
+/// iteration could cycle on noise. Each node's new state depends on its own
+/// values only, so the update is made in place. Returns whether the set
+/// changed. Shared by the 1-D and the 2-D cavitation QPs.
+pub(crate) fn update_active_set(q: &[f64], w: &[f64], lambda: &[f64], active: &mut [bool]) -> bool {
+    let wscale = w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let qscale = q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let (tol_w, tol_l) = (1e-13 * wscale, 1e-13 * qscale);
+    let mut changed = false;
+    for i in 0..active.len() {
+        let next = if active[i] {
+            lambda[i] > -tol_l
+        } else {
+            w[i] < -tol_w
+        };
+        changed |= next != active[i];
+        active[i] = next;
+    }
+    changed
+}
+
+/// KKT to round-off: `w >= 0` off the active set, `lambda >= 0` on it.
+pub(crate) fn kkt_holds(q: &[f64], w: &[f64], lambda: &[f64], active: &[bool]) -> bool {
+    let wscale = w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let qscale = q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    (0..active.len()).all(|i| {
+        if active[i] {
+            lambda[i] >= -1e-12 * qscale
+        } else {
+            w[i] >= -1e-12 * wscale
+        }
+    })
 }
 
 #[cfg(test)]

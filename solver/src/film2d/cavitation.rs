@@ -30,7 +30,7 @@ use faer::{Conj, MatMut, Par, Side};
 
 use super::{Film2dSolver, Pose};
 use crate::error::check;
-use crate::film::qp::QpMethod;
+use crate::film::qp::{kkt_holds, update_active_set, QpMethod};
 use crate::SolverError;
 
 /// A cavitating solve at one pose.
@@ -70,7 +70,10 @@ impl Film2dSolver {
     /// identity and solves for `rhs` in place.
     fn solve_pinned(&mut self, active: &[bool], rhs: &mut [f64]) -> Result<(), SolverError> {
         let n = self.n;
-        let mut pinned = self.values.clone();
+        // The pinned values go into the solver's own workspace (no
+        // allocation per sweep).
+        let mut pinned = std::mem::take(&mut self.pinned);
+        pinned.clone_from(&self.values);
         for c in 0..n {
             for k in self.col_ptr[c]..self.col_ptr[c + 1] {
                 let r = self.row_idx[k];
@@ -81,7 +84,7 @@ impl Film2dSolver {
         }
         let pattern =
             SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
-        let llt = self
+        let result = self
             .symbolic
             .factorize_numeric_llt(
                 &mut self.l_values,
@@ -92,14 +95,17 @@ impl Film2dSolver {
                 MemStack::new(&mut self.work),
                 Default::default(),
             )
-            .map_err(|e| SolverError::Factorization(format!("{e:?}")))?;
-        llt.solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(rhs, n, 1),
-            Par::Seq,
-            MemStack::new(&mut self.work),
-        );
-        Ok(())
+            .map(|llt| {
+                llt.solve_in_place_with_conj(
+                    Conj::No,
+                    MatMut::from_column_major_slice_mut(rhs, n, 1),
+                    Par::Seq,
+                    MemStack::new(&mut self.work),
+                )
+            })
+            .map_err(|e| SolverError::Factorization(format!("{e:?}")));
+        self.pinned = pinned;
+        result
     }
 
     /// One sweep: `w` on the free nodes from `K w + q = 0`, 0 on the active
@@ -120,24 +126,6 @@ impl Film2dSolver {
         Ok(())
     }
 
-    /// The primal–dual update; returns whether the set changed.
-    fn update(q: &[f64], w: &[f64], lambda: &[f64], active: &mut [bool]) -> bool {
-        let wscale = w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let qscale = q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let (tol_w, tol_l) = (1e-13 * wscale, 1e-13 * qscale);
-        let mut changed = false;
-        for i in 0..w.len() {
-            let next = if active[i] {
-                lambda[i] > -tol_l
-            } else {
-                w[i] < -tol_w
-            };
-            changed |= next != active[i];
-            active[i] = next;
-        }
-        changed
-    }
-
     /// Active-set sweeps from `active` until the set settles.
     fn active_set(
         &mut self,
@@ -149,7 +137,7 @@ impl Film2dSolver {
         let mut lambda = vec![0.0; self.n];
         for sweep in 1..=max_sweeps {
             self.sweep(q, active, w, &mut lambda)?;
-            if !Self::update(q, w, &lambda, active) {
+            if !update_active_set(q, w, &lambda, active) {
                 w.iter_mut().for_each(|v| *v = v.max(0.0));
                 return Ok(sweep);
             }
@@ -227,24 +215,15 @@ impl Film2dSolver {
         // Cavity-edge nodes carry x and z both near zero: settle them.
         let mut polished = vec![0.0; n];
         let mut lambda = vec![0.0; n];
-        let qscale = q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         for _ in 0..POLISH_SWEEPS {
             self.sweep(q, active, &mut polished, &mut lambda)?;
-            let wscale = polished.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            let kkt = (0..n).all(|i| {
-                if active[i] {
-                    lambda[i] >= -1e-12 * qscale
-                } else {
-                    polished[i] >= -1e-12 * wscale
-                }
-            });
-            if kkt {
+            if kkt_holds(q, &polished, &lambda, active) {
                 for (wi, p) in w.iter_mut().zip(&polished) {
                     *wi = p.max(0.0);
                 }
                 break;
             }
-            Self::update(q, &polished, &lambda, active);
+            update_active_set(q, &polished, &lambda, active);
         }
         Ok(iterations)
     }

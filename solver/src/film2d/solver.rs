@@ -159,6 +159,9 @@ pub struct Film2dSolver {
     pub(super) col_ptr: Vec<usize>,
     pub(super) row_idx: Vec<usize>,
     pub(super) values: Vec<f64>,
+    /// `values` with the active set's rows and columns pinned (the
+    /// cavitating QP's workspace).
+    pub(super) pinned: Vec<f64>,
     /// Per cell, per local pair `(a, b)` (`4 a + b`): the CSC slot of an
     /// interior-interior upper entry, or NONE.
     pub(super) slots: Vec<[usize; 16]>,
@@ -358,6 +361,7 @@ impl Film2dSolver {
             work,
             rhs: vec![0.0; 4 * n],
             values: vec![0.0; nnz],
+            pinned: vec![0.0; nnz],
             mesh,
             params,
             settings,
