@@ -70,6 +70,7 @@ impl SummaryJson {
         vec![
             ("film_model", self.film_model.clone()),
             ("rupture_deg", o(self.rupture_deg)),
+            ("tilt_at_rupture_rad", o(self.tilt_at_rupture_rad)),
             ("ideal_opening_deg", f(self.ideal_opening_deg)),
             ("lift_off_deg", o(self.lift_off_deg)),
             ("delay_deg", o(self.delay_deg)),
@@ -131,6 +132,7 @@ pub fn show(args: &ShowCaseArgs) -> Result<ExitCode, CliError> {
 pub struct SummaryJson {
     film_model: String,
     rupture_deg: Option<f64>,
+    tilt_at_rupture_rad: Option<f64>,
     ideal_opening_deg: f64,
     lift_off_deg: Option<f64>,
     delay_deg: Option<f64>,
@@ -164,6 +166,7 @@ pub fn summary_json(model: &str, s: &Summary, wall: f64, error: Option<String>) 
     SummaryJson {
         film_model: model.into(),
         rupture_deg: s.rupture_deg,
+        tilt_at_rupture_rad: s.tilt_at_rupture,
         ideal_opening_deg: s.ideal_opening_deg,
         lift_off_deg: s.lift_off_deg,
         delay_deg: s.delay_deg,

@@ -13,7 +13,7 @@ use stiction_solver::stroke::simulation::Record;
 use crate::CliError;
 
 /// The columns of `timeseries.csv`, in order.
-pub const TIMESERIES_COLUMNS: [&str; 14] = [
+pub const TIMESERIES_COLUMNS: [&str; 16] = [
     "t_s",
     "crank_deg",
     "lift_m",
@@ -28,10 +28,14 @@ pub const TIMESERIES_COLUMNS: [&str; 14] = [
     "mdot_kg_s",
     "film_intact",
     "cavity_fraction",
+    "tilt_x_rad",
+    "tilt_y_rad",
 ];
 
-/// The columns of `profiles.csv`.
-pub const PROFILE_COLUMNS: [&str; 5] = ["crank_deg", "r_m", "xi", "p_pa", "theta_f"];
+/// The columns of `profiles.csv`: a 1-D film's profile has a row per
+/// node of its radial mesh (`phi_rad` 0), a 2-D film's a row per node of
+/// the annulus, ring by ring.
+pub const PROFILE_COLUMNS: [&str; 6] = ["crank_deg", "r_m", "xi", "p_pa", "theta_f", "phi_rad"];
 
 /// Bytes gathered before a write to the file.
 const CHUNK: usize = 1 << 16;
@@ -101,6 +105,8 @@ impl Rows {
         self.bytes
             .extend_from_slice(if rec.film_intact { b"1," } else { b"0," });
         self.number(rec.cavity_fraction);
+        self.number(rec.tilt_x);
+        self.number(rec.tilt_y);
         self.end_row();
     }
 
@@ -108,7 +114,14 @@ impl Rows {
     pub fn profile(&mut self, crank_deg: f64, p: &Profile, r_inner: f64) {
         for k in 0..p.radii.len() {
             self.degrees(crank_deg);
-            for x in [p.radii[k], p.radii[k] / r_inner, p.pressure[k], p.theta[k]] {
+            let phi = p.phi.get(k).copied().unwrap_or(0.0);
+            for x in [
+                p.radii[k],
+                p.radii[k] / r_inner,
+                p.pressure[k],
+                p.theta[k],
+                phi,
+            ] {
                 self.number(x);
             }
             self.end_row();

@@ -132,6 +132,8 @@ fn outputs_have_the_documented_columns() {
         "mdot_kg_s",
         "film_intact",
         "cavity_fraction",
+        "tilt_x_rad",
+        "tilt_y_rad",
     ] {
         assert!(
             header.split(',').any(|c| c == col),
@@ -139,7 +141,7 @@ fn outputs_have_the_documented_columns() {
         );
     }
     let pr = std::fs::read_to_string(dir.join("profiles.csv")).unwrap();
-    assert!(pr.starts_with("crank_deg,r_m,xi,p_pa,theta_f\n"));
+    assert!(pr.starts_with("crank_deg,r_m,xi,p_pa,theta_f,phi_rad\n"));
     let angles: std::collections::BTreeSet<String> = pr
         .lines()
         .skip(1)
@@ -148,6 +150,8 @@ fn outputs_have_the_documented_columns() {
     assert_eq!(angles.len(), 4, "{angles:?}");
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    // A 1-D film keeps the valve level.
+    assert_eq!(summary["tilt_at_rupture_rad"].as_f64(), Some(0.0));
     for k in [
         "rupture_deg",
         "ideal_opening_deg",

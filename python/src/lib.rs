@@ -101,7 +101,7 @@ type Columns<'py> = Vec<(&'static str, Bound<'py, PyAny>)>;
 /// buffer beside them); the vectors become the numpy arrays' buffers.
 struct TimeSeries {
     /// The numeric columns of timeseries.csv but film_intact, in order.
-    cols: [Vec<f64>; 13],
+    cols: [Vec<f64>; 15],
     intact: Vec<bool>,
 }
 
@@ -128,6 +128,8 @@ impl TimeSeries {
             r.f_spring,
             r.mdot,
             r.cavity_fraction,
+            r.tilt_x,
+            r.tilt_y,
         ];
         for (c, x) in self.cols.iter_mut().zip(row) {
             c.push(x);
@@ -137,7 +139,7 @@ impl TimeSeries {
 
     /// One numpy array per column of timeseries.csv (film_intact as bool).
     fn into_arrays(self, py: Python<'_>) -> Columns<'_> {
-        let [t, crank, lift, vel, gap, p_cyl, m_cyl, f_gas, f_surf, f_visc, f_spring, mdot, cav] =
+        let [t, crank, lift, vel, gap, p_cyl, m_cyl, f_gas, f_surf, f_visc, f_spring, mdot, cav, tilt_x, tilt_y] =
             self.cols.map(|c| c.into_pyarray(py).into_any());
         let arrays = [
             t,
@@ -154,6 +156,8 @@ impl TimeSeries {
             mdot,
             self.intact.into_pyarray(py).into_any(),
             cav,
+            tilt_x,
+            tilt_y,
         ];
         TIMESERIES_COLUMNS.iter().copied().zip(arrays).collect()
     }
@@ -161,7 +165,7 @@ impl TimeSeries {
 
 /// The film profiles as numpy arrays, the columns of profiles.csv.
 fn profiles<'py>(py: Python<'py>, profiles: &[(f64, Profile)], r_inner: f64) -> Columns<'py> {
-    let mut cols: [Vec<f64>; 5] = Default::default();
+    let mut cols: [Vec<f64>; 6] = Default::default();
     for (deg, p) in profiles {
         for k in 0..p.radii.len() {
             cols[0].push(*deg);
@@ -169,6 +173,7 @@ fn profiles<'py>(py: Python<'py>, profiles: &[(f64, Profile)], r_inner: f64) -> 
             cols[2].push(p.radii[k] / r_inner);
             cols[3].push(p.pressure[k]);
             cols[4].push(p.theta[k]);
+            cols[5].push(p.phi.get(k).copied().unwrap_or(0.0));
         }
     }
     PROFILE_COLUMNS

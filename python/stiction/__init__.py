@@ -66,11 +66,13 @@ class Run:
             ``timeseries.csv`` (``t_s``, ``crank_deg``, ``lift_m``,
             ``velocity_m_s``, ``film_gap_m``, ``p_cyl_pa``, ``m_cyl_kg``,
             ``f_gas_n``, ``f_surface_n``, ``f_viscous_n``, ``f_spring_n``,
-            ``mdot_kg_s``, ``film_intact`` (bool), ``cavity_fraction``) at
+            ``mdot_kg_s``, ``film_intact`` (bool), ``cavity_fraction``,
+            ``tilt_x_rad``, ``tilt_y_rad``) at
             full double precision (the CSV rounds ``crank_deg`` to 1e-6).
         profiles: column name -> numpy array, the columns of
             ``profiles.csv`` (``crank_deg``, ``r_m``, ``xi`` = r/R_i,
-            ``p_pa``, ``theta_f``), one block of rows per profile angle.
+            ``p_pa``, ``theta_f``, ``phi_rad``), one block of rows per
+            profile angle (a 2-D film: a row per node of the annulus).
     """
 
     def __init__(

@@ -3,12 +3,15 @@
 
 use stiction_solver::case::{Case, FilmForceKind};
 use stiction_solver::stroke::film_model::{FemFilm, FilmForce, FilmForceModel, Profile};
+use stiction_solver::stroke::tilting_film::Fem2dFilm;
+use stiction_solver::CavitationModel;
 use stiction_solver::{FilmParams, SolverError};
 
 use crate::closed_form::FlatFilm;
 
 /// The film model a case asks for: the FEM film (`film.model = "fem"`, with
-/// its cavitation model) or the closed forms; None for zero viscosity (no
+/// its cavitation model), the closed forms or the 2-D film under a tilting
+/// valve (`"fem2d"`); None for zero viscosity (no
 /// film: ruptured from TDC).
 pub fn film_for_case(case: &Case) -> Result<Option<Box<dyn FilmForceModel>>, SolverError> {
     if case.viscosity()? == 0.0 {
@@ -21,6 +24,12 @@ pub fn film_for_case(case: &Case) -> Result<Option<Box<dyn FilmForceModel>>, Sol
             Box::new(FemFilm::new(params, settings, cav, p_cav, qp)?)
         }
         FilmForceKind::ClosedForm => Box::new(ClosedFormFilm::new(params)?),
+        FilmForceKind::Fem2d => {
+            let (params2d, settings2d) = case.film2d()?;
+            let (cav, p_cav, qp) = case.cavitation()?;
+            let cavitation = (cav == CavitationModel::Reynolds).then_some((p_cav, qp.method));
+            Box::new(Fem2dFilm::new(params2d, settings2d, cavitation)?)
+        }
     }))
 }
 
@@ -141,6 +150,7 @@ impl FilmForceModel for ClosedFormFilm {
             theta: vec![1.0; radii.len()],
             radii,
             pressure,
+            phi: Vec::new(),
         }))
     }
 

@@ -12,7 +12,8 @@ use crate::film::cavitation::CavitationModel;
 use crate::film::qp::{QpMethod, QpSettings};
 use crate::stroke::cylinder::Compressor;
 use crate::stroke::simulation::{check_run_settings, OutputMode, RunSettings, StrokeMethod};
-use crate::stroke::valve::{RuptureCriterion, Valve};
+use crate::film2d::{Film2dParams, Film2dSettings};
+use crate::stroke::valve::{RuptureCriterion, Tilt, Valve};
 use crate::study::dist::Distribution;
 use crate::study::montecarlo::MAX_SEED;
 use crate::{ElementOrder, FilmParams, FilmSettings, Seat, SolverError};
@@ -60,6 +61,64 @@ impl Default for CompressorCase {
     }
 }
 
+/// A number, or `"auto"`: derived from other keys (the derivation is in
+/// the key's documentation).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Auto {
+    #[default]
+    Auto,
+    Value(f64),
+}
+
+impl Auto {
+    /// The value, or `derived` for `"auto"`.
+    pub fn or(self, derived: f64) -> f64 {
+        match self {
+            Self::Auto => derived,
+            Self::Value(v) => v,
+        }
+    }
+}
+
+impl Serialize for Auto {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Self::Auto => s.serialize_str("auto"),
+            Self::Value(v) => s.serialize_f64(*v),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Auto {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = Auto;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a number or \"auto\"")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Auto, E> {
+                Ok(Auto::Value(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Auto, E> {
+                Ok(Auto::Value(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Auto, E> {
+                Ok(Auto::Value(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Auto, E> {
+                match v {
+                    "auto" => Ok(Auto::Auto),
+                    other => Err(E::custom(format!(
+                        "expected a number or \"auto\", got {other:?}"
+                    ))),
+                }
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
 /// `[valve]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -84,6 +143,12 @@ pub struct ValveCase {
     pub force_coefficient: f64,
     /// e.
     pub restitution: f64,
+    /// J, the moment of inertia about a diameter (film.model = "fem2d"),
+    /// kg m^2; "auto": a thin disc, m R_o^2 / 4.
+    pub inertia_kg_m2: Auto,
+    /// k_t, the tilt stiffness (film.model = "fem2d"), N m/rad; "auto":
+    /// springs spread evenly on a ring of radius R_o, k_1 R_o^2 / 2.
+    pub tilt_stiffness_n_m_rad: Auto,
 }
 
 impl Default for ValveCase {
@@ -99,6 +164,8 @@ impl Default for ValveCase {
             discharge_coefficient: 0.7,
             force_coefficient: 1.0,
             restitution: 0.3,
+            inertia_kg_m2: Auto::Auto,
+            tilt_stiffness_n_m_rad: Auto::Auto,
         }
     }
 }
@@ -119,10 +186,17 @@ pub struct FilmCase {
     pub contact_angle_deg: f64,
     /// Meniscus jump at the port edge too.
     pub inner_meniscus: bool,
-    /// "fem" (the PDE) or "closed-form" (docs/model.md, closed forms).
+    /// "fem" (the PDE), "closed-form" (docs/model.md, closed forms) or
+    /// "fem2d" (the 2-D film under a tilting valve, flat seat).
     pub model: String,
     /// Elements of the FEM film.
     pub elements: usize,
+    /// Radial and angular cells of the 2-D film (film.model = "fem2d").
+    pub nr: usize,
+    pub nphi: usize,
+    /// a_0, the slope along x the valve rests at on its film (fem2d), rad;
+    /// the rest pose must clear the seat, h_0 > R_o |a_0|.
+    pub initial_tilt_rad: f64,
     /// Grading ratio G >= 1.
     pub grading: f64,
     /// "p1" or "p2".
@@ -148,6 +222,9 @@ impl Default for FilmCase {
             inner_meniscus: false,
             model: "fem".into(),
             elements: 200,
+            nr: 16,
+            nphi: 64,
+            initial_tilt_rad: 0.0,
             grading: 1.0,
             order: "p1".into(),
             seat: "flat".into(),
@@ -270,6 +347,7 @@ pub struct Case {
 pub enum FilmForceKind {
     Fem,
     ClosedForm,
+    Fem2d,
 }
 
 impl Case {
@@ -381,13 +459,63 @@ impl Case {
         Ok((params, settings))
     }
 
+    /// The 2-D film of `film.model = "fem2d"`: its parameters and mesh,
+    /// checked (a flat seat; `reynolds` or no cavitation).
+    pub fn film2d(&self) -> Result<(Film2dParams, Film2dSettings), SolverError> {
+        let (p, _) = self.film()?;
+        let f = &self.film;
+        if !p.seat.is_flat() {
+            return Err(SolverError::Case(format!(
+                "film.model = \"fem2d\" needs a flat seat (film.seat = \"flat\"), got {}",
+                p.seat
+            )));
+        }
+        if f.cavitation == "jfo" {
+            return Err(SolverError::Case(
+                "film.model = \"fem2d\" takes film.cavitation = \"none\" or \"reynolds\", got \"jfo\""
+                    .into(),
+            ));
+        }
+        check("film.nr", f.nr as f64, "a whole number >= 2", |v| v >= 2.0)?;
+        check("film.nphi", f.nphi as f64, "a whole number >= 8", |v| {
+            v >= 8.0
+        })?;
+        let params = Film2dParams {
+            r_inner: p.r_inner,
+            r_outer: p.r_outer,
+            viscosity: p.viscosity,
+            surface_tension: f.surface_tension_n_m,
+            contact_angle_deg: f.contact_angle_deg,
+            inner_meniscus: f.inner_meniscus,
+        };
+        let settings = Film2dSettings {
+            n_r: f.nr,
+            n_phi: f.nphi,
+            grading: f.grading,
+            ..Default::default()
+        };
+        Ok((params, settings))
+    }
+
+    /// The tilt of the valve on a 2-D film, with "auto" resolved.
+    pub fn tilt(&self) -> Result<Tilt, SolverError> {
+        let v = self.valve()?;
+        let disc = Tilt::thin_disc(&v);
+        Ok(Tilt {
+            inertia: self.valve.inertia_kg_m2.or(disc.inertia),
+            stiffness: self.valve.tilt_stiffness_n_m_rad.or(disc.stiffness),
+            initial: self.film.initial_tilt_rad,
+        })
+    }
+
     /// The film force model kind.
     pub fn film_kind(&self) -> Result<FilmForceKind, SolverError> {
         match self.film.model.as_str() {
             "fem" => Ok(FilmForceKind::Fem),
             "closed-form" => Ok(FilmForceKind::ClosedForm),
+            "fem2d" => Ok(FilmForceKind::Fem2d),
             other => Err(SolverError::Case(format!(
-                "film.model must be \"fem\" or \"closed-form\", got {other:?}"
+                "film.model must be \"fem\", \"closed-form\" or \"fem2d\", got {other:?}"
             ))),
         }
     }
@@ -490,8 +618,22 @@ impl Case {
         self.film_kind()?;
         self.cavitation()?;
         self.rupture()?;
+        let tilt = self.tilt()?;
         if self.viscosity()? > 0.0 {
             self.film()?;
+            if self.film_kind()? == FilmForceKind::Fem2d {
+                self.film2d()?;
+                tilt.validate(
+                    self.film.initial_thickness_m,
+                    self.valve()?.outer_radius(),
+                )?;
+            }
+        }
+        if tilt.initial != 0.0 && self.film_kind()? != FilmForceKind::Fem2d {
+            return Err(SolverError::Case(format!(
+                "film.initial_tilt_rad = {:e} needs film.model = \"fem2d\" (the 1-D films keep the valve level)",
+                tilt.initial
+            )));
         }
         let r = &self.run;
         check_run_settings(&RunSettings {

@@ -1,9 +1,12 @@
 //! The film as the valve sees it: a force law `F(h, hdot, P_s, P_c)` and the
 //! full-film damping `c(h)` of the rupture criterion. The finite-element
 //! film ([`FemFilm`]) is one implementation; the closed forms (docs/model.md,
-//! closed forms) are another (in `stiction-validation`).
+//! closed forms) are another (in `stiction-validation`). A film under a
+//! tilting valve ([`super::tilting_film::Fem2dFilm`]) also gives the moments
+//! `M_x`, `M_y` at a pose ([`FilmForceModel::loads_at`]).
 
 use crate::film::cavitation::{CavitatingFilm, CavitationModel};
+pub use crate::film2d::Pose;
 use crate::film::qp::QpSettings;
 use crate::{FilmParams, FilmSettings, FilmSolver, FilmState, SolverError};
 
@@ -20,12 +23,24 @@ pub struct FilmForce {
     pub cavity_fraction: f64,
 }
 
-/// A pressure profile across the land.
+/// A pressure profile across the land: one value per node at `radii`, and
+/// for a 2-D film also at the node angles `phi` (empty for a 1-D film).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Profile {
     pub radii: Vec<f64>,
     pub pressure: Vec<f64>,
     pub theta: Vec<f64>,
+    /// Node angles, rad (2-D films only).
+    pub phi: Vec<f64>,
+}
+
+/// The film loads on a valve that may tilt: the force (with its split) and
+/// the moments `M_x = integral (p - P_c) x dA`, `M_y = integral (p - P_c) y dA`, N m.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FilmLoads {
+    pub force: FilmForce,
+    pub moment_x: f64,
+    pub moment_y: f64,
 }
 
 /// What the valve dynamics need from a film model.
@@ -95,6 +110,45 @@ pub trait FilmForceModel {
     fn reset(&mut self, t: f64, gap: f64, p_s: f64, p_c: f64) -> Result<(), SolverError> {
         let _ = (t, gap, p_s, p_c);
         Ok(())
+    }
+
+    /// Whether the valve can tilt on this film (the 2-D film): then its
+    /// film phase moves the lift and both tilts, with the loads of
+    /// [`loads_at`](Self::loads_at).
+    fn tilts(&self) -> bool {
+        false
+    }
+
+    /// The loads at time `t` and `pose` (gap, tilts, their rates, the two
+    /// pressures). Default, for a film that does not tilt: the force at the
+    /// centre gap and no moments.
+    fn loads_at(&mut self, t: f64, pose: &Pose) -> Result<FilmLoads, SolverError> {
+        let force = self.force_at(t, pose.gap, pose.gap_rate, pose.p_suction, pose.p_cylinder)?;
+        Ok(FilmLoads {
+            force,
+            ..Default::default()
+        })
+    }
+
+    /// The lift damping `C_11 = -dF/dhdot_v` of the full film at a pose,
+    /// N s/m (the rupture criterion). Default: `c(h_v)`.
+    fn lift_damping(&mut self, pose: &Pose) -> Result<f64, SolverError> {
+        self.damping(pose.gap)
+    }
+
+    /// `dQ/dqdot = -C` at a pose when the model knows it exactly (the full
+    /// film, by linearity), rows `F, M_x, M_y`, columns `hdot_v, adot_x,
+    /// adot_y`; None: the integrator differences it. Default: from
+    /// [`rate_derivative`](Self::rate_derivative), no tilt coupling.
+    fn rate_jacobian(&mut self, pose: &Pose) -> Result<Option<[[f64; 3]; 3]>, SolverError> {
+        let d = self.rate_derivative(pose.gap, pose.gap_rate, pose.p_suction, pose.p_cylinder)?;
+        Ok(d.map(|d| [[d, 0.0, 0.0], [0.0; 3], [0.0; 3]]))
+    }
+
+    /// The pressure at a pose (None if the model has none). Default: the
+    /// profile at the centre gap.
+    fn profile_at(&mut self, pose: &Pose) -> Result<Option<Profile>, SolverError> {
+        self.profile(pose.gap, pose.gap_rate, pose.p_suction, pose.p_cylinder)
     }
 }
 
@@ -281,6 +335,7 @@ impl FilmForceModel for FemFilm {
                 radii: c.film().radii().to_vec(),
                 pressure: s.pressure,
                 theta: s.theta,
+                phi: Vec::new(),
             }));
         }
         let s = self.full.solve(&state)?;
@@ -289,6 +344,7 @@ impl FilmForceModel for FemFilm {
             radii: self.full.radii().to_vec(),
             pressure: s.pressure,
             theta: vec![1.0; n],
+            phi: Vec::new(),
         }))
     }
 

@@ -5,6 +5,7 @@
 //!   rupture criteria.
 //! * [`cylinder`]: slider-crank, Eq. 18, the filling model and orifice flow.
 //! * [`film_model`]: the film force law the valve sees (FEM or closed form).
+//! * [`tilting_film`]: the 2-D film's loads on a valve that lifts and tilts.
 //! * [`integrator`]: the time integrators (Radau IIA(5), Dopri5, SDIRK2)
 //!   with error control and dense output.
 //! * [`systems`]: the ODEs of the moving phases (film intact, ruptured).
@@ -17,4 +18,5 @@ pub mod film_model;
 pub mod integrator;
 pub mod simulation;
 mod systems;
+pub mod tilting_film;
 pub mod valve;

@@ -33,7 +33,8 @@ use super::events::{self, Samples, Watch};
 use super::film_model::{FilmForceModel, Profile};
 use super::integrator::{self, IntegratorStats, Method, StepSettings, Stepper, Tolerances};
 use super::systems::{Branches, FilmSystem, FreeSystem};
-use super::valve::{RuptureCriterion, Valve};
+use super::valve::{RuptureCriterion, Tilt, Valve};
+use crate::film2d::Pose;
 use crate::SolverError;
 
 /// Re-seating threshold of docs/model.md, valve dynamics: rebounds slower than this stop.
@@ -52,6 +53,10 @@ const STEP_SAMPLES: usize = 4;
 
 /// Event functions of a phase, at most.
 const MAX_EVENTS: usize = 4;
+
+/// Components of a phase's state, at most: `(z, v, a_x, adot_x, a_y,
+/// adot_y)` on a tilting film.
+const MAX_DIM: usize = 6;
 
 /// Which rows a run reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -136,6 +141,9 @@ pub struct Simulation<'a> {
     /// Initial film thickness h_0, m.
     pub initial_gap: f64,
     pub rupture: RuptureCriterion,
+    /// Inertia, stiffness and initial slope of the tilts (used when the
+    /// film tilts, `film.model = "fem2d"`).
+    pub tilt: Tilt,
     /// The film (None: no film at all, e.g. zero viscosity: ruptured from TDC).
     pub film: Option<&'a mut dyn FilmForceModel>,
     /// End of the run, crank angle, degrees.
@@ -177,12 +185,19 @@ pub struct Record {
     pub mdot: f64,
     pub film_intact: bool,
     pub cavity_fraction: f64,
+    /// Tilt slopes a_x, a_y, rad (0 unless the film tilts), and their rates, rad/s.
+    pub tilt_x: f64,
+    pub tilt_y: f64,
+    pub tilt_rate_x: f64,
+    pub tilt_rate_y: f64,
 }
 
 /// Results of a run.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Summary {
     pub rupture_deg: Option<f64>,
+    /// `sqrt(a_x^2 + a_y^2)` at rupture, rad (0 on a film that does not tilt).
+    pub tilt_at_rupture: Option<f64>,
     pub ideal_opening_deg: f64,
     /// Crank angle where the valve first leaves its seat, degrees.
     pub lift_off_deg: Option<f64>,
@@ -274,7 +289,8 @@ impl Phase {
 struct Stroke {
     phase: Phase,
     t: f64,
-    /// `(z, v)` with the film intact, `(z, v, P_c, M, Q)` after rupture.
+    /// `(z, v)` with the film intact (`(z, v, a_x, adot_x, a_y, adot_y)` on a
+    /// tilting film), `(z, v, P_c, M, Q)` after rupture.
     y: Vec<f64>,
     summary: Summary,
     /// Counters of the steppers that have finished.
@@ -321,7 +337,7 @@ struct Span<'f> {
     t0: f64,
     t1: f64,
     state_at: StateAt<'f>,
-    samples: &'f [(f64, [f64; 5])],
+    samples: &'f [(f64, [f64; MAX_DIM])],
 }
 
 impl<'a> Simulation<'a> {
@@ -337,6 +353,7 @@ impl<'a> Simulation<'a> {
             valve: case.valve()?,
             initial_gap: case.film.initial_thickness_m,
             rupture: case.rupture()?,
+            tilt: case.tilt()?,
             film,
             end_deg: r.end_deg,
             profile_angles_deg: r.profile_angles_deg.clone(),
@@ -352,7 +369,7 @@ impl<'a> Simulation<'a> {
         })
     }
 
-    fn deg(&self, t: f64) -> f64 {
+    pub(crate) fn deg(&self, t: f64) -> f64 {
         (self.compressor.omega * t).to_degrees()
     }
 
@@ -363,13 +380,19 @@ impl<'a> Simulation<'a> {
     /// Tolerances and step limits of a phase: `run.rtol`, or `run.jfo_rtol`
     /// on a film with a history (its first-order film bounds the accuracy).
     fn step_settings(&self, phase: Phase) -> StepSettings {
-        let dim = if phase.film_intact() { 2 } else { 5 };
         let history = phase == Phase::Film && self.film.as_ref().is_some_and(|f| f.has_history());
+        // Lift (m), velocity (m/s), then pressure (Pa), mass and flow (kg)
+        // after rupture or the tilts (rad) and their rates (rad/s) on a
+        // tilting film: 1e-9 rad moves the rim by about the lift's 1e-11 m.
+        let atol = match self.dim(phase) {
+            5 => vec![1e-11, 1e-8, 1e-3, 1e-16, 1e-16],
+            6 => vec![1e-11, 1e-8, 1e-9, 1e-6, 1e-9, 1e-6],
+            _ => vec![1e-11, 1e-8],
+        };
         StepSettings {
             tolerances: Tolerances {
                 rtol: if history { self.jfo_rtol } else { self.rtol },
-                // Lift (m), velocity (m/s), pressure (Pa), mass and flow (kg).
-                atol: [1e-11, 1e-8, 1e-3, 1e-16, 1e-16][..dim].to_vec(),
+                atol,
             },
             h_max: self.time_of_deg(self.max_step_deg),
             h_min: 1e-15,
@@ -392,12 +415,56 @@ impl<'a> Simulation<'a> {
         }
     }
 
-    fn zeta_margin(&mut self, lift: f64) -> Result<f64, SolverError> {
-        let gap = self.initial_gap + lift;
+    /// Whether the valve tilts on its film (the film phase then has six
+    /// components).
+    fn tilting(&self) -> bool {
+        self.film.as_ref().is_some_and(|f| f.tilts())
+    }
+
+    /// Components of a phase's state.
+    fn dim(&self, phase: Phase) -> usize {
+        match (phase.film_intact(), self.tilting()) {
+            (true, true) => 6,
+            (true, false) => 2,
+            (false, _) => 5,
+        }
+    }
+
+    /// The valve at rest on its film with slopes `(a_x, a_y)`.
+    fn rest_state(&self, tilt_x: f64, tilt_y: f64) -> Vec<f64> {
+        if self.tilting() {
+            vec![0.0, 0.0, tilt_x, 0.0, tilt_y, 0.0]
+        } else {
+            vec![0.0, 0.0]
+        }
+    }
+
+    /// The film's pose at time `t` and film-phase state `y` (two or six
+    /// components), with the sealed cylinder pressure.
+    pub(crate) fn pose(&self, t: f64, y: &[f64]) -> Pose {
+        let c = &self.compressor;
+        let tilt = |k: usize| y.get(k).copied().unwrap_or(0.0);
+        Pose {
+            gap: self.initial_gap + y[0],
+            gap_rate: y[1],
+            tilt_x: tilt(2),
+            tilt_rate_x: tilt(3),
+            tilt_y: tilt(4),
+            tilt_rate_y: tilt(5),
+            p_suction: c.p_suction,
+            p_cylinder: c.sealed_pressure(c.omega * t),
+        }
+    }
+
+    /// The rupture criterion's margin at `(t, y)` of the film phase:
+    /// positive while the film holds.
+    fn zeta_margin(&mut self, t: f64, y: &[f64]) -> Result<f64, SolverError> {
+        let pose = self.pose(t, y);
+        let gap = pose.gap;
         match self.rupture {
             RuptureCriterion::DampingRatio(zr) => {
                 let c = match self.film.as_mut() {
-                    Some(f) => f.damping(gap)?,
+                    Some(f) => f.lift_damping(&pose)?,
                     None => 0.0,
                 };
                 Ok(self.valve.damping_ratio(c) - zr)
@@ -408,12 +475,12 @@ impl<'a> Simulation<'a> {
     }
 
     /// Event function `k` of a moving phase at state `y`.
-    fn event(&mut self, phase: Phase, k: usize, y: &[f64]) -> Result<f64, SolverError> {
+    fn event(&mut self, phase: Phase, k: usize, t: f64, y: &[f64]) -> Result<f64, SolverError> {
         let h_s = self.valve.stop_height;
         Ok(match (phase, k) {
             // rupture margin, lift (seat), distance to the stop, P_s - P_c,
             // distance to the full throat
-            (Phase::Film, 0) => self.zeta_margin(y[0])?,
+            (Phase::Film, 0) => self.zeta_margin(t, y)?,
             (Phase::Film, 1) | (Phase::Free, 0) => y[0],
             (Phase::Film, 2) | (Phase::Free, 1) => h_s - y[0],
             (Phase::Free, 2) => self.compressor.p_suction - y[2],
@@ -423,10 +490,15 @@ impl<'a> Simulation<'a> {
     }
 
     /// The phase's event functions at `y` (the first `watch().len()` entries).
-    fn events(&mut self, phase: Phase, y: &[f64]) -> Result<[f64; MAX_EVENTS], SolverError> {
+    fn events(
+        &mut self,
+        phase: Phase,
+        t: f64,
+        y: &[f64],
+    ) -> Result<[f64; MAX_EVENTS], SolverError> {
         let mut g = [f64::NAN; MAX_EVENTS];
         for (k, gk) in g.iter_mut().enumerate().take(phase.watch().len()) {
-            *gk = self.event(phase, k, y)?;
+            *gk = self.event(phase, k, t, y)?;
         }
         Ok(g)
     }
@@ -462,8 +534,11 @@ impl<'a> Simulation<'a> {
         };
         if phase.film_intact() {
             r.m_cyl = self.clearance_mass;
+            let pose = self.pose(t, y);
+            (r.tilt_x, r.tilt_y) = (pose.tilt_x, pose.tilt_y);
+            (r.tilt_rate_x, r.tilt_rate_y) = (pose.tilt_rate_x, pose.tilt_rate_y);
             if let Some(f) = self.film.as_mut() {
-                let ff = f.force_at(t, r.film_gap, vel, c.p_suction, p_c)?;
+                let ff = f.loads_at(t, &pose)?.force;
                 r.f_gas = ff.f_gas;
                 r.f_surface = ff.f_surface;
                 r.f_viscous = ff.f_viscous;
@@ -581,8 +656,8 @@ impl<'a> Simulation<'a> {
             return 0.0;
         }
         let c = &self.compressor;
-        let mut y = [0.0; 5];
-        let dim = if phase.film_intact() { 2 } else { 5 };
+        let mut y = [0.0; MAX_DIM];
+        let dim = self.dim(phase);
         X.iter()
             .zip(W)
             .map(|(x, w)| {
@@ -606,13 +681,13 @@ impl<'a> Simulation<'a> {
             samples,
         } = span;
         let dim = st.y.len();
-        let mut y1 = [0.0; 5];
+        let mut y1 = [0.0; MAX_DIM];
         state_at(t1, &mut y1[..dim]);
         self.observe_point(st, phase, t1, &y1[..dim]);
         if matches!(phase, Phase::Resting | Phase::Seated) || t1 <= t0 {
             return; // exact phases: z = v = 0 and a monotone pressure
         }
-        let mut y0 = [0.0; 5];
+        let mut y0 = [0.0; MAX_DIM];
         state_at(t0, &mut y0[..dim]);
         // t0, the samples before t1, t1 (an event can end the step early).
         let mut ts = [0.0; STEP_SAMPLES + 2];
@@ -634,7 +709,7 @@ impl<'a> Simulation<'a> {
             }
             let v = &v[..ts.len()];
             let f = |t: f64| {
-                let mut y = [0.0; 5];
+                let mut y = [0.0; MAX_DIM];
                 state_at(t, &mut y[..dim]);
                 sign * y[k]
             };
@@ -665,15 +740,13 @@ impl<'a> Simulation<'a> {
         t: f64,
         y: &[f64],
     ) -> Result<(), SolverError> {
-        let rec = self.record(phase, t, y)?;
+        // Resting, y is the rest state (z = v = 0, the tilts at rest).
+        let _ = phase;
+        let pose = self.pose(t, y);
+        let deg = self.deg(t);
         if let Some(f) = self.film.as_mut() {
-            if let Some(p) = f.profile(
-                rec.film_gap,
-                rec.velocity,
-                self.compressor.p_suction,
-                rec.p_cyl,
-            )? {
-                (sink.on_profile)(rec.crank_deg, &p)?;
+            if let Some(p) = f.profile_at(&pose)? {
+                (sink.on_profile)(deg, &p)?;
             }
         }
         Ok(())
@@ -692,16 +765,18 @@ impl<'a> Simulation<'a> {
     /// Phase 1: at rest on the film until the opening force turns positive.
     fn rest_on_film(&mut self, st: &mut Stroke, sink: &mut Sink) -> Result<(), SolverError> {
         let c = self.compressor;
+        // At rest: z = 0 and all rates zero, the tilts where they were left.
+        let y_rest = st.y.clone();
         let open_force = |s: &mut Self, t: f64| -> Result<f64, SolverError> {
-            let p_c = c.sealed_pressure(c.omega * t);
+            let pose = s.pose(t, &y_rest);
             let f = match s.film.as_mut() {
-                Some(m) => m.force(s.initial_gap, 0.0, c.p_suction, p_c)?.f_film,
-                None => s.valve.ruptured_gas_force(c.p_suction, p_c),
+                Some(m) => m.loads_at(t, &pose)?.force.f_film,
+                None => s.valve.ruptured_gas_force(c.p_suction, pose.p_cylinder),
             };
             Ok(f - s.valve.preload)
         };
         let scan = self.time_of_deg(REST_SCAN_DEG);
-        let rest: StateAt = &|_, y: &mut [f64]| y.fill(0.0);
+        let rest: StateAt = &|_, y: &mut [f64]| y.copy_from_slice(&y_rest);
         while st.t < sink.t_end {
             let t1 = (st.t + scan).min(sink.t_end);
             if open_force(self, t1)? > 0.0 {
@@ -727,7 +802,6 @@ impl<'a> Simulation<'a> {
                 )?;
                 st.t = hi;
                 st.phase = Phase::Film;
-                st.y = vec![0.0, 0.0];
                 st.summary.events += 1;
                 if let Some(f) = self.film.as_mut() {
                     f.reset(
@@ -738,7 +812,7 @@ impl<'a> Simulation<'a> {
                     )?;
                 }
                 st.summary.lift_off_deg.get_or_insert(self.deg(hi));
-                return self.row(sink, Phase::Film, hi, &[0.0, 0.0]);
+                return self.row(sink, Phase::Film, hi, &y_rest);
             }
             self.sample_interval(
                 st,
@@ -907,7 +981,7 @@ impl<'a> Simulation<'a> {
         let dim = st.y.len();
         let branches = Branches::at(&self.valve, st.y[0], st.y[1]);
         self.reset(phase, branches, stepper, st.t, &st.y)?;
-        let mut g0 = self.events(phase, &st.y)?;
+        let mut g0 = self.events(phase, st.t, &st.y)?;
         let watch = phase.watch();
         let mut buf = vec![0.0; dim];
         let mut samples = Samples::default();
@@ -930,10 +1004,10 @@ impl<'a> Simulation<'a> {
             }
             self.step(phase, branches, stepper, sink.t_end)?;
             let (t0, t1) = (stepper.t_prev(), stepper.t());
-            let g1 = self.events(phase, stepper.y())?;
+            let g1 = self.events(phase, t1, stepper.y())?;
             let dense = &*stepper;
             // Interior samples of the step, shared by events and peaks.
-            let mut states = [(0.0, [0.0; 5]); STEP_SAMPLES];
+            let mut states = [(0.0, [0.0; MAX_DIM]); STEP_SAMPLES];
             samples.clear();
             for (j, (t, y)) in states.iter_mut().enumerate() {
                 *t = t0 + (t1 - t0) * (j + 1) as f64 / (STEP_SAMPLES + 1) as f64;
@@ -941,7 +1015,7 @@ impl<'a> Simulation<'a> {
                 samples.t.push(*t);
                 for (k, w) in watch.iter().enumerate() {
                     let g = if w.sampled {
-                        self.event(phase, k, &y[..dim])?
+                        self.event(phase, k, *t, &y[..dim])?
                     } else {
                         f64::NAN
                     };
@@ -952,7 +1026,7 @@ impl<'a> Simulation<'a> {
             let hit = events::earliest(
                 |k, t| {
                     dense.dense(t, &mut buf);
-                    self.event(phase, k, &buf)
+                    self.event(phase, k, t, &buf)
                 },
                 watch,
                 t0,
@@ -1015,15 +1089,20 @@ impl<'a> Simulation<'a> {
             (Phase::Film, 0) => {
                 // Rupture: the force jumps, the cylinder starts filling.
                 st.summary.rupture_deg = Some(self.deg(t));
+                let pose = self.pose(t, &st.y);
+                st.summary.tilt_at_rupture = Some(pose.tilt_x.hypot(pose.tilt_y));
+                // The plate levels: its tilts are dropped with the film.
                 let p = c.sealed_pressure(c.omega * t);
                 st.m_handover = c.mass_at_handover(p, c.omega * t);
                 st.y = vec![st.y[0].max(0.0), st.y[1], p, st.m_handover, 0.0];
                 st.phase = Phase::Free;
             }
             (Phase::Film, 1) => {
-                // Back on the seat with the film intact: it stops there.
+                // Back on the seat with the film intact: it stops there,
+                // tilted as it came down.
                 st.phase = Phase::Resting;
-                st.y = vec![0.0, 0.0];
+                let pose = self.pose(t, &st.y);
+                st.y = self.rest_state(pose.tilt_x, pose.tilt_y);
             }
             (Phase::Free, 0) => {
                 st.summary.impacts += 1;
@@ -1097,7 +1176,7 @@ impl<'a> Simulation<'a> {
         let mut st = Stroke {
             phase: Phase::Resting,
             t: 0.0,
-            y: vec![0.0, 0.0],
+            y: self.rest_state(self.tilt.initial, 0.0),
             summary: Summary {
                 ideal_opening_deg: c.ideal_opening_angle().to_degrees(),
                 min_cylinder_pressure: f64::INFINITY,
@@ -1114,7 +1193,8 @@ impl<'a> Simulation<'a> {
             suction_work_at_close: None,
         };
         // Ruptured from the start?
-        let margin = match self.zeta_margin(0.0) {
+        let y_start = st.y.clone();
+        let margin = match self.zeta_margin(0.0, &y_start) {
             Ok(m) => m,
             Err(e) => return (st.summary, Err(e)),
         };
@@ -1184,6 +1264,15 @@ impl<'a> Simulation<'a> {
             "finite and > 0",
             |v| v > 0.0,
         )?;
+        if self.tilting() {
+            self.tilt
+                .validate(self.initial_gap, self.valve.outer_radius())?;
+        } else if self.tilt.initial != 0.0 {
+            return Err(SolverError::Case(format!(
+                "film.initial_tilt_rad = {:e} needs a film the valve can tilt on (film.model = \"fem2d\")",
+                self.tilt.initial
+            )));
+        }
         check_run_settings(&RunSettings {
             end_deg: self.end_deg,
             rtol: self.rtol,

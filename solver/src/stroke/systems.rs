@@ -5,6 +5,10 @@
 //!   cylinder pressure of Eq. 18. The velocity column of the Jacobian is
 //!   known exactly when the film model knows `dF/dhdot` (the full film:
 //!   `-c(h)`, by linearity); the lift column is a finite difference.
+//! * Film intact under a tilting valve, `y = (z, v, a_x, w_x, a_y, w_y)`:
+//!   also `J w_x' = M_x - k_t a_x`, `J w_y' = M_y - k_t a_y`, the loads at
+//!   the pose `h = h_0 + z + a_x x + a_y y`; the rate columns come from
+//!   `-C` when the film knows it, the pose columns are differenced.
 //! * Ruptured, `y = (z, v, P_c, M, Q)` with `Q = integral mdot dt`:
 //!   `m v' = C_F A_p (P_s - P_c) - F_k(z) - F_0` and the filling model of
 //!   docs/model.md, cylinder (the seated valve is an exact phase of its own).
@@ -60,12 +64,85 @@ impl FilmSystem<'_, '_> {
     }
 }
 
+impl FilmSystem<'_, '_> {
+    /// The tilting valve's right-hand side.
+    fn rhs_tilting(&mut self, t: f64, y: &[f64], out: &mut [f64]) -> Result<(), SolverError> {
+        self.gap(y[0])?;
+        let s = &mut *self.sim;
+        let pose = s.pose(t, y);
+        let drop = s.valve.outer_radius() * pose.tilt_x.hypot(pose.tilt_y);
+        if pose.gap <= drop {
+            return Err(SolverError::Case(format!(
+                "the valve's thin edge reached the seat at crank {:.4} deg (centre gap {:e} m, \
+                 R_o |a| = {:e} m): the film holds the thin side down while the thick side opens, \
+                 and the plate pivoting on its edge is not modelled; try film.cavitation = \"reynolds\" \
+                 (the suction is bounded there), a smaller film.initial_tilt_rad or a larger \
+                 valve.tilt_stiffness_n_m_rad",
+                s.deg(t),
+                pose.gap,
+                drop
+            )));
+        }
+        let l = match s.film.as_mut() {
+            Some(m) => m.loads_at(t, &pose)?,
+            None => Default::default(),
+        };
+        let f_k = s.valve.spring_force_branch(y[0], self.branches.above_stop);
+        let (j, k_t) = (s.tilt.inertia, s.tilt.stiffness);
+        out[0] = y[1];
+        out[1] = (l.force.f_film - f_k - s.valve.preload) / s.valve.mass;
+        out[2] = y[3];
+        out[3] = (l.moment_x - k_t * y[2]) / j;
+        out[4] = y[5];
+        out[5] = (l.moment_y - k_t * y[4]) / j;
+        Ok(())
+    }
+
+    /// The rate columns 1, 3, 5 of the tilting valve's Jacobian, from the
+    /// film's `dQ/dqdot` when it knows it.
+    fn jacobian_tilting(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        jac: &mut [f64],
+        known: &mut [bool],
+    ) -> Result<(), SolverError> {
+        self.gap(y[0])?;
+        let s = &mut *self.sim;
+        let pose = s.pose(t, y);
+        let Some(d) = (match s.film.as_mut() {
+            Some(m) => m.rate_jacobian(&pose)?,
+            None => Some([[0.0; 3]; 3]),
+        }) else {
+            return Ok(());
+        };
+        let scale = [s.valve.mass, s.tilt.inertia, s.tilt.inertia];
+        for (k, col) in [1, 3, 5].into_iter().enumerate() {
+            for row in 0..6 {
+                jac[row * 6 + col] = match row {
+                    0 | 2 | 4 => f64::from(row + 1 == col),
+                    _ => d[row / 2][k] / scale[row / 2],
+                };
+            }
+            known[col] = true;
+        }
+        Ok(())
+    }
+}
+
 impl OdeSystem for FilmSystem<'_, '_> {
     fn dim(&self) -> usize {
-        2
+        if self.sim.film.as_ref().is_some_and(|f| f.tilts()) {
+            6
+        } else {
+            2
+        }
     }
 
     fn rhs(&mut self, t: f64, y: &[f64], out: &mut [f64]) -> Result<(), SolverError> {
+        if y.len() == 6 {
+            return self.rhs_tilting(t, y, out);
+        }
         let gap = self.gap(y[0])?;
         let s = &mut *self.sim;
         let p_c = s.compressor.sealed_pressure(s.compressor.omega * t);
@@ -88,6 +165,9 @@ impl OdeSystem for FilmSystem<'_, '_> {
         known: &mut [bool],
     ) -> Result<(), SolverError> {
         known.fill(false);
+        if y.len() == 6 {
+            return self.jacobian_tilting(t, y, jac, known);
+        }
         let gap = self.gap(y[0])?;
         let s = &mut *self.sim;
         let p_c = s.compressor.sealed_pressure(s.compressor.omega * t);

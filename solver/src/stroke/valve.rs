@@ -28,6 +28,60 @@ pub struct Valve {
     pub restitution: f64,
 }
 
+/// The valve's tilt on a 2-D film (docs/model.md, the 2-D film, coupled):
+/// `J a'' = M - k_t a` for each slope, from the rest slope `a_x = a_0`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tilt {
+    /// Moment of inertia J about a diameter, kg m^2.
+    pub inertia: f64,
+    /// Tilt stiffness k_t, N m/rad.
+    pub stiffness: f64,
+    /// Rest slope a_0 along x, rad.
+    pub initial: f64,
+}
+
+impl Tilt {
+    /// The thin disc `J = m R_o^2 / 4` and springs spread evenly on a ring
+    /// of radius `R_o`, `k_t = k_1 R_o^2 / 2`, level at rest.
+    pub fn thin_disc(valve: &Valve) -> Self {
+        let r2 = valve.outer_radius().powi(2);
+        Self {
+            inertia: valve.mass * r2 / 4.0,
+            stiffness: valve.k1 * r2 / 2.0,
+            initial: 0.0,
+        }
+    }
+
+    /// Checks the values, naming the case keys; the rest pose must clear
+    /// the seat: `h_0 > R_o |a_0|`.
+    pub fn validate(&self, initial_gap: f64, r_outer: f64) -> Result<(), SolverError> {
+        check(
+            "valve.inertia_kg_m2",
+            self.inertia,
+            "finite and > 0",
+            |v| v > 0.0,
+        )?;
+        check(
+            "valve.tilt_stiffness_n_m_rad",
+            self.stiffness,
+            "finite and >= 0",
+            |v| v >= 0.0,
+        )?;
+        check("film.initial_tilt_rad", self.initial, "finite", |_| true)?;
+        if initial_gap <= r_outer * self.initial.abs() {
+            return Err(SolverError::Case(format!(
+                "the valve touches the seat at rest: film.initial_tilt_rad = {:e} needs \
+                 film.initial_thickness_m = {:e} > R_o |a_0| = {:e} m (|a_0| < {:e} rad)",
+                self.initial,
+                initial_gap,
+                r_outer * self.initial.abs(),
+                initial_gap / r_outer
+            )));
+        }
+        Ok(())
+    }
+}
+
 impl Valve {
     /// Checks every field; messages name the case-file key.
     pub fn validate(&self) -> Result<(), SolverError> {

@@ -1,0 +1,240 @@
+//! The 2-D film as the valve sees it (`film.model = "fem2d"`, docs/model.md,
+//! the 2-D film): the loads `Q = (F, M_x, M_y)` on a valve that lifts and
+//! tilts, from [`Film2dSolver`].
+//!
+//! The full film is affine in the rates at a given pose:
+//! `Q(qdot) = Q_0(h_v, a_x, a_y, P_s, P_c) - C qdot` with `qdot = (hdot_v,
+//! adot_x, adot_y)`. One factorisation per pose gives `Q_0` and `C`; they
+//! are kept for the last pose, so the integrator's Jacobian columns in the
+//! rates and the output rows at an accepted state cost no new solve. The
+//! `reynolds` film is not affine in the rates: every load is a QP solve,
+//! warm-started from the last active set.
+
+use super::film_model::{FilmForce, FilmForceModel, FilmLoads, Pose, Profile};
+use crate::film::qp::QpMethod;
+use crate::film2d::{Film2dParams, Film2dSettings, Film2dSolver};
+use crate::SolverError;
+
+/// The full film at the last pose: `Q_0` and `C`.
+#[derive(Debug, Clone, Copy)]
+struct PoseCache {
+    /// `(h_v, a_x, a_y, P_s, P_c)`.
+    key: [f64; 5],
+    static_loads: [f64; 3],
+    damping: [[f64; 3]; 3],
+}
+
+/// The `reynolds` cavitation of the 2-D film.
+#[derive(Debug, Clone)]
+struct Cavitation2d {
+    p_cav: f64,
+    method: QpMethod,
+    /// The active set of the last solve (its warm start).
+    active: Vec<bool>,
+}
+
+/// The 2-D finite-element film: full or `reynolds`.
+#[derive(Debug)]
+pub struct Fem2dFilm {
+    solver: Film2dSolver,
+    cavitation: Option<Cavitation2d>,
+    cache: Option<PoseCache>,
+}
+
+fn key(pose: &Pose) -> [f64; 5] {
+    [
+        pose.gap,
+        pose.tilt_x,
+        pose.tilt_y,
+        pose.p_suction,
+        pose.p_cylinder,
+    ]
+}
+
+impl Fem2dFilm {
+    /// The full film (`cavitation = None`) or the `reynolds` film with
+    /// cavitation pressure `p_cav` (Pa) solved by `method`.
+    pub fn new(
+        params: Film2dParams,
+        settings: Film2dSettings,
+        cavitation: Option<(f64, QpMethod)>,
+    ) -> Result<Self, SolverError> {
+        let solver = Film2dSolver::new(params, settings)?;
+        let cavitation = cavitation.map(|(p_cav, method)| Cavitation2d {
+            p_cav,
+            method,
+            active: vec![false; solver.unknowns()],
+        });
+        Ok(Self {
+            solver,
+            cavitation,
+            cache: None,
+        })
+    }
+
+    /// The solver (mesh, unknowns).
+    pub fn solver(&self) -> &Film2dSolver {
+        &self.solver
+    }
+
+    /// `Q_0` and `C` of the full film at the pose (rates ignored).
+    fn full_film(&mut self, pose: &Pose) -> Result<PoseCache, SolverError> {
+        let k = key(pose);
+        if let Some(c) = self.cache.filter(|c| c.key == k) {
+            return Ok(c);
+        }
+        let s = self.solver.solve(&Pose {
+            gap_rate: 0.0,
+            tilt_rate_x: 0.0,
+            tilt_rate_y: 0.0,
+            ..*pose
+        })?;
+        let c = PoseCache {
+            key: k,
+            static_loads: [s.force, s.moment_x, s.moment_y],
+            damping: s.damping,
+        };
+        self.cache = Some(c);
+        Ok(c)
+    }
+
+    fn level(gap: f64, gap_rate: f64, p_s: f64, p_c: f64) -> Pose {
+        Pose {
+            gap,
+            gap_rate,
+            p_suction: p_s,
+            p_cylinder: p_c,
+            ..Default::default()
+        }
+    }
+}
+
+impl FilmForceModel for Fem2dFilm {
+    fn force(
+        &mut self,
+        gap: f64,
+        gap_rate: f64,
+        p_s: f64,
+        p_c: f64,
+    ) -> Result<FilmForce, SolverError> {
+        Ok(self
+            .loads_at(0.0, &Self::level(gap, gap_rate, p_s, p_c))?
+            .force)
+    }
+
+    fn damping(&mut self, gap: f64) -> Result<f64, SolverError> {
+        self.lift_damping(&Self::level(gap, 0.0, 1e5, 1e5))
+    }
+
+    fn profile(
+        &mut self,
+        gap: f64,
+        gap_rate: f64,
+        p_s: f64,
+        p_c: f64,
+    ) -> Result<Option<Profile>, SolverError> {
+        self.profile_at(&Self::level(gap, gap_rate, p_s, p_c))
+    }
+
+    fn name(&self) -> &'static str {
+        "fem2d"
+    }
+
+    fn rate_derivative(
+        &mut self,
+        gap: f64,
+        gap_rate: f64,
+        p_s: f64,
+        p_c: f64,
+    ) -> Result<Option<f64>, SolverError> {
+        let j = self.rate_jacobian(&Self::level(gap, gap_rate, p_s, p_c))?;
+        Ok(j.map(|j| j[0][0]))
+    }
+
+    fn tilts(&self) -> bool {
+        true
+    }
+
+    /// Full film: `Q_0 - C qdot`, with `f_gas` the static force `F_0` (gas
+    /// and meniscus together) and `f_viscous = -(C qdot)_F`. `reynolds`:
+    /// the QP's loads, all in `f_gas`, and the cavitated area fraction.
+    fn loads_at(&mut self, _t: f64, pose: &Pose) -> Result<FilmLoads, SolverError> {
+        if let Some(cav) = self.cavitation.as_mut() {
+            let s = self
+                .solver
+                .solve_reynolds(pose, cav.p_cav, cav.method, &mut cav.active)?;
+            return Ok(FilmLoads {
+                force: FilmForce {
+                    f_gas: s.force,
+                    f_film: s.force,
+                    cavity_fraction: s.cavitated_area_fraction,
+                    ..Default::default()
+                },
+                moment_x: s.moment_x,
+                moment_y: s.moment_y,
+            });
+        }
+        let c = self.full_film(pose)?;
+        let rates = [pose.gap_rate, pose.tilt_rate_x, pose.tilt_rate_y];
+        let viscous: [f64; 3] =
+            std::array::from_fn(|i| -(0..3).map(|k| c.damping[i][k] * rates[k]).sum::<f64>());
+        let f_gas = c.static_loads[0];
+        Ok(FilmLoads {
+            force: FilmForce {
+                f_gas,
+                f_surface: 0.0,
+                f_viscous: viscous[0],
+                f_film: f_gas + viscous[0],
+                cavity_fraction: 0.0,
+            },
+            moment_x: c.static_loads[1] + viscous[1],
+            moment_y: c.static_loads[2] + viscous[2],
+        })
+    }
+
+    fn lift_damping(&mut self, pose: &Pose) -> Result<f64, SolverError> {
+        Ok(self.full_film(pose)?.damping[0][0])
+    }
+
+    fn rate_jacobian(&mut self, pose: &Pose) -> Result<Option<[[f64; 3]; 3]>, SolverError> {
+        if self.cavitation.is_some() {
+            return Ok(None);
+        }
+        let c = self.full_film(pose)?;
+        Ok(Some(c.damping.map(|row| row.map(|v| -v))))
+    }
+
+    /// Every node of the mesh, ring by ring: `radii`, `phi` and the pressure.
+    fn profile_at(&mut self, pose: &Pose) -> Result<Option<Profile>, SolverError> {
+        let (pressure, theta) = match self.cavitation.as_mut() {
+            Some(cav) => {
+                let s = self
+                    .solver
+                    .solve_reynolds(pose, cav.p_cav, cav.method, &mut cav.active)?;
+                // theta: 0 on the cavity (p at p_cav, within the QP's
+                // 1e-9 of the pressure range), 1 in the full film.
+                let top = s.pressure.iter().fold(cav.p_cav, |m, p| m.max(*p));
+                let floor = cav.p_cav + 1e-9 * (top - cav.p_cav);
+                let theta = s
+                    .pressure
+                    .iter()
+                    .map(|p| if *p <= floor { 0.0 } else { 1.0 })
+                    .collect();
+                (s.pressure, theta)
+            }
+            None => {
+                let p = self.solver.solve(pose)?.pressure;
+                let n = p.len();
+                (p, vec![1.0; n])
+            }
+        };
+        let mesh = self.solver.mesh();
+        let (radii, phi) = (0..mesh.nodes()).map(|m| mesh.position(m)).unzip();
+        Ok(Some(Profile {
+            radii,
+            pressure,
+            theta,
+            phi,
+        }))
+    }
+}

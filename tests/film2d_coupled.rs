@@ -1,0 +1,193 @@
+//! The coupled stroke on the 2-D film (`film.model = "fem2d"`, issue 12):
+//! the lift and two tilts of the valve on its film until rupture.
+
+mod common;
+
+use std::path::PathBuf;
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("stiction-f2dc-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// Runs `stiction run` with `sets`: (summary, timeseries rows as column ->
+/// value maps).
+fn run(name: &str, sets: &[&str]) -> (serde_json::Value, Vec<Vec<(String, f64)>>) {
+    let dir = out_dir(name);
+    let mut args = vec!["run", "--out", dir.to_str().unwrap()];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    let (code, _, err) = common::stiction(&args);
+    assert_eq!(code, 0, "{err}");
+    let summary =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let ts = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+    let mut lines = ts.lines();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| {
+            header
+                .iter()
+                .cloned()
+                .zip(l.split(',').map(|v| v.parse::<f64>().unwrap()))
+                .collect()
+        })
+        .collect();
+    (summary, rows)
+}
+
+fn num(v: &serde_json::Value, k: &str) -> f64 {
+    v[k].as_f64()
+        .unwrap_or_else(|| panic!("{k} missing in {v}"))
+}
+
+fn col(row: &[(String, f64)], k: &str) -> f64 {
+    row.iter().find(|(c, _)| c == k).unwrap().1
+}
+
+#[test]
+fn a_level_valve_on_the_2d_film_reproduces_the_axisymmetric_run() {
+    // fem2d at 16 x 64 against P1 with the same 16 radial cells: the level
+    // 2-D solve equals the 1-D one to round-off, so the runs differ only by
+    // the integrator's steps on six components instead of two (measured:
+    // rupture 1.5e-7 deg apart).
+    let (d2, rows) = run("level2d", &["film.model=fem2d"]);
+    let (d1, _) = run("level1d", &["film.elements=16"]);
+    for k in ["rupture_deg", "delay_deg", "first_impact_deg", "closing_deg"] {
+        let (a, b) = (num(&d2, k), num(&d1, k));
+        assert!((a - b).abs() < 1e-5, "{k}: fem2d {a} vs fem {b}");
+    }
+    let eta = (num(&d2, "volumetric_efficiency") - num(&d1, "volumetric_efficiency")).abs();
+    assert!(eta < 1e-8, "{eta}");
+    assert_eq!(d2["film_model"], "fem2d");
+    // Symmetry keeps the tilts at zero (round-off only).
+    assert!(num(&d2, "tilt_at_rupture_rad") < 1e-12);
+    let worst = rows
+        .iter()
+        .map(|r| col(r, "tilt_x_rad").abs().max(col(r, "tilt_y_rad").abs()))
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-12, "{worst}");
+}
+
+#[test]
+fn a_tilted_valve_opens_on_its_thick_side_and_ruptures_later() {
+    let a0 = 1e-4;
+    let (level, _) = run("level", &["film.model=fem2d"]);
+    let (s, rows) = run(
+        "tilted",
+        &["film.model=fem2d", &format!("film.initial_tilt_rad={a0}")],
+    );
+    // The suction of the opening film is strongest where the gap is thin:
+    // it holds the thin side down and the tilt grows (measured: 111 a_0 at
+    // rupture, 0.38 deg more delay).
+    let at_rupture = num(&s, "tilt_at_rupture_rad");
+    assert!(at_rupture > 50.0 * a0, "{at_rupture}");
+    let extra = num(&s, "delay_deg") - num(&level, "delay_deg");
+    assert!(extra > 0.1, "{extra}");
+    let r_o = 8.4e-3;
+    let h0 = 25.4e-6;
+    let intact: Vec<_> = rows.iter().filter(|r| col(r, "film_intact") == 1.0).collect();
+    // Just after lift-off the tilt spring levels the valve a little (by
+    // 3.4e-6 a_0, measured) before the film's moment takes over; from then
+    // on the tilt only grows.
+    let mut prev = 0.0;
+    for r in &intact {
+        let a = col(r, "tilt_x_rad");
+        assert!(a > a0 * (1.0 - 1e-4), "{a}");
+        if a > 1.01 * a0 {
+            assert!(a >= prev, "the tilt fell from {prev} to {a}");
+        }
+        assert!(col(r, "tilt_y_rad").abs() < 1e-12);
+        prev = a;
+    }
+    let last = intact.last().unwrap();
+    let (h, a) = (col(last, "film_gap_m"), col(last, "tilt_x_rad"));
+    let (thick, thin) = (h + r_o * a - h0, h - r_o * a - h0);
+    // Measured at rupture: the thick rim rose 234 um, the thin one 47 um.
+    assert!(thick > 4.0 * thin.abs(), "thick side rose {thick}, thin {thin}");
+    // After rupture the plate is level.
+    let after = rows.iter().find(|r| col(r, "film_intact") == 0.0).unwrap();
+    assert_eq!(col(after, "tilt_x_rad"), 0.0);
+}
+
+#[test]
+fn reynolds_cavitation_works_in_the_coupled_2d_run() {
+    let cav = ["film.cavitation=reynolds", "film.qp=active-set"];
+    let (d2, _) = run("rey2d", &[&cav[..], &["film.model=fem2d"]].concat());
+    let (d1, _) = run("rey1d", &[&cav[..], &["film.elements=16"]].concat());
+    // Measured: 4.6e-7 deg apart.
+    let dr = (num(&d2, "rupture_deg") - num(&d1, "rupture_deg")).abs();
+    assert!(dr < 1e-5, "{dr}");
+    // A tilt the full film would pin to the seat: with the suction bounded
+    // by p_cav the film ruptures, the tilt grown 3.3x (measured).
+    let (t, rows) = run(
+        "rey2d-tilted",
+        &[&cav[..], &["film.model=fem2d", "film.initial_tilt_rad=1e-3"]].concat(),
+    );
+    let a = num(&t, "tilt_at_rupture_rad");
+    assert!(a > 2e-3 && a < 5e-3, "{a}");
+    assert!(rows.iter().any(|r| col(r, "cavity_fraction") > 0.0));
+    assert!(num(&t, "rupture_deg") > num(&d2, "rupture_deg"));
+}
+
+#[test]
+fn bad_tilting_cases_are_errors_naming_the_key() {
+    let err = |sets: &[&str]| {
+        let dir = out_dir("bad");
+        let mut args = vec!["run", "--out", dir.to_str().unwrap()];
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        let (code, _, err) = common::stiction(&args);
+        assert_eq!(code, 2, "{sets:?}: {err}");
+        err
+    };
+    // The rest pose must clear the seat: R_o a_0 < h_0.
+    assert!(err(&["film.model=fem2d", "film.initial_tilt_rad=4e-3"])
+        .contains("touches the seat at rest: film.initial_tilt_rad = 4e-3"));
+    assert!(err(&["film.initial_tilt_rad=1e-4"]).contains("needs film.model = \"fem2d\""));
+    assert!(err(&["film.model=fem2d", "film.cavitation=jfo"]).contains("\"none\" or \"reynolds\""));
+    assert!(err(&["film.model=fem2d", "film.seat=cone:0.1"]).contains("needs a flat seat"));
+    assert!(err(&["film.model=fem2d", "film.nphi=4"]).contains("film.nphi must be"));
+    assert!(err(&["film.model=fem2d", "valve.inertia_kg_m2=-1"])
+        .contains("valve.inertia_kg_m2 must be finite and > 0, got -1"));
+    assert!(err(&["film.model=fem2d", "valve.tilt_stiffness_n_m_rad=soft"])
+        .contains("expected a number or \"auto\""));
+    // The full film pins the thin edge: a clear error, not a stalled step.
+    let e = err(&["film.model=fem2d", "film.initial_tilt_rad=3e-4"]);
+    assert!(e.contains("thin edge reached the seat at crank"), "{e}");
+}
+
+#[test]
+fn tilt_inertia_and_stiffness_default_to_the_thin_disc_and_can_be_set() {
+    let (auto, _) = run("auto", &["film.model=fem2d", "film.initial_tilt_rad=1e-4"]);
+    // m R_o^2 / 4 and k_1 R_o^2 / 2 of the default valve, written out.
+    let r2 = 8.4e-3f64 * 8.4e-3;
+    let (set, _) = run(
+        "explicit",
+        &[
+            "film.model=fem2d",
+            "film.initial_tilt_rad=1e-4",
+            &format!("valve.inertia_kg_m2={:e}", 1.5e-3 * r2 / 4.0),
+            &format!("valve.tilt_stiffness_n_m_rad={:e}", 5000.0 * r2 / 2.0),
+        ],
+    );
+    assert!((num(&auto, "rupture_deg") - num(&set, "rupture_deg")).abs() < 1e-9);
+    // A stiffer tilt spring keeps the valve closer to level.
+    let (stiff, _) = run(
+        "stiff",
+        &[
+            "film.model=fem2d",
+            "film.initial_tilt_rad=1e-4",
+            "valve.tilt_stiffness_n_m_rad=50",
+        ],
+    );
+    assert!(num(&stiff, "tilt_at_rupture_rad") < num(&auto, "tilt_at_rupture_rad"));
+}
