@@ -27,13 +27,13 @@ pub struct FiguresArgs {
     quick: bool,
 }
 
-struct Trace {
-    summary: Summary,
-    records: Vec<Record>,
-    profiles: Vec<(f64, Profile)>,
+pub(crate) struct Trace {
+    pub summary: Summary,
+    pub records: Vec<Record>,
+    pub profiles: Vec<(f64, Profile)>,
 }
 
-fn trace(case: &Case) -> Result<Trace, CliError> {
+pub(crate) fn trace(case: &Case) -> Result<Trace, CliError> {
     let mut records = Vec::new();
     let mut profiles = Vec::new();
     let outcome = simulate(
@@ -94,7 +94,7 @@ fn figure(
     line_chart(&dir.join(name), title, x, y, &s)
 }
 
-fn with(base: &Case, sets: &[String]) -> Result<Case, CliError> {
+pub(crate) fn with(base: &Case, sets: &[String]) -> Result<Case, CliError> {
     let mut c = base.clone();
     for s in sets {
         c.set(s)?;
@@ -366,8 +366,10 @@ pub fn run(args: &FiguresArgs) -> Result<ExitCode, CliError> {
     work_precision(dir, &base, args.quick)?;
     delay_distribution(dir, &base, args.quick)?;
     cost_of_stiction(dir, &base, args.quick)?;
+    crate::tilt_figures::pressure_maps(dir, &base, args.quick)?;
+    crate::tilt_figures::delay_against_tilt(dir, &base, args.quick)?;
     println!(
-        "figures: 13 figures (PNG, SVG, CSV) in {:.1} s -> {}",
+        "figures: 15 figures (PNG, SVG, CSV) in {:.1} s -> {}",
         start.elapsed().as_secs_f64(),
         dir.display()
     );

@@ -9,6 +9,7 @@
 //! * [`figures_cmd`], [`validate_cmd`], [`squeeze_cmd`], [`hbc_cmd`]: the
 //!   figures, the validation suite, prescribed squeezes, the helical blade
 //!   chamber;
+//! * [`tilt_figures`]: the figures of the film under a tilting valve;
 //! * [`plot`], [`timeseries`]: charts and CSV output;
 //! * [`error`]: the program's one error type.
 
@@ -22,6 +23,7 @@ pub mod plot;
 pub mod run_cmd;
 pub mod squeeze_cmd;
 pub mod study;
+pub mod tilt_figures;
 pub mod timeseries;
 pub mod validate_cmd;
 

@@ -170,7 +170,7 @@ fn figures_are_written_with_their_data() {
     let (code, out, err) =
         common::stiction(&["figures", "--quick", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("13 figures"), "{out}");
+    assert!(out.contains("15 figures"), "{out}");
     let names = [
         "fig2_lift_vs_viscosity",
         "fig3_lift_velocity",
@@ -250,6 +250,33 @@ fn figures_are_written_with_their_data() {
         "{loss:?} {loss0:?}"
     );
     assert!(std::fs::metadata(dir.join("fig12_cost_of_stiction.svg")).is_ok());
+    // The 2-D pressure maps: every node of the 8 x 32 mesh at four angles,
+    // pressures at or above p_cav, a cavity at every angle.
+    let rows = read_csv(&dir.join("fig13_film_pressure_2d.csv"));
+    assert_eq!(rows[0][5], "p_pa");
+    assert_eq!(rows.len() - 1, 4 * 9 * 32);
+    for deg in ["29.5", "30.5", "32", "34"] {
+        let at: Vec<_> = rows[1..].iter().filter(|r| r[0] == deg).collect();
+        assert_eq!(at.len(), 9 * 32, "{deg}");
+        assert!(at.iter().any(|r| r[6] == "1"), "no cavity at {deg}");
+        assert!(at
+            .iter()
+            .all(|r| r[5].parse::<f64>().unwrap() >= 30e3 * (1.0 - 1e-12)));
+    }
+    let svg = std::fs::read_to_string(dir.join("fig13_film_pressure_2d.svg")).unwrap();
+    assert!(svg.contains("cavity outlined") && svg.contains("p (kPa)"));
+    // The delay against the rest tilt: later with more tilt, in both films.
+    let rows = read_csv(&dir.join("fig14_delay_vs_initial_tilt.csv"));
+    for film in ["full film", "reynolds"] {
+        let d: Vec<f64> = rows[1..]
+            .iter()
+            .filter(|r| r[0] == film)
+            .map(|r| r[2].parse().unwrap())
+            .collect();
+        assert_eq!(d.len(), 3, "{film}");
+        assert!(d.windows(2).all(|w| w[1] > w[0]), "{film}: {d:?}");
+    }
+    assert!(std::fs::metadata(dir.join("fig14_delay_vs_initial_tilt.png")).is_ok());
     std::fs::remove_dir_all(&dir).ok();
 }
 

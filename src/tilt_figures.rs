@@ -1,0 +1,254 @@
+//! The figures of the film under a tilting valve (`film.model = "fem2d"`):
+//!
+//! * Fig. 13: the 2-D film pressure at four crank angles of a tilted
+//!   coupled run with `reynolds` cavitation, the cavity outlined;
+//! * Fig. 14: the opening delay and the growth of the tilt until rupture
+//!   against the rest tilt `a_0`, full film and `reynolds`.
+
+use std::path::Path;
+
+use rayon::prelude::*;
+use stiction_solver::case::Case;
+use stiction_solver::stroke::simulation::Summary;
+
+use crate::figures_cmd::{trace, with};
+use crate::plot::{heat_map, stacked_chart, HeatPanel, Panel, Series, SeriesLabelPosition};
+use crate::run_cmd::simulate;
+use crate::CliError;
+
+/// The rest tilt of Fig. 13, rad: a third of the gap at the rim
+/// (`R_o a_0 / h_0 = 0.33`), which the full film would pin to the seat.
+const MAP_TILT: f64 = 1e-3;
+
+/// Crank angles of Fig. 13, degrees: from the first cavity (29.3 deg in
+/// this run) to just before rupture (35.3 deg).
+const MAP_ANGLES: [f64; 4] = [29.5, 30.5, 32.0, 34.0];
+
+fn csv_error(path: &Path) -> impl Fn(csv::Error) -> CliError + '_ {
+    move |source| CliError::Csv {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+fn flush(w: &mut csv::Writer<std::fs::File>, path: &Path) -> Result<(), CliError> {
+    w.flush().map_err(|source| CliError::Write {
+        path: path.display().to_string(),
+        source,
+    })
+}
+
+/// The sets of a coupled 2-D run on an `n_r x n_phi` mesh.
+fn fem2d(n_r: usize, n_phi: usize, reynolds: bool, tilt: f64) -> Vec<String> {
+    let mut s = vec![
+        "film.model=fem2d".to_string(),
+        format!("film.nr={n_r}"),
+        format!("film.nphi={n_phi}"),
+        format!("film.initial_tilt_rad={tilt:e}"),
+    ];
+    if reynolds {
+        s.extend(["film.cavitation=reynolds".into(), "film.qp=active-set".into()]);
+    }
+    s
+}
+
+/// Fig. 13: the film pressure over the unrolled land (angle from the
+/// thick side across, radius up) at [`MAP_ANGLES`], the cavity (the nodes
+/// at `p_cav`, over their lumped areas) outlined.
+pub fn pressure_maps(dir: &Path, base: &Case, quick: bool) -> Result<(), CliError> {
+    let (n_r, n_phi) = if quick { (8, 32) } else { (20, 120) };
+    let mut case = with(base, &fem2d(n_r, n_phi, true, MAP_TILT))?;
+    case.run.profile_angles_deg = MAP_ANGLES.to_vec();
+    let t = trace(&case)?;
+    let path = dir.join("fig13_film_pressure_2d.csv");
+    let err = csv_error(&path);
+    let mut w = csv::Writer::from_path(&path).map_err(&err)?;
+    w.write_record([
+        "crank_deg",
+        "r_m",
+        "phi_rad",
+        "x_m",
+        "y_m",
+        "p_pa",
+        "cavitated",
+    ])
+    .map_err(&err)?;
+    let mut fields = Vec::new();
+    for (deg, p) in &t.profiles {
+        for k in 0..p.radii.len() {
+            let (r, phi) = (p.radii[k], p.phi[k]);
+            w.write_record([
+                format!("{deg}"),
+                format!("{r:e}"),
+                format!("{phi:e}"),
+                format!("{:e}", r * phi.cos()),
+                format!("{:e}", r * phi.sin()),
+                format!("{:e}", p.pressure[k]),
+                format!("{}", u8::from(p.theta[k] == 0.0)),
+            ])
+            .map_err(&err)?;
+        }
+        // The state at the angle, for the caption.
+        let rec = t
+            .records
+            .iter()
+            .min_by(|a, b| (a.crank_deg - deg).abs().total_cmp(&(b.crank_deg - deg).abs()));
+        let caption = match rec {
+            Some(r) => format!(
+                "{deg:.1} deg: centre gap {:.1} um, a_x {:.3} mrad, cavity {:.1} % of the land",
+                r.film_gap * 1e6,
+                r.tilt_x * 1e3,
+                100.0 * r.cavity_fraction
+            ),
+            None => format!("{deg:.1} deg"),
+        };
+        let rings: Vec<f64> = p.radii.iter().step_by(n_phi).map(|r| r * 1e3).collect();
+        let kpa: Vec<f64> = p.pressure.iter().map(|v| v * 1e-3).collect();
+        let cavity: Vec<bool> = p.theta.iter().map(|t| *t == 0.0).collect();
+        fields.push((caption, rings, kpa, cavity));
+    }
+    flush(&mut w, &path)?;
+    let panels: Vec<HeatPanel> = fields
+        .iter()
+        .map(|(caption, rings, kpa, cavity)| HeatPanel {
+            caption: caption.clone(),
+            radii: rings,
+            n_phi,
+            value: kpa,
+            outlined: cavity,
+        })
+        .collect();
+    heat_map(
+        &dir.join("fig13_film_pressure_2d"),
+        &format!(
+            "Fig. 13: film pressure under a tilted valve (a_0 = {MAP_TILT} rad, reynolds), cavity outlined"
+        ),
+        (
+            "angle from the thick side, phi (deg)",
+            "radius (mm)",
+            "p (kPa)",
+        ),
+        &panels,
+    )
+}
+
+/// Fig. 14: the opening delay over the level valve's, and the tilt's
+/// growth from rest to rupture, against the rest tilt `a_0` (log-log), for
+/// the full film (up to where the thin edge reaches the seat) and for
+/// `reynolds`.
+pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), CliError> {
+    let (n_r, n_phi) = if quick { (8, 32) } else { (16, 64) };
+    let full_tilts: &[f64] = if quick {
+        &[5e-5, 1.5e-4]
+    } else {
+        &[1e-5, 2e-5, 5e-5, 1e-4, 1.5e-4, 2e-4, 2.5e-4, 3e-4]
+    };
+    let reynolds_tilts: &[f64] = if quick {
+        &[5e-4, 1e-3]
+    } else {
+        &[1e-4, 2e-4, 5e-4, 1e-3, 1.5e-3, 2e-3]
+    };
+    let mut jobs: Vec<(&str, f64)> = vec![("full film", 0.0), ("reynolds", 0.0)];
+    jobs.extend(full_tilts.iter().map(|a| ("full film", *a)));
+    jobs.extend(reynolds_tilts.iter().map(|a| ("reynolds", *a)));
+    let cases = jobs
+        .iter()
+        .map(|(m, a)| with(base, &fem2d(n_r, n_phi, *m == "reynolds", *a)))
+        .collect::<Result<Vec<_>, _>>()?;
+    // A run whose thin edge reaches the seat ends in an error: kept as
+    // such in the table, left out of the curves.
+    let outcomes: Vec<Result<Summary, String>> = cases
+        .par_iter()
+        .map(|c| {
+            let mut c = c.clone();
+            c.run.output = "none".into();
+            c.run.profile_angles_deg.clear();
+            let o = simulate(&c, |_| Ok(()), |_, _| Ok(())).map_err(|e| e.to_string())?;
+            match o.error {
+                Some(e) => Err(e.to_string()),
+                None => Ok(o.summary),
+            }
+        })
+        .collect();
+    let level = |model: &str| -> Result<f64, CliError> {
+        jobs.iter()
+            .zip(&outcomes)
+            .find(|((m, a), _)| *m == model && *a == 0.0)
+            .and_then(|(_, o)| o.as_ref().ok())
+            .and_then(|s| s.delay_deg)
+            .ok_or_else(|| CliError::Input(format!("the level {model} run of fig14 failed")))
+    };
+    let levels = [level("full film")?, level("reynolds")?];
+    let path = dir.join("fig14_delay_vs_initial_tilt.csv");
+    let err = csv_error(&path);
+    let mut w = csv::Writer::from_path(&path).map_err(&err)?;
+    w.write_record([
+        "film",
+        "initial_tilt_rad",
+        "delay_deg",
+        "delay_over_level_deg",
+        "tilt_at_rupture_rad",
+        "error",
+    ])
+    .map_err(&err)?;
+    let mut curves: [[Vec<(f64, f64)>; 2]; 2] = Default::default();
+    for ((model, a0), o) in jobs.iter().zip(&outcomes) {
+        let m = usize::from(*model == "reynolds");
+        let (delay, tilt, error) = match o {
+            Ok(s) => (s.delay_deg, s.tilt_at_rupture, String::new()),
+            Err(e) => (None, None, e.clone()),
+        };
+        let extra = delay.map(|d| d - levels[m]);
+        let o = |v: Option<f64>| v.map(|x| format!("{x:e}")).unwrap_or_default();
+        w.write_record([
+            model.to_string(),
+            format!("{a0:e}"),
+            o(delay),
+            o(extra),
+            o(tilt),
+            error,
+        ])
+        .map_err(&err)?;
+        if let (Some(extra), Some(tilt)) = (extra, tilt) {
+            if *a0 > 0.0 && extra > 0.0 {
+                curves[0][m].push((a0.log10(), extra.log10()));
+                curves[1][m].push((a0.log10(), (tilt / a0).log10()));
+            }
+        }
+    }
+    flush(&mut w, &path)?;
+    let series = |k: usize| {
+        vec![
+            Series {
+                label: "full film",
+                points: &curves[k][0],
+                dashed: false,
+            },
+            Series {
+                label: "reynolds (p_cav 30 kPa)",
+                points: &curves[k][1],
+                dashed: false,
+            },
+        ]
+    };
+    stacked_chart(
+        &dir.join("fig14_delay_vs_initial_tilt"),
+        &format!(
+            "Fig. 14: opening delay against the rest tilt (level: {:.2} deg full film, {:.2} deg reynolds)",
+            levels[0], levels[1]
+        ),
+        "log10 a_0 (rad)",
+        &[
+            Panel {
+                y_label: "log10 (delay - level delay) (deg)",
+                series: series(0),
+                legend: SeriesLabelPosition::UpperLeft,
+            },
+            Panel {
+                y_label: "log10 (tilt at rupture / a_0)",
+                series: series(1),
+                legend: SeriesLabelPosition::UpperRight,
+            },
+        ],
+    )
+}
