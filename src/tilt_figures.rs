@@ -75,10 +75,12 @@ pub fn pressure_maps(dir: &Path, base: &Case, quick: bool) -> Result<(), CliErro
     .map_err(&err)?;
     let mut fields = Vec::new();
     for (deg, p) in &t.profiles {
+        // Crank angles to 1e-6 degree, as in profiles.csv.
+        let deg_text = format!("{}", (deg * 1e6).round() / 1e6);
         for k in 0..p.radii.len() {
             let (r, phi) = (p.radii[k], p.phi[k]);
             w.write_record([
-                format!("{deg}"),
+                deg_text.clone(),
                 format!("{r:e}"),
                 format!("{phi:e}"),
                 format!("{:e}", r * phi.cos()),
