@@ -8,6 +8,9 @@
 //!   comparison, the former SDIRK2.
 //! * `cavitating_run`: `reynolds` and `jfo` with the active-set QP, `jfo`
 //!   with clarabel.
+//! * `tilting_run`: the 2-D film (`film.model = "fem2d"`, 16 x 64): the
+//!   level valve, a rest tilt of 1e-4 rad, and `reynolds` (active set) with
+//!   a rest tilt of 1e-3 rad.
 //!
 //! Run: `cargo bench --bench run`. Steps, evaluations and errors against
 //! the converged run: `cargo run --release --example stroke_accuracy`.
@@ -93,6 +96,29 @@ fn cavitating_run(c: &mut Criterion) {
     g.finish();
 }
 
+fn tilting_run(c: &mut Criterion) {
+    let mut g = c.benchmark_group("tilting_run");
+    g.sample_size(10);
+    let fem2d = ["film.model=fem2d", "film.nr=16", "film.nphi=64"];
+    let with = |extra: &[&str]| case(&[&fem2d[..], extra].concat());
+    bench_case(&mut g, "fem2d_16x64_level", &with(&[]));
+    bench_case(
+        &mut g,
+        "fem2d_16x64_tilt_1e-4",
+        &with(&["film.initial_tilt_rad=1e-4"]),
+    );
+    bench_case(
+        &mut g,
+        "fem2d_16x64_reynolds_tilt_1e-3",
+        &with(&[
+            "film.initial_tilt_rad=1e-3",
+            "film.cavitation=reynolds",
+            "film.qp=active-set",
+        ]),
+    );
+    g.finish();
+}
+
 /// The default case as `stiction run` and `stiction.run()` compute it:
 /// the 0.05-degree output grid and the four film profiles, kept in memory
 /// (no files): the reference of the Python package's 1.1x target.
@@ -128,6 +154,7 @@ criterion_group!(
     benches,
     default_run,
     cavitating_run,
+    tilting_run,
     default_run_with_outputs
 );
 criterion_main!(benches);
