@@ -6,7 +6,10 @@
 //! outside the timing.
 //!
 //! `film2d_cavitating_solve`: the warm active-set `reynolds` solve at
-//! 64 x 256.
+//! 64 x 256, and clarabel's (from the full film, polished) at the same size.
+//!
+//! `nd_split` is the default: the ring split in two halves factorised in
+//! parallel (two threads) and joined through their interface.
 //!
 //! Run: `cargo bench --bench film2d`.
 
@@ -29,12 +32,13 @@ fn repeated_solve(c: &mut Criterion) {
     let mut g = c.benchmark_group("film2d_repeated_solve");
     g.sample_size(20);
     for (n_r, n_phi) in [(64usize, 256usize), (128, 512)] {
-        for (name, ordering, supernodal) in [
-            ("nd_supernodal", Ordering2d::NestedDissection, Some(true)),
-            ("nd_simplicial", Ordering2d::NestedDissection, Some(false)),
-            ("amd_supernodal", Ordering2d::Amd, Some(true)),
-            ("amd_simplicial", Ordering2d::Amd, Some(false)),
-            ("natural_supernodal", Ordering2d::Natural, Some(true)),
+        for (name, ordering, supernodal, split) in [
+            ("nd_split", Ordering2d::NestedDissection, Some(true), true),
+            ("nd_supernodal", Ordering2d::NestedDissection, Some(true), false),
+            ("nd_simplicial", Ordering2d::NestedDissection, Some(false), false),
+            ("amd_supernodal", Ordering2d::Amd, Some(true), false),
+            ("amd_simplicial", Ordering2d::Amd, Some(false), false),
+            ("natural_supernodal", Ordering2d::Natural, Some(true), false),
         ] {
             let mut solver = Film2dSolver::new(
                 params(),
@@ -44,6 +48,7 @@ fn repeated_solve(c: &mut Criterion) {
                     grading: 1.0,
                     ordering,
                     supernodal,
+                    split,
                 },
             )
             .unwrap();
@@ -116,6 +121,16 @@ fn cavitating_solve(c: &mut Criterion) {
         .unwrap()
         .qp_iterations;
     eprintln!("64x256 warm active set: {sweeps} sweeps per call");
+    g.sample_size(10);
+    g.bench_function("64x256_clarabel", |b| {
+        b.iter(|| {
+            let mut fresh = Vec::new();
+            let sol = solver
+                .solve_reynolds(&pose(0), 30e3, QpMethod::Clarabel, &mut fresh)
+                .unwrap();
+            black_box((sol.force, sol.qp_iterations))
+        })
+    });
     g.finish();
 }
 

@@ -24,9 +24,6 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
-use faer::dyn_stack::MemStack;
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{Conj, MatMut, Par, Side};
 
 use super::{Film2dSolver, Pose};
 use crate::error::check;
@@ -69,43 +66,9 @@ impl Film2dSolver {
     /// Factorises `K` with the rows and columns of `active` replaced by the
     /// identity and solves for `rhs` in place.
     fn solve_pinned(&mut self, active: &[bool], rhs: &mut [f64]) -> Result<(), SolverError> {
-        let n = self.n;
-        // The pinned values go into the solver's own workspace (no
-        // allocation per sweep).
-        let mut pinned = std::mem::take(&mut self.pinned);
-        pinned.clone_from(&self.values);
-        for c in 0..n {
-            for k in self.col_ptr[c]..self.col_ptr[c + 1] {
-                let r = self.row_idx[k];
-                if active[r] || active[c] {
-                    pinned[k] = if r == c { 1.0 } else { 0.0 };
-                }
-            }
-        }
-        let pattern =
-            SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
-        let result = self
-            .symbolic
-            .factorize_numeric_llt(
-                &mut self.l_values,
-                SparseColMatRef::new(pattern, &pinned),
-                Side::Upper,
-                Default::default(),
-                Par::Seq,
-                MemStack::new(&mut self.work),
-                Default::default(),
-            )
-            .map(|llt| {
-                llt.solve_in_place_with_conj(
-                    Conj::No,
-                    MatMut::from_column_major_slice_mut(rhs, n, 1),
-                    Par::Seq,
-                    MemStack::new(&mut self.work),
-                )
-            })
-            .map_err(|e| SolverError::Factorization(format!("{e:?}")));
-        self.pinned = pinned;
-        result
+        self.factorize(Some(active))?;
+        self.solve_factored(rhs, 1);
+        Ok(())
     }
 
     /// One sweep: `w` on the free nodes from `K w + q = 0`, 0 on the active

@@ -15,11 +15,15 @@
 //! * [`Film2dSolver::solve_reynolds`]: the `reynolds` cavitating film as a
 //!   bound-constrained QP (clarabel or the active set);
 //! * [`Film2dSolver`]: the mesh, the sparsity pattern and the symbolic
-//!   factorisation (fill-reducing AMD ordering) made once; every pose
-//!   reuses them and the solver's workspaces.
+//!   factorisation (geometric nested dissection) made once; every pose
+//!   reuses them and the solver's workspaces;
+//! * `split`: by default the ring is split in two halves whose
+//!   factorisations run in parallel, joined through the dense Schur
+//!   complement of their two interface lines.
 
 mod cavitation;
 mod solver;
+mod split;
 
 pub use cavitation::Cavitating2dSolution;
 pub use solver::{nested_dissection, Film2dSettings, Film2dSolution, Film2dSolver, Ordering2d};

@@ -6,8 +6,8 @@
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymbolicCholeskyRaw,
-    SymmetricOrdering,
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
+    SymbolicCholeskyRaw, SymmetricOrdering,
 };
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
@@ -16,6 +16,7 @@ use stiction_mesh::annulus::{CellPoint, RULE_POINTS};
 use stiction_mesh::quadrature::GaussLegendre;
 use stiction_mesh::AnnulusMesh;
 
+use super::split::{Cells, Split};
 use super::{Film2dParams, Pose};
 use crate::SolverError;
 
@@ -47,36 +48,11 @@ impl Ordering2d {
 /// stencil: a whole grid line separates the two sides. Returns
 /// `(forward, inverse)`: `forward[k]` is the unknown placed `k`-th.
 pub fn nested_dissection(m: usize, n_phi: usize) -> (Vec<usize>, Vec<usize>) {
-    fn rect(i0: usize, i1: usize, j0: usize, j1: usize, n_phi: usize, out: &mut Vec<usize>) {
-        let (di, dj) = (i1 - i0, j1 - j0);
-        if di == 0 || dj == 0 {
-            return;
-        }
-        if di * dj <= 16 || di.min(dj) <= 1 {
-            for i in i0..i1 {
-                for j in j0..j1 {
-                    out.push(i * n_phi + j);
-                }
-            }
-            return;
-        }
-        if dj >= di {
-            let jm = j0 + dj / 2;
-            rect(i0, i1, j0, jm, n_phi, out);
-            rect(i0, i1, jm + 1, j1, n_phi, out);
-            out.extend((i0..i1).map(|i| i * n_phi + jm));
-        } else {
-            let im = i0 + di / 2;
-            rect(i0, im, j0, j1, n_phi, out);
-            rect(im + 1, i1, j0, j1, n_phi, out);
-            out.extend((j0..j1).map(|j| im * n_phi + j));
-        }
-    }
     let mut fwd = Vec::with_capacity(m * n_phi);
     // Two radial lines, at j = 0 and j = n_phi / 2, cut the periodic ring.
     let half = n_phi / 2;
-    rect(0, m, 1, half, n_phi, &mut fwd);
-    rect(0, m, half + 1, n_phi, n_phi, &mut fwd);
+    nd_rect(0, m, 1, half, n_phi, &mut fwd);
+    nd_rect(0, m, half + 1, n_phi, n_phi, &mut fwd);
     for j in [0, half] {
         fwd.extend((0..m).map(|i| i * n_phi + j));
     }
@@ -85,6 +61,36 @@ pub fn nested_dissection(m: usize, n_phi: usize) -> (Vec<usize>, Vec<usize>) {
         inv[u] = k;
     }
     (fwd, inv)
+}
+
+/// Nested dissection of the rectangle of rings `i0..i1` by grid lines
+/// `j0..j1` (unknown `(i, j)` at `i n_phi + j`), appended to `out`: cut
+/// across the longer side by a whole grid line, the separator numbered
+/// after both sides; leaves of at most 16 unknowns in natural order.
+pub(super) fn nd_rect(i0: usize, i1: usize, j0: usize, j1: usize, n_phi: usize, out: &mut Vec<usize>) {
+    let (di, dj) = (i1 - i0, j1 - j0);
+    if di == 0 || dj == 0 {
+        return;
+    }
+    if di * dj <= 16 || di.min(dj) <= 1 {
+        for i in i0..i1 {
+            for j in j0..j1 {
+                out.push(i * n_phi + j);
+            }
+        }
+        return;
+    }
+    if dj >= di {
+        let jm = j0 + dj / 2;
+        nd_rect(i0, i1, j0, jm, n_phi, out);
+        nd_rect(i0, i1, jm + 1, j1, n_phi, out);
+        out.extend((i0..i1).map(|i| i * n_phi + jm));
+    } else {
+        let im = i0 + di / 2;
+        nd_rect(i0, im, j0, j1, n_phi, out);
+        nd_rect(im + 1, i1, j0, j1, n_phi, out);
+        out.extend((j0..j1).map(|j| im * n_phi + j));
+    }
 }
 
 /// Mesh and factorisation settings of the 2-D film.
@@ -102,6 +108,10 @@ pub struct Film2dSettings {
     /// factorisation; None lets faer choose by its flop ratio (which picks
     /// simplicial at 64 x 256, three times slower there: see BENCHMARKS.md).
     pub supernodal: Option<bool>,
+    /// Split the ring in two halves factorised in parallel and joined
+    /// through their interface (with nested dissection only; the halves
+    /// are always supernodal): see [`super::split`].
+    pub split: bool,
 }
 
 impl Default for Film2dSettings {
@@ -112,6 +122,7 @@ impl Default for Film2dSettings {
             grading: 1.0,
             ordering: Ordering2d::NestedDissection,
             supernodal: Some(true),
+            split: true,
         }
     }
 }
@@ -136,7 +147,7 @@ pub struct Film2dSolution {
 const NONE: usize = usize::MAX;
 
 /// The local pairs `(a, b)`, `a <= b`, of a cell's symmetric 4 x 4 matrix.
-const UPPER_PAIRS: [(usize, usize); 10] = [
+pub(super) const UPPER_PAIRS: [(usize, usize); 10] = [
     (0, 0),
     (0, 1),
     (0, 2),
@@ -159,9 +170,6 @@ pub struct Film2dSolver {
     pub(super) col_ptr: Vec<usize>,
     pub(super) row_idx: Vec<usize>,
     pub(super) values: Vec<f64>,
-    /// `values` with the active set's rows and columns pinned (the
-    /// cavitating QP's workspace).
-    pub(super) pinned: Vec<f64>,
     /// Per cell, per local pair `(a, b)` (`4 a + b`): the CSC slot of an
     /// interior-interior upper entry, or NONE.
     pub(super) slots: Vec<[usize; 16]>,
@@ -184,11 +192,25 @@ pub struct Film2dSolver {
     pub(super) bc_floor: f64,
     /// `g_k[node] = integral N_node w_k dA`, `w = (1, x, y)`.
     pub(super) load: [Vec<f64>; 3],
-    pub(super) symbolic: SymbolicCholesky<usize>,
-    pub(super) l_values: Vec<f64>,
-    pub(super) work: MemBuffer,
+    pub(super) factor: Factor,
     /// Four right-hand sides, column after column (lift, unit rates).
     pub(super) rhs: Vec<f64>,
+}
+
+/// The factorisation of `K_II` (or of its pinned form).
+// One per solver: the size of the unboxed variant does not matter.
+#[allow(clippy::large_enum_variant)]
+pub(super) enum Factor {
+    /// One sparse Cholesky of the whole system.
+    Whole {
+        symbolic: SymbolicCholesky<usize>,
+        l_values: Vec<f64>,
+        work: MemBuffer,
+        /// The values factorised (pinned rows for the cavitating QP).
+        factored: Vec<f64>,
+    },
+    /// Two halves in parallel and their interface.
+    Split(Box<Split>),
 }
 
 impl std::fmt::Debug for Film2dSolver {
@@ -328,40 +350,16 @@ impl Film2dSolver {
                 (c, s)
             })
             .collect();
-        let pattern = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
-        let (fwd, inv) = nested_dissection(n_r - 1, n_phi);
-        let symbolic = factorize_symbolic_cholesky(
-            pattern,
-            Side::Upper,
-            match settings.ordering {
-                Ordering2d::NestedDissection => {
-                    SymmetricOrdering::Custom(PermRef::new_checked(&fwd, &inv, n))
-                }
-                Ordering2d::Amd => SymmetricOrdering::Amd,
-                Ordering2d::Natural => SymmetricOrdering::Identity,
-            },
-            CholeskySymbolicParams {
-                supernodal_flop_ratio_threshold: match settings.supernodal {
-                    Some(true) => SupernodalThreshold::FORCE_SUPERNODAL,
-                    Some(false) => SupernodalThreshold::FORCE_SIMPLICIAL,
-                    None => SupernodalThreshold::AUTO,
-                },
-                ..Default::default()
-            },
-        )
-        .map_err(|e| SolverError::Factorization(format!("symbolic analysis: {e:?}")))?;
-        let work = MemBuffer::new(StackReq::any_of(&[
-            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
-            symbolic.solve_in_place_scratch::<f64>(4, Par::Seq),
-        ]));
         let nnz = row_idx.len();
+        let factor = if settings.split && settings.ordering == Ordering2d::NestedDissection {
+            Factor::Split(Box::new(Split::new(n_r, n_phi, &col_ptr, &row_idx, 4)?))
+        } else {
+            whole_factor(n, n_phi, &col_ptr, &row_idx, &settings)?
+        };
         Ok(Self {
-            l_values: vec![0.0; symbolic.len_val()],
-            symbolic,
-            work,
+            factor,
             rhs: vec![0.0; 4 * n],
             values: vec![0.0; nnz],
-            pinned: vec![0.0; nnz],
             mesh,
             params,
             settings,
@@ -397,14 +395,21 @@ impl Film2dSolver {
 
     /// Stored entries of the Cholesky factor `L`.
     pub fn factor_nnz(&self) -> usize {
-        self.symbolic.len_val()
+        match &self.factor {
+            Factor::Whole { symbolic, .. } => symbolic.len_val(),
+            Factor::Split(s) => s.factor_nnz(),
+        }
     }
 
-    /// "supernodal" or "simplicial": what faer chose (or was told).
+    /// faer's factorisation in use: "supernodal" or "simplicial", and
+    /// "split-supernodal" for the two halves.
     pub fn factorization_kind(&self) -> &'static str {
-        match self.symbolic.raw() {
-            SymbolicCholeskyRaw::Simplicial(_) => "simplicial",
-            SymbolicCholeskyRaw::Supernodal(_) => "supernodal",
+        match &self.factor {
+            Factor::Whole { symbolic, .. } => match symbolic.raw() {
+                SymbolicCholeskyRaw::Simplicial(_) => "simplicial",
+                SymbolicCholeskyRaw::Supernodal(_) => "supernodal",
+            },
+            Factor::Split(_) => "split-supernodal",
         }
     }
 
@@ -447,29 +452,27 @@ impl Film2dSolver {
     /// sides: `-K_ID p_D`, and `-b` of a unit `hdot_v`, `adot_x`, `adot_y`
     /// (pose-independent, copied). Only `h^3` at the quadrature points
     /// depends on the pose: the products of shape derivatives and weights
-    /// are kept per ring.
+    /// are kept per ring. With the split, each half assembles its own
+    /// cells (in parallel) and the global system is their sum.
     pub(super) fn assemble(&mut self, pose: &Pose) {
         let (n_r, n_phi, n) = (self.mesh.n_r(), self.mesh.n_phi(), self.n);
-        self.values.iter_mut().for_each(|v| *v = 0.0);
-        self.rhs[..n].iter_mut().for_each(|v| *v = 0.0);
         self.rhs[n..].copy_from_slice(&self.rate_rhs);
         self.boundary_pressures(pose);
+        let cells = Cells {
+            rules: &self.rules,
+            stiffness: &self.stiffness,
+            trig: &self.trig,
+            bc: &self.bc,
+        };
+        if let Factor::Split(split) = &mut self.factor {
+            split.assemble(&cells, pose, &mut self.values, &mut self.rhs[..n]);
+            return;
+        }
+        self.values.iter_mut().for_each(|v| *v = 0.0);
+        self.rhs[..n].iter_mut().for_each(|v| *v = 0.0);
         for i in 0..n_r {
-            let points = &self.rules[i];
-            let stiff = &self.stiffness[i];
             for j in 0..n_phi {
-                let mut ke = [0.0; 16];
-                for (q, p) in points.iter().enumerate() {
-                    let (c, s) = self.trig[j][q % RULE_POINTS];
-                    let h = pose.gap + p.r * (pose.tilt_x * c + pose.tilt_y * s);
-                    let h3 = h * h * h;
-                    for (k, &(a, b)) in UPPER_PAIRS.iter().enumerate() {
-                        ke[4 * a + b] += h3 * stiff[q][k];
-                    }
-                }
-                for &(a, b) in &UPPER_PAIRS {
-                    ke[4 * b + a] = ke[4 * a + b];
-                }
+                let ke = cells.matrix(i, j, pose);
                 let nodes = self.mesh.cell_nodes(i, j);
                 let slots = &self.slots[i * n_phi + j];
                 for (la, &a) in nodes.iter().enumerate() {
@@ -491,32 +494,76 @@ impl Film2dSolver {
         }
     }
 
+    /// Factorises the assembled `K_II`, with the rows and columns of
+    /// `active` replaced by the identity (same pattern: the symbolic
+    /// analysis is reused).
+    pub(super) fn factorize(&mut self, active: Option<&[bool]>) -> Result<(), SolverError> {
+        let n = self.n;
+        match &mut self.factor {
+            Factor::Split(split) => split.factor(active),
+            Factor::Whole {
+                symbolic,
+                l_values,
+                work,
+                factored,
+            } => {
+                factored.copy_from_slice(&self.values);
+                if let Some(active) = active {
+                    for c in 0..n {
+                        for k in self.col_ptr[c]..self.col_ptr[c + 1] {
+                            let r = self.row_idx[k];
+                            if active[r] || active[c] {
+                                factored[k] = if r == c { 1.0 } else { 0.0 };
+                            }
+                        }
+                    }
+                }
+                let pattern =
+                    SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
+                symbolic
+                    .factorize_numeric_llt(
+                        l_values,
+                        SparseColMatRef::new(pattern, factored),
+                        Side::Upper,
+                        Default::default(),
+                        Par::Seq,
+                        MemStack::new(work),
+                        Default::default(),
+                    )
+                    .map(|_| ())
+                    .map_err(|e| SolverError::Factorization(format!("{e:?}")))
+            }
+        }
+    }
+
+    /// Solves the last factorised system for the `k` columns of `rhs` in place.
+    pub(super) fn solve_factored(&mut self, rhs: &mut [f64], k: usize) {
+        let n = self.n;
+        match &mut self.factor {
+            Factor::Split(split) => split.solve(rhs, k),
+            Factor::Whole {
+                symbolic,
+                l_values,
+                work,
+                ..
+            } => LltRef::new(symbolic, l_values).solve_in_place_with_conj(
+                Conj::No,
+                MatMut::from_column_major_slice_mut(&mut rhs[..n * k], n, k),
+                Par::Seq,
+                MemStack::new(work),
+            ),
+        }
+    }
+
     /// The pressures, loads and damping at `pose`.
     pub fn solve(&mut self, pose: &Pose) -> Result<Film2dSolution, SolverError> {
         pose.validate(self.params.r_outer)?;
         self.assemble(pose);
         let n = self.n;
-        let pattern =
-            SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
-        let a = SparseColMatRef::new(pattern, &self.values);
-        let llt = self
-            .symbolic
-            .factorize_numeric_llt(
-                &mut self.l_values,
-                a,
-                Side::Upper,
-                Default::default(),
-                Par::Seq,
-                MemStack::new(&mut self.work),
-                Default::default(),
-            )
-            .map_err(|e| SolverError::Factorization(format!("{e:?}")))?;
-        llt.solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(&mut self.rhs, n, 4),
-            Par::Seq,
-            MemStack::new(&mut self.work),
-        );
+        self.factorize(None)?;
+        let mut rhs = std::mem::take(&mut self.rhs);
+        self.solve_factored(&mut rhs, 4);
+        self.rhs = rhs;
         let n_phi = self.mesh.n_phi();
         let nodes = self.mesh.nodes();
         // The lift solution with its boundary values, and the three rate
@@ -562,6 +609,48 @@ impl Film2dSolver {
             p_min,
         })
     }
+}
+
+/// The whole system's symbolic analysis with the ordering of `settings`.
+fn whole_factor(
+    n: usize,
+    n_phi: usize,
+    col_ptr: &[usize],
+    row_idx: &[usize],
+    settings: &Film2dSettings,
+) -> Result<Factor, SolverError> {
+    let pattern = SymbolicSparseColMatRef::new_checked(n, n, col_ptr, None, row_idx);
+    let (fwd, inv) = nested_dissection(n / n_phi, n_phi);
+    let symbolic = factorize_symbolic_cholesky(
+        pattern,
+        Side::Upper,
+        match settings.ordering {
+            Ordering2d::NestedDissection => {
+                SymmetricOrdering::Custom(PermRef::new_checked(&fwd, &inv, n))
+            }
+            Ordering2d::Amd => SymmetricOrdering::Amd,
+            Ordering2d::Natural => SymmetricOrdering::Identity,
+        },
+        CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: match settings.supernodal {
+                Some(true) => SupernodalThreshold::FORCE_SUPERNODAL,
+                Some(false) => SupernodalThreshold::FORCE_SIMPLICIAL,
+                None => SupernodalThreshold::AUTO,
+            },
+            ..Default::default()
+        },
+    )
+    .map_err(|e| SolverError::Factorization(format!("symbolic analysis: {e:?}")))?;
+    let work = MemBuffer::new(StackReq::any_of(&[
+        symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+        symbolic.solve_in_place_scratch::<f64>(4, Par::Seq),
+    ]));
+    Ok(Factor::Whole {
+        l_values: vec![0.0; symbolic.len_val()],
+        symbolic,
+        work,
+        factored: vec![0.0; row_idx.len()],
+    })
 }
 
 #[cfg(test)]
