@@ -66,6 +66,24 @@ def test_default_run_equals_the_cli_to_the_last_digit(cli: str, tmp_path: Path) 
     assert np.array_equal(r.profiles["p_pa"], [float(x[3]) for x in prof[1:]])
 
 
+def test_a_tilted_2d_run_equals_the_cli(cli: str, tmp_path: Path) -> None:
+    sets = {"film.model": "fem2d", "film.initial_tilt_rad": 1e-4}
+    args = [cli, "run", "--out", str(tmp_path)]
+    for k, v in sets.items():
+        args += ["--set", f"{k}={v}"]
+    subprocess.run(args, check=True, capture_output=True)
+    expected = json.loads((tmp_path / "summary.json").read_text())
+    r = stiction.run(set=sets)
+    assert r.summary["film_model"] == "fem2d"
+    assert r.summary["tilt_at_rupture_rad"] == expected["tilt_at_rupture_rad"] > 1e-3
+    rows = read_table(tmp_path / "timeseries.csv")
+    tilt = np.array([float(row[rows[0].index("tilt_x_rad")]) for row in rows[1:]])
+    assert np.array_equal(r.timeseries["tilt_x_rad"], tilt)
+    # The 2-D profiles hold every node of the 16 x 64 mesh, with its angle.
+    n = 17 * 64 * len(set(r.profiles["crank_deg"]))
+    assert r.profiles["phi_rad"].shape == (n,) and r.profiles["phi_rad"].max() > 6.0
+
+
 def test_case_dicts_round_trip_through_toml(tmp_path: Path) -> None:
     case = stiction.default_case()
     assert set(case) == {"compressor", "valve", "film", "rupture", "run", "montecarlo"}
