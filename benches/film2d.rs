@@ -34,8 +34,18 @@ fn repeated_solve(c: &mut Criterion) {
     for (n_r, n_phi) in [(64usize, 256usize), (128, 512)] {
         for (name, ordering, supernodal, split) in [
             ("nd_split", Ordering2d::NestedDissection, Some(true), true),
-            ("nd_supernodal", Ordering2d::NestedDissection, Some(true), false),
-            ("nd_simplicial", Ordering2d::NestedDissection, Some(false), false),
+            (
+                "nd_supernodal",
+                Ordering2d::NestedDissection,
+                Some(true),
+                false,
+            ),
+            (
+                "nd_simplicial",
+                Ordering2d::NestedDissection,
+                Some(false),
+                false,
+            ),
             ("amd_supernodal", Ordering2d::Amd, Some(true), false),
             ("amd_simplicial", Ordering2d::Amd, Some(false), false),
             ("natural_supernodal", Ordering2d::Natural, Some(true), false),

@@ -47,7 +47,10 @@ fn fem2d(n_r: usize, n_phi: usize, reynolds: bool, tilt: f64) -> Vec<String> {
         format!("film.initial_tilt_rad={tilt:e}"),
     ];
     if reynolds {
-        s.extend(["film.cavitation=reynolds".into(), "film.qp=active-set".into()]);
+        s.extend([
+            "film.cavitation=reynolds".into(),
+            "film.qp=active-set".into(),
+        ]);
     }
     s
 }
@@ -91,10 +94,11 @@ pub fn pressure_maps(dir: &Path, base: &Case, quick: bool) -> Result<(), CliErro
             .map_err(&err)?;
         }
         // The state at the angle, for the caption.
-        let rec = t
-            .records
-            .iter()
-            .min_by(|a, b| (a.crank_deg - deg).abs().total_cmp(&(b.crank_deg - deg).abs()));
+        let rec = t.records.iter().min_by(|a, b| {
+            (a.crank_deg - deg)
+                .abs()
+                .total_cmp(&(b.crank_deg - deg).abs())
+        });
         let caption = match rec {
             Some(r) => format!(
                 "{deg:.1} deg: centre gap {:.1} um, a_x {:.3} mrad, cavity {:.1} % of the land",

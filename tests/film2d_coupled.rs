@@ -60,7 +60,12 @@ fn a_level_valve_on_the_2d_film_reproduces_the_axisymmetric_run() {
     // rupture 1.5e-7 deg apart).
     let (d2, rows) = run("level2d", &["film.model=fem2d"]);
     let (d1, _) = run("level1d", &["film.elements=16"]);
-    for k in ["rupture_deg", "delay_deg", "first_impact_deg", "closing_deg"] {
+    for k in [
+        "rupture_deg",
+        "delay_deg",
+        "first_impact_deg",
+        "closing_deg",
+    ] {
         let (a, b) = (num(&d2, k), num(&d1, k));
         assert!((a - b).abs() < 1e-5, "{k}: fem2d {a} vs fem {b}");
     }
@@ -93,7 +98,10 @@ fn a_tilted_valve_opens_on_its_thick_side_and_ruptures_later() {
     assert!(extra > 0.1, "{extra}");
     let r_o = 8.4e-3;
     let h0 = 25.4e-6;
-    let intact: Vec<_> = rows.iter().filter(|r| col(r, "film_intact") == 1.0).collect();
+    let intact: Vec<_> = rows
+        .iter()
+        .filter(|r| col(r, "film_intact") == 1.0)
+        .collect();
     // Just after lift-off the tilt spring levels the valve a little (by
     // 3.4e-6 a_0, measured) before the film's moment takes over; from then
     // on the tilt only grows.
@@ -111,7 +119,10 @@ fn a_tilted_valve_opens_on_its_thick_side_and_ruptures_later() {
     let (h, a) = (col(last, "film_gap_m"), col(last, "tilt_x_rad"));
     let (thick, thin) = (h + r_o * a - h0, h - r_o * a - h0);
     // Measured at rupture: the thick rim rose 234 um, the thin one 47 um.
-    assert!(thick > 4.0 * thin.abs(), "thick side rose {thick}, thin {thin}");
+    assert!(
+        thick > 4.0 * thin.abs(),
+        "thick side rose {thick}, thin {thin}"
+    );
     // After rupture the plate is level.
     let after = rows.iter().find(|r| col(r, "film_intact") == 0.0).unwrap();
     assert_eq!(col(after, "tilt_x_rad"), 0.0);
@@ -129,7 +140,11 @@ fn reynolds_cavitation_works_in_the_coupled_2d_run() {
     // by p_cav the film ruptures, the tilt grown 3.3x (measured).
     let (t, rows) = run(
         "rey2d-tilted",
-        &[&cav[..], &["film.model=fem2d", "film.initial_tilt_rad=1e-3"]].concat(),
+        &[
+            &cav[..],
+            &["film.model=fem2d", "film.initial_tilt_rad=1e-3"],
+        ]
+        .concat(),
     );
     let a = num(&t, "tilt_at_rupture_rad");
     assert!(a > 2e-3 && a < 5e-3, "{a}");
@@ -158,8 +173,10 @@ fn bad_tilting_cases_are_errors_naming_the_key() {
     assert!(err(&["film.model=fem2d", "film.nphi=4"]).contains("film.nphi must be"));
     assert!(err(&["film.model=fem2d", "valve.inertia_kg_m2=-1"])
         .contains("valve.inertia_kg_m2 must be finite and > 0, got -1"));
-    assert!(err(&["film.model=fem2d", "valve.tilt_stiffness_n_m_rad=soft"])
-        .contains("expected a number or \"auto\""));
+    assert!(
+        err(&["film.model=fem2d", "valve.tilt_stiffness_n_m_rad=soft"])
+            .contains("expected a number or \"auto\"")
+    );
     // The full film pins the thin edge: a clear error, not a stalled step.
     let e = err(&["film.model=fem2d", "film.initial_tilt_rad=3e-4"]);
     assert!(e.contains("thin edge reached the seat at crank"), "{e}");

@@ -10,9 +10,9 @@ use serde::{Deserialize, Serialize};
 use crate::error::check;
 use crate::film::cavitation::CavitationModel;
 use crate::film::qp::{QpMethod, QpSettings};
+use crate::film2d::{Film2dParams, Film2dSettings};
 use crate::stroke::cylinder::Compressor;
 use crate::stroke::simulation::{check_run_settings, OutputMode, RunSettings, StrokeMethod};
-use crate::film2d::{Film2dParams, Film2dSettings};
 use crate::stroke::valve::{RuptureCriterion, Tilt, Valve};
 use crate::study::dist::Distribution;
 use crate::study::montecarlo::MAX_SEED;
@@ -623,10 +623,7 @@ impl Case {
             self.film()?;
             if self.film_kind()? == FilmForceKind::Fem2d {
                 self.film2d()?;
-                tilt.validate(
-                    self.film.initial_thickness_m,
-                    self.valve()?.outer_radius(),
-                )?;
+                tilt.validate(self.film.initial_thickness_m, self.valve()?.outer_radius())?;
             }
         }
         if tilt.initial != 0.0 && self.film_kind()? != FilmForceKind::Fem2d {

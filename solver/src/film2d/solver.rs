@@ -67,7 +67,14 @@ pub fn nested_dissection(m: usize, n_phi: usize) -> (Vec<usize>, Vec<usize>) {
 /// `j0..j1` (unknown `(i, j)` at `i n_phi + j`), appended to `out`: cut
 /// across the longer side by a whole grid line, the separator numbered
 /// after both sides; leaves of at most 16 unknowns in natural order.
-pub(super) fn nd_rect(i0: usize, i1: usize, j0: usize, j1: usize, n_phi: usize, out: &mut Vec<usize>) {
+pub(super) fn nd_rect(
+    i0: usize,
+    i1: usize,
+    j0: usize,
+    j1: usize,
+    n_phi: usize,
+    out: &mut Vec<usize>,
+) {
     let (di, dj) = (i1 - i0, j1 - j0);
     if di == 0 || dj == 0 {
         return;

@@ -28,6 +28,7 @@ use faer::linalg::matmul::triangular::{matmul, BlockStructure};
 use faer::linalg::triangular_solve::{
     solve_lower_triangular_in_place, solve_upper_triangular_in_place,
 };
+use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::sparse::linalg::cholesky::supernodal::SupernodalLltRef;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymbolicCholeskyRaw,
@@ -35,7 +36,6 @@ use faer::sparse::linalg::cholesky::{
 };
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::{Accum, Conj, MatMut, MatRef, Par, Side};
 use stiction_mesh::annulus::{CellPoint, RULE_POINTS};
 
@@ -251,7 +251,11 @@ impl Half {
             Some(p) => p.arrays().0.to_vec(),
             None => (0..n).collect(),
         };
-        if order[n_own..].iter().enumerate().any(|(k, &l)| l != n_own + k) {
+        if order[n_own..]
+            .iter()
+            .enumerate()
+            .any(|(k, &l)| l != n_own + k)
+        {
             return Err(SolverError::Factorization(
                 "the split's interface is not last in the factor's order".into(),
             ));
@@ -335,7 +339,8 @@ impl Half {
                 }
             }
         }
-        let pattern = SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
+        let pattern =
+            SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
         self.symbolic
             .factorize_numeric_llt(
                 &mut self.l_values,
@@ -473,7 +478,9 @@ impl Split {
             .flat_map(|&j| (0..m).map(move |i| i * n_phi + j))
             .collect();
         let a = Half::new(n_r, n_phi, 0, half, &interface, col_ptr, row_idx, max_rhs)?;
-        let b = Half::new(n_r, n_phi, half, n_phi, &interface, col_ptr, row_idx, max_rhs)?;
+        let b = Half::new(
+            n_r, n_phi, half, n_phi, &interface, col_ptr, row_idx, max_rhs,
+        )?;
         let n_s = interface.len();
         Ok(Self {
             halves: [a, b],
@@ -683,7 +690,12 @@ mod tests {
         s.solve_factored(&mut y, 1);
         let scale = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         for u in 0..n {
-            assert!((x[u] - y[u]).abs() <= 1e-11 * scale, "{u}: {} vs {}", x[u], y[u]);
+            assert!(
+                (x[u] - y[u]).abs() <= 1e-11 * scale,
+                "{u}: {} vs {}",
+                x[u],
+                y[u]
+            );
             if active[u] {
                 assert!((y[u] - rhs0[u]).abs() <= 1e-12 * scale);
             }

@@ -6,8 +6,8 @@
 //! `M_x`, `M_y` at a pose ([`FilmForceModel::loads_at`]).
 
 use crate::film::cavitation::{CavitatingFilm, CavitationModel};
-pub use crate::film2d::Pose;
 use crate::film::qp::QpSettings;
+pub use crate::film2d::Pose;
 use crate::{FilmParams, FilmSettings, FilmSolver, FilmState, SolverError};
 
 /// Film force on the valve, N (positive: opening).

@@ -55,12 +55,9 @@ impl Tilt {
     /// Checks the values, naming the case keys; the rest pose must clear
     /// the seat: `h_0 > R_o |a_0|`.
     pub fn validate(&self, initial_gap: f64, r_outer: f64) -> Result<(), SolverError> {
-        check(
-            "valve.inertia_kg_m2",
-            self.inertia,
-            "finite and > 0",
-            |v| v > 0.0,
-        )?;
+        check("valve.inertia_kg_m2", self.inertia, "finite and > 0", |v| {
+            v > 0.0
+        })?;
         check(
             "valve.tilt_stiffness_n_m_rad",
             self.stiffness,
