@@ -235,10 +235,16 @@ fn write_report(report: &Report, base: &Path) -> Result<(), CliError> {
         let _ = writeln!(md, "|---|---|---|---|---|---|");
         for s in &members {
             for r in s.table_rows() {
+                // A `|` in a quantity (`max |C_ij - C_ji|`) would end its cell.
                 let _ = writeln!(
                     md,
                     "| {} | {} | {} | {:.3e} | {} | {} |",
-                    r.case, r.quantity, r.elements, r.error, r.order, r.check
+                    r.case,
+                    r.quantity.replace('|', "\\|"),
+                    r.elements,
+                    r.error,
+                    r.order,
+                    r.check
                 );
             }
         }

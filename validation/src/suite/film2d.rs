@@ -2,7 +2,9 @@
 //! and against itself: level-valve forces and lift damping (Eqs. 15, 17),
 //! the pure tilt-rate damping `C_22`, a tilted case with a pressure
 //! difference and meniscus against a much finer mesh, the symmetry of the
-//! damping matrix, and the exact reduction to the 1-D solver.
+//! damping matrix, the exact reduction to the 1-D solver, the split
+//! factorisation against the whole one, and the coupled stroke of a level
+//! valve against the 1-D stroke.
 //!
 //! Meshes refine both directions together, `n_phi = 4 n_r`, so that the
 //! order is measured in `h = max(dr, R_o dphi)`. Measured: order 2.00 on
@@ -127,6 +129,8 @@ pub fn film2d_series() -> Result<Vec<Series>, SolverError> {
     }
     out.push(symmetry_series()?);
     out.push(reduction_series()?);
+    out.push(split_series()?);
+    out.push(coupled_series()?);
     out.extend(cavity_series()?);
     Ok(out)
 }
@@ -264,5 +268,96 @@ fn reduction_series() -> Result<Series, SolverError> {
         "F (rel to the 1-D P1 solve)",
         &data,
         Criteria::exact(1e-11),
+    ))
+}
+
+/// The two halves factorised apart and joined through their interface
+/// (the default) against one factorisation of the whole system: the
+/// tilted case's nodal pressures, `max |p_split - p_whole| / max |p|`.
+fn split_series() -> Result<Series, SolverError> {
+    let pose = Pose {
+        gap: H0,
+        tilt_x: 1e-3,
+        tilt_y: -0.5e-3,
+        gap_rate: 1e-3,
+        tilt_rate_x: 0.1,
+        p_suction: 2.2e5,
+        p_cylinder: 2e5,
+        ..Default::default()
+    };
+    let data: Vec<(usize, f64, f64)> = FILM2D_RINGS
+        .iter()
+        .map(|&n| {
+            let solve = |split: bool| -> Result<(Vec<f64>, f64), SolverError> {
+                let mut s = Film2dSolver::new(
+                    params(0.03),
+                    Film2dSettings {
+                        n_r: n,
+                        n_phi: 4 * n,
+                        split,
+                        ..Default::default()
+                    },
+                )?;
+                Ok((s.solve(&pose)?.pressure, s.mesh().size()))
+            };
+            let ((a, size), (b, _)) = (solve(true)?, solve(false)?);
+            let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let worst = a
+                .iter()
+                .zip(&b)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            Ok((n, size, worst / scale))
+        })
+        .collect::<Result<_, SolverError>>()?;
+    Ok(Series::new(
+        "film2d-split",
+        "max |p_split - p_whole| / max |p|",
+        &data,
+        Criteria::exact(1e-11),
+    ))
+}
+
+/// The coupled stroke of the default case on the 2-D film with a level
+/// valve (`film.model = "fem2d"`, `n_phi = 4 n_r`) against the 1-D stroke
+/// on P1 with the same `n_r` radial cells: `|rupture_2d - rupture_1d|`,
+/// degrees. Symmetry keeps the tilts at zero, and the level 2-D solve is
+/// the 1-D one, so only the integrator's steps on six components instead
+/// of two differ (measured 1.5e-7 deg at 16 x 64).
+fn coupled_series() -> Result<Series, SolverError> {
+    use stiction_solver::case::Case;
+    use stiction_solver::stroke::simulation::Simulation;
+    let rupture = |sets: &[String]| -> Result<f64, SolverError> {
+        let mut case = Case::default();
+        case.run.output = "none".into();
+        case.run.profile_angles_deg.clear();
+        for s in sets {
+            case.set(s)?;
+        }
+        let mut film = crate::closed_form_film::film_for_case(&case)?
+            .ok_or_else(|| SolverError::Case("the default case has a film".into()))?;
+        let mut sim = Simulation::from_case(&case, Some(film.as_mut()))?;
+        let summary = sim.run(|_| Ok(()), |_, _| Ok(()))?;
+        summary
+            .rupture_deg
+            .ok_or_else(|| SolverError::Case("the film did not rupture".into()))
+    };
+    let data: Vec<(usize, f64, f64)> = [8usize, 16]
+        .iter()
+        .map(|&n| {
+            let two = rupture(&[
+                "film.model=fem2d".into(),
+                format!("film.nr={n}"),
+                format!("film.nphi={}", 4 * n),
+            ])?;
+            let one = rupture(&[format!("film.elements={n}")])?;
+            let size = (X - 1.0) * R_I / n as f64;
+            Ok((n, size, (two - one).abs()))
+        })
+        .collect::<Result<_, SolverError>>()?;
+    Ok(Series::new(
+        "film2d-coupled",
+        "|rupture fem2d - rupture fem| (deg)",
+        &data,
+        Criteria::exact(1e-5),
     ))
 }
