@@ -621,7 +621,7 @@ impl<'a> Simulation<'a> {
             st.next_profile += 1;
             if phase.film_intact() {
                 state_at(t, &mut y);
-                self.profile(sink, phase, t, &y)?;
+                self.profile(sink, t, &y)?;
             }
         }
         if st.summary.cylinder_pressure_at_bdc.is_none() && sink.t_bdc <= t1 + slack {
@@ -733,15 +733,9 @@ impl<'a> Simulation<'a> {
         }
     }
 
-    fn profile(
-        &mut self,
-        sink: &mut Sink,
-        phase: Phase,
-        t: f64,
-        y: &[f64],
-    ) -> Result<(), SolverError> {
-        // Resting, y is the rest state (z = v = 0, the tilts at rest).
-        let _ = phase;
+    /// The film's pressure at `(t, y)` of a film phase (resting: `y` is the
+    /// rest state, `z = v = 0` and the tilts at rest).
+    fn profile(&mut self, sink: &mut Sink, t: f64, y: &[f64]) -> Result<(), SolverError> {
         let pose = self.pose(t, y);
         let deg = self.deg(t);
         if let Some(f) = self.film.as_mut() {
