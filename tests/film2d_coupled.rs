@@ -133,7 +133,7 @@ fn reynolds_cavitation_works_in_the_coupled_2d_run() {
     let cav = ["film.cavitation=reynolds", "film.qp=active-set"];
     let (d2, _) = run("rey2d", &[&cav[..], &["film.model=fem2d"]].concat());
     let (d1, _) = run("rey1d", &[&cav[..], &["film.elements=16"]].concat());
-    // Measured: 4.6e-7 deg apart.
+    // Measured: 9.6e-8 deg apart.
     let dr = (num(&d2, "rupture_deg") - num(&d1, "rupture_deg")).abs();
     assert!(dr < 1e-5, "{dr}");
     // A tilt the full film would pin to the seat: with the suction bounded
