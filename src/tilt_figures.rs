@@ -198,12 +198,18 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
     ])
     .map_err(&err)?;
     let mut curves: [[Vec<(f64, f64)>; 2]; 2] = Default::default();
+    // The first rest tilt whose full-film run ended with the thin edge on
+    // the seat.
+    let mut contact: Option<f64> = None;
     for ((model, a0), o) in jobs.iter().zip(&outcomes) {
         let m = usize::from(*model == "reynolds");
         let (delay, tilt, error) = match o {
             Ok(s) => (s.delay_deg, s.tilt_at_rupture, String::new()),
             Err(e) => (None, None, e.clone()),
         };
+        if m == 0 && error.contains("thin edge") && contact.is_none_or(|c| *a0 < c) {
+            contact = Some(*a0);
+        }
         let extra = delay.map(|d| d - levels[m]);
         let o = |v: Option<f64>| v.map(|x| format!("{x:e}")).unwrap_or_default();
         w.write_record([
@@ -223,8 +229,25 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
         }
     }
     flush(&mut w, &path)?;
+    // A dashed vertical line at the contact, over each panel's range.
+    let marks: Vec<Vec<(f64, f64)>> = (0..2)
+        .map(|k| match contact {
+            Some(a) => {
+                let ys = curves[k].iter().flatten().map(|p| p.1);
+                let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), y| {
+                    (l.min(y), h.max(y))
+                });
+                if lo.is_finite() {
+                    vec![(a.log10(), lo), (a.log10(), hi)]
+                } else {
+                    Vec::new()
+                }
+            }
+            None => Vec::new(),
+        })
+        .collect();
     let series = |k: usize| {
-        vec![
+        let mut s = vec![
             Series {
                 label: "full film",
                 points: &curves[k][0],
@@ -235,7 +258,15 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
                 points: &curves[k][1],
                 dashed: false,
             },
-        ]
+        ];
+        if !marks[k].is_empty() {
+            s.push(Series {
+                label: "full film: the thin edge reaches the seat",
+                points: &marks[k],
+                dashed: true,
+            });
+        }
+        s
     };
     stacked_chart(
         &dir.join("fig14_delay_vs_initial_tilt"),
@@ -253,7 +284,7 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
             Panel {
                 y_label: "log10 (tilt at rupture / a_0)",
                 series: series(1),
-                legend: SeriesLabelPosition::UpperRight,
+                legend: SeriesLabelPosition::LowerLeft,
             },
         ],
     )
