@@ -276,14 +276,7 @@ mod tests {
     use crate::{CavitatingFilm, FilmParams, FilmSettings, FilmState, QpSettings};
 
     fn params() -> Film2dParams {
-        Film2dParams {
-            r_inner: 7e-3,
-            r_outer: 8.4e-3,
-            viscosity: 0.38,
-            surface_tension: 0.0,
-            contact_angle_deg: 0.0,
-            inner_meniscus: false,
-        }
+        Film2dParams::default()
     }
 
     fn opening(tilt_x: f64) -> Pose {

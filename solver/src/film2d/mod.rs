@@ -48,6 +48,21 @@ pub struct Film2dParams {
     pub inner_meniscus: bool,
 }
 
+impl Default for Film2dParams {
+    /// The land and oil of the representative case (docs/model.md): R_i
+    /// 7 mm, X = 1.2, mu = 0.38 Pa s, no meniscus.
+    fn default() -> Self {
+        Self {
+            r_inner: 7e-3,
+            r_outer: 8.4e-3,
+            viscosity: 0.38,
+            surface_tension: 0.0,
+            contact_angle_deg: 0.0,
+            inner_meniscus: false,
+        }
+    }
+}
+
 impl Film2dParams {
     /// Checks the values, naming the parameter.
     pub fn validate(&self) -> Result<(), SolverError> {

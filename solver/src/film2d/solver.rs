@@ -666,14 +666,7 @@ mod tests {
     use std::f64::consts::PI;
 
     fn params() -> Film2dParams {
-        Film2dParams {
-            r_inner: 7e-3,
-            r_outer: 8.4e-3,
-            viscosity: 0.38,
-            surface_tension: 0.0,
-            contact_angle_deg: 0.0,
-            inner_meniscus: false,
-        }
+        Film2dParams::default()
     }
 
     fn solver(n_r: usize, n_phi: usize) -> Film2dSolver {

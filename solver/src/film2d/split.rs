@@ -607,12 +607,10 @@ mod tests {
 
     fn pair(n_r: usize, n_phi: usize) -> (Film2dSolver, Film2dSolver) {
         let params = Film2dParams {
-            r_inner: 7e-3,
-            r_outer: 8.4e-3,
-            viscosity: 0.38,
             surface_tension: 0.03,
             contact_angle_deg: 20.0,
             inner_meniscus: true,
+            ..Default::default()
         };
         let mk = |split| {
             Film2dSolver::new(
