@@ -417,7 +417,7 @@ impl<'a> Simulation<'a> {
 
     /// Whether the valve tilts on its film (the film phase then has six
     /// components).
-    fn tilting(&self) -> bool {
+    pub(crate) fn tilting(&self) -> bool {
         self.film.as_ref().is_some_and(|f| f.tilts())
     }
 

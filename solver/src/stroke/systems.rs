@@ -132,7 +132,7 @@ impl FilmSystem<'_, '_> {
 
 impl OdeSystem for FilmSystem<'_, '_> {
     fn dim(&self) -> usize {
-        if self.sim.film.as_ref().is_some_and(|f| f.tilts()) {
+        if self.sim.tilting() {
             6
         } else {
             2
