@@ -119,9 +119,20 @@ pub trait FilmForceModel {
         false
     }
 
-    /// The loads at time `t` and `pose` (gap, tilts, their rates, the two
-    /// pressures). Default, for a film that does not tilt: the force at the
-    /// centre gap and no moments.
+    /// The loads at `pose` (gap, tilts, their rates, the two pressures),
+    /// without a time, as [`force`](Self::force). Default, for a film that
+    /// does not tilt: the force at the centre gap and no moments.
+    fn loads(&mut self, pose: &Pose) -> Result<FilmLoads, SolverError> {
+        let force = self.force(pose.gap, pose.gap_rate, pose.p_suction, pose.p_cylinder)?;
+        Ok(FilmLoads {
+            force,
+            ..Default::default()
+        })
+    }
+
+    /// The loads at time `t` of a trial state, as
+    /// [`force_at`](Self::force_at). Default, for a film that does not
+    /// tilt: the force at the centre gap and no moments.
     fn loads_at(&mut self, t: f64, pose: &Pose) -> Result<FilmLoads, SolverError> {
         let force = self.force_at(t, pose.gap, pose.gap_rate, pose.p_suction, pose.p_cylinder)?;
         Ok(FilmLoads {

@@ -764,7 +764,7 @@ impl<'a> Simulation<'a> {
         let open_force = |s: &mut Self, t: f64| -> Result<f64, SolverError> {
             let pose = s.pose(t, &y_rest);
             let f = match s.film.as_mut() {
-                Some(m) => m.loads_at(t, &pose)?.force.f_film,
+                Some(m) => m.loads(&pose)?.force.f_film,
                 None => s.valve.ruptured_gas_force(c.p_suction, pose.p_cylinder),
             };
             Ok(f - s.valve.preload)

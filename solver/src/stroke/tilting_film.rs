@@ -117,9 +117,7 @@ impl FilmForceModel for Fem2dFilm {
         p_s: f64,
         p_c: f64,
     ) -> Result<FilmForce, SolverError> {
-        Ok(self
-            .loads_at(0.0, &Self::level(gap, gap_rate, p_s, p_c))?
-            .force)
+        Ok(self.loads(&Self::level(gap, gap_rate, p_s, p_c))?.force)
     }
 
     fn damping(&mut self, gap: f64) -> Result<f64, SolverError> {
@@ -155,10 +153,15 @@ impl FilmForceModel for Fem2dFilm {
         true
     }
 
+    /// The film has no history: the loads do not depend on the time.
+    fn loads_at(&mut self, _t: f64, pose: &Pose) -> Result<FilmLoads, SolverError> {
+        self.loads(pose)
+    }
+
     /// Full film: `Q_0 - C qdot`, with `f_gas` the static force `F_0` (gas
     /// and meniscus together) and `f_viscous = -(C qdot)_F`. `reynolds`:
     /// the QP's loads, all in `f_gas`, and the cavitated area fraction.
-    fn loads_at(&mut self, _t: f64, pose: &Pose) -> Result<FilmLoads, SolverError> {
+    fn loads(&mut self, pose: &Pose) -> Result<FilmLoads, SolverError> {
         if let Some(cav) = self.cavitation.as_mut() {
             let s = self
                 .solver
