@@ -100,6 +100,21 @@ pub(super) fn nd_rect(
     }
 }
 
+/// The CSC arrays `(col_ptr, row_idx)` of per-column row lists (sorted
+/// and deduplicated here).
+pub(super) fn compress_columns(mut columns: Vec<Vec<usize>>) -> (Vec<usize>, Vec<usize>) {
+    let mut col_ptr = Vec::with_capacity(columns.len() + 1);
+    let mut row_idx = Vec::new();
+    col_ptr.push(0);
+    for c in &mut columns {
+        c.sort_unstable();
+        c.dedup();
+        row_idx.extend_from_slice(c);
+        col_ptr.push(row_idx.len());
+    }
+    (col_ptr, row_idx)
+}
+
 /// Mesh and factorisation settings of the 2-D film.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Film2dSettings {
@@ -265,15 +280,7 @@ impl Film2dSolver {
                 }
             }
         }
-        let mut col_ptr = Vec::with_capacity(n + 1);
-        let mut row_idx = Vec::new();
-        col_ptr.push(0);
-        for c in &mut columns {
-            c.sort_unstable();
-            c.dedup();
-            row_idx.extend_from_slice(c);
-            col_ptr.push(row_idx.len());
-        }
+        let (col_ptr, row_idx) = compress_columns(columns);
         let mut slots = Vec::with_capacity(n_r * n_phi);
         for i in 0..n_r {
             for j in 0..n_phi {

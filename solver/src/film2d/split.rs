@@ -39,7 +39,7 @@ use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Accum, Conj, MatMut, MatRef, Par, Side};
 use stiction_mesh::annulus::{CellPoint, RULE_POINTS};
 
-use super::solver::{nd_rect, UPPER_PAIRS};
+use super::solver::{compress_columns, nd_rect, UPPER_PAIRS};
 use super::Pose;
 use crate::SolverError;
 
@@ -194,15 +194,7 @@ impl Half {
                 bc_index.push(b);
             }
         }
-        let mut col_ptr = Vec::with_capacity(n + 1);
-        let mut row_idx = Vec::new();
-        col_ptr.push(0);
-        for c in &mut columns {
-            c.sort_unstable();
-            c.dedup();
-            row_idx.extend_from_slice(c);
-            col_ptr.push(row_idx.len());
-        }
+        let (col_ptr, row_idx) = compress_columns(columns);
         let find = |ptr: &[usize], idx: &[usize], r: usize, c: usize| {
             idx[ptr[c]..ptr[c + 1]]
                 .binary_search(&r)
