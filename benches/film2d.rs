@@ -19,12 +19,8 @@ use stiction_solver::QpMethod;
 
 fn params() -> Film2dParams {
     Film2dParams {
-        r_inner: 7e-3,
-        r_outer: 8.4e-3,
-        viscosity: 0.38,
         surface_tension: 0.03,
-        contact_angle_deg: 0.0,
-        inner_meniscus: false,
+        ..Default::default()
     }
 }
 

@@ -6,14 +6,7 @@ use stiction_solver::film2d::{Film2dParams, Film2dSettings, Film2dSolver, Pose};
 use stiction_solver::QpMethod;
 
 fn main() {
-    let params = Film2dParams {
-        r_inner: 7e-3,
-        r_outer: 8.4e-3,
-        viscosity: 0.38,
-        surface_tension: 0.0,
-        contact_angle_deg: 0.0,
-        inner_meniscus: false,
-    };
+    let params = Film2dParams::default();
     let pose = Pose {
         gap: 25.4e-6,
         tilt_x: 1e-3,

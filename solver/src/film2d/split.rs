@@ -90,7 +90,7 @@ impl Cells<'_> {
 /// One half of the ring: its cells, its unknowns (strip, then interface),
 /// the upper-triangle pattern in that order, the symbolic factorisation
 /// and the workspaces.
-pub(super) struct Half {
+struct Half {
     /// Angular cells `j0..j1` (every ring).
     j0: usize,
     j1: usize,
@@ -110,11 +110,11 @@ pub(super) struct Half {
     n_own: usize,
     col_ptr: Vec<usize>,
     row_idx: Vec<usize>,
-    pub(super) values: Vec<f64>,
+    values: Vec<f64>,
     /// The values factorised (pinned rows for the cavitating QP).
     factored: Vec<f64>,
     /// `-K_hD p_D` at the local unknowns.
-    pub(super) lift: Vec<f64>,
+    lift: Vec<f64>,
     symbolic: SymbolicCholesky<usize>,
     l_values: Vec<f64>,
     work: MemBuffer,
