@@ -12,8 +12,9 @@ use crate::film::cavitation::CavitationModel;
 use crate::film::qp::{QpMethod, QpSettings};
 use crate::film2d::{Film2dParams, Film2dSettings};
 use crate::stroke::cylinder::Compressor;
+use crate::stroke::machine::Settings;
 use crate::stroke::simulation::{check_run_settings, OutputMode, RunSettings, StrokeMethod};
-use crate::stroke::valve::{RuptureCriterion, Tilt, Valve};
+use crate::stroke::valve::{RuptureCriterion, Side, Tilt, ValveData};
 use crate::study::dist::Distribution;
 use crate::study::montecarlo::MAX_SEED;
 use crate::{ElementOrder, FilmParams, FilmSettings, Seat, SolverError};
@@ -396,9 +397,9 @@ impl Case {
     }
 
     /// The valve data, checked.
-    pub fn valve(&self) -> Result<Valve, SolverError> {
+    pub fn valve(&self) -> Result<ValveData, SolverError> {
         let v = &self.valve;
-        let out = Valve {
+        let out = ValveData {
             port_radius: v.port_radius_m,
             land_ratio: v.land_ratio,
             mass: v.mass_kg,
@@ -410,7 +411,7 @@ impl Case {
             force_coefficient: v.force_coefficient,
             restitution: v.restitution,
         };
-        out.validate()?;
+        out.validate(Side::Suction)?;
         Ok(out)
     }
 
@@ -577,6 +578,19 @@ impl Case {
             .method
             .parse()
             .map_err(|e: String| SolverError::Case(format!("run.{e}")))
+    }
+
+    /// The integration settings of `[run]`.
+    pub fn settings(&self) -> Result<Settings, SolverError> {
+        let r = &self.run;
+        Ok(Settings {
+            rtol: r.rtol,
+            jfo_rtol: r.jfo_rtol,
+            event_tolerance: r.event_tolerance_s,
+            max_step_deg: r.max_step_deg,
+            method: self.method()?,
+            max_steps: self.max_steps()?,
+        })
     }
 
     /// The output rows of the run.

@@ -1,6 +1,7 @@
 //! The cylinder (docs/model.md, cylinder): slider-crank kinematics, the sealed
-//! polytropic re-expansion (Eq. 18) and the perfect-gas filling model with
-//! the valve's orifice flow (Eqs. 19–21).
+//! polytropic re-expansion (Eq. 18), the plenums and the orifice flow of a
+//! valve between a plenum and the cylinder (Eqs. 19–21). The gas state and
+//! its rates over the whole cycle are in [`super::gas`].
 
 use std::f64::consts::PI;
 
@@ -195,6 +196,54 @@ impl Compressor {
     pub fn suction_density(&self) -> f64 {
         self.p_suction / (self.gas_constant * self.t_suction)
     }
+
+    /// The swept volume `A_c S`, m^3.
+    pub fn swept_volume(&self) -> f64 {
+        self.piston_area() * self.stroke
+    }
+
+    /// The suction plenum `(P_s, rho_s, T_s)`.
+    pub fn suction_plenum(&self) -> Plenum {
+        Plenum {
+            pressure: self.p_suction,
+            density: self.suction_density(),
+            temperature: self.t_suction,
+        }
+    }
+
+    /// The discharge plenum `(P_d, P_d/(R_g T_d), T_d)`.
+    pub fn discharge_plenum(&self) -> Plenum {
+        let t_d = self.t_discharge();
+        Plenum {
+            pressure: self.p_discharge,
+            density: self.p_discharge / (self.gas_constant * t_d),
+            temperature: t_d,
+        }
+    }
+
+    /// Crank angle `Omega t` of a time, degrees.
+    pub fn crank_deg(&self, t: f64) -> f64 {
+        (self.omega * t).to_degrees()
+    }
+
+    /// The time of a crank angle, s.
+    pub fn time_of_deg(&self, deg: f64) -> f64 {
+        deg.to_radians() / self.omega
+    }
+
+    /// One revolution, s.
+    pub fn period(&self) -> f64 {
+        2.0 * PI / self.omega
+    }
+}
+
+/// A plenum the cylinder exchanges gas with through a valve: its constant
+/// pressure (Pa), density (kg/m^3) and temperature (K).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Plenum {
+    pub pressure: f64,
+    pub density: f64,
+    pub temperature: f64,
 }
 
 /// The polytropic law of a closed gas volume: `P = P_ref (V_ref / V)^n`, Pa.
@@ -237,20 +286,6 @@ pub fn throat_area(r_inner: f64, lift: f64) -> f64 {
     (2.0 * PI * r_inner * lift.max(0.0)).min(PI * r_inner * r_inner)
 }
 
-/// Valve mass flow into the cylinder (negative: backflow), kg/s, with the
-/// cylinder state `(p_c, m_c)` in volume `v`.
-pub fn valve_mass_flow(
-    c: &Compressor,
-    c_d: f64,
-    r_inner: f64,
-    lift: f64,
-    p_c: f64,
-    m_c: f64,
-    v: f64,
-) -> f64 {
-    mass_flow_through(c, c_d, throat_area(r_inner, lift), p_c, m_c, v)
-}
-
 /// The lift where the curtain area `2 pi R_i z` reaches the port area: `R_i/2`, m.
 pub fn full_throat_lift(r_inner: f64) -> f64 {
     0.5 * r_inner
@@ -268,43 +303,25 @@ pub fn throat_area_branch(r_inner: f64, lift: f64, full: bool) -> f64 {
     }
 }
 
-/// Mass flow through a throat of area `a` (negative: backflow), kg/s.
-pub fn mass_flow_through(c: &Compressor, c_d: f64, a: f64, p_c: f64, m_c: f64, v: f64) -> f64 {
+/// Mass flow into the cylinder through a throat of area `a` between a
+/// plenum and the cylinder state `(p_c, m_c)` in volume `v`, kg/s:
+/// from the plenum when `p_c` is below its pressure (positive), else out of
+/// the cylinder with its density `m_c / v` (negative). For the suction valve
+/// this is the inflow with its backflow; for the discharge valve the
+/// delivery (negative) with its backflow from the plenum.
+pub fn plenum_flow(plenum: &Plenum, n: f64, c_d: f64, a: f64, p_c: f64, m_c: f64, v: f64) -> f64 {
     if a == 0.0 {
         return 0.0;
     }
-    if p_c < c.p_suction {
-        a * orifice_flux(c.p_suction, c.suction_density(), p_c, c.exponent, c_d)
+    if p_c < plenum.pressure {
+        a * orifice_flux(plenum.pressure, plenum.density, p_c, n, c_d)
     } else {
-        -a * orifice_flux(p_c, m_c / v, c.p_suction, c.exponent, c_d)
+        -a * orifice_flux(p_c, m_c / v, plenum.pressure, n, c_d)
     }
 }
 
-/// `(dM/dt, dP_c/dt)` of the filling model: `dM/dt = mdot`,
-/// `dP/dt = (n/V) R_g T_in mdot - n P V'/V`, `T_in = T_s` for inflow and the
-/// cylinder temperature `P V/(M R_g)` for backflow.
-pub fn filling_rates(
-    c: &Compressor,
-    mdot: f64,
-    p_c: f64,
-    m_c: f64,
-    v: f64,
-    v_rate: f64,
-) -> (f64, f64) {
-    let n = c.exponent;
-    let t_in = if mdot > 0.0 {
-        c.t_suction
-    } else {
-        p_c * v / (m_c * c.gas_constant)
-    };
-    (
-        mdot,
-        n / v * c.gas_constant * t_in * mdot - n * p_c * v_rate / v,
-    )
-}
-
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     pub(crate) fn spec7() -> Compressor {

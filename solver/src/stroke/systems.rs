@@ -1,26 +1,47 @@
-//! The ODEs of the two moving phases of the stroke.
+//! The ODE of the moving parts: every valve that moves (on its film or
+//! free) and, while a valve is free, the open cylinder with the flow
+//! through each free valve.
 //!
-//! * Film intact, `y = (z, v)`: `z' = v`,
-//!   `m v' = F_film(h_0 + z, v, P_s, P_c(t)) - F_k(z) - F_0` with the sealed
-//!   cylinder pressure of Eq. 18. The velocity column of the Jacobian is
-//!   known exactly when the film model knows `dF/dhdot` (the full film:
-//!   `-c(h)`, by linearity); the lift column is a finite difference.
-//! * Film intact under a tilting valve, `y = (z, v, a_x, w_x, a_y, w_y)`:
-//!   also `J w_x' = M_x - k_t a_x`, `J w_y' = M_y - k_t a_y`, the loads at
-//!   the pose `h = h_0 + z + a_x x + a_y y`; the rate columns come from
-//!   `-C` when the film knows it, the pose columns are differenced.
-//! * Ruptured, `y = (z, v, P_c, M, Q)` with `Q = integral mdot dt`:
-//!   `m v' = C_F A_p (P_s - P_c) - F_k(z) - F_0` and the filling model of
-//!   docs/model.md, cylinder (the seated valve is an exact phase of its own).
+//! The state is packed by [`Layout`]: each moving valve's coordinates in
+//! valve order (`(z, v)`, or `(z, v, a_x, w_x, a_y, w_y)` on a tilting
+//! film), then `(P_c, M)` of the open cylinder, then `Q_k = integral mdot_k
+//! dt` of each free valve. One suction valve on its film is `(z, v)`; free,
+//! `(z, v, P_c, M, Q)`. While the cylinder is sealed its pressure is the
+//! exact polytropic law ([`super::gas`]).
 //!
 //! The spring stop and the throat's full opening are kinks of the right-hand
 //! side; each step keeps the branch it started on ([`Branches`]) and the
 //! kinks are events, so no step integrates across one.
 
-use super::cylinder;
-use super::simulation::Simulation;
+use super::cylinder::{self, plenum_flow, throat_area_branch};
+use super::gas::{self, Gas};
+use super::machine::Machine;
+use super::valve::{Phase, ValveData};
 use crate::stroke::integrator::OdeSystem;
 use crate::SolverError;
+
+/// Valves a machine has, at most.
+pub const MAX_VALVES: usize = 2;
+
+/// Where each part sits in the integrated state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Layout {
+    /// `(offset, dim)` of each valve; `dim` 0 while it is not integrated.
+    pub valve: [(usize, usize); MAX_VALVES],
+    /// Offset of `(P_c, M)` while the cylinder is open.
+    pub gas: Option<usize>,
+    /// Offset of each free valve's flow integral.
+    pub flow: [Option<usize>; MAX_VALVES],
+    pub dim: usize,
+}
+
+impl Layout {
+    /// The slice of valve `k` in `y` (empty while it is not integrated).
+    pub fn slice<'y>(&self, k: usize, y: &'y [f64]) -> &'y [f64] {
+        let (o, d) = self.valve[k];
+        &y[o..o + d]
+    }
+}
 
 /// Which branch of each kinked law a step uses (fixed from the step's
 /// start; the kinks are events).
@@ -35,7 +56,7 @@ pub(crate) struct Branches {
 impl Branches {
     /// The branches at a state `(z, v, ...)` on or beside the kinks: at a
     /// kink itself the direction of motion decides.
-    pub fn at(valve: &crate::stroke::valve::Valve, lift: f64, velocity: f64) -> Self {
+    pub fn at(valve: &ValveData, lift: f64, velocity: f64) -> Self {
         let side = |kink: f64| lift > kink || (lift == kink && velocity > 0.0);
         Self {
             above_stop: side(valve.stop_height),
@@ -44,115 +65,60 @@ impl Branches {
     }
 }
 
-/// The valve on its intact film.
-pub(crate) struct FilmSystem<'s, 'a> {
-    pub sim: &'s mut Simulation<'a>,
-    pub branches: Branches,
+/// The moving parts of a machine as one ODE.
+pub(crate) struct Moving<'m, 'f> {
+    pub m: &'m mut Machine<'f>,
+    pub branches: [Branches; MAX_VALVES],
 }
 
-impl FilmSystem<'_, '_> {
-    fn gap(&self, lift: f64) -> Result<f64, SolverError> {
-        let gap = self.sim.initial_gap + lift;
-        if gap.is_nan() || gap <= 0.0 {
-            return Err(SolverError::Parameter {
-                name: "film gap during the step (m)",
-                requirement: "> 0",
-                value: gap,
-            });
-        }
-        Ok(gap)
-    }
-}
-
-impl FilmSystem<'_, '_> {
-    /// The tilting valve's right-hand side.
-    fn rhs_tilting(&mut self, t: f64, y: &[f64], out: &mut [f64]) -> Result<(), SolverError> {
-        self.gap(y[0])?;
-        let s = &mut *self.sim;
-        let pose = s.pose(t, y);
-        let drop = s.valve.outer_radius() * pose.tilt_x.hypot(pose.tilt_y);
-        if pose.gap <= drop {
-            return Err(SolverError::Case(format!(
-                "the valve's thin edge reached the seat at crank {:.4} deg (centre gap {:e} m, \
-                 R_o |a| = {:e} m): the film holds the thin side down while the thick side opens, \
-                 and the plate pivoting on its edge is not modelled; try film.cavitation = \"reynolds\" \
-                 (the suction is bounded there), a smaller film.initial_tilt_rad or a larger \
-                 valve.tilt_stiffness_n_m_rad",
-                s.deg(t),
-                pose.gap,
-                drop
-            )));
-        }
-        let l = match s.film.as_mut() {
-            Some(m) => m.loads_at(t, &pose)?,
-            None => Default::default(),
-        };
-        let f_k = s.valve.spring_force_branch(y[0], self.branches.above_stop);
-        let (j, k_t) = (s.tilt.inertia, s.tilt.stiffness);
-        out[0] = y[1];
-        out[1] = (l.force.f_film - f_k - s.valve.preload) / s.valve.mass;
-        out[2] = y[3];
-        out[3] = (l.moment_x - k_t * y[2]) / j;
-        out[4] = y[5];
-        out[5] = (l.moment_y - k_t * y[4]) / j;
-        Ok(())
-    }
-
-    /// The rate columns 1, 3, 5 of the tilting valve's Jacobian, from the
-    /// film's `dQ/dqdot` when it knows it.
-    fn jacobian_tilting(
-        &mut self,
-        t: f64,
-        y: &[f64],
-        jac: &mut [f64],
-        known: &mut [bool],
-    ) -> Result<(), SolverError> {
-        self.gap(y[0])?;
-        let s = &mut *self.sim;
-        let pose = s.pose(t, y);
-        let Some(d) = (match s.film.as_mut() {
-            Some(m) => m.rate_jacobian(&pose)?,
-            None => Some([[0.0; 3]; 3]),
-        }) else {
-            return Ok(());
-        };
-        let scale = [s.valve.mass, s.tilt.inertia, s.tilt.inertia];
-        for (k, col) in [1, 3, 5].into_iter().enumerate() {
-            for row in 0..6 {
-                jac[row * 6 + col] = match row {
-                    0 | 2 | 4 => f64::from(row + 1 == col),
-                    _ => d[row / 2][k] / scale[row / 2],
-                };
-            }
-            known[col] = true;
-        }
-        Ok(())
-    }
-}
-
-impl OdeSystem for FilmSystem<'_, '_> {
+impl OdeSystem for Moving<'_, '_> {
     fn dim(&self) -> usize {
-        if self.sim.tilting() {
-            6
-        } else {
-            2
-        }
+        self.m.layout.dim
     }
 
     fn rhs(&mut self, t: f64, y: &[f64], out: &mut [f64]) -> Result<(), SolverError> {
-        if y.len() == 6 {
-            return self.rhs_tilting(t, y, out);
+        let m = &mut *self.m;
+        let lay = m.layout;
+        let c = m.compressor;
+        let (p, mass) = m.gas_at(t, y);
+        let deg = c.crank_deg(t);
+        for (k, v) in m.valves.iter_mut().enumerate() {
+            let (o, d) = lay.valve[k];
+            if d > 0 {
+                let b = self.branches[k].above_stop;
+                v.rates(t, deg, &y[o..o + d], p, b, &mut out[o..o + d])?;
+            }
         }
-        let gap = self.gap(y[0])?;
-        let s = &mut *self.sim;
-        let p_c = s.compressor.sealed_pressure(s.compressor.omega * t);
-        let f = s.film.as_mut().map_or(Ok(0.0), |m| {
-            m.force_at(t, gap, y[1], s.compressor.p_suction, p_c)
-                .map(|f| f.f_film)
-        })?;
-        let f_k = s.valve.spring_force_branch(y[0], self.branches.above_stop);
-        out[0] = y[1];
-        out[1] = (f - f_k - s.valve.preload) / s.valve.mass;
+        let Some(g) = lay.gas else {
+            return Ok(());
+        };
+        let (vol, vrate) = c.volume_and_rate(c.omega * t);
+        let mut flows = [(0.0, 0.0); MAX_VALVES];
+        let mut n = 0;
+        for (k, v) in m.valves.iter().enumerate() {
+            let Some(q) = lay.flow[k] else { continue };
+            let d = v.data;
+            let z = y[lay.valve[k].0];
+            let a = throat_area_branch(d.port_radius, z, self.branches[k].full_throat);
+            let mdot = plenum_flow(
+                &v.plenum,
+                c.exponent,
+                d.discharge_coefficient,
+                a,
+                p,
+                mass,
+                vol,
+            );
+            out[q] = mdot;
+            flows[n] = (
+                mdot,
+                gas::upstream_temperature(&c, &v.plenum, mdot, p, mass, vol),
+            );
+            n += 1;
+        }
+        let (dm, dp) = gas::open_rates(&c, &flows[..n], p, vol, vrate);
+        out[g] = dp;
+        out[g + 1] = dm;
         Ok(())
     }
 
@@ -165,55 +131,56 @@ impl OdeSystem for FilmSystem<'_, '_> {
         known: &mut [bool],
     ) -> Result<(), SolverError> {
         known.fill(false);
-        if y.len() == 6 {
-            return self.jacobian_tilting(t, y, jac, known);
-        }
-        let gap = self.gap(y[0])?;
-        let s = &mut *self.sim;
-        let p_c = s.compressor.sealed_pressure(s.compressor.omega * t);
-        let rate = match s.film.as_mut() {
-            Some(m) => m.rate_derivative(gap, y[1], s.compressor.p_suction, p_c)?,
-            None => Some(0.0),
-        };
-        if let Some(d) = rate {
-            jac[1] = 1.0;
-            jac[3] = d / s.valve.mass;
-            known[1] = true;
+        let m = &mut *self.m;
+        let lay = m.layout;
+        let (p, _) = m.gas_at(t, y);
+        for (k, v) in m.valves.iter_mut().enumerate() {
+            let (o, d) = lay.valve[k];
+            if d > 0 {
+                v.rate_columns(&y[o..o + d], p, o, lay.dim, jac, known)?;
+            }
         }
         Ok(())
     }
 
     fn jacobian_depends_on_stage_time(&self) -> bool {
-        self.sim.film.as_ref().is_some_and(|m| m.has_history())
+        self.m.valves.iter().any(|v| v.film_history())
     }
 }
 
-/// The valve after rupture, with the filling cylinder.
-pub(crate) struct FreeSystem<'s, 'a> {
-    pub sim: &'s Simulation<'a>,
-    pub branches: Branches,
-}
-
-impl OdeSystem for FreeSystem<'_, '_> {
-    fn dim(&self) -> usize {
-        5
+impl Machine<'_> {
+    /// The layout of the current phases.
+    pub(crate) fn layout_of_phases(&self) -> Layout {
+        let mut lay = Layout::default();
+        let mut off = 0;
+        for (k, v) in self.valves.iter().enumerate() {
+            let d = v.dim();
+            lay.valve[k] = (off, d);
+            off += d;
+        }
+        if matches!(self.gas, Gas::Open) {
+            lay.gas = Some(off);
+            off += 2;
+            for (k, v) in self.valves.iter().enumerate() {
+                if v.phase == Phase::Free {
+                    lay.flow[k] = Some(off);
+                    off += 1;
+                }
+            }
+        }
+        lay.dim = off;
+        lay
     }
 
-    fn rhs(&mut self, t: f64, y: &[f64], out: &mut [f64]) -> Result<(), SolverError> {
-        let (c, v) = (&self.sim.compressor, &self.sim.valve);
-        let th = c.omega * t;
-        let (vol, vrate) = c.volume_and_rate(th);
-        let (p, m) = (y[2], y[3]);
-        let b = self.branches;
-        let a = cylinder::throat_area_branch(v.port_radius, y[0], b.full_throat);
-        let mdot = cylinder::mass_flow_through(c, v.discharge_coefficient, a, p, m, vol);
-        let (dm, dp) = cylinder::filling_rates(c, mdot, p, m, vol, vrate);
-        let f_k = v.spring_force_branch(y[0], b.above_stop);
-        out[0] = y[1];
-        out[1] = (v.ruptured_gas_force(c.p_suction, p) - f_k - v.preload) / v.mass;
-        out[2] = dp;
-        out[3] = dm;
-        out[4] = mdot;
-        Ok(())
+    /// Absolute tolerances of the layout's components: the valves', then
+    /// pressure (Pa), mass and flows (kg).
+    pub(crate) fn atol(&self) -> Vec<f64> {
+        let mut a: Vec<f64> = self.valves.iter().flat_map(|v| v.atol()).copied().collect();
+        if let Some(g) = self.layout.gas {
+            a.truncate(g);
+            a.extend([1e-3, 1e-16]);
+            a.resize(self.layout.dim, 1e-16);
+        }
+        a
     }
 }

@@ -1,5 +1,6 @@
-//! The valve (docs/model.md, valve dynamics): a rigid disc on a two-stage spring, its film
-//! and its rupture criterion.
+//! The valve's hardware (docs/model.md, valve dynamics): a rigid disc on a
+//! two-stage spring, its port and coefficients, its tilt on a 2-D film, the
+//! rupture criterion, and the side of the cylinder it sits on.
 
 use std::f64::consts::PI;
 
@@ -8,7 +9,7 @@ use crate::SolverError;
 
 /// Valve data (SI).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Valve {
+pub struct ValveData {
     /// Port radius R_i, m.
     pub port_radius: f64,
     /// X = R_o/R_i.
@@ -43,7 +44,7 @@ pub struct Tilt {
 impl Tilt {
     /// The thin disc `J = m R_o^2 / 4` and springs spread evenly on a ring
     /// of radius `R_o`, `k_t = k_1 R_o^2 / 2`, level at rest.
-    pub fn thin_disc(valve: &Valve) -> Self {
+    pub fn thin_disc(valve: &ValveData) -> Self {
         let r2 = valve.outer_radius().powi(2);
         Self {
             inertia: valve.mass * r2 / 4.0,
@@ -79,43 +80,53 @@ impl Tilt {
     }
 }
 
-impl Valve {
-    /// Checks every field; messages name the case-file key.
-    pub fn validate(&self) -> Result<(), SolverError> {
+impl ValveData {
+    /// Checks every field; messages name the case-file key of the valve's
+    /// table (`[valve]` or `[discharge_valve]`).
+    pub fn validate(&self, side: Side) -> Result<(), SolverError> {
+        // The key of the valve's table, as a static string for the message.
+        macro_rules! key {
+            ($k:literal) => {
+                match side {
+                    Side::Suction => concat!("valve.", $k),
+                    Side::Discharge => concat!("discharge_valve.", $k),
+                }
+            };
+        }
         check(
-            "valve.port_radius_m",
+            key!("port_radius_m"),
             self.port_radius,
             "finite and > 0",
             |v| v > 0.0,
         )?;
-        check("valve.land_ratio", self.land_ratio, "finite and > 1", |v| {
+        check(key!("land_ratio"), self.land_ratio, "finite and > 1", |v| {
             v > 1.0
         })?;
-        check("valve.mass_kg", self.mass, "finite and > 0", |v| v > 0.0)?;
-        check("valve.k1_n_m", self.k1, "finite and >= 0", |v| v >= 0.0)?;
-        check("valve.k2_n_m", self.k2, "finite and >= 0", |v| v >= 0.0)?;
+        check(key!("mass_kg"), self.mass, "finite and > 0", |v| v > 0.0)?;
+        check(key!("k1_n_m"), self.k1, "finite and >= 0", |v| v >= 0.0)?;
+        check(key!("k2_n_m"), self.k2, "finite and >= 0", |v| v >= 0.0)?;
         check(
-            "valve.stop_height_m",
+            key!("stop_height_m"),
             self.stop_height,
             "finite and > 0",
             |v| v > 0.0,
         )?;
-        check("valve.preload_n", self.preload, "finite and >= 0", |v| {
+        check(key!("preload_n"), self.preload, "finite and >= 0", |v| {
             v >= 0.0
         })?;
         check(
-            "valve.discharge_coefficient",
+            key!("discharge_coefficient"),
             self.discharge_coefficient,
             "in (0, 1]",
             |v| v > 0.0 && v <= 1.0,
         )?;
         check(
-            "valve.force_coefficient",
+            key!("force_coefficient"),
             self.force_coefficient,
             "finite and > 0",
             |v| v > 0.0,
         )?;
-        check("valve.restitution", self.restitution, "in [0, 1]", |v| {
+        check(key!("restitution"), self.restitution, "in [0, 1]", |v| {
             (0.0..=1.0).contains(&v)
         })?;
         Ok(())
@@ -153,14 +164,46 @@ impl Valve {
         }
     }
 
-    /// Gas force after rupture, `C_F A_p (P_s - P_c)`, N.
-    pub fn ruptured_gas_force(&self, p_s: f64, p_c: f64) -> f64 {
-        self.force_coefficient * self.port_area() * (p_s - p_c)
+    /// Gas force after rupture, `C_F A_p (P_port - P_back)`, N: for the
+    /// suction valve `C_F A_p (P_s - P_c)`, for the discharge valve
+    /// `C_F A_p (P_c - P_d)`.
+    pub fn ruptured_gas_force(&self, p_port: f64, p_back: f64) -> f64 {
+        self.force_coefficient * self.port_area() * (p_port - p_back)
     }
 
     /// Full-film damping ratio `zeta = c / (2 sqrt(k_1 m))` (Eq. 17).
     pub fn damping_ratio(&self, damping: f64) -> f64 {
         damping / (2.0 * (self.k1 * self.mass).sqrt())
+    }
+}
+
+/// The side of the cylinder a valve sits on, which fixes the pressures on
+/// its faces (docs/model.md, the discharge valve): the suction valve's port
+/// sees the suction plenum and its back face the cylinder; the discharge
+/// valve's port sees the cylinder and its back face the discharge plenum.
+/// Forces are positive away from the seat in both.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    Suction,
+    Discharge,
+}
+
+impl Side {
+    /// `(P_port, P_back)` with the plenum pressure `p_plenum` and the
+    /// cylinder pressure `p_c`, Pa.
+    pub fn pressures(self, p_plenum: f64, p_c: f64) -> (f64, f64) {
+        match self {
+            Side::Suction => (p_plenum, p_c),
+            Side::Discharge => (p_c, p_plenum),
+        }
+    }
+
+    /// The column and key prefix of this side's valve: `suction` or `discharge`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Suction => "suction",
+            Side::Discharge => "discharge",
+        }
     }
 }
 
@@ -181,7 +224,7 @@ mod tests {
 
     #[test]
     fn spring_is_continuous_at_the_stop() {
-        let v = Valve {
+        let v = ValveData {
             port_radius: 7e-3,
             land_ratio: 1.2,
             mass: 1.5e-3,

@@ -1,0 +1,453 @@
+//! What each interval of a run contributes, from the state as a function
+//! of time on it (the dense output of a step, or the exact law): output
+//! rows (a grid in crank angle, or a row per step), film profiles, the
+//! peaks of each valve's opening, the valve losses and the cylinder's
+//! integrals (indicated work, enthalpy flows) by Gauss–Legendre quadrature.
+
+use std::str::FromStr;
+
+use super::film_model::Profile;
+use super::gas::{self, Gas};
+use super::machine::{Machine, MAX_DIM};
+use super::systems::MAX_VALVES;
+use super::valve::{Side, ValveRow};
+use crate::stroke::events;
+use crate::SolverError;
+
+/// Interior points of every step where events and peaks are sampled on the
+/// dense output.
+pub(crate) const STEP_SAMPLES: usize = 4;
+
+/// Nodes and weights of the 4-point Gauss–Legendre rule on [-1, 1] (the
+/// dense output is a polynomial of degree 3 or 4 on a step; the exact
+/// laws are smooth over a scan step).
+const GAUSS_X: [f64; 4] = [
+    -0.861_136_311_594_052_6,
+    -0.339_981_043_584_856_3,
+    0.339_981_043_584_856_3,
+    0.861_136_311_594_052_6,
+];
+const GAUSS_W: [f64; 4] = [
+    0.347_854_845_137_453_8,
+    0.652_145_154_862_546_1,
+    0.652_145_154_862_546_1,
+    0.347_854_845_137_453_8,
+];
+
+/// Which rows a run reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OutputMode {
+    /// A row every `output_step_deg` of crank from the dense output, plus
+    /// rows at every event.
+    Grid,
+    /// A row per accepted step and event.
+    Steps,
+    /// No rows (the summary only; studies).
+    None,
+}
+
+impl FromStr for OutputMode {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "grid" => Ok(Self::Grid),
+            "steps" => Ok(Self::Steps),
+            "none" => Ok(Self::None),
+            other => Err(format!(
+                "output must be \"grid\", \"steps\" or \"none\", got {other:?}"
+            )),
+        }
+    }
+}
+
+/// One output row: the cylinder and each valve.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Row {
+    pub t: f64,
+    pub crank_deg: f64,
+    /// Cylinder volume (m^3), pressure (Pa), mass (kg), temperature (K).
+    pub volume: f64,
+    pub p_cyl: f64,
+    pub m_cyl: f64,
+    pub t_cyl: f64,
+    /// The suction valve, then the discharge valve (with the ideal
+    /// discharge, only its flow).
+    pub valves: [ValveRow; MAX_VALVES],
+}
+
+/// The state at a time inside the current interval (the integrated
+/// components; nothing on an exact interval).
+pub(crate) type StateAt<'f> = &'f dyn Fn(f64, &mut [f64]);
+
+/// An interval `(t0, t1]`: its state as a function of time and the
+/// interior samples of the step it belongs to (none for exact intervals).
+#[derive(Clone, Copy)]
+pub(crate) struct Span<'f> {
+    pub t0: f64,
+    pub t1: f64,
+    pub state_at: StateAt<'f>,
+    pub samples: &'f [(f64, [f64; MAX_DIM])],
+}
+
+/// A callback for the rows.
+pub type RowFn<'o> = &'o mut dyn FnMut(&Row) -> Result<(), SolverError>;
+/// A callback for the film profiles: valve index, crank angle (deg), profile.
+pub type ProfileFn<'o> = &'o mut dyn FnMut(usize, f64, &Profile) -> Result<(), SolverError>;
+
+/// Where rows and profiles go, and when.
+pub struct Sink<'o> {
+    pub on_row: RowFn<'o>,
+    pub on_profile: ProfileFn<'o>,
+    pub mode: OutputMode,
+    /// Grid spacing, s; rows at `origin + k grid_dt` up to `t_end`.
+    pub grid_dt: f64,
+    pub origin: f64,
+    pub t_end: f64,
+    pub(crate) next_grid: u64,
+    /// Profile times, s, sorted.
+    pub profiles: Vec<f64>,
+    pub(crate) next_profile: usize,
+    /// The time of BDC and `P_c` there once passed.
+    pub t_bdc: f64,
+    pub p_bdc: Option<f64>,
+}
+
+impl<'o> Sink<'o> {
+    pub fn new(on_row: RowFn<'o>, on_profile: ProfileFn<'o>, mode: OutputMode) -> Self {
+        Self {
+            on_row,
+            on_profile,
+            mode,
+            grid_dt: 1.0,
+            origin: 0.0,
+            t_end: 0.0,
+            next_grid: 0,
+            profiles: Vec::new(),
+            next_profile: 0,
+            t_bdc: f64::INFINITY,
+            p_bdc: None,
+        }
+    }
+
+    /// Restarts the grid, profiles and BDC at `origin` for an interval of
+    /// output ending at `t_end` (profile times relative to `origin`).
+    pub fn restart(&mut self, origin: f64, t_end: f64, profiles: &[f64], t_bdc: f64) {
+        self.origin = origin;
+        self.t_end = t_end;
+        self.next_grid = 0;
+        self.profiles = profiles
+            .iter()
+            .map(|t| origin + t)
+            .filter(|t| *t <= t_end)
+            .collect();
+        self.profiles.sort_by(f64::total_cmp);
+        self.next_profile = 0;
+        self.t_bdc = origin + t_bdc;
+        self.p_bdc = None;
+    }
+
+    fn grid_time(&self, k: u64) -> f64 {
+        (self.origin + k as f64 * self.grid_dt).min(self.t_end)
+    }
+}
+
+/// The cylinder's integrals and extremes since the last reset (a cycle's).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tally {
+    /// Whether the energy integrals are taken (the cycle).
+    pub energy: bool,
+    /// `-integral P_c dV`, J.
+    pub work: f64,
+    /// `integral c_p T_k |mdot_k| dt` into and out of the cylinder, J.
+    pub h_in: f64,
+    pub h_out: f64,
+    pub p_min: f64,
+    pub p_max: f64,
+    /// Each valve's largest |velocity| seen (step ends, samples, events), m/s.
+    pub speed: [f64; MAX_VALVES],
+}
+
+impl Default for Tally {
+    fn default() -> Self {
+        Self {
+            energy: false,
+            work: 0.0,
+            h_in: 0.0,
+            h_out: 0.0,
+            p_min: f64::INFINITY,
+            p_max: f64::NEG_INFINITY,
+            speed: [0.0; MAX_VALVES],
+        }
+    }
+}
+
+impl Tally {
+    /// Zero, keeping whether the energy integrals are on.
+    pub fn reset(&mut self) {
+        *self = Tally {
+            energy: self.energy,
+            ..Default::default()
+        };
+    }
+}
+
+impl Machine<'_> {
+    /// The row at `(t, y)`.
+    pub(crate) fn row(&mut self, t: f64, y: &[f64]) -> Result<Row, SolverError> {
+        let c = self.compressor;
+        let (p, m) = self.gas_at(t, y);
+        let v = c.volume(c.omega * t);
+        let mut r = Row {
+            t,
+            crank_deg: self.deg(t),
+            volume: v,
+            p_cyl: p,
+            m_cyl: m,
+            t_cyl: p * v / (m * c.gas_constant),
+            ..Default::default()
+        };
+        for k in 0..self.valves.len() {
+            let q = self.coords_at(k, y);
+            r.valves[k] = self.valves[k].row(&c, t, &q, (p, m, v))?;
+        }
+        if let Gas::Delivering(d) = self.gas {
+            r.valves[1].mdot = d.flow(&c, t);
+        }
+        Ok(r)
+    }
+
+    /// Emits the row of `(t, y)` unless rows are off.
+    pub(crate) fn emit_row(
+        &mut self,
+        sink: &mut Sink,
+        t: f64,
+        y: &[f64],
+    ) -> Result<(), SolverError> {
+        if sink.mode == OutputMode::None {
+            return Ok(());
+        }
+        let r = self.row(t, y)?;
+        (sink.on_row)(&r)
+    }
+
+    /// The film profiles of the valves on their films at `(t, y)`.
+    fn profiles(&mut self, sink: &mut Sink, t: f64, y: &[f64]) -> Result<(), SolverError> {
+        let (p, _) = self.gas_at(t, y);
+        let deg = self.deg(t);
+        for k in 0..self.valves.len() {
+            if !self.valves[k].phase.film_intact() {
+                continue;
+            }
+            let q = self.coords_at(k, y);
+            let v = &mut self.valves[k];
+            let pose = v.pose(&q, p);
+            if let Some(f) = v.film.as_mut() {
+                if let Some(pr) = f.profile_at(&pose)? {
+                    (sink.on_profile)(k, deg, &pr)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Everything the interval `(t0, t1]` contributes: grid (or step)
+    /// rows, film profiles, the pressure at BDC, the valve losses, the
+    /// cylinder's integrals and the peaks, all from `state_at`.
+    pub(crate) fn sample_interval(
+        &mut self,
+        sink: &mut Sink,
+        span: Span,
+    ) -> Result<(), SolverError> {
+        let Span {
+            t0, t1, state_at, ..
+        } = span;
+        let mut buf = [0.0; MAX_DIM];
+        let y = &mut buf[..self.layout.dim];
+        let slack = 1e-12 * t1.abs().max(1e-9);
+        if sink.mode == OutputMode::Grid {
+            while sink.grid_time(sink.next_grid) <= t1 + slack {
+                let t = sink.grid_time(sink.next_grid);
+                sink.next_grid += 1;
+                if t <= t0 - slack {
+                    continue;
+                }
+                state_at(t, y);
+                self.emit_row(sink, t, y)?;
+                if t >= sink.t_end {
+                    break;
+                }
+            }
+        } else if sink.mode == OutputMode::Steps {
+            state_at(t1, y);
+            self.emit_row(sink, t1, y)?;
+        }
+        while sink.next_profile < sink.profiles.len()
+            && sink.profiles[sink.next_profile] <= t1 + slack
+        {
+            let t = sink.profiles[sink.next_profile];
+            sink.next_profile += 1;
+            state_at(t, y);
+            self.profiles(sink, t, y)?;
+        }
+        if sink.p_bdc.is_none() && sink.t_bdc <= t1 + slack {
+            state_at(sink.t_bdc, y);
+            sink.p_bdc = Some(self.gas_at(sink.t_bdc, y).0);
+        }
+        self.integrate(span);
+        self.observe_interval(span);
+        Ok(())
+    }
+
+    /// The valve losses `integral (P_port - P_back) dV_open` (suction:
+    /// `(P_s - P_c) dV`; discharge: `(P_c - P_d)(-dV)`) of the valves whose
+    /// loss runs, and with the energy tally `-integral P_c dV` and the
+    /// enthalpy flows, over the span by the 4-point Gauss rule.
+    fn integrate(&mut self, span: Span) {
+        let (mid, half) = (0.5 * (span.t0 + span.t1), 0.5 * (span.t1 - span.t0));
+        if half <= 0.0 {
+            return;
+        }
+        let c = self.compressor;
+        let dim = self.layout.dim;
+        let mut ys = [[0.0; MAX_DIM]; 4];
+        let mut ts = [0.0; 4];
+        let mut pm = [(0.0, 0.0); 4];
+        for i in 0..4 {
+            ts[i] = mid + half * GAUSS_X[i];
+            (span.state_at)(ts[i], &mut ys[i][..dim]);
+            pm[i] = self.gas_at(ts[i], &ys[i][..dim]);
+        }
+        for v in self.valves.iter_mut() {
+            if !v.log.loss_running() {
+                continue;
+            }
+            let side = v.side;
+            let loss = (0..4)
+                .map(|i| {
+                    let (port, back) = v.pressures(pm[i].0);
+                    let vr = c.volume_rate(c.omega * ts[i]);
+                    let dv = if side == Side::Suction { vr } else { -vr };
+                    GAUSS_W[i] * (port - back) * dv
+                })
+                .sum::<f64>()
+                * half;
+            v.log.loss += loss;
+        }
+        if !self.tally.energy {
+            return;
+        }
+        let cp = gas::heat_capacity(&c);
+        let (mut work, mut h_in, mut h_out) = (0.0, 0.0, 0.0);
+        for i in 0..4 {
+            let (p, m) = pm[i];
+            let (vol, vrate) = c.volume_and_rate(c.omega * ts[i]);
+            work -= GAUSS_W[i] * p * vrate;
+            let mut flows = [(0.0, 0.0); MAX_VALVES + 1];
+            for (k, v) in self.valves.iter().enumerate() {
+                let z = self.coords_at(k, &ys[i][..dim])[0];
+                let mdot = v.flow_at(&c, z, p, m, vol);
+                flows[k] = (
+                    mdot,
+                    gas::upstream_temperature(&c, &v.plenum, mdot, p, m, vol),
+                );
+            }
+            if let Gas::Delivering(d) = self.gas {
+                flows[MAX_VALVES] = (d.flow(&c, ts[i]), d.temperature);
+            }
+            for (mdot, t_k) in flows {
+                let h = GAUSS_W[i] * cp * t_k * mdot.abs();
+                if mdot > 0.0 {
+                    h_in += h;
+                } else {
+                    h_out += h;
+                }
+            }
+        }
+        self.tally.work += work * half;
+        self.tally.h_in += h_in * half;
+        self.tally.h_out += h_out * half;
+    }
+
+    /// Updates the extremes and the valves' peaks with one state.
+    pub(crate) fn observe_point(&mut self, t: f64, y: &[f64]) {
+        let (p, _) = self.gas_at(t, y);
+        self.tally.p_min = self.tally.p_min.min(p);
+        self.tally.p_max = self.tally.p_max.max(p);
+        for k in 0..self.valves.len() {
+            let q = self.coords_at(k, y);
+            let v = &mut self.valves[k];
+            let f_k = v.data.spring_force(q[0]);
+            v.log.observe(q[1], f_k);
+            self.tally.speed[k] = self.tally.speed[k].max(q[1].abs());
+        }
+    }
+
+    /// Peaks of velocity (before an opening's first impact) and lift of
+    /// each moving valve, and the cylinder's extremes, over `[t0, t1]` on
+    /// the dense output, from the step's interior samples.
+    fn observe_interval(&mut self, span: Span) {
+        let Span {
+            t0,
+            t1,
+            state_at,
+            samples,
+        } = span;
+        let dim = self.layout.dim;
+        let mut y1 = [0.0; MAX_DIM];
+        state_at(t1, &mut y1[..dim]);
+        self.observe_point(t1, &y1[..dim]);
+        if dim == 0 || t1 <= t0 {
+            return; // exact: the valves at rest and a monotone pressure
+        }
+        let mut y0 = [0.0; MAX_DIM];
+        state_at(t0, &mut y0[..dim]);
+        // t0, the samples before t1, t1 (an event can end the step early).
+        let mut ts = [0.0; STEP_SAMPLES + 2];
+        let mut states = [&y0; STEP_SAMPLES + 2];
+        let mut n = 1;
+        ts[0] = t0;
+        for (t, y) in samples.iter().filter(|s| s.0 < t1) {
+            ts[n] = *t;
+            states[n] = y;
+            n += 1;
+        }
+        ts[n] = t1;
+        states[n] = &y1;
+        let (ts, states) = (&ts[..=n], &states[..=n]);
+        let peak = |k: usize, sign: f64| {
+            let mut v = [0.0; STEP_SAMPLES + 2];
+            for (vi, y) in v.iter_mut().zip(states) {
+                *vi = sign * y[k];
+            }
+            let v = &v[..ts.len()];
+            let f = |t: f64| {
+                let mut y = [0.0; MAX_DIM];
+                state_at(t, &mut y[..dim]);
+                sign * y[k]
+            };
+            sign * events::maximum(f, ts, v).1
+        };
+        let lay = self.layout;
+        for k in 0..self.valves.len() {
+            let (o, d) = lay.valve[k];
+            if d == 0 {
+                continue;
+            }
+            let z = peak(o, 1.0);
+            let v = &mut self.valves[k];
+            let f_k = v.data.spring_force(z);
+            let first = v.log.current().is_some_and(|o| o.first_impact.is_none());
+            let vel = if first { peak(o + 1, 1.0) } else { 0.0 };
+            v.log.observe(vel, f_k);
+            let s = &mut self.tally.speed[k];
+            for y in states {
+                *s = s.max(y[o + 1].abs());
+            }
+        }
+        if let Some(g) = lay.gas {
+            let p = peak(g, -1.0);
+            self.tally.p_min = self.tally.p_min.min(p);
+            self.tally.p_max = self.tally.p_max.max(peak(g, 1.0));
+        }
+    }
+}

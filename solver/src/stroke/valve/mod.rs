@@ -1,0 +1,316 @@
+//! A valve on its film (docs/model.md, valve dynamics and the discharge
+//! valve): its hardware, its film and its phase machine. The suction and
+//! the discharge valve are the same type on either side of the cylinder
+//! ([`Side`]); the stroke has one, the cycle two.
+//!
+//! Phases ([`Phase`]):
+//! * *resting* on the film at a fixed lift (`z = 0`, or the roughness floor
+//!   of a squeezed film) while the net force holds it closed;
+//! * *film*: moving on the intact film, `(z, v)` (and both tilts on a 2-D
+//!   film); rupture, a return to the rest (the film absorbs the impact)
+//!   and the spring stop are its events;
+//! * *free*: ruptured and off its seat, `(z, v)` under the gas force;
+//!   impacts with restitution, the stop, the plenum-pressure crossing and
+//!   the throat's full opening are its events;
+//! * *seated*: ruptured, on its seat, until the gas force opens it.
+//!
+//! After rupture a valve that comes to rest on its seat gets its film back
+//! ([`FilmReform`]), or stays ruptured (the stroke of `stiction run`).
+
+pub mod data;
+mod dynamics;
+mod opening;
+
+pub use data::{RuptureCriterion, Side, Tilt, ValveData};
+pub use dynamics::ValveRow;
+pub use opening::{Opening, ValveLog};
+
+use super::cylinder::Plenum;
+use super::film_model::{FilmForceModel, FilmLoads, Pose};
+use crate::SolverError;
+
+/// Re-seating threshold of docs/model.md, valve dynamics: rebounds slower than this stop.
+pub const RESEAT_SPEED: f64 = 1e-3;
+
+/// The coordinates of a valve: lift z (m), velocity (m/s), the slopes
+/// `a_x`, `a_y` (rad) and their rates (rad/s), as `(z, v, a_x, w_x, a_y, w_y)`.
+pub type Coords = [f64; 6];
+
+/// The phase of a valve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// Film intact, at rest on it.
+    Resting,
+    /// Film intact, moving.
+    Film,
+    /// Ruptured, off its seat.
+    Free,
+    /// Ruptured, on its seat.
+    Seated,
+}
+
+impl Phase {
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::Resting => "film intact, resting",
+            Phase::Film => "film intact",
+            Phase::Free => "ruptured",
+            Phase::Seated => "ruptured, seated",
+        }
+    }
+
+    pub fn film_intact(self) -> bool {
+        matches!(self, Phase::Resting | Phase::Film)
+    }
+
+    /// A number for the periodicity test and the tables: 0 resting, 1 on
+    /// the film in motion, 2 free, 3 seated.
+    pub fn index(self) -> u8 {
+        self as u8
+    }
+}
+
+/// What becomes of a valve's film when the valve comes to rest on its seat
+/// after rupture (docs/model.md, film memory).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FilmReform {
+    /// The film stays ruptured; the seated valve reopens under the gas
+    /// force (one suction stroke, `stiction run`).
+    Never,
+    /// The film is whole again at `h_0`, the valve rests on it.
+    Fixed,
+    /// The valve lands on a film re-formed at `h_0` and squeezes it while
+    /// the net force holds it shut, down to the roughness floor, m.
+    Squeeze { roughness: f64 },
+}
+
+/// The event functions of a valve, by phase.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ValveEvent {
+    /// Film: the rupture criterion's margin.
+    Rupture,
+    /// Film: back at the rest lift (`z` minus the floor).
+    Floor,
+    /// Film and free: the spring stop `h_s - z`.
+    Stop,
+    /// Film, a squeezed valve before it lifts: `-v` (marker: the lift-off).
+    LiftOff,
+    /// Sealed: `P_back - P_port`, the plenum pressure crossed in the
+    /// opening direction (marker: the reference of the delay).
+    Crossing,
+    /// Free: the lift `z` (a seat impact).
+    Seat,
+    /// Free: `P_plenum - P_c` either way (the orifice flux has an infinite
+    /// slope there).
+    Plenum,
+    /// Free: the throat's full opening `R_i/2 - z`.
+    FullThroat,
+    /// Resting or seated: minus the opening force.
+    Opens,
+}
+
+/// A valve, its film and its phase machine.
+pub struct Valve<'f> {
+    pub side: Side,
+    pub data: ValveData,
+    /// The film thickness h_0 it rests on, m.
+    pub initial_gap: f64,
+    pub rupture: RuptureCriterion,
+    /// Tilt inertia, stiffness and rest slope (on a film that tilts).
+    pub tilt: Tilt,
+    /// None: no film (ruptured from TDC).
+    pub film: Option<&'f mut dyn FilmForceModel>,
+    pub reform: FilmReform,
+    /// The plenum on the far side of the valve from the cylinder.
+    pub plenum: Plenum,
+    pub(crate) phase: Phase,
+    /// The coordinates while the valve is not integrated (at rest, seated),
+    /// else at the last restart.
+    pub(crate) q: Coords,
+    /// The lowest lift of the film phase: 0, or `h_r - h_0` once the valve
+    /// has landed on a film it squeezes.
+    pub(crate) floor: f64,
+    /// In the film phase: whether it has lifted off (a squeezed valve moves
+    /// down before it does).
+    pub(crate) lifted: bool,
+    /// `integral mdot dt` through the valve up to its last leaving the
+    /// integrated state (the state carries it while the valve is free), kg.
+    pub(crate) flow: f64,
+    pub(crate) last_crossing: Option<f64>,
+    pub log: ValveLog,
+}
+
+impl<'f> Valve<'f> {
+    /// A valve at rest on its film at `h_0` with the rest slope `tilt.initial`.
+    #[allow(clippy::too_many_arguments)] // the parts a valve is made of
+    pub fn new(
+        side: Side,
+        data: ValveData,
+        initial_gap: f64,
+        rupture: RuptureCriterion,
+        tilt: Tilt,
+        film: Option<&'f mut dyn FilmForceModel>,
+        reform: FilmReform,
+        plenum: Plenum,
+    ) -> Self {
+        Self {
+            side,
+            data,
+            initial_gap,
+            rupture,
+            tilt,
+            film,
+            reform,
+            plenum,
+            phase: Phase::Resting,
+            q: [0.0, 0.0, tilt.initial, 0.0, 0.0, 0.0],
+            floor: 0.0,
+            lifted: false,
+            flow: 0.0,
+            last_crossing: None,
+            log: ValveLog::default(),
+        }
+    }
+
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// The coordinates at the last restart (at rest: where it rests).
+    pub fn coords(&self) -> &Coords {
+        &self.q
+    }
+
+    /// Whether the valve tilts on its film (its film phase then has six
+    /// components).
+    pub fn tilting(&self) -> bool {
+        self.film.as_ref().is_some_and(|f| f.tilts())
+    }
+
+    /// Components of the valve in the integrated state (0 at rest or seated).
+    pub fn dim(&self) -> usize {
+        match self.phase {
+            Phase::Film if self.tilting() => 6,
+            Phase::Film | Phase::Free => 2,
+            Phase::Resting | Phase::Seated => 0,
+        }
+    }
+
+    /// Absolute tolerances of the valve's components: lift (m), velocity
+    /// (m/s), and the tilts (rad) and their rates (rad/s) on a tilting
+    /// film (1e-9 rad moves the rim by about the lift's 1e-11 m).
+    pub fn atol(&self) -> &'static [f64] {
+        const LEVEL: [f64; 2] = [1e-11, 1e-8];
+        const TILTING: [f64; 6] = [1e-11, 1e-8, 1e-9, 1e-6, 1e-9, 1e-6];
+        match self.dim() {
+            6 => &TILTING,
+            2 => &LEVEL,
+            _ => &[],
+        }
+    }
+
+    /// `(P_port, P_back)` with the cylinder at `p_c`, Pa.
+    pub fn pressures(&self, p_c: f64) -> (f64, f64) {
+        self.side.pressures(self.plenum.pressure, p_c)
+    }
+
+    /// The film's pose at coordinates `q` with the cylinder at `p_c`.
+    pub fn pose(&self, q: &[f64], p_c: f64) -> Pose {
+        let (port, back) = self.pressures(p_c);
+        let c = |k: usize| q.get(k).copied().unwrap_or(0.0);
+        Pose {
+            gap: self.initial_gap + q[0],
+            gap_rate: q[1],
+            tilt_x: c(2),
+            tilt_rate_x: c(3),
+            tilt_y: c(4),
+            tilt_rate_y: c(5),
+            p_suction: port,
+            p_cylinder: back,
+        }
+    }
+
+    /// The rupture criterion's margin at a pose of the film phase: positive
+    /// while the film holds.
+    pub fn zeta_margin(&mut self, pose: &Pose) -> Result<f64, SolverError> {
+        match self.rupture {
+            RuptureCriterion::DampingRatio(zr) => {
+                let c = match self.film.as_mut() {
+                    Some(f) => f.lift_damping(pose)?,
+                    None => 0.0,
+                };
+                Ok(self.data.damping_ratio(c) - zr)
+            }
+            RuptureCriterion::Gap(g) => Ok(g - pose.gap),
+            RuptureCriterion::Never => Ok(1.0),
+        }
+    }
+
+    /// The net opening force on the sealed valve (resting or seated) with
+    /// the cylinder at `p_c`: the film's force at rest (the gas force
+    /// `C_F A_p (P_port - P_back)` without a film or once ruptured), minus
+    /// the spring at the rest lift and the preload, N.
+    pub fn opening_force(&mut self, p_c: f64) -> Result<f64, SolverError> {
+        let d = self.data;
+        // At rest: the rates are zero, the tilts where the valve settled.
+        let pose = self.pose(&self.q, p_c);
+        let f = match (self.phase, self.film.as_mut()) {
+            (Phase::Resting, Some(m)) => m.loads(&pose)?.force.f_film,
+            _ => d.ruptured_gas_force(pose.p_suction, pose.p_cylinder),
+        };
+        Ok(f - d.spring_force(self.q[0]) - d.preload)
+    }
+
+    /// The film loads at time `t` of a trial state (the film phase).
+    pub fn film_loads(&mut self, t: f64, pose: &Pose) -> Result<FilmLoads, SolverError> {
+        match self.film.as_mut() {
+            Some(m) => m.loads_at(t, pose),
+            None => Ok(FilmLoads::default()),
+        }
+    }
+
+    /// The events watched in the current phase, in order.
+    pub fn events(&self) -> &'static [ValveEvent] {
+        use ValveEvent::*;
+        match (self.phase, self.lifted) {
+            (Phase::Film, true) => &[Rupture, Floor, Stop, Crossing],
+            (Phase::Film, false) => &[Rupture, Floor, Stop, Crossing, LiftOff],
+            (Phase::Free, _) => &[Seat, Stop, Plenum, FullThroat],
+            (Phase::Resting | Phase::Seated, _) => &[Opens, Crossing],
+        }
+    }
+
+    /// Event function `e` at coordinates `q` (the valve's slice of the
+    /// state, or its rest coordinates) with the cylinder at `p_c`.
+    pub fn event(&mut self, e: ValveEvent, q: &[f64], p_c: f64) -> Result<f64, SolverError> {
+        use ValveEvent::*;
+        let (port, back) = self.pressures(p_c);
+        Ok(match e {
+            Rupture => {
+                let pose = self.pose(q, p_c);
+                self.zeta_margin(&pose)?
+            }
+            Floor => q[0] - self.floor,
+            Stop => self.data.stop_height - q[0],
+            LiftOff => -q[1],
+            Crossing => back - port,
+            Seat => q[0],
+            Plenum => self.plenum.pressure - p_c,
+            FullThroat => super::cylinder::full_throat_lift(self.data.port_radius) - q[0],
+            Opens => -self.opening_force(p_c)?,
+        })
+    }
+
+    /// The film gap at lift `z`, checked.
+    pub(crate) fn gap(&self, lift: f64) -> Result<f64, SolverError> {
+        let gap = self.initial_gap + lift;
+        if gap.is_nan() || gap <= 0.0 {
+            return Err(SolverError::Parameter {
+                name: "film gap during the step (m)",
+                requirement: "> 0",
+                value: gap,
+            });
+        }
+        Ok(gap)
+    }
+}
