@@ -3,6 +3,8 @@
 //! (`python/`) run the same code and report the same errors.
 //!
 //! * [`run_cmd`]: one suction stroke (`stiction run`, `stiction case`);
+//! * [`cycle_cmd`]: the compressor cycle at periodic steady state
+//!   (`stiction cycle`), with its figures in [`cycle_plots`];
 //! * [`film_cmd`]: one quasi-static film solve (`stiction film`);
 //! * [`film2d_cmd`]: the film under a tilting valve (`stiction film2d`);
 //! * [`study`]: sweeps, Monte Carlo, merge and stats, run durably;
@@ -13,6 +15,8 @@
 //! * [`plot`], [`timeseries`]: charts and CSV output;
 //! * [`error`]: the program's one error type.
 
+pub mod cycle_cmd;
+pub mod cycle_plots;
 pub mod error;
 pub mod figures_cmd;
 pub mod film2d_cmd;

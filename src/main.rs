@@ -5,7 +5,8 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use stiction::{
-    figures_cmd, film2d_cmd, film_cmd, hbc_cmd, run_cmd, squeeze_cmd, study, validate_cmd,
+    cycle_cmd, figures_cmd, film2d_cmd, film_cmd, hbc_cmd, run_cmd, squeeze_cmd, study,
+    validate_cmd,
 };
 
 /// Suction-valve stiction with the oil film resolved as a radial
@@ -22,6 +23,10 @@ enum Command {
     /// Simulates one suction stroke (the main job): film, valve and
     /// cylinder from TDC; writes timeseries.csv, profiles.csv, summary.json.
     Run(run_cmd::RunArgs),
+    /// The compressor cycle at periodic steady state: both valves on their
+    /// films, cycles from TDC until the state repeats; writes summary.json,
+    /// cycles.csv, and timeseries.csv and profiles.csv of the last cycle.
+    Cycle(cycle_cmd::CycleArgs),
     /// A parameter study: the product of --vary values, run in parallel, one
     /// row per case in sweep.csv.
     Sweep(study::sweep::SweepArgs),
@@ -68,6 +73,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => run_cmd::run(&args),
+        Command::Cycle(args) => cycle_cmd::run(&args),
         Command::Case(args) => run_cmd::show(&args),
         Command::Sweep(args) => study::sweep::run(&args),
         Command::Montecarlo(args) => study::montecarlo::run(&args),

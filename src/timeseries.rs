@@ -8,7 +8,9 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use stiction_solver::stroke::film_model::Profile;
+use stiction_solver::stroke::sampling::Row;
 use stiction_solver::stroke::simulation::Record;
+use stiction_solver::stroke::valve::ValveRow;
 
 use crate::CliError;
 
@@ -36,6 +38,54 @@ pub const TIMESERIES_COLUMNS: [&str; 16] = [
 /// node of its radial mesh (`phi_rad` 0), a 2-D film's a row per node of
 /// the annulus, ring by ring.
 pub const PROFILE_COLUMNS: [&str; 6] = ["crank_deg", "r_m", "xi", "p_pa", "theta_f", "phi_rad"];
+
+/// The cylinder's columns of the cycle's `timeseries.csv`; each valve's
+/// follow, [`VALVE_COLUMNS`] prefixed `suction_` and `discharge_`.
+pub const CYLINDER_COLUMNS: [&str; 6] = [
+    "t_s",
+    "crank_deg",
+    "volume_m3",
+    "p_cyl_pa",
+    "m_cyl_kg",
+    "t_cyl_k",
+];
+
+/// A valve's columns of the cycle's `timeseries.csv`.
+pub const VALVE_COLUMNS: [&str; 12] = [
+    "lift_m",
+    "velocity_m_s",
+    "film_gap_m",
+    "f_gas_n",
+    "f_surface_n",
+    "f_viscous_n",
+    "f_spring_n",
+    "mdot_kg_s",
+    "film_intact",
+    "cavity_fraction",
+    "tilt_x_rad",
+    "tilt_y_rad",
+];
+
+/// The columns of the cycle's `timeseries.csv`.
+pub fn cycle_columns() -> Vec<String> {
+    let mut c: Vec<String> = CYLINDER_COLUMNS.iter().map(|s| s.to_string()).collect();
+    for side in ["suction", "discharge"] {
+        c.extend(VALVE_COLUMNS.iter().map(|k| format!("{side}_{k}")));
+    }
+    c
+}
+
+/// The columns of the cycle's `profiles.csv`: the valve (`suction` or
+/// `discharge`), then those of a stroke's.
+pub const CYCLE_PROFILE_COLUMNS: [&str; 7] = [
+    "valve",
+    "crank_deg",
+    "r_m",
+    "xi",
+    "p_pa",
+    "theta_f",
+    "phi_rad",
+];
 
 /// Bytes gathered before a write to the file.
 const CHUNK: usize = 1 << 16;
@@ -110,22 +160,69 @@ impl Rows {
         self.end_row();
     }
 
+    fn valve(&mut self, v: &ValveRow) {
+        for x in [
+            v.lift,
+            v.velocity,
+            v.film_gap,
+            v.f_gas,
+            v.f_surface,
+            v.f_viscous,
+            v.f_spring,
+            v.mdot,
+        ] {
+            self.number(x);
+        }
+        self.bytes
+            .extend_from_slice(if v.film_intact { b"1," } else { b"0," });
+        self.number(v.cavity_fraction);
+        self.number(v.tilt_x);
+        self.number(v.tilt_y);
+    }
+
+    /// One row of the cycle's `timeseries.csv`, its time and crank angle
+    /// from the cycle's TDC at `t0` (s) and `deg0` (degrees).
+    pub fn cycle_row(&mut self, r: &Row, t0: f64, deg0: f64) {
+        self.number(r.t - t0);
+        self.degrees(r.crank_deg - deg0);
+        for x in [r.volume, r.p_cyl, r.m_cyl, r.t_cyl] {
+            self.number(x);
+        }
+        for v in &r.valves {
+            self.valve(v);
+        }
+        self.end_row();
+    }
+
+    /// The rows of one film profile in the cycle's `profiles.csv`.
+    pub fn cycle_profile(&mut self, valve: &str, crank_deg: f64, p: &Profile, r_inner: f64) {
+        for k in 0..p.radii.len() {
+            self.bytes.extend_from_slice(valve.as_bytes());
+            self.bytes.push(b',');
+            self.profile_row(crank_deg, p, r_inner, k);
+        }
+    }
+
     /// The rows of one film profile in `profiles.csv`.
     pub fn profile(&mut self, crank_deg: f64, p: &Profile, r_inner: f64) {
         for k in 0..p.radii.len() {
-            self.degrees(crank_deg);
-            let phi = p.phi.get(k).copied().unwrap_or(0.0);
-            for x in [
-                p.radii[k],
-                p.radii[k] / r_inner,
-                p.pressure[k],
-                p.theta[k],
-                phi,
-            ] {
-                self.number(x);
-            }
-            self.end_row();
+            self.profile_row(crank_deg, p, r_inner, k);
         }
+    }
+
+    fn profile_row(&mut self, crank_deg: f64, p: &Profile, r_inner: f64, k: usize) {
+        self.degrees(crank_deg);
+        let phi = p.phi.get(k).copied().unwrap_or(0.0);
+        for x in [
+            p.radii[k],
+            p.radii[k] / r_inner,
+            p.pressure[k],
+            p.theta[k],
+            phi,
+        ] {
+            self.number(x);
+        }
+        self.end_row();
     }
 }
 
@@ -183,6 +280,24 @@ impl NumericCsv {
     /// The rows of one film profile in `profiles.csv`.
     pub fn profile(&mut self, crank_deg: f64, p: &Profile, r_inner: f64) -> std::io::Result<()> {
         self.rows.profile(crank_deg, p, r_inner);
+        self.spill()
+    }
+
+    /// One row of the cycle's `timeseries.csv` (see [`Rows::cycle_row`]).
+    pub fn cycle_row(&mut self, r: &Row, t0: f64, deg0: f64) -> std::io::Result<()> {
+        self.rows.cycle_row(r, t0, deg0);
+        self.spill()
+    }
+
+    /// A film profile of the cycle's `profiles.csv`.
+    pub fn cycle_profile(
+        &mut self,
+        valve: &str,
+        crank_deg: f64,
+        p: &Profile,
+        r_inner: f64,
+    ) -> std::io::Result<()> {
+        self.rows.cycle_profile(valve, crank_deg, p, r_inner);
         self.spill()
     }
 

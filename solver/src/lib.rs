@@ -9,6 +9,8 @@
 //! * [`stroke`]: one suction stroke: valve, cylinder, the film force law
 //!   the valve sees, time integration with events (docs/model.md, valve
 //!   dynamics to capacity metrics).
+//! * [`cycle`]: the compressor cycle at periodic steady state: both valves
+//!   on their films, cycle metrics (docs/model.md, the compressor cycle).
 //! * [`case`]: TOML case files with the representative case of
 //!   docs/model.md as defaults, and `--set` overrides.
 //! * [`chamber`]: the helical blade compressor chamber (docs/model.md, the
@@ -22,6 +24,7 @@
 
 pub mod case;
 pub mod chamber;
+pub mod cycle;
 mod error;
 pub mod film;
 pub mod film2d;

@@ -4,9 +4,14 @@
 //!
 //! * [`file`]: the case tables, their defaults and the checked model data
 //!   they build.
+//! * `tables`: the tables and their defaults; `cycle`: the checked data of
+//!   the cycle's discharge valve and settings.
 //! * [`overrides`]: `--set table.key=value` for any case structure.
 
+mod cycle;
 mod file;
 pub mod overrides;
+mod tables;
 
+pub use cycle::DischargeKind;
 pub use file::*;

@@ -18,9 +18,10 @@ use super::cylinder::{polytropic_pressure, Compressor, Plenum};
 /// `(t_ref, p_ref)`, constant mass.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sealed {
-    /// Time and pressure of the reference state, s and Pa.
+    /// Time, pressure and volume of the reference state, s, Pa and m^3.
     pub t_ref: f64,
     pub p_ref: f64,
+    pub v_ref: f64,
     /// The mass, kg.
     pub mass: f64,
     /// The temperature at the reference state when the mass handed to the
@@ -32,14 +33,20 @@ pub struct Sealed {
 }
 
 impl Sealed {
+    /// Sealed at `(t_ref, p_ref)` with `mass`, the mass handed on as it is.
+    pub fn at(c: &Compressor, t_ref: f64, p_ref: f64, mass: f64) -> Self {
+        Self {
+            t_ref,
+            p_ref,
+            v_ref: c.volume(c.omega * t_ref),
+            mass,
+            handover_temperature: None,
+        }
+    }
+
     /// The pressure at time `t`, Pa.
     pub fn pressure(&self, c: &Compressor, t: f64) -> f64 {
-        polytropic_pressure(
-            self.p_ref,
-            c.volume(c.omega * self.t_ref),
-            c.volume(c.omega * t),
-            c.exponent,
-        )
+        polytropic_pressure(self.p_ref, self.v_ref, c.volume(c.omega * t), c.exponent)
     }
 
     /// The mass handed to the open model at time `t` and pressure `p`, kg.
@@ -94,10 +101,13 @@ impl Gas {
     /// polytropic temperature from `T_d`.
     pub fn at_tdc(c: &Compressor) -> Self {
         Gas::Sealed(Sealed {
-            t_ref: 0.0,
-            p_ref: c.p_discharge,
-            mass: c.mass_at_handover(c.p_discharge, 0.0),
             handover_temperature: Some(c.t_discharge()),
+            ..Sealed::at(
+                c,
+                0.0,
+                c.p_discharge,
+                c.mass_at_handover(c.p_discharge, 0.0),
+            )
         })
     }
 }

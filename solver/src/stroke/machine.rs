@@ -342,36 +342,56 @@ impl<'f> Machine<'f> {
     /// Event function `id` at `(t, y)`.
     fn event(&mut self, id: EventId, t: f64, y: &[f64]) -> Result<f64, SolverError> {
         let (p, _) = self.gas_at(t, y);
+        self.event_with(id, y, p)
+    }
+
+    /// Event function `id` at the state `y` with the cylinder at `p`.
+    fn event_with(&mut self, id: EventId, y: &[f64], p: f64) -> Result<f64, SolverError> {
         match id {
             EventId::Valve(k, e) => {
                 let q = self.coords_at(k, y);
-                let d = self.valves[k].dim().max(2);
-                self.valves[k].event(e, &q[..d], p)
+                self.valves[k].event(e, &q, p)
             }
             EventId::DeliveryStarts => Ok(self.compressor.p_discharge - p),
         }
     }
 
+    /// The functions of `list` at `(t, y)`, sampled ones only when `sampled`.
     fn event_values(
         &mut self,
         list: &EventList,
         t: f64,
         y: &[f64],
     ) -> Result<[f64; MAX_EVENTS], SolverError> {
+        let (p, _) = self.gas_at(t, y);
         let mut g = [f64::NAN; MAX_EVENTS];
         for (gk, id) in g.iter_mut().zip(&list.ids[..list.n]) {
-            *gk = self.event(*id, t, y)?;
+            *gk = self.event_with(*id, y, p)?;
         }
         Ok(g)
     }
 
     /// Advances to `t_stop` (a run's end, a cycle's TDC), interval by interval.
     pub(crate) fn advance(&mut self, sink: &mut Sink, t_stop: f64) -> Result<(), SolverError> {
+        self.advance_until(sink, t_stop, &|_| false)
+    }
+
+    /// As [`advance`](Self::advance), stopping early at the first event
+    /// (or opening) after which `done` holds.
+    pub(crate) fn advance_until(
+        &mut self,
+        sink: &mut Sink,
+        t_stop: f64,
+        done: &dyn Fn(&Self) -> bool,
+    ) -> Result<(), SolverError> {
         while self.t < t_stop * (1.0 - 1e-15) {
             if self.layout.dim == 0 {
                 self.advance_exact(sink, t_stop)?;
             } else {
                 self.fly(sink, t_stop)?;
+            }
+            if done(self) {
+                break;
             }
         }
         Ok(())
@@ -383,18 +403,20 @@ impl<'f> Machine<'f> {
         let scan = self.compressor.time_of_deg(REST_SCAN_DEG);
         let tol = self.settings.event_tolerance;
         let none: StateAt = &|_, _| {};
+        let mut p0 = self.gas_at(self.t, &[]).0;
         while self.t < t_stop {
             let t0 = self.t;
             let t1 = (t0 + scan).min(t_stop);
+            let p1 = self.gas_at(t1, &[]).0;
             let mut first: Option<(f64, EventId)> = None;
             for k in 0..self.valves.len() {
-                if !self.opens_at(k, t1)? {
+                if !self.opens_with(k, p1)? {
                     continue;
                 }
                 let (mut lo, mut hi) = (t0, t1);
                 while hi - lo > tol {
                     let mid = 0.5 * (lo + hi);
-                    if self.opens_at(k, mid)? {
+                    if self.opens_with(k, self.gas_at(mid, &[]).0)? {
                         hi = mid
                     } else {
                         lo = mid
@@ -404,13 +426,16 @@ impl<'f> Machine<'f> {
                     first = Some((hi, EventId::Valve(k, ValveEvent::Opens)));
                 }
             }
-            if let Some(hi) = self.delivery_starts_in(t0, t1)? {
+            if let Some(hi) = self.delivery_starts_in(t0, t1, p0, p1) {
                 if first.is_none_or(|(t, _)| hi < t) {
                     first = Some((hi, EventId::DeliveryStarts));
                 }
             }
-            let end = first.map_or(t1, |(t, _)| t);
-            self.exact_crossings(t0, end)?;
+            let (end, p_end) = match first {
+                Some((t, _)) => (t, self.gas_at(t, &[]).0),
+                None => (t1, p1),
+            };
+            self.exact_crossings(t0, end, p0, p_end);
             let span = Span {
                 t0,
                 t1: end,
@@ -419,6 +444,7 @@ impl<'f> Machine<'f> {
             };
             self.sample_interval(sink, span)?;
             self.t = end;
+            p0 = p1;
             if let Some((_, id)) = first {
                 self.events += 1;
                 return self.open_from_rest(sink, id);
@@ -427,55 +453,53 @@ impl<'f> Machine<'f> {
         Ok(())
     }
 
-    /// Whether sealed valve `k` opens at `t` of an exact interval.
-    fn opens_at(&mut self, k: usize, t: f64) -> Result<bool, SolverError> {
+    /// Whether sealed valve `k` opens with the cylinder at `p` (exact intervals).
+    fn opens_with(&mut self, k: usize, p: f64) -> Result<bool, SolverError> {
         if !matches!(self.valves[k].phase, Phase::Resting | Phase::Seated) {
             return Ok(false);
         }
-        let (p, _) = self.gas_at(t, &[]);
         Ok(self.valves[k].opening_force(p)? > 0.0)
     }
 
     /// The start of the ideal discharge's delivery in `(t0, t1]` of an
-    /// exact interval: `P_c` reaching `P_d`, bisected.
-    fn delivery_starts_in(&self, t0: f64, t1: f64) -> Result<Option<f64>, SolverError> {
+    /// exact interval, with the pressures `p0`, `p1` there: `P_c` reaching
+    /// `P_d`, bisected.
+    fn delivery_starts_in(&self, t0: f64, t1: f64, p0: f64, p1: f64) -> Option<f64> {
         if self.ideal.is_none() || !matches!(self.gas, Gas::Sealed(_)) {
-            return Ok(None);
+            return None;
         }
         let p_d = self.compressor.p_discharge;
-        let reached = |t: f64| self.gas_at(t, &[]).0 >= p_d;
-        if !reached(t1) || reached(t0) {
-            return Ok(None);
+        if !(p1 >= p_d && p0 < p_d) {
+            return None;
         }
         let (mut lo, mut hi) = (t0, t1);
         while hi - lo > self.settings.event_tolerance {
             let mid = 0.5 * (lo + hi);
-            if reached(mid) {
+            if self.gas_at(mid, &[]).0 >= p_d {
                 hi = mid
             } else {
                 lo = mid
             }
         }
-        Ok(Some(hi))
+        Some(hi)
     }
 
     /// The plenum-pressure crossings of the sealed valves in `(t0, t1]` of
-    /// an exact interval, bisected.
-    fn exact_crossings(&mut self, t0: f64, t1: f64) -> Result<(), SolverError> {
+    /// an exact interval with the pressures `p0`, `p1` there, bisected.
+    fn exact_crossings(&mut self, t0: f64, t1: f64, p0: f64, p1: f64) {
         let tol = self.settings.event_tolerance;
         for k in 0..self.valves.len() {
-            let g = |m: &Self, t: f64| {
-                let (p, _) = m.gas_at(t, &[]);
+            let g = |m: &Self, p: f64| {
                 let (port, back) = m.valves[k].pressures(p);
                 back - port
             };
-            if !(g(self, t0) > 0.0 && g(self, t1) <= 0.0) {
+            if !(g(self, p0) > 0.0 && g(self, p1) <= 0.0) {
                 continue;
             }
             let (mut lo, mut hi) = (t0, t1);
             while hi - lo > tol {
                 let mid = 0.5 * (lo + hi);
-                if g(self, mid) > 0.0 {
+                if g(self, self.gas_at(mid, &[]).0) > 0.0 {
                     lo = mid
                 } else {
                     hi = mid
@@ -483,7 +507,6 @@ impl<'f> Machine<'f> {
             }
             self.valves[k].last_crossing = Some(hi);
         }
-        Ok(())
     }
 
     /// A moving interval: a new stepper, adaptive steps until an event or
@@ -537,6 +560,7 @@ impl<'f> Machine<'f> {
         let mut buf = vec![0.0; dim];
         let mut samples = Samples::default();
         let mut msamples = Samples::default();
+        let mut column = Samples::default();
         loop {
             let used = self.stats.steps
                 + self.stats.rejected
@@ -557,9 +581,11 @@ impl<'f> Machine<'f> {
             let r = stepper.step(&mut Moving { m: self, branches }, t_stop);
             r.map_err(|e| self.phase_error(e))?;
             let (t0, t1) = (stepper.t_prev(), stepper.t());
-            let y1 = stepper.y().to_vec();
-            let g1 = self.event_values(&act, t1, &y1)?;
-            let m1 = self.event_values(&mark, t1, &y1)?;
+            let mut y1 = [0.0; MAX_DIM];
+            y1[..dim].copy_from_slice(stepper.y());
+            let y1 = &mut y1[..dim];
+            let g1 = self.event_values(&act, t1, y1)?;
+            let m1 = self.event_values(&mark, t1, y1)?;
             let dense = &*stepper;
             // Interior samples of the step, shared by events and peaks.
             let mut states = [(0.0, [0.0; MAX_DIM]); STEP_SAMPLES];
@@ -570,10 +596,11 @@ impl<'f> Machine<'f> {
                 dense.dense(*t, &mut y[..dim]);
                 samples.t.push(*t);
                 msamples.t.push(*t);
+                let (p, _) = self.gas_at(*t, &y[..dim]);
                 for (list, s) in [(&act, &mut samples), (&mark, &mut msamples)] {
                     for (id, w) in list.ids[..list.n].iter().zip(&list.watch) {
                         s.g.push(match w.sampled {
-                            true => self.event(*id, *t, &y[..dim])?,
+                            true => self.event_with(*id, &y[..dim], p)?,
                             false => f64::NAN,
                         });
                     }
@@ -605,7 +632,7 @@ impl<'f> Machine<'f> {
                     t1,
                     &m0[j..=j],
                     &m1[j..=j],
-                    &msamples.column(j, mark.n),
+                    msamples.column_into(j, mark.n, &mut column),
                     tol,
                 )?;
                 if let (Some(h), EventId::Valve(k, _)) = (found, mark.ids[j]) {
@@ -616,9 +643,9 @@ impl<'f> Machine<'f> {
             }
             // The state where the step is accepted: the interpolant at an
             // event, else the step's own end.
-            let mut y_acc = y1;
+            let y_acc = y1;
             if hit.is_some() {
-                dense.dense(t_acc, &mut y_acc);
+                dense.dense(t_acc, y_acc);
             }
             let state_at: StateAt = &|t, y| dense.dense(t, y);
             self.sample_interval(
@@ -630,9 +657,9 @@ impl<'f> Machine<'f> {
                     samples: &states,
                 },
             )?;
-            self.commit_films(t_acc, &y_acc)?;
+            self.commit_films(t_acc, y_acc)?;
             self.t = t_acc;
-            self.y = y_acc;
+            self.y.copy_from_slice(y_acc);
             if let Some(hit) = hit {
                 return Ok(Some(act.ids[hit.which]));
             }
@@ -694,11 +721,12 @@ impl EventList {
 }
 
 impl Samples {
-    /// The samples of function `j` of `n` alone.
-    fn column(&self, j: usize, n: usize) -> Samples {
-        Samples {
-            t: self.t.clone(),
-            g: self.g.iter().skip(j).step_by(n.max(1)).copied().collect(),
-        }
+    /// The samples of function `j` of `n` alone, into `out` (kept across
+    /// steps, so that no step allocates).
+    fn column_into<'s>(&self, j: usize, n: usize, out: &'s mut Samples) -> &'s Samples {
+        out.clear();
+        out.t.extend_from_slice(&self.t);
+        out.g.extend(self.g.iter().skip(j).step_by(n.max(1)));
+        out
     }
 }

@@ -27,7 +27,7 @@ pub mod integrator;
 pub mod machine;
 pub mod sampling;
 pub mod simulation;
-mod systems;
+pub(crate) mod systems;
 pub mod tilting_film;
 mod transitions;
 pub mod valve;

@@ -10,7 +10,7 @@ use super::film_model::Profile;
 use super::gas::{self, Gas};
 use super::machine::{Machine, MAX_DIM};
 use super::systems::MAX_VALVES;
-use super::valve::{Side, ValveRow};
+use super::valve::{Phase, Side, ValveRow};
 use crate::stroke::events;
 use crate::SolverError;
 
@@ -300,11 +300,21 @@ impl Machine<'_> {
 
     /// The valve losses `integral (P_port - P_back) dV_open` (suction:
     /// `(P_s - P_c) dV`; discharge: `(P_c - P_d)(-dV)`) of the valves whose
-    /// loss runs, and with the energy tally `-integral P_c dV` and the
-    /// enthalpy flows, over the span by the 4-point Gauss rule.
+    /// loss runs, by the 4-point Gauss rule over the span; with the energy
+    /// tally also `-integral P_c dV` and the enthalpy flows (in closed form
+    /// on an exact interval).
     fn integrate(&mut self, span: Span) {
         let (mid, half) = (0.5 * (span.t0 + span.t1), 0.5 * (span.t1 - span.t0));
         if half <= 0.0 {
+            return;
+        }
+        let exact = self.layout.dim == 0;
+        if self.tally.energy && exact {
+            self.exact_energy(span.t0, span.t1);
+        }
+        let losses = self.valves.iter().any(|v| v.log.loss_running());
+        let quadrature = self.tally.energy && !exact;
+        if !losses && !quadrature {
             return;
         }
         let c = self.compressor;
@@ -312,10 +322,12 @@ impl Machine<'_> {
         let mut ys = [[0.0; MAX_DIM]; 4];
         let mut ts = [0.0; 4];
         let mut pm = [(0.0, 0.0); 4];
+        let mut vr = [0.0; 4];
         for i in 0..4 {
             ts[i] = mid + half * GAUSS_X[i];
             (span.state_at)(ts[i], &mut ys[i][..dim]);
             pm[i] = self.gas_at(ts[i], &ys[i][..dim]);
+            vr[i] = c.volume_rate(c.omega * ts[i]);
         }
         for v in self.valves.iter_mut() {
             if !v.log.loss_running() {
@@ -325,31 +337,30 @@ impl Machine<'_> {
             let loss = (0..4)
                 .map(|i| {
                     let (port, back) = v.pressures(pm[i].0);
-                    let vr = c.volume_rate(c.omega * ts[i]);
-                    let dv = if side == Side::Suction { vr } else { -vr };
+                    let dv = if side == Side::Suction { vr[i] } else { -vr[i] };
                     GAUSS_W[i] * (port - back) * dv
                 })
                 .sum::<f64>()
                 * half;
             v.log.loss += loss;
         }
-        if !self.tally.energy {
+        if !quadrature {
             return;
         }
         let cp = gas::heat_capacity(&c);
         let (mut work, mut h_in, mut h_out) = (0.0, 0.0, 0.0);
         for i in 0..4 {
             let (p, m) = pm[i];
-            let (vol, vrate) = c.volume_and_rate(c.omega * ts[i]);
-            work -= GAUSS_W[i] * p * vrate;
+            let vol = c.volume(c.omega * ts[i]);
+            work -= GAUSS_W[i] * p * vr[i];
             let mut flows = [(0.0, 0.0); MAX_VALVES + 1];
             for (k, v) in self.valves.iter().enumerate() {
-                let z = self.coords_at(k, &ys[i][..dim])[0];
-                let mdot = v.flow_at(&c, z, p, m, vol);
-                flows[k] = (
-                    mdot,
-                    gas::upstream_temperature(&c, &v.plenum, mdot, p, m, vol),
-                );
+                let (o, d) = self.layout.valve[k];
+                if v.phase() == Phase::Free && d > 0 {
+                    let mdot = v.flow_at(&c, ys[i][o], p, m, vol);
+                    let t_k = gas::upstream_temperature(&c, &v.plenum, mdot, p, m, vol);
+                    flows[k] = (mdot, t_k);
+                }
             }
             if let Gas::Delivering(d) = self.gas {
                 flows[MAX_VALVES] = (d.flow(&c, ts[i]), d.temperature);
@@ -366,6 +377,27 @@ impl Machine<'_> {
         self.tally.work += work * half;
         self.tally.h_in += h_in * half;
         self.tally.h_out += h_out * half;
+    }
+
+    /// The energy tally of an exact interval `[t0, t1]`: sealed, `P V^n`
+    /// constant, `-integral P dV = (P_1 V_1 - P_0 V_0)/(n - 1)`; delivering
+    /// ideally at `P_d` and `T_c`, `-P_d (V_1 - V_0)` and the enthalpy out
+    /// `c_p T_c (M_0 - M_1)`.
+    fn exact_energy(&mut self, t0: f64, t1: f64) {
+        let c = self.compressor;
+        let (v0, v1) = (c.volume(c.omega * t0), c.volume(c.omega * t1));
+        match self.gas {
+            Gas::Sealed(s) => {
+                let (p0, p1) = (s.pressure(&c, t0), s.pressure(&c, t1));
+                self.tally.work += (p1 * v1 - p0 * v0) / (c.exponent - 1.0);
+            }
+            Gas::Delivering(d) => {
+                self.tally.work -= c.p_discharge * (v1 - v0);
+                let out = d.mass(&c, t0) - d.mass(&c, t1);
+                self.tally.h_out += gas::heat_capacity(&c) * d.temperature * out;
+            }
+            Gas::Open => {}
+        }
     }
 
     /// Updates the extremes and the valves' peaks with one state.
@@ -447,7 +479,9 @@ impl Machine<'_> {
         if let Some(g) = lay.gas {
             let p = peak(g, -1.0);
             self.tally.p_min = self.tally.p_min.min(p);
-            self.tally.p_max = self.tally.p_max.max(peak(g, 1.0));
+            for y in states {
+                self.tally.p_max = self.tally.p_max.max(y[g]);
+            }
         }
     }
 }

@@ -149,24 +149,29 @@ impl Machine<'_> {
         v.last_crossing = None;
         self.land(k, t, p_c)?;
         if self.valves.iter().all(|v| v.phase != Phase::Free) {
-            self.gas = Gas::Sealed(Sealed {
-                t_ref: t,
-                p_ref: self.pm.0,
-                mass: self.pm.1,
-                handover_temperature: None,
-            });
+            self.gas = Gas::Sealed(Sealed::at(&self.compressor, t, self.pm.0, self.pm.1));
         }
         Ok(())
     }
 
     /// Valve `k` has come to rest on its seat after rupture: on a film
     /// whole again at `h_0` (`fixed`), landing on one it squeezes
-    /// (`squeeze`), or seated on a ruptured film.
+    /// (`squeeze`), or seated on a ruptured film (also when the film at
+    /// `h_0` cannot hold, `zeta(h_0) < zeta_r`: it counts as ruptured from
+    /// the start, as at TDC).
     fn land(&mut self, k: usize, t: f64, p_c: f64) -> Result<(), SolverError> {
         let cycle = self.cycle;
         let v = &mut self.valves[k];
         v.q = [0.0; 6];
-        v.phase = match (v.film.is_some(), v.reform) {
+        let holds = match v.reform {
+            FilmReform::Never => false,
+            _ if v.film.is_none() => false,
+            _ => {
+                let pose = v.pose(&v.q, p_c);
+                v.zeta_margin(&pose)? > 0.0
+            }
+        };
+        v.phase = match (holds, v.reform) {
             (true, FilmReform::Fixed) => {
                 v.floor = 0.0;
                 Phase::Resting
@@ -263,11 +268,6 @@ impl Machine<'_> {
                 last.2 = Some(t);
             }
         }
-        self.gas = Gas::Sealed(Sealed {
-            t_ref: t,
-            p_ref: c.p_discharge,
-            mass,
-            handover_temperature: None,
-        });
+        self.gas = Gas::Sealed(Sealed::at(&c, t, c.p_discharge, mass));
     }
 }

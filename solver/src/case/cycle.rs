@@ -1,0 +1,155 @@
+//! The cycle's case data, checked with messages that name the key: the
+//! discharge valve (dynamic on its film, or ideal), the film memory and the
+//! periodicity test.
+
+use super::file::Case;
+use crate::error::check;
+use crate::stroke::valve::{FilmReform, Side, ValveData};
+use crate::SolverError;
+
+/// `discharge_valve.kind`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DischargeKind {
+    /// A valve of its own on its own film.
+    Dynamic,
+    /// No valve: the cylinder delivers at `P_d` while it would exceed it.
+    Ideal,
+}
+
+impl Case {
+    /// `discharge_valve.kind`.
+    pub fn discharge_kind(&self) -> Result<DischargeKind, SolverError> {
+        match self.discharge_valve.kind.as_str() {
+            "dynamic" => Ok(DischargeKind::Dynamic),
+            "ideal" => Ok(DischargeKind::Ideal),
+            other => Err(SolverError::Case(format!(
+                "discharge_valve.kind must be \"dynamic\" or \"ideal\", got {other:?}"
+            ))),
+        }
+    }
+
+    /// The discharge valve's hardware, checked.
+    pub fn discharge_valve(&self) -> Result<ValveData, SolverError> {
+        let v = &self.discharge_valve;
+        let out = ValveData {
+            port_radius: v.port_radius_m,
+            land_ratio: v.land_ratio,
+            mass: v.mass_kg,
+            k1: v.k1_n_m,
+            k2: v.k2_n_m,
+            stop_height: v.stop_height_m,
+            preload: v.preload_n,
+            discharge_coefficient: v.discharge_coefficient,
+            force_coefficient: v.force_coefficient,
+            restitution: v.restitution,
+        };
+        out.validate(Side::Discharge)?;
+        check(
+            "discharge_valve.film_thickness_m",
+            v.film_thickness_m,
+            "finite and > 0",
+            |x| x > 0.0,
+        )?;
+        check(
+            "discharge_valve.viscosity_cst",
+            v.viscosity_cst,
+            "finite and >= 0",
+            |x| x >= 0.0,
+        )?;
+        Ok(out)
+    }
+
+    /// The case as the discharge valve's film sees it: `[valve]`, the film
+    /// thickness and the viscosity replaced by `[discharge_valve]`'s, level
+    /// at rest; the other film settings, the rupture criterion and the run
+    /// settings are the case's. Its film model and tilt come from it as the
+    /// suction valve's come from the case.
+    pub fn discharge_view(&self) -> Result<Case, SolverError> {
+        let d = &self.discharge_valve;
+        self.discharge_valve()?;
+        let mut view = self.clone();
+        let v = &mut view.valve;
+        v.port_radius_m = d.port_radius_m;
+        v.land_ratio = d.land_ratio;
+        v.mass_kg = d.mass_kg;
+        v.k1_n_m = d.k1_n_m;
+        v.k2_n_m = d.k2_n_m;
+        v.stop_height_m = d.stop_height_m;
+        v.preload_n = d.preload_n;
+        v.discharge_coefficient = d.discharge_coefficient;
+        v.force_coefficient = d.force_coefficient;
+        v.restitution = d.restitution;
+        v.inertia_kg_m2 = Default::default();
+        v.tilt_stiffness_n_m_rad = Default::default();
+        view.film.initial_thickness_m = d.film_thickness_m;
+        view.film.viscosity_cst = d.viscosity_cst;
+        view.film.initial_tilt_rad = 0.0;
+        Ok(view)
+    }
+
+    /// `cycle.film_reform`.
+    pub fn film_reform(&self) -> Result<FilmReform, SolverError> {
+        match self.cycle.film_reform.as_str() {
+            "fixed" => Ok(FilmReform::Fixed),
+            "squeeze" => {
+                if self.film.cavitation == "none" {
+                    return Err(SolverError::Case(
+                        "cycle.film_reform = \"squeeze\" needs film.cavitation = \"reynolds\" or \
+                         \"jfo\", got \"none\": a full film's pull on opening is unbounded and \
+                         returns the whole closing impulse (the default compressor would lock \
+                         shut after two cycles)"
+                            .into(),
+                    ));
+                }
+                Ok(FilmReform::Squeeze {
+                    roughness: self.film.roughness_m,
+                })
+            }
+            other => Err(SolverError::Case(format!(
+                "cycle.film_reform must be \"fixed\" or \"squeeze\", got {other:?}"
+            ))),
+        }
+    }
+
+    /// Checks what the cycle adds to a run's case: the discharge valve and
+    /// its film, the film memory, the periodicity test.
+    pub fn validate_cycle(&self) -> Result<(), SolverError> {
+        self.validate()?;
+        if self.discharge_kind()? == DischargeKind::Dynamic {
+            self.discharge_valve()?;
+            let h_d = self.discharge_valve.film_thickness_m;
+            if self.film.roughness_m >= h_d {
+                return Err(SolverError::Case(format!(
+                    "film.roughness_m = {:e} must be below discharge_valve.film_thickness_m = {:e}",
+                    self.film.roughness_m, h_d
+                )));
+            }
+            self.discharge_view()?.validate().map_err(|e| {
+                SolverError::Case(format!(
+                    "the discharge valve's film ([film] with discharge_valve.film_thickness_m \
+                     and viscosity_cst): {e}"
+                ))
+            })?;
+        }
+        self.film_reform()?;
+        let c = &self.cycle;
+        check("cycle.tolerance", c.tolerance, "in (0, 1e-3]", |v| {
+            v > 0.0 && v <= 1e-3
+        })?;
+        if c.tolerance < 10.0 * self.run.rtol {
+            return Err(SolverError::Case(format!(
+                "cycle.tolerance = {:e} must be at least 10 run.rtol = {:e}: the TDC state cannot \
+                 repeat more closely than the integration error; raise cycle.tolerance or lower \
+                 run.rtol",
+                c.tolerance,
+                10.0 * self.run.rtol
+            )));
+        }
+        if c.max_cycles == 0 {
+            return Err(SolverError::Case(
+                "cycle.max_cycles must be a whole number >= 1, got 0".into(),
+            ));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,100 @@
+//! Charts on logarithmic axes (the p–V diagram of a cycle).
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use super::*;
+use crate::CliError;
+
+/// Writes `base.png` and `base.svg` (1000 x 700 px): the curves on
+/// log–log axes (positive points only), legend at `legend`.
+pub fn log_log_chart(
+    base: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    legend: SeriesLabelPosition,
+) -> Result<(), CliError> {
+    let positive: Vec<Vec<(f64, f64)>> = series
+        .iter()
+        .map(|s| {
+            s.points
+                .iter()
+                .copied()
+                .filter(|p| p.0 > 0.0 && p.1 > 0.0 && p.0.is_finite() && p.1.is_finite())
+                .collect()
+        })
+        .collect();
+    let mut b = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for p in positive.iter().flatten() {
+        b = (b.0.min(p.0), b.1.max(p.0), b.2.min(p.1), b.3.max(p.1));
+    }
+    if !(b.0.is_finite() && b.1 > b.0 && b.3 > b.2) {
+        b = (1.0, 10.0, 1.0, 10.0);
+    }
+    // A margin of 4 % of each decade span.
+    let pad = |lo: f64, hi: f64| {
+        let f = (hi / lo).powf(0.04);
+        (lo / f, hi * f)
+    };
+    let ((x0, x1), (y0, y1)) = (pad(b.0, b.1), pad(b.2, b.3));
+    render(base, (1000, 700), |root| {
+        let e = |x: &dyn std::fmt::Display| x.to_string();
+        let mut chart = ChartBuilder::on(root)
+            .caption(title, ("sans-serif", 26))
+            .margin(18)
+            .margin_right(36)
+            .x_label_area_size(55)
+            .y_label_area_size(95)
+            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+            .map_err(|x| e(&x))?;
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .label_style(("sans-serif", 17))
+            .axis_desc_style(("sans-serif", 19))
+            .x_label_formatter(&|v| format!("{v:.3}"))
+            .y_label_formatter(&|v| format!("{v:.2}"))
+            .light_line_style(TRANSPARENT)
+            .draw()
+            .map_err(|x| e(&x))?;
+        for (i, (s, pts)) in series.iter().zip(&positive).enumerate() {
+            let color = Palette99::pick(i).to_rgba();
+            let points = pts.iter().copied();
+            let drawn = if s.dashed {
+                chart.draw_series(DashedLineSeries::new(points, 9, 6, color.stroke_width(2)))
+            } else {
+                chart.draw_series(LineSeries::new(points, color.stroke_width(2)))
+            };
+            let dashed = s.dashed;
+            drawn
+                .map_err(|x| e(&x))?
+                .label(s.label)
+                .legend(move |(x, y)| {
+                    let style = color.stroke_width(3);
+                    if dashed {
+                        PathElement::new(vec![(x, y), (x + 9, y)], style)
+                    } else {
+                        PathElement::new(vec![(x, y), (x + 24, y)], style)
+                    }
+                });
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 17))
+            .position(legend)
+            .draw()
+            .map_err(|x| e(&x))?;
+        Ok(())
+    })
+}
