@@ -156,6 +156,21 @@ pub trait FilmForceModel {
         Ok(d.map(|d| [[d, 0.0, 0.0], [0.0; 3], [0.0; 3]]))
     }
 
+    /// The loads at time `t` of a trial state of a valve squeezing the film
+    /// it landed on (docs/model.md, film memory: `dh/dt <= 0` while the net
+    /// force holds it shut). Default: [`loads_at`](Self::loads_at); a
+    /// cavitating film whose full-film solution is known to stay above
+    /// `p_cav` may return that (it is then the complementarity solution).
+    fn squeeze_loads_at(&mut self, t: f64, pose: &Pose) -> Result<FilmLoads, SolverError> {
+        self.loads_at(t, pose)
+    }
+
+    /// `dQ/dqdot` for a squeezing valve, as [`squeeze_loads_at`](Self::squeeze_loads_at)
+    /// to [`loads_at`](Self::loads_at). Default: [`rate_jacobian`](Self::rate_jacobian).
+    fn squeeze_rate_jacobian(&mut self, pose: &Pose) -> Result<Option<[[f64; 3]; 3]>, SolverError> {
+        self.rate_jacobian(pose)
+    }
+
     /// The pressure at a pose (None if the model has none). Default: the
     /// profile at the centre gap.
     fn profile_at(&mut self, pose: &Pose) -> Result<Option<Profile>, SolverError> {
@@ -195,6 +210,13 @@ pub struct FemFilm {
     /// see the tests), not the closed forms: the force keeps the mesh's
     /// discretisation error.
     flat: Option<FlatScaling>,
+    /// The same scaling for a `reynolds` film on a flat seat with P1
+    /// elements, for a squeezing valve: with `dh/dt <= 0` and both rim
+    /// pressures at or above `p_cav`, the full film's discrete pressure is
+    /// at least the smaller rim pressure (the P1 stiffness is an M-matrix
+    /// and the load is of one sign: a discrete minimum principle), so the
+    /// full film is the complementarity solution and no QP is needed.
+    squeeze: Option<FlatScaling>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -228,28 +250,16 @@ impl FemFilm {
             force: FilmForce::default(),
         });
         let mut full = FilmSolver::new(params, settings)?;
-        let flat = if cavitating.is_none() && params.seat.is_flat() {
-            let gap_ref = 25.4e-6;
-            let dp = 1e5;
-            let s = full.solve(&FilmState {
-                gap: gap_ref,
-                gap_rate: 0.0,
-                p_suction: 2.0 * dp,
-                p_cylinder: dp,
-            })?;
-            let delta = params.meniscus_jump(gap_ref);
-            Some(FlatScaling {
-                gap_ref,
-                gas_per_pa: s.f_gas / dp,
-                surface_per_pa: if delta != 0.0 {
-                    s.f_surface / delta
-                } else {
-                    0.0
-                },
-                damping_ref: s.damping,
-            })
-        } else {
-            None
+        let squeeze_shortcut = cavitation == CavitationModel::Reynolds
+            && settings.order == crate::ElementOrder::Linear
+            && params.seat.is_flat();
+        let flat = match (cavitating.is_none() || squeeze_shortcut) && params.seat.is_flat() {
+            true => Some(FlatScaling::of(&mut full, &params)?),
+            false => None,
+        };
+        let (flat, squeeze) = match cavitating.is_none() {
+            true => (flat, None),
+            false => (None, flat.filter(|_| squeeze_shortcut)),
         };
         Ok(Self {
             full,
@@ -257,6 +267,71 @@ impl FemFilm {
             jfo,
             cache: None,
             flat,
+            squeeze,
+        })
+    }
+
+    /// The squeezing valve's full-film scaling when it applies at `pose`:
+    /// a `reynolds` film, `dh/dt <= 0`, both rim pressures at or above `p_cav`.
+    fn squeeze_scaling(&self, pose: &Pose) -> Option<FlatScaling> {
+        let (fl, c) = (self.squeeze?, self.cavitating.as_ref()?);
+        let p = self.full.params();
+        let inner = match p.inner_meniscus {
+            true => p.meniscus_jump(pose.gap),
+            false => 0.0,
+        };
+        let rims = [
+            pose.p_suction + inner,
+            pose.p_cylinder + p.meniscus_jump(pose.gap),
+        ];
+        (pose.gap_rate <= 0.0 && rims.iter().all(|r| *r >= c.p_cav())).then_some(fl)
+    }
+
+    /// The full film's force by the flat seat's scaling.
+    fn flat_force(
+        &self,
+        fl: FlatScaling,
+        gap: f64,
+        gap_rate: f64,
+        p_s: f64,
+        p_c: f64,
+    ) -> Result<FilmForce, SolverError> {
+        crate::error::check("film gap h (m)", gap, "finite and > 0", |v| v > 0.0)?;
+        crate::error::check("gap rate hdot (m/s)", gap_rate, "finite", |_| true)?;
+        let f_gas = fl.gas_per_pa * (p_s - p_c);
+        let f_surface = fl.surface_per_pa * self.full.params().meniscus_jump(gap);
+        let f_viscous = -fl.damping_ref * (fl.gap_ref / gap).powi(3) * gap_rate;
+        Ok(FilmForce {
+            f_gas,
+            f_surface,
+            f_viscous,
+            f_film: f_gas + f_surface + f_viscous,
+            cavity_fraction: 0.0,
+        })
+    }
+}
+
+impl FlatScaling {
+    /// The scaling from one solve at the reference gap.
+    fn of(full: &mut FilmSolver, params: &FilmParams) -> Result<Self, SolverError> {
+        let gap_ref = 25.4e-6;
+        let dp = 1e5;
+        let s = full.solve(&FilmState {
+            gap: gap_ref,
+            gap_rate: 0.0,
+            p_suction: 2.0 * dp,
+            p_cylinder: dp,
+        })?;
+        let delta = params.meniscus_jump(gap_ref);
+        Ok(Self {
+            gap_ref,
+            gas_per_pa: s.f_gas / dp,
+            surface_per_pa: if delta != 0.0 {
+                s.f_surface / delta
+            } else {
+                0.0
+            },
+            damping_ref: s.damping,
         })
     }
 }
@@ -277,18 +352,7 @@ impl FilmForceModel for FemFilm {
             return Ok(cavitating_force(&c.solve_reynolds(&state)?));
         }
         if let Some(fl) = self.flat {
-            crate::error::check("film gap h (m)", gap, "finite and > 0", |v| v > 0.0)?;
-            crate::error::check("gap rate hdot (m/s)", gap_rate, "finite", |_| true)?;
-            let f_gas = fl.gas_per_pa * (p_s - p_c);
-            let f_surface = fl.surface_per_pa * self.full.params().meniscus_jump(gap);
-            let f_viscous = -fl.damping_ref * (fl.gap_ref / gap).powi(3) * gap_rate;
-            return Ok(FilmForce {
-                f_gas,
-                f_surface,
-                f_viscous,
-                f_film: f_gas + f_surface + f_viscous,
-                cavity_fraction: 0.0,
-            });
+            return self.flat_force(fl, gap, gap_rate, p_s, p_c);
         }
         let key = [gap, p_s, p_c];
         let [f_gas, f_surface, c] = match self.cache {
@@ -425,6 +489,32 @@ impl FilmForceModel for FemFilm {
         h.force = cavitating_force(&s);
         h.t_commit = t;
         Ok(())
+    }
+
+    fn squeeze_loads_at(&mut self, t: f64, pose: &Pose) -> Result<FilmLoads, SolverError> {
+        match self.squeeze_scaling(pose) {
+            Some(fl) => Ok(FilmLoads {
+                force: self.flat_force(
+                    fl,
+                    pose.gap,
+                    pose.gap_rate,
+                    pose.p_suction,
+                    pose.p_cylinder,
+                )?,
+                ..Default::default()
+            }),
+            None => self.loads_at(t, pose),
+        }
+    }
+
+    fn squeeze_rate_jacobian(&mut self, pose: &Pose) -> Result<Option<[[f64; 3]; 3]>, SolverError> {
+        match self.squeeze_scaling(pose) {
+            Some(fl) => {
+                let c = fl.damping_ref * (fl.gap_ref / pose.gap).powi(3);
+                Ok(Some([[-c, 0.0, 0.0], [0.0; 3], [0.0; 3]]))
+            }
+            None => self.rate_jacobian(pose),
+        }
     }
 }
 

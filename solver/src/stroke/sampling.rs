@@ -348,35 +348,53 @@ impl Machine<'_> {
             return;
         }
         let cp = gas::heat_capacity(&c);
-        let (mut work, mut h_in, mut h_out) = (0.0, 0.0, 0.0);
+        let mut work = 0.0;
+        // Per flow: the mass through it over the span, exact from the
+        // integrated flow (each flow keeps its sign within a step: the
+        // plenum-pressure crossing and the seat are events), and its
+        // upstream temperature averaged with the flow's quadrature weights.
+        let mut flows = [(0.0, 0.0, 0.0); MAX_VALVES + 1];
         for i in 0..4 {
             let (p, m) = pm[i];
             let vol = c.volume(c.omega * ts[i]);
             work -= GAUSS_W[i] * p * vr[i];
-            let mut flows = [(0.0, 0.0); MAX_VALVES + 1];
             for (k, v) in self.valves.iter().enumerate() {
                 let (o, d) = self.layout.valve[k];
                 if v.phase() == Phase::Free && d > 0 {
                     let mdot = v.flow_at(&c, ys[i][o], p, m, vol);
                     let t_k = gas::upstream_temperature(&c, &v.plenum, mdot, p, m, vol);
-                    flows[k] = (mdot, t_k);
-                }
-            }
-            if let Gas::Delivering(d) = self.gas {
-                flows[MAX_VALVES] = (d.flow(&c, ts[i]), d.temperature);
-            }
-            for (mdot, t_k) in flows {
-                let h = GAUSS_W[i] * cp * t_k * mdot.abs();
-                if mdot > 0.0 {
-                    h_in += h;
-                } else {
-                    h_out += h;
+                    flows[k].1 += GAUSS_W[i] * mdot * t_k;
+                    flows[k].2 += GAUSS_W[i] * mdot;
                 }
             }
         }
+        let (mut y0, mut y1) = ([0.0; MAX_DIM], [0.0; MAX_DIM]);
+        (span.state_at)(span.t0, &mut y0[..dim]);
+        (span.state_at)(span.t1, &mut y1[..dim]);
+        for (k, f) in flows.iter_mut().enumerate().take(MAX_VALVES) {
+            if let Some(q) = self.layout.flow[k] {
+                f.0 = y1[q] - y0[q];
+            }
+        }
+        if let Gas::Delivering(d) = self.gas {
+            flows[MAX_VALVES] = (
+                d.mass(&c, span.t1) - d.mass(&c, span.t0),
+                d.temperature,
+                1.0,
+            );
+        }
+        for (dm, weighted, weight) in flows {
+            if weight == 0.0 {
+                continue;
+            }
+            let h = cp * (weighted / weight) * dm.abs();
+            if dm > 0.0 {
+                self.tally.h_in += h;
+            } else if dm < 0.0 {
+                self.tally.h_out += h;
+            }
+        }
         self.tally.work += work * half;
-        self.tally.h_in += h_in * half;
-        self.tally.h_out += h_out * half;
     }
 
     /// The energy tally of an exact interval `[t0, t1]`: sealed, `P V^n`

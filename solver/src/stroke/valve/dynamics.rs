@@ -114,7 +114,9 @@ impl Valve<'_> {
         }
         self.gap(y[0])?;
         let pose = self.pose(y, p_c);
+        let squeezing = self.squeezing();
         let Some(dq) = (match self.film.as_mut() {
+            Some(m) if squeezing => m.squeeze_rate_jacobian(&pose)?,
             Some(m) => m.rate_jacobian(&pose)?,
             None => Some([[0.0; 3]; 3]),
         }) else {
@@ -166,8 +168,8 @@ impl Valve<'_> {
             let pose = self.pose(q, p_c);
             (r.tilt_x, r.tilt_y) = (pose.tilt_x, pose.tilt_y);
             (r.tilt_rate_x, r.tilt_rate_y) = (pose.tilt_rate_x, pose.tilt_rate_y);
-            if let Some(f) = self.film.as_mut() {
-                let ff = f.loads_at(t, &pose)?.force;
+            if self.film.is_some() {
+                let ff = self.film_loads(t, &pose)?.force;
                 r.f_gas = ff.f_gas;
                 r.f_surface = ff.f_surface;
                 r.f_viscous = ff.f_viscous;

@@ -261,9 +261,17 @@ impl<'f> Valve<'f> {
         Ok(f - d.spring_force(self.q[0]) - d.preload)
     }
 
+    /// Whether the valve squeezes the film it landed on (film phase, not
+    /// yet lifted off).
+    pub fn squeezing(&self) -> bool {
+        self.phase == Phase::Film && !self.lifted
+    }
+
     /// The film loads at time `t` of a trial state (the film phase).
     pub fn film_loads(&mut self, t: f64, pose: &Pose) -> Result<FilmLoads, SolverError> {
+        let squeezing = self.squeezing();
         match self.film.as_mut() {
+            Some(m) if squeezing => m.squeeze_loads_at(t, pose),
             Some(m) => m.loads_at(t, pose),
             None => Ok(FilmLoads::default()),
         }
