@@ -11,11 +11,9 @@ use std::time::Instant;
 use clap::Args;
 use serde::ser::{Serialize, SerializeMap, Serializer};
 use serde_json::Value;
-use stiction_solver::case::{Case, DischargeKind};
-use stiction_solver::cycle::{Cycle, CycleMetrics, CycleRun, ValveMetrics};
-use stiction_solver::stroke::film_model::FilmForceModel;
-use stiction_solver::SolverError;
-use stiction_validation::closed_form_film::film_for_case;
+use stiction_solver::case::Case;
+use stiction_solver::cycle::{CycleMetrics, CycleRun, ValveMetrics};
+pub use stiction_validation::cycle_run::{run_cycle, CycleOutcome};
 
 use crate::run_cmd::CaseArgs;
 use crate::timeseries::{cycle_columns, NumericCsv, CYCLE_PROFILE_COLUMNS};
@@ -33,58 +31,6 @@ pub struct CycleArgs {
     /// dashed) and cycle.png / cycle.svg (P_c and both valves' lifts).
     #[arg(long)]
     plot: bool,
-}
-
-/// What a cycle run produced: the run (its cycles so far when it failed),
-/// the film models of the two valves, the failure, the wall time.
-pub struct CycleOutcome {
-    pub run: CycleRun,
-    pub suction_model: String,
-    pub discharge_model: String,
-    pub error: Option<SolverError>,
-    pub wall_time_s: f64,
-}
-
-/// The name of a film model for the summary.
-fn model_name(m: &Option<Box<dyn FilmForceModel>>) -> String {
-    m.as_ref()
-        .map_or("none (zero viscosity)", |m| m.name())
-        .to_string()
-}
-
-/// A boxed film as the film model a valve borrows.
-fn as_dyn(f: &mut Option<Box<dyn FilmForceModel>>) -> Option<&mut dyn FilmForceModel> {
-    f.as_deref_mut().map(|f| f as &mut dyn FilmForceModel)
-}
-
-/// Runs a case's cycle; `progress` hears of each cycle's end (index,
-/// residual). An error here is a case that cannot start; a cycle that
-/// fails part way is an outcome with the error.
-pub fn simulate_cycle(
-    case: &Case,
-    progress: &mut dyn FnMut(usize, f64),
-) -> Result<CycleOutcome, SolverError> {
-    case.validate_cycle()?;
-    let mut suction = film_for_case(case)?;
-    let mut discharge = match case.discharge_kind()? {
-        DischargeKind::Dynamic => film_for_case(&case.discharge_view()?)?,
-        DischargeKind::Ideal => None,
-    };
-    let suction_model = model_name(&suction);
-    let discharge_model = match case.discharge_kind()? {
-        DischargeKind::Dynamic => model_name(&discharge),
-        DischargeKind::Ideal => "ideal".into(),
-    };
-    let start = Instant::now();
-    let mut cycle = Cycle::from_case(case, as_dyn(&mut suction), as_dyn(&mut discharge))?;
-    let (run, result) = cycle.run_partial(progress);
-    Ok(CycleOutcome {
-        run,
-        suction_model,
-        discharge_model,
-        error: result.err(),
-        wall_time_s: start.elapsed().as_secs_f64(),
-    })
 }
 
 fn num(x: f64) -> Value {
@@ -216,22 +162,35 @@ fn write_err(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
     }
 }
 
-/// `cycles.csv`: a row per cycle, the metrics and the residual.
+/// The table of `cycles.csv`: a row per cycle, `cycle`, the metrics and
+/// the residual.
+pub fn cycles_table(run: &CycleRun) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut header = vec!["cycle".to_string()];
+    header.extend(metric_values(None).into_iter().map(|(k, _)| k));
+    header.push("residual".into());
+    let rows = run
+        .cycles
+        .iter()
+        .map(|m| {
+            let mut row = vec![m.cycle.to_string()];
+            row.extend(metric_values(Some(m)).iter().map(|(_, v)| cell(v)));
+            row.push(format!("{:e}", m.residual));
+            row
+        })
+        .collect();
+    (header, rows)
+}
+
+/// `cycles.csv`.
 fn write_cycles(path: &Path, run: &CycleRun) -> Result<(), CliError> {
     let csv_err = |source| CliError::Csv {
         path: path.display().to_string(),
         source,
     };
     let mut w = csv::Writer::from_path(path).map_err(csv_err)?;
-    let keys = metric_values(None);
-    let mut header = vec!["cycle".to_string()];
-    header.extend(keys.iter().map(|(k, _)| k.clone()));
-    header.push("residual".into());
+    let (header, rows) = cycles_table(run);
     w.write_record(&header).map_err(csv_err)?;
-    for m in &run.cycles {
-        let mut row = vec![m.cycle.to_string()];
-        row.extend(metric_values(Some(m)).iter().map(|(_, v)| cell(v)));
-        row.push(format!("{:e}", m.residual));
+    for row in rows {
         w.write_record(&row).map_err(csv_err)?;
     }
     w.flush().map_err(write_err(path))
@@ -270,7 +229,7 @@ pub fn run(args: &CycleArgs) -> Result<ExitCode, CliError> {
             eprintln!("cycle: cycle {k} ended, residual {residual:.2e}");
         }
     };
-    let outcome = simulate_cycle(&case, &mut progress)?;
+    let outcome = run_cycle(&case, &mut progress)?;
     let run = &outcome.run;
     write_cycles(&args.out.join("cycles.csv"), run)?;
     write_last_cycle(&args.out, &case, run)?;

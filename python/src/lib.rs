@@ -13,13 +13,16 @@ use clap::Parser;
 use numpy::IntoPyArray;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use stiction::cycle_cmd::{cycles_table, run_cycle, summary_values, Ordered};
 use stiction::film2d_cmd::{self, Film2dArgs};
 use stiction::film_cmd::{self, FilmArgs};
 use stiction::run_cmd::{load_case, simulate, summary_json};
 use stiction::study::montecarlo::sample_cases;
-use stiction::study::runner::{header, in_pool, rows_in_memory, StudyCase};
+use stiction::study::runner::{header, in_pool, rows_in_memory, StudyCase, StudyCommand};
 use stiction::study::sweep::{product, Axis};
-use stiction::timeseries::{PROFILE_COLUMNS, TIMESERIES_COLUMNS};
+use stiction::timeseries::{
+    cycle_columns, CYCLE_PROFILE_COLUMNS, PROFILE_COLUMNS, TIMESERIES_COLUMNS,
+};
 use stiction::CliError;
 use stiction_solver::case::Case;
 use stiction_solver::stroke::film_model::Profile;
@@ -232,6 +235,149 @@ fn run<'py>(
     ))
 }
 
+/// The last cycle's rows as numpy arrays, the columns of the cycle's
+/// timeseries.csv (times and angles from its TDC; `*_film_intact` as bool).
+fn cycle_series<'py>(
+    py: Python<'py>,
+    run: &stiction_solver::cycle::CycleRun,
+) -> Vec<(String, Bound<'py, PyAny>)> {
+    let deg0 = 360.0 * run.cycles.len().saturating_sub(1) as f64;
+    let names = cycle_columns();
+    let mut cols: Vec<Vec<f64>> = vec![Vec::with_capacity(run.rows.len()); names.len()];
+    let mut intact: [Vec<bool>; 2] = Default::default();
+    for r in &run.rows {
+        let mut row = vec![
+            r.t - run.origin,
+            r.crank_deg - deg0,
+            r.volume,
+            r.p_cyl,
+            r.m_cyl,
+            r.t_cyl,
+        ];
+        for (k, v) in r.valves.iter().enumerate() {
+            row.extend([
+                v.lift,
+                v.velocity,
+                v.film_gap,
+                v.f_gas,
+                v.f_surface,
+                v.f_viscous,
+                v.f_spring,
+                v.mdot,
+                f64::NAN,
+                v.cavity_fraction,
+                v.tilt_x,
+                v.tilt_y,
+            ]);
+            intact[k].push(v.film_intact);
+        }
+        for (c, x) in cols.iter_mut().zip(row) {
+            c.push(x);
+        }
+    }
+    let mut intact = intact.into_iter();
+    names
+        .into_iter()
+        .zip(cols)
+        .map(|(name, c)| {
+            let a = match name.ends_with("film_intact") {
+                true => intact
+                    .next()
+                    .unwrap_or_default()
+                    .into_pyarray(py)
+                    .into_any(),
+                false => c.into_pyarray(py).into_any(),
+            };
+            (name, a)
+        })
+        .collect()
+}
+
+/// The last cycle's film profiles, the columns of the cycle's profiles.csv.
+fn cycle_profiles<'py>(
+    py: Python<'py>,
+    run: &stiction_solver::cycle::CycleRun,
+    radii: [f64; 2],
+) -> Vec<(String, Bound<'py, PyAny>)> {
+    let deg0 = 360.0 * run.cycles.len().saturating_sub(1) as f64;
+    let mut valve: Vec<String> = Vec::new();
+    let mut cols: [Vec<f64>; 6] = Default::default();
+    for (k, deg, p) in &run.profiles {
+        for j in 0..p.radii.len() {
+            valve.push(["suction", "discharge"][*k].to_string());
+            cols[0].push(deg - deg0);
+            cols[1].push(p.radii[j]);
+            cols[2].push(p.radii[j] / radii[*k]);
+            cols[3].push(p.pressure[j]);
+            cols[4].push(p.theta[j]);
+            cols[5].push(p.phi.get(j).copied().unwrap_or(0.0));
+        }
+    }
+    let mut out = vec![(
+        "valve".to_string(),
+        pyo3::types::PyList::new(py, valve)
+            .map(|l| l.into_any())
+            .unwrap_or_else(|_| py.None().into_bound(py)),
+    )];
+    out.extend(
+        CYCLE_PROFILE_COLUMNS[1..]
+            .iter()
+            .zip(cols)
+            .map(|(n, c)| (n.to_string(), c.into_pyarray(py).into_any())),
+    );
+    out
+}
+
+/// The cycle to periodic steady state: (summary JSON, the cycles' table,
+/// the last cycle's time series and profiles, the error of a cycle that
+/// stopped part way).
+#[pyfunction]
+#[pyo3(signature = (case_json=None, case_path=None, sets_json=None))]
+#[allow(clippy::type_complexity)] // one tuple the Python layer unpacks
+fn cycle<'py>(
+    py: Python<'py>,
+    case_json: Option<&str>,
+    case_path: Option<&str>,
+    sets_json: Option<&str>,
+) -> PyResult<(
+    String,
+    (Vec<String>, Vec<Vec<String>>),
+    Vec<(String, Bound<'py, PyAny>)>,
+    Vec<(String, Bound<'py, PyAny>)>,
+    Option<String>,
+)> {
+    let (case, outcome) = py
+        .detach(|| -> Result<_, CliError> {
+            let case = case_of(case_json, case_path, sets_json)?;
+            case.validate_cycle()?;
+            let outcome = run_cycle(&case, &mut |_, _| {})?;
+            Ok((case, outcome))
+        })
+        .map_err(value_error)?;
+    let summary =
+        serde_json::to_string(&Ordered(&summary_values(&outcome))).map_err(value_error)?;
+    let error = outcome.error.as_ref().map(|e| e.to_string());
+    let radii = [case.valve.port_radius_m, case.discharge_valve.port_radius_m];
+    Ok((
+        summary,
+        cycles_table(&outcome.run),
+        cycle_series(py, &outcome.run),
+        cycle_profiles(py, &outcome.run, radii),
+        error,
+    ))
+}
+
+/// A study's command from its name.
+fn command(name: &str) -> Result<StudyCommand, CliError> {
+    match name {
+        "run" => Ok(StudyCommand::Run),
+        "cycle" => Ok(StudyCommand::Cycle),
+        other => Err(CliError::Input(format!(
+            "command must be \"run\" or \"cycle\", got {other:?}"
+        ))),
+    }
+}
+
 #[derive(Parser)]
 #[command(name = "stiction film", no_binary_name = true)]
 struct FilmCli {
@@ -283,7 +429,7 @@ type Table = (Vec<String>, Vec<Vec<String>>);
 /// The product of `vary_json` (`{"table.key": [values]}`, in order),
 /// its rows as in sweep.csv.
 #[pyfunction]
-#[pyo3(signature = (vary_json, case_json=None, case_path=None, sets_json=None, threads=None))]
+#[pyo3(signature = (vary_json, case_json=None, case_path=None, sets_json=None, threads=None, command_name="run"))]
 fn sweep(
     py: Python<'_>,
     vary_json: &str,
@@ -291,9 +437,11 @@ fn sweep(
     case_path: Option<&str>,
     sets_json: Option<&str>,
     threads: Option<usize>,
+    command_name: &str,
 ) -> PyResult<Table> {
     py.detach(|| {
         in_pool(threads, || {
+            let command = command(command_name)?;
             let base = case_of(case_json, case_path, sets_json)?;
             let vary: serde_json::Map<String, serde_json::Value> = serde_json::from_str(vary_json)
                 .map_err(|e| CliError::Input(format!("vary: {e}")))?;
@@ -316,7 +464,7 @@ fn sweep(
                     values,
                 });
             }
-            let cases: Vec<StudyCase> = product(&base, &axes)?
+            let cases: Vec<StudyCase> = product(&base, &axes, command)?
                 .into_iter()
                 .enumerate()
                 .map(|(index, (params, case))| StudyCase {
@@ -326,7 +474,10 @@ fn sweep(
                 })
                 .collect();
             let params: Vec<String> = axes.iter().map(|a| a.key.clone()).collect();
-            Ok((header("case", &params), rows_in_memory(&cases)))
+            Ok((
+                header("case", &params, command),
+                rows_in_memory(&cases, command),
+            ))
         })
     })
     .map_err(value_error)
@@ -335,7 +486,7 @@ fn sweep(
 /// A Monte Carlo study (`dist_json`: `{"table.key": "DIST"}`), its rows as
 /// in samples.csv.
 #[pyfunction]
-#[pyo3(signature = (dist_json, samples, seed, case_json=None, case_path=None, sets_json=None, threads=None))]
+#[pyo3(signature = (dist_json, samples, seed, case_json=None, case_path=None, sets_json=None, threads=None, command_name="run"))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of stiction.montecarlo
 fn montecarlo(
     py: Python<'_>,
@@ -346,9 +497,11 @@ fn montecarlo(
     case_path: Option<&str>,
     sets_json: Option<&str>,
     threads: Option<usize>,
+    command_name: &str,
 ) -> PyResult<Table> {
     py.detach(|| {
         in_pool(threads, || {
+            let command = command(command_name)?;
             let mut base = case_of(case_json, case_path, sets_json)?;
             let given: serde_json::Map<String, serde_json::Value> = serde_json::from_str(dist_json)
                 .map_err(|e| CliError::Input(format!("dist: {e}")))?;
@@ -366,9 +519,12 @@ fn montecarlo(
             }
             let mc = MonteCarlo::new(samples, seed, dists)?;
             base.montecarlo = Default::default();
-            let cases = sample_cases(&mc, &base, None)?;
+            let cases = sample_cases(&mc, &base, None, command)?;
             let params: Vec<String> = mc.dists().iter().map(|(k, _)| k.clone()).collect();
-            Ok((header("sample", &params), rows_in_memory(&cases)))
+            Ok((
+                header("sample", &params, command),
+                rows_in_memory(&cases, command),
+            ))
         })
     })
     .map_err(value_error)
@@ -380,6 +536,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(load_case_json, m)?)?;
     m.add_function(wrap_pyfunction!(case_toml, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(cycle, m)?)?;
     m.add_function(wrap_pyfunction!(film, m)?)?;
     m.add_function(wrap_pyfunction!(film2d, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;

@@ -10,6 +10,9 @@ Main entry points:
 
 - :func:`run` one suction stroke -> :class:`Run` (summary, time series as
   numpy arrays, film profiles);
+- :func:`cycle` the compressor cycle at periodic steady state, both valves
+  on their films -> :class:`Cycle` (summary, a row per cycle, the last
+  cycle's time series);
 - :func:`film` one quasi-static film solve (``stiction film --json``);
 - :func:`sweep` and :func:`montecarlo` studies over many strokes, in
   parallel, one row per case;
@@ -31,9 +34,12 @@ import numpy as np
 from . import _native
 
 __all__ = [
+    "Cycle",
+    "CycleError",
     "Run",
     "RunError",
     "case_toml",
+    "cycle",
     "default_case",
     "film",
     "film2d",
@@ -106,6 +112,72 @@ class Run:
         )
 
 
+class CycleError(RuntimeError):
+    """A cycle that stopped part way (a film solve or the integrator
+    failed). ``cycle`` holds the cycles computed up to the failure."""
+
+    def __init__(self, message: str, cycle: "Cycle") -> None:
+        super().__init__(message)
+        self.cycle = cycle
+
+
+class Cycle:
+    """The result of :func:`cycle`.
+
+    Attributes:
+        summary: the keys of the cycle's ``summary.json``: ``cycles``,
+            ``periodic``, ``residual``, the last cycle's metrics
+            (``volumetric_efficiency``, ``indicated_power_w``,
+            ``isentropic_efficiency``, ``energy_balance_error``,
+            ``suction_loss_j``, ``discharge_loss_j``, ...) and each valve's
+            (prefixed ``suction_`` and ``discharge_``: ``lift_off_deg``,
+            ``rupture_deg``, ``delay_deg``, ``closing_deg``, ``impacts``,
+            ...), crank angles from the cycle's TDC.
+        cycles: one dict per cycle, the rows of ``cycles.csv`` (``cycle``,
+            the metrics, ``residual``).
+        timeseries: column name -> numpy array, the columns of the cycle's
+            ``timeseries.csv`` over the last cycle (``t_s`` and
+            ``crank_deg`` from its TDC, ``volume_m3``, ``p_cyl_pa``,
+            ``m_cyl_kg``, ``t_cyl_k``, then each valve's columns prefixed
+            ``suction_`` and ``discharge_``; ``*_film_intact`` as bool).
+        profiles: column name -> array, the columns of the cycle's
+            ``profiles.csv`` (``valve``, ``crank_deg``, ``r_m``, ``xi``,
+            ``p_pa``, ``theta_f``, ``phi_rad``).
+    """
+
+    def __init__(
+        self,
+        summary: Dict[str, Any],
+        cycles: List[Dict[str, Any]],
+        timeseries: Dict[str, Any],
+        profiles: Dict[str, Any],
+    ) -> None:
+        self.summary = summary
+        self.cycles = cycles
+        self.timeseries = timeseries
+        self.profiles = profiles
+
+    def to_pandas(self) -> "Any":
+        """The last cycle's time series as a ``pandas.DataFrame``. Raises
+        ImportError if pandas is not installed."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the env
+            raise ImportError(
+                "Cycle.to_pandas() needs pandas: pip install pandas "
+                "(the time series is also in Cycle.timeseries as numpy arrays)"
+            ) from e
+        return pd.DataFrame(self.timeseries)
+
+    def __repr__(self) -> str:
+        s = self.summary
+        return (
+            f"Cycle(cycles={s.get('cycles')}, periodic={s.get('periodic')}, "
+            f"volumetric_efficiency={s.get('volumetric_efficiency')}, "
+            f"indicated_power_w={s.get('indicated_power_w')}, error={s.get('error')!r})"
+        )
+
+
 def _case_args(case: CaseLike, set: Optional[Mapping[str, Any]]) -> Dict[str, Optional[str]]:
     """The native layer's case arguments: a dict as JSON, a path, or None."""
     out: Dict[str, Optional[str]] = {"case_json": None, "case_path": None, "sets_json": None}
@@ -168,6 +240,36 @@ def run(case: CaseLike = None, *, set: Optional[Mapping[str, Any]] = None) -> Ru
     result = Run(json.loads(summary), dict(ts), dict(prof))
     if error is not None:
         raise RunError(f"the run stopped: {error}", result)
+    return result
+
+
+def cycle(case: CaseLike = None, *, set: Optional[Mapping[str, Any]] = None) -> Cycle:
+    """The compressor cycle at periodic steady state (``stiction cycle``):
+    compression, discharge through a second valve on its own film (or the
+    ideal discharge), re-expansion and suction, from TDC to TDC until the
+    state at TDC repeats to ``cycle.tolerance`` (or ``cycle.max_cycles``:
+    then ``summary["periodic"]`` is False).
+
+    Args:
+        case: a case dict, a path to a TOML case file, or None for the
+            default case (as for :func:`run`; the ``discharge_valve`` and
+            ``cycle`` tables set the discharge valve and the settling).
+        set: overrides as on the command line's ``--set``:
+            ``{"cycle.film_reform": "squeeze", "film.cavitation": "reynolds"}``.
+
+    Returns:
+        a :class:`Cycle`.
+
+    Raises:
+        ValueError: an unknown key or a value out of its range (the command
+            line's message, naming the key).
+        CycleError: a cycle stopped part way; ``err.cycle`` holds the cycles
+            before it.
+    """
+    summary, (header, rows), ts, prof, error = _native.cycle(**_case_args(case, set))
+    result = Cycle(json.loads(summary), _table(header, rows), dict(ts), dict(prof))
+    if error is not None:
+        raise CycleError(f"the cycle stopped: {error}", result)
     return result
 
 
@@ -266,12 +368,15 @@ def sweep(
     *,
     set: Optional[Mapping[str, Any]] = None,
     threads: Optional[int] = None,
+    command: str = "run",
 ) -> List[Dict[str, Any]]:
     """A parameter study: the product of ``vary`` (``{"table.key": [values]}``,
     the last key varying fastest), run in parallel on ``threads`` threads
     (default: all cores). One dict per case, the columns of ``sweep.csv``:
     ``case``, the varied keys, every summary metric, ``error`` (None unless
-    the case failed). Every case is checked before anything runs."""
+    the case failed). ``command="cycle"`` runs each case's cycle to periodic
+    steady state (the keys of the cycle's summary). Every case is checked
+    before anything runs."""
     def values(v: Any) -> Any:
         # Lists, tuples, ranges and numpy arrays become lists of plain
         # numbers; anything else goes as it is (and is refused by name).
@@ -282,6 +387,7 @@ def sweep(
     header, rows = _native.sweep(
         json.dumps({k: values(v) for k, v in vary.items()}),
         threads=threads,
+        command_name=command,
         **_case_args(case, set),
     )
     return _table(header, rows)
@@ -295,15 +401,22 @@ def montecarlo(
     samples: int = 1000,
     seed: int = 0,
     threads: Optional[int] = None,
+    command: str = "run",
 ) -> List[Dict[str, Any]]:
     """A Monte Carlo study: ``dist`` maps case keys to distributions,
     ``uniform:LO:HI``, ``normal:MEAN:SD``, ``lognormal:MEDIAN:S`` or
     ``truncnormal:MEAN:SD:LO:HI``. Sample i is drawn from the stream
     (seed, i) alone: the rows equal ``stiction montecarlo``'s samples.csv
     for the same study. One dict per sample: ``sample``, each drawn key,
-    every summary metric, ``error``. A distribution whose support leaves its
-    key's valid range is a ValueError before anything runs."""
+    every summary metric, ``error``; ``command="cycle"`` as for
+    :func:`sweep`. A distribution whose support leaves its key's valid range
+    is a ValueError before anything runs."""
     header, rows = _native.montecarlo(
-        json.dumps(dict(dist)), samples, seed, threads=threads, **_case_args(case, set)
+        json.dumps(dict(dist)),
+        samples,
+        seed,
+        threads=threads,
+        command_name=command,
+        **_case_args(case, set),
     )
     return _table(header, rows)

@@ -1,6 +1,6 @@
 """Type stubs of the native layer (see stiction/__init__.py for the API)."""
 
-from typing import List, Optional, Sequence, Tuple
+from typing import Any, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -12,6 +12,17 @@ def run(
     case_path: Optional[str] = None,
     sets_json: Optional[str] = None,
 ) -> Tuple[str, List[Tuple[str, np.ndarray]], List[Tuple[str, np.ndarray]], Optional[str]]: ...
+def cycle(
+    case_json: Optional[str] = None,
+    case_path: Optional[str] = None,
+    sets_json: Optional[str] = None,
+) -> Tuple[
+    str,
+    Tuple[List[str], List[List[str]]],
+    List[Tuple[str, Any]],
+    List[Tuple[str, Any]],
+    Optional[str],
+]: ...
 def film(argv: Sequence[str]) -> str: ...
 def film2d(argv: Sequence[str]) -> str: ...
 def sweep(
@@ -20,6 +31,7 @@ def sweep(
     case_path: Optional[str] = None,
     sets_json: Optional[str] = None,
     threads: Optional[int] = None,
+    command_name: str = "run",
 ) -> Tuple[List[str], List[List[str]]]: ...
 def montecarlo(
     dist_json: str,
@@ -29,4 +41,5 @@ def montecarlo(
     case_path: Optional[str] = None,
     sets_json: Optional[str] = None,
     threads: Optional[int] = None,
+    command_name: str = "run",
 ) -> Tuple[List[str], List[List[str]]]: ...

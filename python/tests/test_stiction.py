@@ -86,7 +86,9 @@ def test_a_tilted_2d_run_equals_the_cli(cli: str, tmp_path: Path) -> None:
 
 def test_case_dicts_round_trip_through_toml(tmp_path: Path) -> None:
     case = stiction.default_case()
-    assert set(case) == {"compressor", "valve", "film", "rupture", "run", "montecarlo"}
+    assert set(case) == {
+        "compressor", "valve", "film", "rupture", "run", "montecarlo", "discharge_valve", "cycle",
+    }
     assert case["film"]["viscosity_cst"] == 400.0
     path = tmp_path / "case.toml"
     path.write_text(stiction.case_toml(case))
@@ -300,3 +302,57 @@ def test_help_explains_arguments_and_units() -> None:
         assert word in doc, word
     assert "p_cav" in (stiction.film.__doc__ or "")
     assert (Path(stiction.__file__).parent / "py.typed").exists()
+
+
+def test_cycle_equals_the_cli_and_releases_the_gil(cli: str, tmp_path: Path) -> None:
+    subprocess.run([cli, "cycle", "--out", str(tmp_path)], check=True, capture_output=True)
+    expected = json.loads((tmp_path / "summary.json").read_text())
+    c = stiction.cycle()
+    assert list(c.summary) == list(expected)
+    for key, value in expected.items():
+        if key != "wall_time_s":
+            assert c.summary[key] == value, key
+    assert c.summary["periodic"] is True
+    table = read_table(tmp_path / "cycles.csv")
+    assert len(c.cycles) == len(table) - 1 == c.summary["cycles"]
+    assert list(c.cycles[0]) == table[0]
+    for row, t in zip(c.cycles, table[1:]):
+        assert row["indicated_work_j"] == float(t[table[0].index("indicated_work_j")])
+    rows = read_table(tmp_path / "timeseries.csv")
+    assert list(c.timeseries) == rows[0]
+    assert len(c.timeseries["t_s"]) == len(rows) - 1
+    p = c.timeseries["p_cyl_pa"]
+    assert np.array_equal(p, np.array([float(r[rows[0].index("p_cyl_pa")]) for r in rows[1:]]))
+    assert c.timeseries["suction_film_intact"].dtype == bool
+    df = c.to_pandas()
+    assert len(df) == len(p) and df["crank_deg"].iloc[-1] == pytest.approx(360.0)
+    assert set(c.profiles["valve"]) <= {"suction", "discharge"}
+    # A cycle study, one row per case with the periodic cycle's keys.
+    rows = stiction.sweep({"film.viscosity_cst": [100, 1000]}, command="cycle", threads=2)
+    assert [r["periodic"] for r in rows] == ["true", "true"] or all(r["periodic"] for r in rows)
+    assert rows[0]["suction_delay_deg"] < rows[1]["suction_delay_deg"]
+    with pytest.raises(ValueError, match="cycle.max_cycles"):
+        stiction.cycle(set={"cycle.max_cycles": 0})
+    with pytest.raises(ValueError, match='command must be "run" or "cycle"'):
+        stiction.sweep({"film.viscosity_cst": [100]}, command="stroke")
+    # The GIL is released: another thread ticks while the cycle runs.
+    done = threading.Event()
+    ticks: list[float] = []
+
+    def spin() -> None:
+        while not done.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0)
+
+    t = threading.Thread(target=spin)
+    t.start()
+    time.sleep(0.01)
+    start = time.perf_counter()
+    stiction.cycle(set={"run.output": "none", "cycle.film_reform": "squeeze",
+                        "film.cavitation": "reynolds", "film.qp": "active-set",
+                        "cycle.max_cycles": 1})
+    end = time.perf_counter()
+    done.set()
+    t.join()
+    lo, hi = start + 0.3 * (end - start), start + 0.7 * (end - start)
+    assert len([x for x in ticks if lo < x < hi]) > 10

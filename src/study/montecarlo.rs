@@ -12,21 +12,28 @@ use stiction_solver::case::Case;
 use stiction_solver::study::dist::Distribution;
 use stiction_solver::study::montecarlo::MonteCarlo;
 
-use super::runner::{self, Ending, Study, StudyCase};
+use super::runner::{self, Ending, Study, StudyCase, StudyCommand};
 use super::stats::{print_stats, table_stats, write_stats};
 use super::sweep::parse_shard;
 use crate::plot::{histogram, histogram_chart};
 use crate::run_cmd::CaseArgs;
 use crate::CliError;
 
-/// The metrics whose distributions are drawn, with their axis labels.
-pub const FIGURE_METRICS: [(&str, &str); 3] = [
+/// The metrics whose distributions are drawn, with their axis labels:
+/// those of a stroke's table, and of a cycle's (`--command cycle`); a
+/// table draws those it has.
+pub const FIGURE_METRICS: [(&str, &str); 5] = [
     ("delay_deg", "opening delay (crank deg)"),
+    (
+        "suction_delay_deg",
+        "suction valve's opening delay (crank deg)",
+    ),
     (
         "max_velocity_first_opening_m_s",
         "peak valve velocity, first opening (m/s)",
     ),
     ("volumetric_efficiency", "volumetric efficiency"),
+    ("indicated_power_w", "indicated power (W)"),
 ];
 
 #[derive(Debug, Args)]
@@ -54,6 +61,11 @@ pub struct MonteCarloArgs {
     /// Worker threads (default: all cores); each sample runs on one thread.
     #[arg(long)]
     threads: Option<usize>,
+    /// What each case runs: `run` (one suction stroke, the default) or
+    /// `cycle` (the compressor cycle to periodic steady state; a row holds
+    /// the periodic cycle's summary keys).
+    #[arg(long, value_enum, default_value_t = StudyCommand::Run)]
+    command: StudyCommand,
     /// Run only the samples the output folder lacks (after an
     /// interruption); the study must be the one the folder was started with.
     #[arg(long)]
@@ -103,16 +115,18 @@ fn montecarlo(args: &MonteCarloArgs) -> Result<ExitCode, CliError> {
     let mc = definition(args, &base)?;
     base.montecarlo = Default::default();
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
-    let cases = sample_cases(&mc, &base, shard)?;
+    let cases = sample_cases(&mc, &base, shard, args.command)?;
     let definition = serde_json::json!({
         "case": serde_json::to_value(&base)?,
         "samples": mc.samples(),
         "seed": mc.seed(),
         "dist": mc.dists().iter().map(|(k, d)| (k.clone(), serde_json::Value::String(d.to_string()))).collect::<serde_json::Map<_, _>>(),
         "shard": shard.map(|(k, n)| format!("{k}/{n}")),
+        "command": args.command.name(),
     });
     let study = Study {
         kind: "montecarlo",
+        command: args.command,
         table: "samples.csv",
         index_column: "sample",
         param_columns: mc.dists().iter().map(|(k, _)| k.clone()).collect(),
@@ -136,12 +150,15 @@ fn montecarlo(args: &MonteCarloArgs) -> Result<ExitCode, CliError> {
 
 /// The cases of the samples `i` of `shard` (every sample without one),
 /// built from `base` (its [montecarlo] table cleared by the caller) and
-/// checked in parallel, after the supports are checked against the keys.
+/// checked in parallel for `command`, after the supports are checked
+/// against the keys.
 pub fn sample_cases(
     mc: &MonteCarlo,
     base: &Case,
     shard: Option<(usize, usize)>,
+    command: StudyCommand,
 ) -> Result<Vec<StudyCase>, CliError> {
+    command.validate(base)?;
     mc.check_support(base)?;
     let selected: Vec<usize> = (0..mc.samples())
         .filter(|i| shard.is_none_or(|(k, n)| i % n == k))
@@ -149,13 +166,20 @@ pub fn sample_cases(
     Ok(selected
         .into_par_iter()
         .map(|i| {
-            mc.case(base, i).map(|(params, case)| StudyCase {
+            let (params, case) = mc.case(base, i)?;
+            command.validate(&case).map_err(|e| {
+                stiction_solver::SolverError::Case(format!(
+                    "sample {i} ({}): {e}",
+                    params.join(", ")
+                ))
+            })?;
+            Ok(StudyCase {
                 index: i,
                 params,
                 case,
             })
         })
-        .collect::<Result<Vec<_>, _>>()?)
+        .collect::<Result<Vec<_>, stiction_solver::SolverError>>()?)
 }
 
 /// For each of [`FIGURE_METRICS`]: `NAME.csv` (series `count` at the bin

@@ -31,13 +31,102 @@ use rayon::prelude::*;
 use serde_json::Value;
 use stiction_solver::case::Case;
 
+use crate::cycle_cmd::{cell, run_cycle, summary_values, CycleOutcome};
 use crate::run_cmd::{simulate, summary_json, SummaryJson};
 use crate::CliError;
+
+/// What each case of a study runs: one suction stroke (`stiction run`,
+/// the default) or the cycle to periodic steady state (`stiction cycle`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum StudyCommand {
+    #[default]
+    Run,
+    Cycle,
+}
+
+impl StudyCommand {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Run => "run",
+            Self::Cycle => "cycle",
+        }
+    }
+
+    /// Checks a case for this command (everything is checked before a
+    /// study starts).
+    pub fn validate(self, case: &Case) -> Result<(), stiction_solver::SolverError> {
+        match self {
+            Self::Run => case.validate(),
+            Self::Cycle => case.validate_cycle(),
+        }
+    }
+
+    /// The summary columns of a row (after the index and the parameters,
+    /// before `error`).
+    pub fn columns(self) -> Vec<String> {
+        match self {
+            Self::Run => summary_json("", &Default::default(), 0.0, None)
+                .columns()
+                .into_iter()
+                .map(|(k, _)| k.to_string())
+                .collect(),
+            Self::Cycle => cycle_values(None).into_iter().map(|(k, _)| k).collect(),
+        }
+    }
+
+    /// One case's summary columns and error, whatever happens: a case that
+    /// cannot start or fails part way is a row with its error.
+    fn run_case(self, case: &Case) -> (Vec<String>, Option<String>) {
+        match self {
+            Self::Run => {
+                let s = run_case(case);
+                let err = s.error.clone();
+                (s.columns().into_iter().map(|(_, v)| v).collect(), err)
+            }
+            Self::Cycle => {
+                let mut case = case.clone();
+                case.run.output = "none".into();
+                let o = run_cycle(&case, &mut |_, _| {});
+                let values = cycle_values(o.as_ref().ok());
+                let err = match o {
+                    Ok(o) => o.error.map(|e| e.to_string()),
+                    Err(e) => Some(e.to_string()),
+                };
+                (values.iter().map(|(_, v)| cell(v)).collect(), err)
+            }
+        }
+    }
+}
+
+/// The cycle's summary keys of a study row (those of its `summary.json`
+/// but the error), null for a case that could not start.
+fn cycle_values(o: Option<&CycleOutcome>) -> Vec<(String, Value)> {
+    let mut v = match o {
+        Some(o) => summary_values(o),
+        None => {
+            let blank = CycleOutcome {
+                run: Default::default(),
+                suction_model: String::new(),
+                discharge_model: String::new(),
+                error: None,
+                wall_time_s: 0.0,
+            };
+            summary_values(&blank)
+                .into_iter()
+                .map(|(k, _)| (k, Value::Null))
+                .collect()
+        }
+    };
+    v.retain(|(k, _)| k != "error");
+    v
+}
 
 /// A study: what its rows are called and the cases it runs.
 pub struct Study {
     /// "sweep" or "montecarlo".
     pub kind: &'static str,
+    /// What each case runs.
+    pub command: StudyCommand,
     /// The final table's file name ("sweep.csv", "samples.csv").
     pub table: &'static str,
     /// The first column: "case" or "sample".
@@ -116,12 +205,11 @@ fn write_err(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
     }
 }
 
-/// The columns of every study table.
-pub fn header(index_column: &str, params: &[String]) -> Vec<String> {
+/// The columns of a study table.
+pub fn header(index_column: &str, params: &[String], command: StudyCommand) -> Vec<String> {
     let mut h = vec![index_column.to_string()];
     h.extend(params.iter().cloned());
-    let blank = summary_json("", &Default::default(), 0.0, None);
-    h.extend(blank.columns().into_iter().map(|(k, _)| k.to_string()));
+    h.extend(command.columns());
     h.push("error".into());
     h
 }
@@ -147,19 +235,21 @@ fn run_case(case: &Case) -> SummaryJson {
 
 /// The rows of `cases` in memory (no files, no signals), in case order, in
 /// the current rayon pool: the Python package's studies.
-pub fn rows_in_memory(cases: &[StudyCase]) -> Vec<Vec<String>> {
+pub fn rows_in_memory(cases: &[StudyCase], command: StudyCommand) -> Vec<Vec<String>> {
     cases
         .par_iter()
         .with_max_len(1)
-        .map(|c| row(c, &run_case(&c.case)))
+        .map(|c| row(c, command))
         .collect()
 }
 
-fn row(c: &StudyCase, s: &SummaryJson) -> Vec<String> {
+/// The row of one case: index, parameters, summary columns, error.
+fn row(c: &StudyCase, command: StudyCommand) -> Vec<String> {
+    let (values, error) = command.run_case(&c.case);
     let mut r = vec![c.index.to_string()];
     r.extend(c.params.iter().cloned());
-    r.extend(s.columns().into_iter().map(|(_, v)| v));
-    r.push(s.error.clone().unwrap_or_default());
+    r.extend(values);
+    r.push(error.unwrap_or_default());
     r
 }
 
@@ -378,7 +468,7 @@ pub fn run(study: &Study, out: &Path, resume: bool) -> Result<Ending, CliError> 
     let final_path = out.join(study.table);
     let partial_path = out.join(study.table.replace(".csv", ".partial.csv"));
     let def_path = out.join("study.json");
-    let header = header(study.index_column, &study.param_columns);
+    let header = header(study.index_column, &study.param_columns, study.command);
     let wanted: HashSet<usize> = study.cases.iter().map(|c| c.index).collect();
     let definition = serde_json::json!({ "kind": study.kind, "definition": study.definition });
 
@@ -459,7 +549,7 @@ pub fn run(study: &Study, out: &Path, resume: bool) -> Result<Ending, CliError> 
                 if STOP.load(Ordering::SeqCst) {
                     return Ok(None);
                 }
-                let r = row(c, &run_case(&c.case));
+                let r = row(c, study.command);
                 appender
                     .lock()
                     .map_err(|_| CliError::Input("a study worker panicked".into()))?

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use clap::Args;
 use stiction_solver::case::Case;
 
-use super::runner::{self, Study, StudyCase};
+use super::runner::{self, Study, StudyCase, StudyCommand};
 use crate::run_cmd::CaseArgs;
 use crate::CliError;
 
@@ -27,6 +27,11 @@ pub struct SweepArgs {
     /// Worker threads (default: all cores); each case runs on one thread.
     #[arg(long)]
     threads: Option<usize>,
+    /// What each case runs: `run` (one suction stroke, the default) or
+    /// `cycle` (the compressor cycle to periodic steady state; a row holds
+    /// the periodic cycle's summary keys).
+    #[arg(long, value_enum, default_value_t = StudyCommand::Run)]
+    command: StudyCommand,
     /// Run only the cases the output folder lacks (after an interruption);
     /// the study must be the one the folder was started with.
     #[arg(long)]
@@ -117,8 +122,13 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), CliError> {
     Ok((k, n))
 }
 
-/// The cases of the product, in order (last axis fastest), each with its values.
-pub fn product(base: &Case, axes: &[Axis]) -> Result<Vec<(Vec<String>, Case)>, CliError> {
+/// The cases of the product, in order (last axis fastest), each with its
+/// values, checked for `command`.
+pub fn product(
+    base: &Case,
+    axes: &[Axis],
+    command: StudyCommand,
+) -> Result<Vec<(Vec<String>, Case)>, CliError> {
     let mut out = vec![(Vec::new(), base.clone())];
     for axis in axes {
         let mut next = Vec::with_capacity(out.len() * axis.values.len());
@@ -135,7 +145,8 @@ pub fn product(base: &Case, axes: &[Axis]) -> Result<Vec<(Vec<String>, Case)>, C
         out = next;
     }
     for (vals, c) in &out {
-        c.validate()
+        command
+            .validate(c)
             .map_err(|e| CliError::Input(format!("case {vals:?}: {e}")))?;
     }
     Ok(out)
@@ -154,14 +165,16 @@ fn sweep(args: &SweepArgs) -> Result<ExitCode, CliError> {
         .map(|v| parse_axis(v))
         .collect::<Result<_, _>>()?;
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
-    let cases = product(&base, &axes)?;
+    let cases = product(&base, &axes, args.command)?;
     let definition = serde_json::json!({
         "case": serde_json::to_value(&base)?,
         "vary": axes.iter().map(|a| serde_json::json!({"key": a.key, "values": a.values})).collect::<Vec<_>>(),
         "shard": shard.map(|(k, n)| format!("{k}/{n}")),
+        "command": args.command.name(),
     });
     let study = Study {
         kind: "sweep",
+        command: args.command,
         table: "sweep.csv",
         index_column: "case",
         param_columns: axes.iter().map(|a| a.key.clone()).collect(),

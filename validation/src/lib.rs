@@ -6,6 +6,7 @@
 //!   `reynolds` cavitation model (flat seat, dilating film).
 //! * [`reference`]: a semi-analytic solution of the radial Reynolds ODE for
 //!   any seat profile by one-dimensional quadrature (cones, grooves).
+//! * [`cycle_run`]: a case's compressor cycle with the films of both valves.
 //! * [`convergence`]: the mesh-refinement harness and its table.
 //! * [`suite`]: the cases run by `stiction validate`.
 
@@ -13,5 +14,6 @@ pub mod cavity;
 pub mod closed_form;
 pub mod closed_form_film;
 pub mod convergence;
+pub mod cycle_run;
 pub mod reference;
 pub mod suite;

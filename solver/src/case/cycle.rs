@@ -115,15 +115,24 @@ impl Case {
     /// its film, the film memory, the periodicity test.
     pub fn validate_cycle(&self) -> Result<(), SolverError> {
         self.validate()?;
-        if self.discharge_kind()? == DischargeKind::Dynamic {
-            self.discharge_valve()?;
-            let h_d = self.discharge_valve.film_thickness_m;
-            if self.film.roughness_m >= h_d {
+        let squeeze = matches!(self.film_reform()?, FilmReform::Squeeze { .. });
+        let floor_below = |key: &str, h: f64| {
+            if squeeze && self.film.roughness_m >= h {
                 return Err(SolverError::Case(format!(
-                    "film.roughness_m = {:e} must be below discharge_valve.film_thickness_m = {:e}",
-                    self.film.roughness_m, h_d
+                    "film.roughness_m = {:e} must be below {key} = {h:e}: a squeezed film stops \
+                     thinning at the roughness floor",
+                    self.film.roughness_m
                 )));
             }
+            Ok(())
+        };
+        floor_below("film.initial_thickness_m", self.film.initial_thickness_m)?;
+        if self.discharge_kind()? == DischargeKind::Dynamic {
+            self.discharge_valve()?;
+            floor_below(
+                "discharge_valve.film_thickness_m",
+                self.discharge_valve.film_thickness_m,
+            )?;
             self.discharge_view()?.validate().map_err(|e| {
                 SolverError::Case(format!(
                     "the discharge valve's film ([film] with discharge_valve.film_thickness_m \
@@ -131,7 +140,6 @@ impl Case {
                 ))
             })?;
         }
-        self.film_reform()?;
         let c = &self.cycle;
         check("cycle.tolerance", c.tolerance, "in (0, 1e-3]", |v| {
             v > 0.0 && v <= 1e-3

@@ -340,8 +340,8 @@ impl Case {
         check(
             "film.roughness_m",
             self.film.roughness_m,
-            "finite, >= 0 and below film.initial_thickness_m",
-            |v| v >= 0.0 && v < self.film.initial_thickness_m,
+            "finite and >= 0",
+            |v| v >= 0.0,
         )?;
         let r = &self.run;
         check_run_settings(&RunSettings {

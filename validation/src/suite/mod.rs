@@ -8,6 +8,8 @@
 //!   and the `jfo` oil balance and time order.
 //! * [`film2d`]: the film under a tilting valve against the closed forms,
 //!   a finer mesh, and the 1-D solver.
+//! * [`cycle`]: the compressor cycle's balances, settling, ideal limits,
+//!   cycle 0 against the stroke and the squeeze closed form.
 //!
 //! Tolerances and minimum orders come from the measured convergence of each
 //! case (see BENCHMARKS.md, "Validation"): P1 with exact integration gives
@@ -15,6 +17,7 @@
 //! round-off floor take no part in the order check.
 
 mod cavitation;
+mod cycle;
 mod film2d;
 mod film_cases;
 mod limits;
@@ -25,6 +28,7 @@ use stiction_solver::{ElementOrder, SolverError};
 use crate::convergence::Series;
 
 pub use cavitation::{cavitation_series, sine_squeeze, CAVITY_ELEMENTS};
+pub use cycle::cycle_series;
 pub use film2d::{film2d_series, FILM2D_REFERENCE_RINGS, FILM2D_RINGS};
 pub use film_cases::{cases, run_case, Case, Quantity, Reference};
 pub use limits::{narrow_land_series, stefan_limit_series};
@@ -64,6 +68,7 @@ pub fn run() -> Result<Report, SolverError> {
     series.push(stefan_limit_series());
     series.extend(cavitation_series()?);
     series.extend(film2d_series()?);
+    series.extend(cycle_series()?);
     let passed = series.iter().all(|s| s.passed);
     Ok(Report { series, passed })
 }
