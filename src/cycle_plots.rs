@@ -101,7 +101,7 @@ pub fn draw(out: &Path, case: &Case, run: &CycleRun) -> Result<(), CliError> {
                     dashed("suction", &p_s),
                     dashed("discharge", &p_d),
                 ],
-                legend: SeriesLabelPosition::UpperRight,
+                legend: SeriesLabelPosition::UpperMiddle,
             },
             Panel {
                 y_label: "suction lift (mm)",

@@ -368,8 +368,10 @@ pub fn run(args: &FiguresArgs) -> Result<ExitCode, CliError> {
     cost_of_stiction(dir, &base, args.quick)?;
     crate::tilt_figures::pressure_maps(dir, &base, args.quick)?;
     crate::tilt_figures::delay_against_tilt(dir, &base, args.quick)?;
+    crate::cycle_figures::cost_at_periodic_steady_state(dir, &base, args.quick)?;
+    crate::cycle_figures::delay_against_speed(dir, &base, args.quick)?;
     println!(
-        "figures: 15 figures (PNG, SVG, CSV) in {:.1} s -> {}",
+        "figures: 17 figures (PNG, SVG, CSV) in {:.1} s -> {}",
         start.elapsed().as_secs_f64(),
         dir.display()
     );

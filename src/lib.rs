@@ -12,10 +12,12 @@
 //!   figures, the validation suite, prescribed squeezes, the helical blade
 //!   chamber;
 //! * [`tilt_figures`]: the figures of the film under a tilting valve;
+//!   [`cycle_figures`]: those of the cycle at periodic steady state;
 //! * [`plot`], [`timeseries`]: charts and CSV output;
 //! * [`error`]: the program's one error type.
 
 pub mod cycle_cmd;
+pub mod cycle_figures;
 pub mod cycle_plots;
 pub mod error;
 pub mod figures_cmd;

@@ -53,7 +53,7 @@ pub fn log_log_chart(
             .margin_right(36)
             .x_label_area_size(55)
             .y_label_area_size(95)
-            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+            .build_cartesian_2d(log_range(x0, x1), log_range(y0, y1))
             .map_err(|x| e(&x))?;
         chart
             .configure_mesh()
@@ -61,8 +61,10 @@ pub fn log_log_chart(
             .y_desc(y_label)
             .label_style(("sans-serif", 17))
             .axis_desc_style(("sans-serif", 19))
-            .x_label_formatter(&|v| format!("{v:.3}"))
-            .y_label_formatter(&|v| format!("{v:.2}"))
+            .x_labels(12)
+            .y_labels(12)
+            .x_label_formatter(&|v| short(*v))
+            .y_label_formatter(&|v| short(*v))
             .light_line_style(TRANSPARENT)
             .draw()
             .map_err(|x| e(&x))?;
@@ -97,4 +99,26 @@ pub fn log_log_chart(
             .map_err(|x| e(&x))?;
         Ok(())
     })
+}
+
+/// A log axis from `lo` to `hi`: ticks at the powers of 10 with their
+/// multiples, which plotters draws only from the first power of 10 up, or
+/// at powers of 2 when that power is far above `lo` (a volume from 2 to
+/// 42 cm^3 is read at 2, 4, 8, 16, 32 rather than at 10, 20, 30, 40).
+fn log_range(lo: f64, hi: f64) -> plotters::coord::combinators::LogCoord<f64> {
+    let first = 10f64.powf(lo.log10().ceil());
+    match first / lo > 3.0 && hi / lo > 4.0 {
+        true => (lo..hi).log_scale().base(2.0).into(),
+        false => (lo..hi).log_scale().into(),
+    }
+}
+
+/// A tick label with the digits its decade needs: 2, 20, 0.5, 0.05.
+fn short(v: f64) -> String {
+    let d = (1.0 - v.abs().log10().floor()).clamp(0.0, 6.0) as usize;
+    let s = format!("{v:.d$}");
+    match s.contains('.') {
+        true => s.trim_end_matches('0').trim_end_matches('.').to_string(),
+        false => s,
+    }
 }
