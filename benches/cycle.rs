@@ -16,20 +16,13 @@
 //! Run: `cargo bench --bench cycle`.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use stiction_solver::case::{Case, DischargeKind};
+use stiction_solver::case::Case;
 use stiction_solver::cycle::{Cycle, CycleRun};
-use stiction_solver::stroke::film_model::FilmForceModel;
-use stiction_validation::closed_form_film::film_for_case;
+use stiction_validation::cycle_run::{as_dyn, cycle_films};
 
 /// The default case without rows and profiles, with overrides.
 fn case(sets: &[&str]) -> Case {
-    let mut c = Case::default();
-    c.run.profile_angles_deg.clear();
-    c.run.output = "none".into();
-    for s in sets {
-        c.set(s).unwrap();
-    }
-    c
+    stiction_validation::cycle_run::quiet_case(sets).unwrap()
 }
 
 fn bench_cycle(
@@ -37,32 +30,19 @@ fn bench_cycle(
     name: &str,
     c: &Case,
 ) {
-    let mut suction = film_for_case(c).unwrap();
-    let mut discharge = match c.discharge_kind().unwrap() {
-        DischargeKind::Dynamic => film_for_case(&c.discharge_view().unwrap()).unwrap(),
-        DischargeKind::Ideal => None,
-    };
-    let mut once = |s: &mut Option<Box<dyn FilmForceModel>>,
-                    d: &mut Option<Box<dyn FilmForceModel>>|
-     -> CycleRun {
-        let mut cycle = Cycle::from_case(
-            c,
-            s.as_deref_mut().map(|f| f as &mut dyn FilmForceModel),
-            d.as_deref_mut().map(|f| f as &mut dyn FilmForceModel),
-        )
-        .unwrap();
+    let (mut suction, mut discharge) = cycle_films(c).unwrap();
+    let mut once = || -> CycleRun {
+        let mut cycle = Cycle::from_case(c, as_dyn(&mut suction), as_dyn(&mut discharge)).unwrap();
         cycle.run(|_, _| {}).unwrap()
     };
-    let r = once(&mut suction, &mut discharge);
+    let r = once();
     println!(
         "{name}: {} cycles, periodic {}, {} steps",
         r.cycles.len(),
         r.periodic,
         r.stats.steps
     );
-    g.bench_function(name, |b| {
-        b.iter(|| black_box(once(&mut suction, &mut discharge)))
-    });
+    g.bench_function(name, |b| b.iter(|| black_box(once())));
 }
 
 fn cycle_to_pss(c: &mut Criterion) {

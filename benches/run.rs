@@ -29,13 +29,7 @@ fn run_case(case: &Case) -> Summary {
 
 /// The default case without rows and profiles, with overrides.
 fn case(sets: &[&str]) -> Case {
-    let mut c = Case::default();
-    c.run.profile_angles_deg.clear();
-    c.run.output = "none".into();
-    for s in sets {
-        c.set(s).unwrap();
-    }
-    c
+    stiction_validation::cycle_run::quiet_case(sets).unwrap()
 }
 
 fn bench_case(

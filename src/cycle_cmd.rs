@@ -204,14 +204,15 @@ fn write_last_cycle(out: &Path, case: &Case, run: &CycleRun) -> Result<(), CliEr
     let mut ts = NumericCsv::create(&out.join("timeseries.csv"), &cols)?;
     let deg0 = 360.0 * run.cycles.len().saturating_sub(1) as f64;
     for r in &run.rows {
-        ts.cycle_row(r, run.origin, deg0).map_err(|e| ts.error(e))?;
+        ts.write(|w| w.cycle_row(r, run.origin, deg0))
+            .map_err(|e| ts.error(e))?;
     }
     ts.finish()?;
     let mut pr = NumericCsv::create(&out.join("profiles.csv"), &CYCLE_PROFILE_COLUMNS)?;
     let radii = [case.valve.port_radius_m, case.discharge_valve.port_radius_m];
     for (k, deg, p) in &run.profiles {
         let name = ["suction", "discharge"][*k];
-        pr.cycle_profile(name, deg - deg0, p, radii[*k])
+        pr.write(|w| w.cycle_profile(name, deg - deg0, p, radii[*k]))
             .map_err(|e| pr.error(e))?;
     }
     pr.finish()

@@ -17,6 +17,7 @@ use stiction_solver::case::Case;
 use stiction_solver::cycle::CycleMetrics;
 use stiction_validation::cycle_run::run_cycle;
 
+use crate::figures_cmd::write_series_csv;
 use crate::plot::{stacked_chart, Panel, Series, SeriesLabelPosition};
 use crate::CliError;
 
@@ -66,31 +67,8 @@ fn memories() -> [(&'static str, Vec<String>); 2] {
     ]
 }
 
-/// Writes `name.csv` (series, x, y) for the curves of all panels.
-fn write_csv(
-    dir: &Path,
-    name: &str,
-    x: &str,
-    curves: &[(String, Vec<(f64, f64)>)],
-) -> Result<(), CliError> {
-    let path = dir.join(format!("{name}.csv"));
-    let csv_err = |source| CliError::Csv {
-        path: path.display().to_string(),
-        source,
-    };
-    let mut w = csv::Writer::from_path(&path).map_err(csv_err)?;
-    w.write_record(["series", x, "y"]).map_err(csv_err)?;
-    for (label, pts) in curves {
-        for (a, b) in pts {
-            w.write_record([label.clone(), format!("{a:e}"), format!("{b:e}")])
-                .map_err(csv_err)?;
-        }
-    }
-    w.flush().map_err(|source| CliError::Write {
-        path: path.display().to_string(),
-        source,
-    })
-}
+/// A metric of a cycle and its axis label.
+type Metric = (&'static str, fn(&CycleMetrics) -> f64);
 
 /// Fig. 15: the cost of stiction at periodic steady state against the
 /// suction oil's viscosity.
@@ -118,7 +96,7 @@ pub fn cost_at_periodic_steady_state(dir: &Path, base: &Case, quick: bool) -> Re
     }
     let m = cycles(&cases)?;
     let (none, films) = (&m[0], &m[1..]);
-    let metrics: [(&str, fn(&CycleMetrics) -> f64); 3] = [
+    let metrics: [Metric; 3] = [
         ("volumetric efficiency", |m| m.volumetric_efficiency),
         ("indicated power (W)", |m| m.indicated_power),
         ("isentropic efficiency", |m| m.isentropic_efficiency),
@@ -136,7 +114,7 @@ pub fn cost_at_periodic_steady_state(dir: &Path, base: &Case, quick: bool) -> Re
         let flat = vec![(nus[0], f(none)), (nus[nus.len() - 1], f(none))];
         curves.push((format!("{name}: no film"), flat));
     }
-    write_csv(dir, "fig15_cycle_cost", "viscosity_cst", &curves)?;
+    write_series_csv(dir, "fig15_cycle_cost", "viscosity_cst", "y", &curves)?;
     let panels: Vec<Panel> = metrics
         .iter()
         .zip(curves.chunks(mems.len() + 1))
@@ -210,7 +188,7 @@ pub fn delay_against_speed(dir: &Path, base: &Case, quick: bool) -> Result<(), C
                 .collect(),
         ));
     }
-    write_csv(dir, "fig16_delay_against_speed", "speed_rpm", &curves)?;
+    write_series_csv(dir, "fig16_delay_against_speed", "speed_rpm", "y", &curves)?;
     let panel = |y_label, a: usize, legend| Panel {
         y_label,
         legend,

@@ -57,11 +57,11 @@ pub(crate) fn trace(case: &Case) -> Result<Trace, CliError> {
     })
 }
 
-/// Writes `name.csv` (series, x, y) and the chart.
-fn figure(
+/// Writes `name.csv`: columns `series`, `x`, `y`, a row per point of each
+/// named curve.
+pub(crate) fn write_series_csv(
     dir: &Path,
     name: &str,
-    title: &str,
     x: &str,
     y: &str,
     series: &[(String, Vec<(f64, f64)>)],
@@ -82,7 +82,19 @@ fn figure(
     w.flush().map_err(|source| CliError::Write {
         path: path.display().to_string(),
         source,
-    })?;
+    })
+}
+
+/// Writes `name.csv` (series, x, y) and the chart.
+fn figure(
+    dir: &Path,
+    name: &str,
+    title: &str,
+    x: &str,
+    y: &str,
+    series: &[(String, Vec<(f64, f64)>)],
+) -> Result<(), CliError> {
+    write_series_csv(dir, name, x, y, series)?;
     let s: Vec<Series> = series
         .iter()
         .map(|(l, p)| Series {
@@ -530,29 +542,16 @@ fn cost_of_stiction(dir: &Path, base: &Case, quick: bool) -> Result<(), CliError
     let loss = curve(&|s| s.suction_loss);
     let eta0 = flat(none.volumetric_efficiency);
     let loss0 = flat(none.suction_loss);
-    let path = dir.join("fig12_cost_of_stiction.csv");
-    let csv_err = |source| CliError::Csv {
-        path: path.display().to_string(),
-        source,
-    };
-    let mut w = csv::Writer::from_path(&path).map_err(csv_err)?;
-    w.write_record(["series", "viscosity_cst", "y"])
-        .map_err(csv_err)?;
-    for (name, pts) in [
+    let curves: Vec<(String, Vec<(f64, f64)>)> = [
         ("volumetric_efficiency", &eta),
         ("volumetric_efficiency (no film)", &eta0),
         ("suction_loss_j", &loss),
         ("suction_loss_j (no film)", &loss0),
-    ] {
-        for (x, y) in pts.iter() {
-            w.write_record([name.to_string(), format!("{x:e}"), format!("{y:e}")])
-                .map_err(csv_err)?;
-        }
-    }
-    w.flush().map_err(|source| CliError::Write {
-        path: path.display().to_string(),
-        source,
-    })?;
+    ]
+    .into_iter()
+    .map(|(name, pts)| (name.to_string(), pts.clone()))
+    .collect();
+    write_series_csv(dir, "fig12_cost_of_stiction", "viscosity_cst", "y", &curves)?;
     let panel = |y_label, with_film, without, legend| Panel {
         y_label,
         legend,

@@ -8,7 +8,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use stiction_solver::stroke::film_model::Profile;
-use stiction_solver::stroke::sampling::Row;
+use stiction_solver::stroke::output::Row;
 use stiction_solver::stroke::simulation::Record;
 use stiction_solver::stroke::valve::ValveRow;
 
@@ -283,21 +283,10 @@ impl NumericCsv {
         self.spill()
     }
 
-    /// One row of the cycle's `timeseries.csv` (see [`Rows::cycle_row`]).
-    pub fn cycle_row(&mut self, r: &Row, t0: f64, deg0: f64) -> std::io::Result<()> {
-        self.rows.cycle_row(r, t0, deg0);
-        self.spill()
-    }
-
-    /// A film profile of the cycle's `profiles.csv`.
-    pub fn cycle_profile(
-        &mut self,
-        valve: &str,
-        crank_deg: f64,
-        p: &Profile,
-        r_inner: f64,
-    ) -> std::io::Result<()> {
-        self.rows.cycle_profile(valve, crank_deg, p, r_inner);
+    /// Rows formatted by `f` (a [`Rows`] method), written once they fill
+    /// a chunk.
+    pub fn write(&mut self, f: impl FnOnce(&mut Rows)) -> std::io::Result<()> {
+        f(&mut self.rows);
         self.spill()
     }
 

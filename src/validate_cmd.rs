@@ -47,7 +47,7 @@ pub fn run(args: &ValidateArgs) -> Result<ExitCode, CliError> {
 }
 
 /// The case families of the report, in order: (title, file stem, what they check).
-const FAMILIES: [(&str, &str, &str); 7] = [
+const FAMILIES: [(&str, &str, &str); 8] = [
     (
         "Closed forms, P1 elements",
         "closed_forms_p1",
@@ -79,6 +79,11 @@ const FAMILIES: [(&str, &str, &str); 7] = [
         "The mass-conserving film: oil balance per step and first order in time.",
     ),
     (
+        "The compressor cycle",
+        "cycle",
+        "The default cycle: its energy balance and mass conservation every cycle, the mass balance at periodic steady state, the residual falling cycle by cycle (N is the cycle, h = 2^-N), the energy balance against run.rtol (N = -log10 rtol); cycle 0's suction stroke against stiction run; the ideal limits approached as the suction valve's port and spring grow with no film and an ideal discharge (N is the size factor); the squeeze closed form h^-2 = h_0^-2 + (2/K') integral W dt on a flat seat.",
+    ),
+    (
         "The film under a tilting valve (2-D)",
         "film2d",
         "Q1 on exact polar cells, n_phi = 4 n_r: the level valve against the closed forms (F, C_11, C_22), a tilted valve with a pressure difference and meniscus against 256 x 1024 cells, the symmetry of the damping matrix, the exact reduction to the 1-D solver, and a cavitating (reynolds) tilted film against 128 x 512 cells. N is n_r.",
@@ -95,8 +100,10 @@ fn family(case: &str) -> usize {
         4
     } else if case.starts_with("jfo-") {
         5
-    } else if case.starts_with("film2d") {
+    } else if case.starts_with("cycle") || case.starts_with("squeeze-closed-form") {
         6
+    } else if case.starts_with("film2d") {
+        7
     } else if case.contains("[p2]") {
         1
     } else {

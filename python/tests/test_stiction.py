@@ -10,6 +10,7 @@ import sys
 import threading
 import time
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 import pytest
@@ -235,10 +236,10 @@ def test_sweep_and_montecarlo_rows_equal_the_cli_tables(cli: str, tmp_path: Path
         stiction.sweep({"film.viscosity_cst": 100})  # type: ignore[dict-item]
 
 
-def test_the_gil_is_released_while_rust_computes() -> None:
-    """While one thread is inside a run (about 40 ms of cavitating film
-    solves), another keeps executing Python: it ticks in the middle of the
-    run. Behind a held GIL it could tick only before and after the call."""
+def ticks_in_the_middle(call: Callable[[], object]) -> tuple[float, int]:
+    """The duration of ``call()`` and how often a second Python thread
+    ticked in its middle 40 %. Behind a held GIL it could tick only before
+    and after the call."""
     done = threading.Event()
     ticks: list[float] = []
 
@@ -251,13 +252,24 @@ def test_the_gil_is_released_while_rust_computes() -> None:
     t.start()
     time.sleep(0.01)
     start = time.perf_counter()
-    stiction.run(set={"film.cavitation": "reynolds", "film.qp": "active-set", "run.output": "none"})
+    call()
     end = time.perf_counter()
     done.set()
     t.join()
     lo, hi = start + 0.3 * (end - start), start + 0.7 * (end - start)
-    middle = [x for x in ticks if lo < x < hi]
-    assert end - start > 0.01 and len(middle) > 10, (end - start, len(middle))
+    return end - start, len([x for x in ticks if lo < x < hi])
+
+
+def test_the_gil_is_released_while_rust_computes() -> None:
+    """While one thread is inside a run (about 40 ms of cavitating film
+    solves), another keeps executing Python: it ticks in the middle of the
+    run."""
+    duration, middle = ticks_in_the_middle(
+        lambda: stiction.run(
+            set={"film.cavitation": "reynolds", "film.qp": "active-set", "run.output": "none"}
+        )
+    )
+    assert duration > 0.01 and middle > 10, (duration, middle)
 
 
 def test_two_threads_run_two_cases_at_once() -> None:
@@ -336,23 +348,9 @@ def test_cycle_equals_the_cli_and_releases_the_gil(cli: str, tmp_path: Path) -> 
     with pytest.raises(ValueError, match='command must be "run" or "cycle"'):
         stiction.sweep({"film.viscosity_cst": [100]}, command="stroke")
     # The GIL is released: another thread ticks while the cycle runs.
-    done = threading.Event()
-    ticks: list[float] = []
-
-    def spin() -> None:
-        while not done.is_set():
-            ticks.append(time.perf_counter())
-            time.sleep(0)
-
-    t = threading.Thread(target=spin)
-    t.start()
-    time.sleep(0.01)
-    start = time.perf_counter()
-    stiction.cycle(set={"run.output": "none", "cycle.film_reform": "squeeze",
-                        "film.cavitation": "reynolds", "film.qp": "active-set",
-                        "cycle.max_cycles": 1})
-    end = time.perf_counter()
-    done.set()
-    t.join()
-    lo, hi = start + 0.3 * (end - start), start + 0.7 * (end - start)
-    assert len([x for x in ticks if lo < x < hi]) > 10
+    duration, middle = ticks_in_the_middle(
+        lambda: stiction.cycle(set={"run.output": "none", "cycle.film_reform": "squeeze",
+                                    "film.cavitation": "reynolds", "film.qp": "active-set",
+                                    "cycle.max_cycles": 1})
+    )
+    assert middle > 10, (duration, middle)

@@ -68,36 +68,16 @@ pub fn log_log_chart(
             .light_line_style(TRANSPARENT)
             .draw()
             .map_err(|x| e(&x))?;
-        for (i, (s, pts)) in series.iter().zip(&positive).enumerate() {
-            let color = Palette99::pick(i).to_rgba();
-            let points = pts.iter().copied();
-            let drawn = if s.dashed {
-                chart.draw_series(DashedLineSeries::new(points, 9, 6, color.stroke_width(2)))
-            } else {
-                chart.draw_series(LineSeries::new(points, color.stroke_width(2)))
-            };
-            let dashed = s.dashed;
-            drawn
-                .map_err(|x| e(&x))?
-                .label(s.label)
-                .legend(move |(x, y)| {
-                    let style = color.stroke_width(3);
-                    if dashed {
-                        PathElement::new(vec![(x, y), (x + 9, y)], style)
-                    } else {
-                        PathElement::new(vec![(x, y), (x + 24, y)], style)
-                    }
-                });
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 17))
-            .position(legend)
-            .draw()
-            .map_err(|x| e(&x))?;
-        Ok(())
+        let shown: Vec<Series> = series
+            .iter()
+            .zip(&positive)
+            .map(|(s, pts)| Series {
+                label: s.label,
+                points: pts,
+                dashed: s.dashed,
+            })
+            .collect();
+        draw_curves(&mut chart, &shown, legend)
     })
 }
 

@@ -114,6 +114,24 @@ where
         .light_line_style(TRANSPARENT)
         .draw()
         .map_err(|x| e(&x))?;
+    draw_curves(&mut chart, series, legend)
+}
+
+/// The curves of `series` on `chart` (finite points only) and their legend
+/// at `legend`: a dashed curve with an empty label takes the colour of the
+/// curve before it and has no legend entry.
+fn draw_curves<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    series: &[Series],
+    legend: SeriesLabelPosition,
+) -> Result<(), String>
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let e = |x: &dyn std::fmt::Display| x.to_string();
     let mut next = 0;
     for s in series {
         let companion = s.dashed && s.label.is_empty() && next > 0;

@@ -12,6 +12,19 @@ use stiction_solver::SolverError;
 
 use crate::closed_form_film::film_for_case;
 
+/// The default case without output rows and profiles, with `--set`
+/// overrides: the case the benchmarks, the tests and the suite time and
+/// compare.
+pub fn quiet_case(sets: &[&str]) -> Result<Case, SolverError> {
+    let mut c = Case::default();
+    c.run.output = "none".into();
+    c.run.profile_angles_deg.clear();
+    for s in sets {
+        c.set(s)?;
+    }
+    Ok(c)
+}
+
 /// What a cycle run produced: the run (its cycles so far when it failed),
 /// the film models of the two valves, the failure, the wall time.
 pub struct CycleOutcome {

@@ -3,6 +3,7 @@
 //! periodicity test.
 
 use super::file::Case;
+use super::tables::ValveCase;
 use crate::error::check;
 use crate::stroke::valve::{FilmReform, Side, ValveData};
 use crate::SolverError;
@@ -31,18 +32,7 @@ impl Case {
     /// The discharge valve's hardware, checked.
     pub fn discharge_valve(&self) -> Result<ValveData, SolverError> {
         let v = &self.discharge_valve;
-        let out = ValveData {
-            port_radius: v.port_radius_m,
-            land_ratio: v.land_ratio,
-            mass: v.mass_kg,
-            k1: v.k1_n_m,
-            k2: v.k2_n_m,
-            stop_height: v.stop_height_m,
-            preload: v.preload_n,
-            discharge_coefficient: v.discharge_coefficient,
-            force_coefficient: v.force_coefficient,
-            restitution: v.restitution,
-        };
+        let out = ValveCase::from(v).hardware();
         out.validate(Side::Discharge)?;
         check(
             "discharge_valve.film_thickness_m",
@@ -68,19 +58,7 @@ impl Case {
         let d = &self.discharge_valve;
         self.discharge_valve()?;
         let mut view = self.clone();
-        let v = &mut view.valve;
-        v.port_radius_m = d.port_radius_m;
-        v.land_ratio = d.land_ratio;
-        v.mass_kg = d.mass_kg;
-        v.k1_n_m = d.k1_n_m;
-        v.k2_n_m = d.k2_n_m;
-        v.stop_height_m = d.stop_height_m;
-        v.preload_n = d.preload_n;
-        v.discharge_coefficient = d.discharge_coefficient;
-        v.force_coefficient = d.force_coefficient;
-        v.restitution = d.restitution;
-        v.inertia_kg_m2 = Default::default();
-        v.tilt_stiffness_n_m_rad = Default::default();
+        view.valve = ValveCase::from(d);
         view.film.initial_thickness_m = d.film_thickness_m;
         view.film.viscosity_cst = d.viscosity_cst;
         view.film.initial_tilt_rad = 0.0;

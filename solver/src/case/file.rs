@@ -89,19 +89,7 @@ impl Case {
 
     /// The valve data, checked.
     pub fn valve(&self) -> Result<ValveData, SolverError> {
-        let v = &self.valve;
-        let out = ValveData {
-            port_radius: v.port_radius_m,
-            land_ratio: v.land_ratio,
-            mass: v.mass_kg,
-            k1: v.k1_n_m,
-            k2: v.k2_n_m,
-            stop_height: v.stop_height_m,
-            preload: v.preload_n,
-            discharge_coefficient: v.discharge_coefficient,
-            force_coefficient: v.force_coefficient,
-            restitution: v.restitution,
-        };
+        let out = self.valve.hardware();
         out.validate(Side::Suction)?;
         Ok(out)
     }

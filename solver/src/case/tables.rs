@@ -5,6 +5,8 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::stroke::valve::ValveData;
+
 /// `[compressor]`: geometry, speed and gas (SI).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -153,6 +155,24 @@ impl Default for ValveCase {
             restitution: 0.3,
             inertia_kg_m2: Auto::Auto,
             tilt_stiffness_n_m_rad: Auto::Auto,
+        }
+    }
+}
+
+impl ValveCase {
+    /// The hardware these keys describe (unchecked).
+    pub fn hardware(&self) -> ValveData {
+        ValveData {
+            port_radius: self.port_radius_m,
+            land_ratio: self.land_ratio,
+            mass: self.mass_kg,
+            k1: self.k1_n_m,
+            k2: self.k2_n_m,
+            stop_height: self.stop_height_m,
+            preload: self.preload_n,
+            discharge_coefficient: self.discharge_coefficient,
+            force_coefficient: self.force_coefficient,
+            restitution: self.restitution,
         }
     }
 }
@@ -398,6 +418,26 @@ impl Default for CycleCase {
             film_reform: "fixed".into(),
             tolerance: 1e-5,
             max_cycles: 50,
+        }
+    }
+}
+
+impl From<&DischargeValveCase> for ValveCase {
+    /// The discharge valve's keys as a `[valve]` table, level (the tilt
+    /// keys "auto").
+    fn from(d: &DischargeValveCase) -> Self {
+        Self {
+            port_radius_m: d.port_radius_m,
+            land_ratio: d.land_ratio,
+            mass_kg: d.mass_kg,
+            k1_n_m: d.k1_n_m,
+            k2_n_m: d.k2_n_m,
+            stop_height_m: d.stop_height_m,
+            preload_n: d.preload_n,
+            discharge_coefficient: d.discharge_coefficient,
+            force_coefficient: d.force_coefficient,
+            restitution: d.restitution,
+            ..Default::default()
         }
     }
 }

@@ -6,7 +6,7 @@
 use crate::stroke::cylinder::Compressor;
 use crate::stroke::gas;
 use crate::stroke::machine::Machine;
-use crate::stroke::sampling::Tally;
+use crate::stroke::output::Tally;
 use crate::stroke::valve::ValveLog;
 
 /// The ideal polytropic cycle's work `(n/(n-1)) P_s V_ind ((P_d/P_s)^((n-1)/n) - 1)`

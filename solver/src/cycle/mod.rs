@@ -26,7 +26,7 @@ use crate::stroke::cylinder::{Compressor, Plenum};
 use crate::stroke::film_model::{FilmForceModel, Profile};
 use crate::stroke::integrator::IntegratorStats;
 use crate::stroke::machine::{Machine, Settings};
-use crate::stroke::sampling::{OutputMode, Row, Sink, Span};
+use crate::stroke::output::{OutputMode, Row, Sink, Span};
 use crate::stroke::valve::{FilmReform, RuptureCriterion, Side, Tilt, Valve, ValveData};
 use crate::SolverError;
 

@@ -3,8 +3,8 @@
 //! lift over its stop height, its velocity over its peak speed in the
 //! cycle, its film gap over `h_0` while it is on its film, and its phase.
 
+use crate::stroke::layout::MAX_VALVES;
 use crate::stroke::machine::Machine;
-use crate::stroke::systems::MAX_VALVES;
 use crate::stroke::valve::Phase;
 
 /// One valve at TDC.

@@ -22,11 +22,13 @@
 //!   complement of their two interface lines.
 
 mod cavitation;
+mod ordering;
 mod solver;
 mod split;
 
 pub use cavitation::Cavitating2dSolution;
-pub use solver::{nested_dissection, Film2dSettings, Film2dSolution, Film2dSolver, Ordering2d};
+pub use ordering::{nested_dissection, Ordering2d};
+pub use solver::{Film2dSettings, Film2dSolution, Film2dSolver};
 
 use crate::error::check;
 use crate::SolverError;

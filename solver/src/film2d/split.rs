@@ -39,7 +39,8 @@ use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Accum, Conj, MatMut, MatRef, Par, Side};
 use stiction_mesh::annulus::{CellPoint, RULE_POINTS};
 
-use super::solver::{compress_columns, nd_rect, UPPER_PAIRS};
+use super::ordering::{compress_columns, nd_rect};
+use super::solver::UPPER_PAIRS;
 use super::Pose;
 use crate::SolverError;
 

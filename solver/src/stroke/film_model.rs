@@ -23,6 +23,19 @@ pub struct FilmForce {
     pub cavity_fraction: f64,
 }
 
+impl FilmForce {
+    /// The full film's force from its split, `F = F_g + F_s + F_v`.
+    pub fn full(f_gas: f64, f_surface: f64, f_viscous: f64) -> Self {
+        Self {
+            f_gas,
+            f_surface,
+            f_viscous,
+            f_film: f_gas + f_surface + f_viscous,
+            cavity_fraction: 0.0,
+        }
+    }
+}
+
 /// A pressure profile across the land: one value per node at `radii`, and
 /// for a 2-D film also at the node angles `phi` (empty for a 1-D film).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -301,13 +314,7 @@ impl FemFilm {
         let f_gas = fl.gas_per_pa * (p_s - p_c);
         let f_surface = fl.surface_per_pa * self.full.params().meniscus_jump(gap);
         let f_viscous = -fl.damping_ref * (fl.gap_ref / gap).powi(3) * gap_rate;
-        Ok(FilmForce {
-            f_gas,
-            f_surface,
-            f_viscous,
-            f_film: f_gas + f_surface + f_viscous,
-            cavity_fraction: 0.0,
-        })
+        Ok(FilmForce::full(f_gas, f_surface, f_viscous))
     }
 }
 
@@ -369,13 +376,7 @@ impl FilmForceModel for FemFilm {
         };
         crate::error::check("gap rate hdot (m/s)", gap_rate, "finite", |_| true)?;
         let f_viscous = -c * gap_rate;
-        Ok(FilmForce {
-            f_gas,
-            f_surface,
-            f_viscous,
-            f_film: f_gas + f_surface + f_viscous,
-            cavity_fraction: 0.0,
-        })
+        Ok(FilmForce::full(f_gas, f_surface, f_viscous))
     }
 
     fn damping(&mut self, gap: f64) -> Result<f64, SolverError> {

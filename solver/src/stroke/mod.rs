@@ -11,23 +11,33 @@
 //! * [`tilting_film`]: the 2-D film's loads on a valve that lifts and tilts.
 //! * [`integrator`]: the time integrators (Radau IIA(5), Dopri5, SDIRK2)
 //!   with error control and dense output.
-//! * [`systems`]: the ODE of the moving parts and its layout.
+//! * [`layout`]: where each part sits in the integrated state; `systems`:
+//!   the ODE of the moving parts.
 //! * [`events`]: event location and peaks on the dense output.
-//! * [`machine`]: the hybrid system: exact and integrated intervals, events.
+//! * [`machine`]: the hybrid system: the valves, the gas, the state;
+//!   `moving` and `exact`: its integrated and exact intervals.
+//! * `exact`: the exact intervals, where nothing moves; `settings`: the
+//!   integration settings of `[run]`.
 //! * [`transitions`]: the state resets at the events.
-//! * [`sampling`]: rows, profiles, peaks and integrals of each interval.
+//! * [`output`]: the rows, profiles and tally a run puts out; [`sampling`]:
+//!   what each interval contributes to them.
 //! * [`simulation`]: one suction stroke (`stiction run`): the machine with
 //!   the suction valve alone.
 
 pub mod cylinder;
 pub mod events;
+mod exact;
 pub mod film_model;
 pub mod gas;
 pub mod integrator;
+pub(crate) mod layout;
 pub mod machine;
+mod moving;
+pub mod output;
 pub mod sampling;
+mod settings;
 pub mod simulation;
-pub(crate) mod systems;
+mod systems;
 pub mod tilting_film;
 mod transitions;
 pub mod valve;

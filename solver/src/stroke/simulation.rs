@@ -6,11 +6,11 @@
 use super::cylinder::Compressor;
 use super::film_model::{FilmForceModel, Profile};
 use super::machine::{Machine, Settings};
-use super::sampling::{Row, Sink};
+use super::output::{Row, Sink};
 use super::valve::{FilmReform, RuptureCriterion, Side, Tilt, Valve, ValveData};
 
 pub use super::machine::StrokeMethod;
-pub use super::sampling::OutputMode;
+pub use super::output::OutputMode;
 use crate::SolverError;
 
 /// What to simulate.
@@ -214,7 +214,7 @@ impl<'a> Simulation<'a> {
             .map(|d| c.time_of_deg(*d))
             .collect();
         sink.restart(0.0, t_end, &profiles, c.time_of_deg(180.0));
-        let start = super::sampling::Span {
+        let start = super::output::Span {
             t0: 0.0,
             t1: 0.0,
             state_at: &|_, _| {},

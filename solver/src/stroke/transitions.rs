@@ -6,7 +6,7 @@
 
 use super::gas::{Delivery, Gas, Sealed};
 use super::machine::{EventId, Machine};
-use super::sampling::{OutputMode, Sink};
+use super::output::{OutputMode, Sink};
 use super::valve::{FilmReform, Phase, ValveEvent, RESEAT_SPEED};
 use crate::SolverError;
 

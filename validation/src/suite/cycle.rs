@@ -4,8 +4,8 @@
 //! limits approached as the suction valve's port and spring grow with no
 //! film and an ideal discharge, and the squeeze closed form on a flat seat.
 //!
-//! The rows of these series are indexed by what varies (the cycle, the
-//! tolerance, the size factor) in the table's `N` column.
+//! The rows of these series are indexed by what varies in the table's `N`
+//! column: the cycle, `-log10 rtol`, the size factor.
 
 use stiction_solver::case::Case;
 use stiction_solver::cycle::CycleRun;
@@ -17,16 +17,7 @@ use crate::closed_form_film::film_for_case;
 use crate::convergence::{Criteria, Series};
 use crate::cycle_run::run_cycle;
 
-/// The default case with overrides and no rows.
-fn case(sets: &[&str]) -> Result<Case, SolverError> {
-    let mut c = Case::default();
-    c.run.output = "none".into();
-    c.run.profile_angles_deg.clear();
-    for s in sets {
-        c.set(s)?;
-    }
-    Ok(c)
-}
+use crate::cycle_run::quiet_case as case;
 
 /// A case's cycle, which must not fail.
 fn cycle(c: &Case) -> Result<CycleRun, SolverError> {
@@ -97,7 +88,7 @@ fn balances(run: &CycleRun) -> Vec<Series> {
 /// 3.6e-10 at 1e-5, 1e-6, 1e-8, 1e-10, a fitted order 0.6 in rtol).
 fn energy_against_tolerance() -> Result<Series, SolverError> {
     let mut data = Vec::new();
-    for (k, rtol) in [1e-5, 1e-6, 1e-8, 1e-10].into_iter().enumerate() {
+    for rtol in [1e-5f64, 1e-6, 1e-8, 1e-10] {
         let c = case(&[
             &format!("run.rtol={rtol:e}"),
             "cycle.tolerance=1e-3",
@@ -109,7 +100,7 @@ fn energy_against_tolerance() -> Result<Series, SolverError> {
             .iter()
             .map(|m| m.energy_balance_error)
             .fold(0.0, f64::max);
-        data.push((k, rtol, worst));
+        data.push(((-rtol.log10()).round() as usize, rtol, worst));
     }
     Ok(Series::new(
         "cycle-energy-rtol",
