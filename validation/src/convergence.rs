@@ -132,7 +132,8 @@ impl Series {
             .collect();
         for k in 1..rows.len() {
             let (a, b) = (&rows[k - 1], &rows[k]);
-            if a.error > 0.0 && b.error > 0.0 {
+            // No order between equal sizes (a series of repeated checks).
+            if a.error > 0.0 && b.error > 0.0 && a.h != b.h {
                 rows[k].order = Some((a.error / b.error).ln() / (a.h / b.h).ln());
             }
         }
@@ -169,7 +170,7 @@ impl Series {
             let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
             let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
             let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
-            self.fitted_order = Some(sxy / sxx);
+            self.fitted_order = (sxx > 0.0).then(|| sxy / sxx);
         }
         if c.expected_order.is_some() {
             let mut pairs = 0;
@@ -327,6 +328,19 @@ mod tests {
         let s = Series::new("c", "q", &data, Criteria::order(2.0, 0.1, 1.0));
         assert!(!s.passed);
         assert!(s.detail.contains("below 1.90"), "{}", s.detail);
+    }
+
+    #[test]
+    fn repeated_checks_of_one_size_have_no_order() {
+        let s = Series::new(
+            "repeat",
+            "q",
+            &[(0, 1.0, 2e-8), (1, 1.0, 4e-8), (2, 1.0, 3e-8)],
+            Criteria::exact(1e-6),
+        );
+        assert!(s.passed, "{}", s.detail);
+        assert!(s.rows.iter().all(|r| r.order.is_none()));
+        assert_eq!(s.fitted_order, None);
     }
 
     #[test]

@@ -5,10 +5,10 @@
 //! Gauss–Legendre quadrature.
 
 use super::gas::{self, Gas};
-use super::layout::{MAX_DIM, MAX_VALVES};
+use super::layout::MAX_DIM;
 use super::machine::Machine;
 use super::output::{OutputMode, Row, Sink, Span, STEP_SAMPLES};
-use super::valve::{Phase, Side};
+use super::valve::Side;
 use crate::stroke::events;
 use crate::SolverError;
 
@@ -137,21 +137,22 @@ impl Machine<'_> {
 
     /// The valve losses `integral (P_port - P_back) dV_open` (suction:
     /// `(P_s - P_c) dV`; discharge: `(P_c - P_d)(-dV)`) of the valves whose
-    /// loss runs, by the 4-point Gauss rule over the span; with the energy
-    /// tally also `-integral P_c dV` and the enthalpy flows (in closed form
-    /// on an exact interval).
+    /// loss runs, by the 4-point Gauss rule over the span; with the cycle's
+    /// tally also `-integral P_c dV` and the enthalpy flows. While the gas
+    /// is sealed or delivering ideally, the cycle's integrals are in closed
+    /// form ([`Self::closed_form_integrals`]); the stroke keeps the
+    /// quadrature of its loss throughout.
     fn integrate(&mut self, span: Span) {
         let (mid, half) = (0.5 * (span.t0 + span.t1), 0.5 * (span.t1 - span.t0));
         if half <= 0.0 {
             return;
         }
-        let exact = self.layout.dim == 0;
-        if self.tally.energy && exact {
-            self.exact_energy(span.t0, span.t1);
+        if self.tally.energy && !matches!(self.gas, Gas::Open) {
+            self.closed_form_integrals(span.t0, span.t1);
+            return;
         }
         let losses = self.valves.iter().any(|v| v.log.loss_running());
-        let quadrature = self.tally.energy && !exact;
-        if !losses && !quadrature {
+        if !losses && !self.tally.energy {
             return;
         }
         let c = self.compressor;
@@ -181,77 +182,78 @@ impl Machine<'_> {
                 * half;
             v.log.loss += loss;
         }
-        if !quadrature {
+        if !self.tally.energy {
             return;
         }
         let cp = gas::heat_capacity(&c);
-        let mut work = 0.0;
-        // Per flow: the mass through it over the span, exact from the
+        let work: f64 = (0..4).map(|i| -GAUSS_W[i] * pm[i].0 * vr[i]).sum();
+        self.tally.work += work * half;
+        // Per free valve: the mass through it over the span, exact from the
         // integrated flow (each flow keeps its sign within a step: the
         // plenum-pressure crossing and the seat are events), and its
-        // upstream temperature averaged with the flow's quadrature weights.
-        let mut flows = [(0.0, 0.0, 0.0); MAX_VALVES + 1];
-        for i in 0..4 {
-            let (p, m) = pm[i];
-            let vol = c.volume(c.omega * ts[i]);
-            work -= GAUSS_W[i] * p * vr[i];
-            for (k, v) in self.valves.iter().enumerate() {
-                let (o, d) = self.layout.valve[k];
-                if v.phase() == Phase::Free && d > 0 {
-                    let mdot = v.flow_at(&c, ys[i][o], p, m, vol);
-                    let t_k = gas::upstream_temperature(&c, &v.plenum, mdot, p, m, vol);
-                    flows[k].1 += GAUSS_W[i] * mdot * t_k;
-                    flows[k].2 += GAUSS_W[i] * mdot;
-                }
-            }
-        }
+        // upstream temperature: the plenum's for inflow, else the
+        // cylinder's averaged with the flow's quadrature weights.
         let (mut y0, mut y1) = ([0.0; MAX_DIM], [0.0; MAX_DIM]);
         (span.state_at)(span.t0, &mut y0[..dim]);
         (span.state_at)(span.t1, &mut y1[..dim]);
-        for (k, f) in flows.iter_mut().enumerate().take(MAX_VALVES) {
-            if let Some(q) = self.layout.flow[k] {
-                f.0 = y1[q] - y0[q];
-            }
-        }
-        if let Gas::Delivering(d) = self.gas {
-            flows[MAX_VALVES] = (
-                d.mass(&c, span.t1) - d.mass(&c, span.t0),
-                d.temperature,
-                1.0,
-            );
-        }
-        for (dm, weighted, weight) in flows {
-            if weight == 0.0 {
+        for (k, v) in self.valves.iter().enumerate() {
+            let Some(q) = self.layout.flow[k] else {
                 continue;
-            }
-            let h = cp * (weighted / weight) * dm.abs();
+            };
+            let dm = y1[q] - y0[q];
+            let temperature = if dm > 0.0 {
+                v.plenum.temperature
+            } else {
+                let o = self.layout.valve[k].0;
+                let (mut weighted, mut weight) = (0.0, 0.0);
+                for i in 0..4 {
+                    let (p, m) = pm[i];
+                    let vol = c.volume(c.omega * ts[i]);
+                    let mdot = v.flow_at(&c, ys[i][o], p, m, vol);
+                    let t_k = gas::upstream_temperature(&c, &v.plenum, mdot, p, m, vol);
+                    weighted += GAUSS_W[i] * mdot * t_k;
+                    weight += GAUSS_W[i] * mdot;
+                }
+                if weight == 0.0 {
+                    continue;
+                }
+                weighted / weight
+            };
+            let h = cp * temperature * dm.abs();
             if dm > 0.0 {
                 self.tally.h_in += h;
             } else if dm < 0.0 {
                 self.tally.h_out += h;
             }
         }
-        self.tally.work += work * half;
     }
 
-    /// The energy tally of an exact interval `[t0, t1]`: sealed, `P V^n`
-    /// constant, `-integral P dV = (P_1 V_1 - P_0 V_0)/(n - 1)`; delivering
-    /// ideally at `P_d` and `T_c`, `-P_d (V_1 - V_0)` and the enthalpy out
-    /// `c_p T_c (M_0 - M_1)`.
-    fn exact_energy(&mut self, t0: f64, t1: f64) {
+    /// The cycle's integrals over `[t0, t1]` while the gas is sealed or
+    /// delivering ideally, in closed form: sealed, `P V^n` constant,
+    /// `-integral P dV = (P_1 V_1 - P_0 V_0)/(n - 1)`; delivering at `P_d`
+    /// and `T_c`, `-P_d (V_1 - V_0)` and the enthalpy out `c_p T_c (M_0 -
+    /// M_1)`. A valve's loss is then `-integral P dV + P_plenum (V_1 - V_0)`
+    /// (suction: `integral (P_s - P) dV`; discharge: `integral (P - P_d)(-dV)`).
+    fn closed_form_integrals(&mut self, t0: f64, t1: f64) {
         let c = self.compressor;
         let (v0, v1) = (c.volume(c.omega * t0), c.volume(c.omega * t1));
-        match self.gas {
+        let work = match self.gas {
             Gas::Sealed(s) => {
                 let (p0, p1) = (s.pressure(&c, t0), s.pressure(&c, t1));
-                self.tally.work += (p1 * v1 - p0 * v0) / (c.exponent - 1.0);
+                (p1 * v1 - p0 * v0) / (c.exponent - 1.0)
             }
             Gas::Delivering(d) => {
-                self.tally.work -= c.p_discharge * (v1 - v0);
                 let out = d.mass(&c, t0) - d.mass(&c, t1);
                 self.tally.h_out += gas::heat_capacity(&c) * d.temperature * out;
+                -c.p_discharge * (v1 - v0)
             }
-            Gas::Open => {}
+            Gas::Open => return,
+        };
+        self.tally.work += work;
+        for v in self.valves.iter_mut() {
+            if v.log.loss_running() {
+                v.log.loss += work + v.plenum.pressure * (v1 - v0);
+            }
         }
     }
 
