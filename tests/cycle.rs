@@ -223,3 +223,30 @@ fn the_default_cycle_meets_its_accuracy_targets_against_the_converged_cycle() {
     assert_eq!(s.suction.impacts, r.suction.impacts);
     assert_eq!(s.discharge.impacts, r.discharge.impacts);
 }
+
+#[test]
+fn the_rows_do_not_change_the_cycles() {
+    // The last cycle runs again from its snapshot to give its rows: its
+    // results must be those of the run without rows, bit for bit.
+    for extra in [&[][..], &["discharge_valve.kind=ideal"][..]] {
+        let mut files = Vec::new();
+        for output in ["grid", "none"] {
+            let out = out_dir(&format!("rows-{output}-{}", extra.len()));
+            let mut args = vec!["cycle", "--out", out.to_str().unwrap()];
+            let set = format!("run.output={output}");
+            args.extend(["--set", set.as_str()]);
+            for e in extra {
+                args.extend(["--set", e]);
+            }
+            let (code, _, stderr) = run(&args);
+            assert_eq!(code, 0, "{stderr}");
+            let mut s: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                    .unwrap();
+            s.as_object_mut().unwrap().remove("wall_time_s");
+            files.push((s, std::fs::read_to_string(out.join("cycles.csv")).unwrap()));
+            let _ = std::fs::remove_dir_all(&out);
+        }
+        assert_eq!(files[0], files[1], "{extra:?}");
+    }
+}

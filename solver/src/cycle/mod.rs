@@ -227,30 +227,35 @@ impl<'a> Cycle<'a> {
         sink.grid_dt = grid;
         let mut start = TdcState::of(&m);
         let mut tallies = Vec::new();
+        // Rows are wanted of the last cycle only, and which one that is shows
+        // at its end: with films without a history each cycle runs without
+        // rows from a snapshot of its start, and the last runs again from it
+        // with them (the same steps, bit for bit); a film with a history
+        // (jfo) cannot be returned to, so then every cycle keeps its rows.
+        let replay = mode != OutputMode::None && !m.films_have_history();
         let result = (|| -> Result<(), SolverError> {
-            let first = Span {
-                t0: 0.0,
-                t1: 0.0,
-                state_at: &|_, _| {},
-                samples: &[],
-            };
             for k in 0..max_cycles {
                 let t0 = k as f64 * period;
-                let t1 = (k + 1) as f64 * period;
-                m.cycle = k;
-                rows.borrow_mut().clear();
-                profiles.borrow_mut().clear();
-                sink.restart(t0, t1, &angles, 0.5 * period);
-                m.tally.reset();
-                let open = metrics::Ledger::open(&m);
-                if k == 0 {
-                    m.sample_interval(&mut sink, first)?;
+                let snapshot = replay.then(|| m.snapshot());
+                let quiet = if replay { OutputMode::None } else { mode };
+                let mut once = |m: &mut Machine, mode: OutputMode| {
+                    rows.borrow_mut().clear();
+                    profiles.borrow_mut().clear();
+                    let wanted: &[f64] = if mode == OutputMode::None {
+                        &[]
+                    } else {
+                        &angles
+                    };
+                    sink.mode = mode;
+                    one_cycle(m, &mut sink, k, period, wanted, &start)
+                };
+                let (mut ledger, mut residual, mut end) = once(&mut m, quiet)?;
+                let last = residual <= tolerance || k + 1 == max_cycles;
+                if let (true, Some(s)) = (last, snapshot) {
+                    m.restore(s);
+                    (ledger, residual, end) = once(&mut m, mode)?;
                 }
-                m.advance(&mut sink, t1)?;
-                m.end_delivery(t1);
-                let end = TdcState::of(&m);
-                let residual = start.residual(&end, &m.tally.speed, &m);
-                tallies.push((open.close(&m), residual));
+                tallies.push((ledger, residual));
                 out.residual = residual;
                 out.origin = t0;
                 progress(k, residual);
@@ -283,4 +288,35 @@ impl<'a> Cycle<'a> {
             .collect();
         result
     }
+}
+
+/// Cycle `k` from the machine's state at its TDC (`start`): its ledger, its
+/// residual and the state at its end.
+fn one_cycle(
+    m: &mut Machine,
+    sink: &mut Sink,
+    k: usize,
+    period: f64,
+    profile_times: &[f64],
+    start: &TdcState,
+) -> Result<(metrics::Ledger, f64, TdcState), SolverError> {
+    let (t0, t1) = (k as f64 * period, (k + 1) as f64 * period);
+    m.cycle = k;
+    sink.restart(t0, t1, profile_times, 0.5 * period);
+    m.tally.reset();
+    let open = metrics::Ledger::open(m);
+    if k == 0 {
+        let first = Span {
+            t0: 0.0,
+            t1: 0.0,
+            state_at: &|_, _| {},
+            samples: &[],
+        };
+        m.sample_interval(sink, first)?;
+    }
+    m.advance(sink, t1)?;
+    m.end_delivery(t1);
+    let end = TdcState::of(m);
+    let residual = start.residual(&end, &m.tally.speed, m);
+    Ok((open.close(m), residual, end))
 }

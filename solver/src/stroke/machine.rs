@@ -68,7 +68,98 @@ pub struct Machine<'f> {
     pub handover_mass: Option<f64>,
 }
 
+/// A valve's state (its hardware and film stay).
+#[derive(Debug, Clone)]
+struct ValveState {
+    phase: Phase,
+    q: Coords,
+    floor: f64,
+    lifted: bool,
+    flow: f64,
+    last_crossing: Option<f64>,
+    log: super::valve::ValveLog,
+}
+
+/// Everything of a machine but its settings and films: a state to return
+/// to (the films must carry no history for the return to be exact).
+#[derive(Debug, Clone)]
+pub(crate) struct Snapshot {
+    valves: Vec<ValveState>,
+    ideal: Option<IdealDischarge>,
+    gas: Gas,
+    t: f64,
+    y: Vec<f64>,
+    layout: Layout,
+    pm: (f64, f64),
+    stats: IntegratorStats,
+    events: usize,
+    cycle: usize,
+    tally: Tally,
+    handover_mass: Option<f64>,
+}
+
 impl<'f> Machine<'f> {
+    /// The state now, to return to with [`restore`](Self::restore).
+    pub(crate) fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            valves: self
+                .valves
+                .iter()
+                .map(|v| ValveState {
+                    phase: v.phase,
+                    q: v.q,
+                    floor: v.floor,
+                    lifted: v.lifted,
+                    flow: v.flow,
+                    last_crossing: v.last_crossing,
+                    log: v.log.clone(),
+                })
+                .collect(),
+            ideal: self.ideal.clone(),
+            gas: self.gas,
+            t: self.t,
+            y: self.y.clone(),
+            layout: self.layout,
+            pm: self.pm,
+            stats: self.stats,
+            events: self.events,
+            cycle: self.cycle,
+            tally: self.tally,
+            handover_mass: self.handover_mass,
+        }
+    }
+
+    /// Returns to a state taken by [`snapshot`](Self::snapshot).
+    pub(crate) fn restore(&mut self, s: Snapshot) {
+        for (v, st) in self.valves.iter_mut().zip(s.valves) {
+            v.phase = st.phase;
+            v.q = st.q;
+            v.floor = st.floor;
+            v.lifted = st.lifted;
+            v.flow = st.flow;
+            v.last_crossing = st.last_crossing;
+            v.log = st.log;
+        }
+        self.ideal = s.ideal;
+        self.gas = s.gas;
+        self.t = s.t;
+        self.y = s.y;
+        self.layout = s.layout;
+        self.pm = s.pm;
+        self.stats = s.stats;
+        self.events = s.events;
+        self.cycle = s.cycle;
+        self.tally = s.tally;
+        self.handover_mass = s.handover_mass;
+    }
+
+    /// Whether a film carries a history (jfo): a snapshot cannot hold it.
+    pub(crate) fn films_have_history(&self) -> bool {
+        self.valves
+            .iter()
+            .any(|v| v.film.as_ref().is_some_and(|f| f.has_history()))
+    }
+
     /// The machine at TDC of the first cycle: every valve at rest on its
     /// film (or seated, ruptured from the start, when the film cannot hold:
     /// no film, or `zeta(h_0) < zeta_r`), the gas sealed at `P_d`.
