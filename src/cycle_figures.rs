@@ -115,10 +115,18 @@ pub fn cost_at_periodic_steady_state(dir: &Path, base: &Case, quick: bool) -> Re
         curves.push((format!("{name}: no film"), flat));
     }
     write_series_csv(dir, "fig15_cycle_cost", "viscosity_cst", "y", &curves)?;
+    // Off the data: the full film's curves fall (rise for the power) with
+    // the viscosity from the others' level at the left.
+    let legends = [
+        SeriesLabelPosition::LowerLeft,
+        SeriesLabelPosition::UpperLeft,
+        SeriesLabelPosition::LowerLeft,
+    ];
     let panels: Vec<Panel> = metrics
         .iter()
         .zip(curves.chunks(mems.len() + 1))
-        .map(|((name, _), c)| {
+        .zip(legends)
+        .map(|(((name, _), c), legend)| {
             let mut series: Vec<Series> = mems
                 .iter()
                 .zip(c)
@@ -135,7 +143,7 @@ pub fn cost_at_periodic_steady_state(dir: &Path, base: &Case, quick: bool) -> Re
             });
             Panel {
                 y_label: name,
-                legend: SeriesLabelPosition::MiddleRight,
+                legend,
                 series,
             }
         })
