@@ -250,3 +250,49 @@ fn the_rows_do_not_change_the_cycles() {
         assert_eq!(files[0], files[1], "{extra:?}");
     }
 }
+
+#[test]
+fn a_sweep_of_cycles_has_a_row_per_case_with_the_periodic_cycles_keys() {
+    let out = out_dir("sweep");
+    let (code, _, stderr) = run(&[
+        "sweep",
+        "--command",
+        "cycle",
+        "--vary",
+        "film.viscosity_cst=100,1000",
+        "--vary",
+        "discharge_valve.kind=dynamic,ideal",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let text = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 4);
+    for r in &rows {
+        assert_eq!(r[col("periodic")], "true");
+        assert_eq!(r[col("error")], "");
+    }
+    // The ideal discharge has no rupture; the thicker oil opens later.
+    assert_eq!(rows[1][col("discharge_rupture_deg")], "");
+    let delay = |r: &Vec<&str>| r[col("suction_delay_deg")].parse::<f64>().unwrap();
+    assert!(delay(&rows[2]) > delay(&rows[0]));
+    // The study's definition records the command: a resume of a stroke
+    // sweep in this folder is refused.
+    let (code, _, stderr) = run(&[
+        "sweep",
+        "--vary",
+        "film.viscosity_cst=100,1000",
+        "--vary",
+        "discharge_valve.kind=dynamic,ideal",
+        "--resume",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(stderr.contains("command"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&out);
+}
