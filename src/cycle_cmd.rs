@@ -104,9 +104,11 @@ pub fn summary_values(o: &CycleOutcome) -> Vec<(String, Value)> {
         ("residual".to_string(), num(r.residual)),
     ];
     out.extend(metric_values(r.cycles.last()));
-    let more: [(&str, Value); 9] = [
+    let more: [(&str, Value); 11] = [
         ("suction_film_model", o.suction_model.clone().into()),
         ("discharge_film_model", o.discharge_model.clone().into()),
+        ("suction_viscosity_cst", opt(o.viscosity_cst[0])),
+        ("discharge_viscosity_cst", opt(o.viscosity_cst[1])),
         ("clearance_mass_kg", num(r.clearance_mass)),
         (
             "ideal_volumetric_efficiency",

@@ -69,6 +69,7 @@ impl SummaryJson {
         let f = |x: f64| format!("{x:e}");
         vec![
             ("film_model", self.film_model.clone()),
+            ("viscosity_cst", o(self.viscosity_cst)),
             ("rupture_deg", o(self.rupture_deg)),
             ("tilt_at_rupture_rad", o(self.tilt_at_rupture_rad)),
             ("ideal_opening_deg", f(self.ideal_opening_deg)),
@@ -131,6 +132,10 @@ pub fn show(args: &ShowCaseArgs) -> Result<ExitCode, CliError> {
 #[derive(Debug, Serialize)]
 pub struct SummaryJson {
     film_model: String,
+    /// The film's viscosity (kinematic, the dynamic one over the oil's
+    /// density), cSt: `film.viscosity_cst`, or the oil's at its
+    /// temperature and dilution (`film.viscosity_model = "astm-d341"`).
+    viscosity_cst: Option<f64>,
     rupture_deg: Option<f64>,
     tilt_at_rupture_rad: Option<f64>,
     ideal_opening_deg: f64,
@@ -162,9 +167,23 @@ pub struct SummaryJson {
     pub error: Option<String>,
 }
 
-pub fn summary_json(model: &str, s: &Summary, wall: f64, error: Option<String>) -> SummaryJson {
+/// The viscosity a case's film has, cSt (None when the case cannot tell).
+pub fn viscosity_cst(case: &Case) -> Option<f64> {
+    case.viscosity()
+        .ok()
+        .map(|mu| mu / case.film.oil_density_kg_m3 * 1e6)
+}
+
+pub fn summary_json(
+    case: &Case,
+    model: &str,
+    s: &Summary,
+    wall: f64,
+    error: Option<String>,
+) -> SummaryJson {
     SummaryJson {
         film_model: model.into(),
+        viscosity_cst: viscosity_cst(case),
         rupture_deg: s.rupture_deg,
         tilt_at_rupture_rad: s.tilt_at_rupture,
         ideal_opening_deg: s.ideal_opening_deg,
@@ -331,7 +350,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
             Some(e.to_string()),
         ),
     };
-    let json = summary_json(&name, &summary, wall, error.clone());
+    let json = summary_json(&case, &name, &summary, wall, error.clone());
     std::fs::write(&sum_path, serde_json::to_string_pretty(&json)?).map_err(|source| {
         CliError::Write {
             path: sum_path.display().to_string(),

@@ -65,7 +65,7 @@ impl StudyCommand {
     /// before `error`).
     pub fn columns(self) -> Vec<String> {
         match self {
-            Self::Run => summary_json("", &Default::default(), 0.0, None)
+            Self::Run => summary_json(&Case::default(), "", &Default::default(), 0.0, None)
                 .columns()
                 .into_iter()
                 .map(|(k, _)| k.to_string())
@@ -108,6 +108,7 @@ fn cycle_values(o: Option<&CycleOutcome>) -> Vec<(String, Value)> {
                 run: Default::default(),
                 suction_model: String::new(),
                 discharge_model: String::new(),
+                viscosity_cst: [None; 2],
                 error: None,
                 wall_time_s: 0.0,
             };
@@ -223,8 +224,15 @@ fn run_case(case: &Case) -> SummaryJson {
     let result = simulate(&case, |_| Ok(()), |_, _| Ok(()));
     let wall = t0.elapsed().as_secs_f64();
     match result {
-        Ok(o) => summary_json(&o.model, &o.summary, wall, o.error.map(|e| e.to_string())),
+        Ok(o) => summary_json(
+            &case,
+            &o.model,
+            &o.summary,
+            wall,
+            o.error.map(|e| e.to_string()),
+        ),
         Err(e) => summary_json(
+            &case,
             &case.film.model,
             &Default::default(),
             wall,

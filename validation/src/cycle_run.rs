@@ -31,6 +31,9 @@ pub struct CycleOutcome {
     pub run: CycleRun,
     pub suction_model: String,
     pub discharge_model: String,
+    /// The films' viscosities (the dynamic ones over the oil's density),
+    /// cSt: suction, discharge (None without a dynamic discharge valve).
+    pub viscosity_cst: [Option<f64>; 2],
     pub error: Option<SolverError>,
     pub wall_time_s: f64,
 }
@@ -77,6 +80,18 @@ pub fn run_cycle(
         DischargeKind::Dynamic => model_name(&discharge),
         DischargeKind::Ideal => "ideal".into(),
     };
+    let cst = |c: &Case| {
+        c.viscosity()
+            .ok()
+            .map(|mu| mu / c.film.oil_density_kg_m3 * 1e6)
+    };
+    let viscosity_cst = [
+        cst(case),
+        match case.discharge_kind()? {
+            DischargeKind::Dynamic => cst(&case.discharge_view()?),
+            DischargeKind::Ideal => None,
+        },
+    ];
     let start = Instant::now();
     let mut cycle = Cycle::from_case(case, as_dyn(&mut suction), as_dyn(&mut discharge))?;
     let (run, result) = cycle.run_partial(progress);
@@ -84,6 +99,7 @@ pub fn run_cycle(
         run,
         suction_model,
         discharge_model,
+        viscosity_cst,
         error: result.err(),
         wall_time_s: start.elapsed().as_secs_f64(),
     })

@@ -3,7 +3,7 @@
 //! periodicity test.
 
 use super::file::Case;
-use super::tables::ValveCase;
+use super::tables::{Auto, ValveCase};
 use crate::error::check;
 use crate::stroke::valve::{FilmReform, Side, ValveData};
 use crate::SolverError;
@@ -62,6 +62,10 @@ impl Case {
         view.film.initial_thickness_m = d.film_thickness_m;
         view.film.viscosity_cst = d.viscosity_cst;
         view.film.initial_tilt_rad = 0.0;
+        // The same oil, at the discharge plenum's temperature unless given.
+        if view.film.oil_temperature_k == Auto::Auto {
+            view.film.oil_temperature_k = Auto::Value(self.compressor()?.t_discharge());
+        }
         Ok(view)
     }
 

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::check;
 use crate::film::cavitation::CavitationModel;
+use crate::film::oil::{yokozeki, Walther};
 use crate::film::qp::{QpMethod, QpSettings};
 use crate::film2d::{Film2dParams, Film2dSettings};
 use crate::stroke::cylinder::Compressor;
@@ -19,6 +20,9 @@ use crate::study::montecarlo::MAX_SEED;
 use crate::{ElementOrder, FilmParams, FilmSettings, Seat, SolverError};
 
 pub use super::tables::*;
+
+/// The universal gas constant, J/(mol K).
+pub const UNIVERSAL_GAS_CONSTANT: f64 = 8.314462618;
 
 /// A whole case file.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -94,22 +98,93 @@ impl Case {
         Ok(out)
     }
 
-    /// Dynamic viscosity mu = nu rho, Pa s.
+    /// The film's dynamic viscosity, Pa s: `viscosity_cst` times the
+    /// oil's density (`"fixed"`), or the oil's Walther line at its
+    /// temperature diluted by the refrigerant (`"astm-d341"`; docs/model.md,
+    /// the oil's viscosity). 0 means no film.
     pub fn viscosity(&self) -> Result<f64, SolverError> {
         let f = &self.film;
-        check(
-            "film.viscosity_cst",
-            f.viscosity_cst,
-            "finite and >= 0",
-            |v| v >= 0.0,
-        )?;
-        check(
+        let rho = check(
             "film.oil_density_kg_m3",
             f.oil_density_kg_m3,
             "finite and > 0",
             |v| v > 0.0,
         )?;
-        Ok(f.viscosity_cst * 1e-6 * f.oil_density_kg_m3)
+        match f.viscosity_model.as_str() {
+            "fixed" => {
+                let nu = check(
+                    "film.viscosity_cst",
+                    f.viscosity_cst,
+                    "finite and >= 0",
+                    |v| v >= 0.0,
+                )?;
+                Ok(nu * 1e-6 * rho)
+            }
+            "astm-d341" => {
+                let t = check(
+                    "film.oil_temperature_k",
+                    f.oil_temperature_k
+                        .or(self.compressor.suction_temperature_k),
+                    "finite and > 0",
+                    |v| v > 0.0,
+                )?;
+                let line = Walther::from_data_sheet(f.viscosity_40c_cst, f.viscosity_100c_cst)?;
+                let nu = line.nu(t);
+                if !(nu.is_finite() && nu > 0.0) {
+                    return Err(SolverError::Case(format!(
+                        "film.oil_temperature_k = {t} K is outside the oil's Walther line \
+                         (the viscosity there would be {nu} cSt)"
+                    )));
+                }
+                let w = check("film.dilution", f.dilution, "in [0, 1)", |v| {
+                    (0.0..1.0).contains(&v)
+                })?;
+                let mu_o = nu * 1e-6 * rho;
+                if w == 0.0 {
+                    return Ok(mu_o);
+                }
+                let m_o = check(
+                    "film.oil_molar_mass_kg_mol",
+                    f.oil_molar_mass_kg_mol,
+                    "finite and > 0",
+                    |v| v > 0.0,
+                )?;
+                let (mu_r, m_r) = self.refrigerant_liquid(t)?;
+                Ok(yokozeki(mu_o, mu_r, w, m_o, m_r))
+            }
+            other => Err(SolverError::Case(format!(
+                "film.viscosity_model must be \"fixed\" or \"astm-d341\", got {other:?}"
+            ))),
+        }
+    }
+
+    /// The refrigerant's saturated-liquid viscosity (Pa s) at the oil
+    /// temperature `t` and its molar mass (kg/mol), for the dilution.
+    fn refrigerant_liquid(&self, t: f64) -> Result<(f64, f64), SolverError> {
+        let f = &self.film;
+        let mu_r = match f.refrigerant_liquid_viscosity_pa_s {
+            Auto::Value(v) => check(
+                "film.refrigerant_liquid_viscosity_pa_s",
+                v,
+                "finite and > 0",
+                |v| v > 0.0,
+            )?,
+            Auto::Auto => {
+                return Err(SolverError::Case(format!(
+                    "film.dilution = {} needs film.refrigerant_liquid_viscosity_pa_s (the \
+                     refrigerant's saturated-liquid viscosity at the oil temperature {t} K, Pa s) \
+                     with the perfect gas",
+                    f.dilution
+                )))
+            }
+        };
+        let r_g = check(
+            "compressor.gas_constant_j_kg_k",
+            self.compressor.gas_constant_j_kg_k,
+            "finite and > 0",
+            |v| v > 0.0,
+        )?;
+        Ok((mu_r, UNIVERSAL_GAS_CONSTANT / r_g))
     }
 
     /// Film parameters and FEM settings, checked (viscosity must be > 0).

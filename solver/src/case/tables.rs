@@ -220,6 +220,24 @@ pub struct FilmCase {
     /// thinning there (asperity contact carries the load); >= 0 and below
     /// every film thickness.
     pub roughness_m: f64,
+    /// "fixed" (viscosity_cst) or "astm-d341" (the oil's Walther line
+    /// through viscosity_40c_cst and viscosity_100c_cst at
+    /// oil_temperature_k, diluted by the refrigerant).
+    pub viscosity_model: String,
+    /// The data sheet's kinematic viscosities at 40 and 100 C, cSt.
+    pub viscosity_40c_cst: f64,
+    pub viscosity_100c_cst: f64,
+    /// The oil's temperature, K; "auto": the suction temperature for the
+    /// suction valve's film, the discharge plenum's for the discharge valve's.
+    pub oil_temperature_k: Auto,
+    /// Mass fraction of refrigerant dissolved in the oil, in [0, 1).
+    pub dilution: f64,
+    /// The oil's molar mass, kg/mol (a POE: 0.570).
+    pub oil_molar_mass_kg_mol: f64,
+    /// The refrigerant's saturated-liquid viscosity at the oil temperature,
+    /// Pa s, used with dilution; "auto": from CoolProp (`gas.model =
+    /// "coolprop"`); the perfect gas needs a number.
+    pub refrigerant_liquid_viscosity_pa_s: Auto,
 }
 
 impl Default for FilmCase {
@@ -243,6 +261,13 @@ impl Default for FilmCase {
             cavitation_pressure_pa: 30e3,
             qp: "clarabel".into(),
             roughness_m: 0.5e-6,
+            viscosity_model: "fixed".into(),
+            viscosity_40c_cst: 32.0,
+            viscosity_100c_cst: 5.4,
+            oil_temperature_k: Auto::Auto,
+            dilution: 0.0,
+            oil_molar_mass_kg_mol: 0.570,
+            refrigerant_liquid_viscosity_pa_s: Auto::Auto,
         }
     }
 }

@@ -18,6 +18,7 @@
 pub mod cavitation;
 pub mod full;
 pub mod linalg;
+pub mod oil;
 pub mod qp;
 pub mod reynolds;
 pub mod seat;
