@@ -222,7 +222,8 @@ fn run<'py>(
             )?;
             let wall = start.elapsed().as_secs_f64();
             let error = outcome.error.map(|e| e.to_string());
-            let summary = summary_json(&case, &outcome.model, &outcome.summary, wall, error.clone());
+            let summary =
+                summary_json(&case, &outcome.model, &outcome.summary, wall, error.clone());
             let summary = serde_json::to_string(&summary)?;
             Ok((case, series, profs, summary, error))
         })
