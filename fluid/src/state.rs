@@ -1,0 +1,439 @@
+//! One CoolProp state of one fluid: `AbstractState_factory`, `_update`,
+//! `_keyed_output`, `_first_partial_deriv` and `_free`, with CoolProp's
+//! per-call error message (never its global one, so that errors are
+//! attributable under concurrent use).
+
+use std::ffi::{c_char, CStr, CString};
+use std::os::raw::c_long;
+
+use coolprop_sys::bindings::CoolProp;
+
+use crate::error::FluidError;
+use crate::library::Library;
+
+/// The input pairs used here (SI: kg/m^3, K, Pa, J/kg, J/(kg K)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Input {
+    /// Density and temperature: the Helmholtz energy's own variables, no
+    /// iteration.
+    DmassT,
+    PT,
+    DmassSmass,
+    PSmass,
+    DmassUmass,
+    /// Saturation at a temperature, quality 0..1.
+    QT,
+}
+
+impl Input {
+    pub(crate) const ALL: [Input; 6] = [
+        Input::DmassT,
+        Input::PT,
+        Input::DmassSmass,
+        Input::PSmass,
+        Input::DmassUmass,
+        Input::QT,
+    ];
+
+    pub(crate) fn coolprop_name(self) -> &'static str {
+        match self {
+            Input::DmassT => "DmassT_INPUTS",
+            Input::PT => "PT_INPUTS",
+            Input::DmassSmass => "DmassSmass_INPUTS",
+            Input::PSmass => "PSmass_INPUTS",
+            Input::DmassUmass => "DmassUmass_INPUTS",
+            Input::QT => "QT_INPUTS",
+        }
+    }
+
+    /// The pair with values, for messages: "rho = 9.1 kg/m^3, T = 253 K".
+    fn describe(self, a: f64, b: f64) -> String {
+        let (na, ua, nb, ub) = match self {
+            Input::DmassT => ("rho", "kg/m^3", "T", "K"),
+            Input::PT => ("P", "Pa", "T", "K"),
+            Input::DmassSmass => ("rho", "kg/m^3", "s", "J/(kg K)"),
+            Input::PSmass => ("P", "Pa", "s", "J/(kg K)"),
+            Input::DmassUmass => ("rho", "kg/m^3", "u", "J/kg"),
+            Input::QT => ("quality", "", "T", "K"),
+        };
+        format!("{na} = {a} {ua}, {nb} = {b} {ub}")
+            .replace("  ", " ")
+            .replace(" ,", ",")
+    }
+
+    /// Where the pair's values sit among [`Input::ALL`].
+    fn slot(self) -> usize {
+        Input::ALL.iter().position(|&i| i == self).expect("listed")
+    }
+}
+
+/// The outputs used here, SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Output {
+    /// Pa.
+    P,
+    /// K.
+    T,
+    /// kg/m^3.
+    Dmass,
+    /// J/kg.
+    Umass,
+    Hmass,
+    /// J/(kg K).
+    Smass,
+    Cpmass,
+    Cvmass,
+    /// kg/mol.
+    MolarMass,
+    /// m/s.
+    SpeedOfSound,
+    /// Pa s.
+    Viscosity,
+    /// CoolProp's phase index (see [`State::is_single_phase`]).
+    Phase,
+    /// K and Pa: the fluid's triple and critical points.
+    TTriple,
+    TCritical,
+    PCritical,
+}
+
+impl Output {
+    pub(crate) const ALL: [Output; 15] = [
+        Output::P,
+        Output::T,
+        Output::Dmass,
+        Output::Umass,
+        Output::Hmass,
+        Output::Smass,
+        Output::Cpmass,
+        Output::Cvmass,
+        Output::MolarMass,
+        Output::SpeedOfSound,
+        Output::Viscosity,
+        Output::Phase,
+        Output::TTriple,
+        Output::TCritical,
+        Output::PCritical,
+    ];
+
+    pub(crate) fn coolprop_name(self) -> &'static str {
+        match self {
+            Output::P => "P",
+            Output::T => "T",
+            Output::Dmass => "Dmass",
+            Output::Umass => "Umass",
+            Output::Hmass => "Hmass",
+            Output::Smass => "Smass",
+            Output::Cpmass => "Cpmass",
+            Output::Cvmass => "Cvmass",
+            Output::MolarMass => "molar_mass",
+            Output::SpeedOfSound => "speed_of_sound",
+            Output::Viscosity => "viscosity",
+            Output::Phase => "Phase",
+            Output::TTriple => "T_triple",
+            Output::TCritical => "T_critical",
+            Output::PCritical => "p_critical",
+        }
+    }
+
+    fn slot(self) -> usize {
+        Output::ALL.iter().position(|&o| o == self).expect("listed")
+    }
+}
+
+/// CoolProp's phase indices (`phases` in its DataStructures.h) that count
+/// as one phase: liquid, supercritical (three kinds) and gas; two-phase,
+/// the critical point itself and unknown do not.
+const SINGLE_PHASES: [f64; 5] = [0.0, 1.0, 2.0, 3.0, 5.0];
+
+const MESSAGE: usize = 1000;
+
+/// A CoolProp state of one fluid with one backend. Dropping it frees the
+/// native state.
+#[derive(Debug)]
+pub struct State {
+    handle: c_long,
+    fluid: String,
+    backend: String,
+    /// Tabular backends share global tables: every call takes the lock
+    /// exclusively.
+    exclusive: bool,
+    /// The last successful update, for messages.
+    last: Option<(Input, f64, f64)>,
+}
+
+/// Runs `f` with a message buffer and an error code; CoolProp's message
+/// if the code is set.
+fn checked<R>(f: impl FnOnce(*mut c_long, *mut c_char, c_long) -> R) -> Result<R, String> {
+    let mut code: c_long = 0;
+    let mut buffer = [0 as c_char; MESSAGE];
+    let r = f(&mut code, buffer.as_mut_ptr(), MESSAGE as c_long);
+    if code == 0 {
+        Ok(r)
+    } else {
+        // SAFETY: CoolProp writes a NUL-terminated message within the
+        // buffer's length; the buffer starts zeroed.
+        let text = unsafe { CStr::from_ptr(buffer.as_ptr()) };
+        let text = text.to_string_lossy().trim().to_string();
+        Err(if text.is_empty() {
+            format!("error code {code}")
+        } else {
+            text
+        })
+    }
+}
+
+impl State {
+    /// A state of `fluid` (any CoolProp name, `"R404A"`, `"Nitrogen"`) with
+    /// `backend` (`"HEOS"`, or a tabular one such as `"BICUBIC&HEOS"`).
+    pub fn new(fluid: &str, backend: &str) -> Result<State, FluidError> {
+        let lib = Library::get()?;
+        let refuse = |message: String| FluidError::Fluid {
+            fluid: fluid.to_string(),
+            backend: backend.to_string(),
+            message,
+        };
+        let c_fluid = CString::new(fluid).map_err(|_| refuse("a NUL in the name".into()))?;
+        let c_backend = CString::new(backend).map_err(|_| refuse("a NUL in the backend".into()))?;
+        // Construction loads fluid data and may build tables: exclusive.
+        let handle = {
+            let api = lib.exclusive();
+            checked(|code, buf, len| unsafe {
+                api.AbstractState_factory(c_backend.as_ptr(), c_fluid.as_ptr(), code, buf, len)
+            })
+            .map_err(refuse)?
+        };
+        if handle < 0 {
+            return Err(refuse(format!("handle {handle}")));
+        }
+        Ok(State {
+            handle,
+            fluid: fluid.to_string(),
+            backend: backend.to_string(),
+            exclusive: backend.contains('&')
+                || backend.contains("BICUBIC")
+                || backend.contains("TTSE"),
+            last: None,
+        })
+    }
+
+    /// Another state of the same fluid and backend (each thread its own).
+    pub fn try_clone(&self) -> Result<State, FluidError> {
+        State::new(&self.fluid, &self.backend)
+    }
+
+    /// The fluid's name as given.
+    pub fn fluid(&self) -> &str {
+        &self.fluid
+    }
+
+    /// The backend as given.
+    pub fn backend(&self) -> &str {
+        &self.backend
+    }
+
+    fn call<R>(&self, f: impl FnOnce(&CoolProp) -> R) -> Result<R, FluidError> {
+        let lib = Library::get()?;
+        Ok(if self.exclusive {
+            f(&lib.exclusive())
+        } else {
+            f(&lib.shared())
+        })
+    }
+
+    /// Sets the state from an input pair.
+    pub fn update(&mut self, input: Input, a: f64, b: f64) -> Result<(), FluidError> {
+        let lib = Library::get()?;
+        let pair = lib.inputs[input.slot()];
+        let handle = self.handle;
+        let result = self.call(|api| {
+            checked(|code, buf, len| unsafe {
+                api.AbstractState_update(handle, pair, a, b, code, buf, len)
+            })
+        })?;
+        match result {
+            Ok(()) => {
+                self.last = Some((input, a, b));
+                Ok(())
+            }
+            Err(message) => {
+                self.last = None;
+                Err(FluidError::State {
+                    fluid: self.fluid.clone(),
+                    input: input.describe(a, b),
+                    message,
+                })
+            }
+        }
+    }
+
+    fn describe_state(&self) -> String {
+        self.last
+            .map_or("no state".to_string(), |(i, a, b)| i.describe(a, b))
+    }
+
+    fn output_error(&self, output: Output, message: String) -> FluidError {
+        FluidError::Output {
+            fluid: self.fluid.clone(),
+            output: output.coolprop_name(),
+            state: self.describe_state(),
+            message,
+        }
+    }
+
+    /// An output at the current state; an error if it is not finite, or
+    /// if there is no state (none set yet, or the last update failed:
+    /// CoolProp would answer from a half-set state).
+    pub fn get(&self, output: Output) -> Result<f64, FluidError> {
+        if self.last.is_none()
+            && !matches!(
+                output,
+                Output::MolarMass | Output::TTriple | Output::TCritical | Output::PCritical
+            )
+        {
+            return Err(self.output_error(output, "no state set".into()));
+        }
+        let lib = Library::get()?;
+        let key = lib.outputs[output.slot()];
+        let handle = self.handle;
+        let v = self
+            .call(|api| {
+                checked(|code, buf, len| unsafe {
+                    api.AbstractState_keyed_output(handle, key, code, buf, len)
+                })
+            })?
+            .map_err(|m| self.output_error(output, m))?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.output_error(output, format!("{v}")))
+        }
+    }
+
+    /// The partial derivative `(d of / d wrt)_constant` at the current state.
+    pub fn partial(&self, of: Output, wrt: Output, constant: Output) -> Result<f64, FluidError> {
+        if self.last.is_none() {
+            return Err(self.output_error(of, "no state set".into()));
+        }
+        let lib = Library::get()?;
+        let (o, w, c) = (
+            lib.outputs[of.slot()],
+            lib.outputs[wrt.slot()],
+            lib.outputs[constant.slot()],
+        );
+        let handle = self.handle;
+        let v = self
+            .call(|api| {
+                checked(|code, buf, len| unsafe {
+                    api.AbstractState_first_partial_deriv(handle, o, w, c, code, buf, len)
+                })
+            })?
+            .map_err(|m| self.output_error(of, m))?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.output_error(of, format!("{v}")))
+        }
+    }
+
+    /// Whether the current state is one phase (liquid, gas or
+    /// supercritical): not two-phase, not the critical point.
+    pub fn is_single_phase(&self) -> Result<bool, FluidError> {
+        let phase = self.get(Output::Phase)?;
+        Ok(SINGLE_PHASES.contains(&phase))
+    }
+}
+
+impl Drop for State {
+    fn drop(&mut self) {
+        if let Ok(lib) = Library::get() {
+            let handle = self.handle;
+            let api = lib.exclusive();
+            // A failure to free leaves a handle behind; nothing to report.
+            let _ =
+                checked(|code, buf, len| unsafe { api.AbstractState_free(handle, code, buf, len) });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nitrogen_at_ambient_is_nearly_perfect() {
+        let mut s = State::new("Nitrogen", "HEOS").expect("CoolProp loads");
+        s.update(Input::PT, 101_325.0, 300.0).expect("a gas state");
+        let rho = s.get(Output::Dmass).expect("density");
+        let r_g = 8.314462618 / s.get(Output::MolarMass).expect("molar mass");
+        // Z = P/(rho R T) of nitrogen at 1 atm and 300 K: 0.9998.
+        let z = 101_325.0 / (rho * r_g * 300.0);
+        assert!((z - 1.0).abs() < 1e-3, "Z = {z}");
+        assert!(s.is_single_phase().expect("phase"));
+    }
+
+    #[test]
+    fn an_unknown_fluid_is_named() {
+        let e = State::new("R9999", "HEOS").expect_err("no such fluid");
+        let text = e.to_string();
+        assert!(text.contains("R9999") && text.contains("HEOS"), "{text}");
+    }
+
+    #[test]
+    fn a_state_outside_the_range_is_an_error_with_its_inputs() {
+        let mut s = State::new("R404A", "HEOS").expect("R404A");
+        let e = s
+            .update(Input::PT, -5.0, 300.0)
+            .expect_err("negative pressure");
+        let text = e.to_string();
+        assert!(
+            text.contains("R404A") && text.contains("P = -5 Pa"),
+            "{text}"
+        );
+        // No state after a failed update: outputs refuse, naming that.
+        let e = s.get(Output::T).expect_err("no state");
+        assert!(e.to_string().contains("no state"), "{e}");
+    }
+
+    #[test]
+    fn the_two_phase_region_is_seen() {
+        let mut s = State::new("R134a", "HEOS").expect("R134a");
+        s.update(Input::QT, 0.5, 263.0).expect("saturation");
+        assert!(!s.is_single_phase().expect("phase"));
+        let rho = s.get(Output::Dmass).expect("density");
+        s.update(Input::DmassT, rho, 263.0)
+            .expect("the same state by (rho, T)");
+        assert!(!s.is_single_phase().expect("phase"));
+    }
+
+    #[test]
+    fn states_on_several_threads_answer_as_one_thread_does() {
+        let rho = |i: usize| 5.0 + 0.01 * i as f64;
+        let mut serial = State::new("R404A", "HEOS").expect("R404A");
+        let expected: Vec<f64> = (0..400)
+            .map(|i| {
+                serial.update(Input::DmassT, rho(i), 260.0).expect("gas");
+                serial.get(Output::P).expect("P")
+            })
+            .collect();
+        let threads: Vec<_> = (0..4)
+            .map(|part| {
+                std::thread::spawn(move || {
+                    let mut s = State::new("R404A", "HEOS").expect("R404A");
+                    (part..400)
+                        .step_by(4)
+                        .map(|i| {
+                            s.update(Input::DmassT, rho(i), 260.0).expect("gas");
+                            (i, s.get(Output::P).expect("P"))
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        for t in threads {
+            for (i, p) in t.join().expect("no panic") {
+                assert_eq!(p, expected[i], "state {i}");
+            }
+        }
+    }
+}
