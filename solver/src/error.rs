@@ -29,6 +29,19 @@ pub enum SolverError {
     /// The seat profile is inconsistent with the land.
     #[error("seat: {0}")]
     Seat(String),
+    /// A real gas's state left the single phase (two-phase, or below the
+    /// triple point).
+    #[error(
+        "the gas {fluid} is not a single phase{}: P = {p} Pa, T = {t} K (two-phase or \
+         below the triple point; the model holds for a superheated or supercritical gas)",
+        .crank_deg.map(|d| format!(" at crank {d:.3} deg")).unwrap_or_default()
+    )]
+    TwoPhase {
+        fluid: String,
+        p: f64,
+        t: f64,
+        crank_deg: Option<f64>,
+    },
     /// Mesh construction failed.
     #[error("mesh: {0}")]
     Mesh(#[from] MeshError),

@@ -34,6 +34,7 @@ pub(crate) mod layout;
 pub mod machine;
 mod moving;
 pub mod output;
+pub mod real_gas;
 pub mod sampling;
 mod settings;
 pub mod simulation;

@@ -1,0 +1,354 @@
+//! The working gas as a real fluid (docs/model.md, real refrigerants):
+//! CoolProp states of the cylinder and the plenums, the first law of the
+//! open cylinder in temperature form, and the isentrope of a closed phase.
+//!
+//! The cylinder is followed in `(rho, T)`, the Helmholtz energy's own
+//! variables: one CoolProp update without iteration per evaluation
+//! (1.3 us for R404A against 24 us for `(rho, s)`, BENCHMARKS.md). A state
+//! given by `(rho, P)` or `(rho, s)` is found by Newton's method on `T`
+//! with the derivative from the same update.
+
+use stiction_fluid::{FluidError, Input, Output, State};
+
+use crate::SolverError;
+
+/// The universal gas constant, J/(mol K).
+pub const UNIVERSAL_GAS_CONSTANT: f64 = 8.314462618;
+
+/// What the cylinder and the valve flow need of a state, SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GasPoint {
+    /// Density, kg/m^3; temperature, K; pressure, Pa.
+    pub rho: f64,
+    pub t: f64,
+    pub p: f64,
+    /// Specific internal energy and enthalpy, J/kg; entropy, J/(kg K).
+    pub u: f64,
+    pub h: f64,
+    pub s: f64,
+    /// Specific heats, J/(kg K).
+    pub cv: f64,
+    pub cp: f64,
+    /// `(dP/dT)_rho`, Pa/K.
+    pub dp_dt: f64,
+}
+
+impl GasPoint {
+    /// `kappa = c_p / c_v`, the exponent of the valve flow's isentropic
+    /// nozzle (Eqs. 20–21 with the upstream state).
+    pub fn kappa(&self) -> f64 {
+        self.cp / self.cv
+    }
+}
+
+/// One fluid's CoolProp state, used for every evaluation of one run (a
+/// run is single-threaded; a study makes one per case).
+#[derive(Debug)]
+pub struct RealGas {
+    state: State,
+    molar_mass: f64,
+}
+
+/// Newton's iterations on `T` end when the step is below this share of
+/// `T`: CoolProp's own states are consistent to about 1e-13.
+const NEWTON_RTOL: f64 = 1e-13;
+const NEWTON_MAX: usize = 50;
+
+fn fluid_error(key: &'static str, e: FluidError) -> SolverError {
+    SolverError::Case(format!("{key}: {e}"))
+}
+
+impl RealGas {
+    /// `fluid` (any CoolProp name) with `backend` (`"HEOS"`, or a tabular
+    /// one such as `"BICUBIC&HEOS"`); an unknown name is an error naming
+    /// `gas.fluid` and CoolProp's message.
+    pub fn new(fluid: &str, backend: &str) -> Result<Self, SolverError> {
+        let state = State::new(fluid, backend).map_err(|e| fluid_error("gas.fluid", e))?;
+        let molar_mass = state
+            .get(Output::MolarMass)
+            .map_err(|e| fluid_error("gas.fluid", e))?;
+        Ok(Self { state, molar_mass })
+    }
+
+    /// The fluid's name.
+    pub fn fluid(&self) -> &str {
+        self.state.fluid()
+    }
+
+    /// The specific gas constant `R / M_w`, J/(kg K).
+    pub fn gas_constant(&self) -> f64 {
+        UNIVERSAL_GAS_CONSTANT / self.molar_mass
+    }
+
+    fn read(&self, rho: f64, t: f64) -> Result<GasPoint, FluidError> {
+        let s = &self.state;
+        Ok(GasPoint {
+            rho,
+            t,
+            p: s.get(Output::P)?,
+            u: s.get(Output::Umass)?,
+            h: s.get(Output::Hmass)?,
+            s: s.get(Output::Smass)?,
+            cv: s.get(Output::Cvmass)?,
+            cp: s.get(Output::Cpmass)?,
+            dp_dt: s.partial(Output::P, Output::T, Output::Dmass)?,
+        })
+    }
+
+    /// The state at `(rho, T)`; an error if it is not a single phase
+    /// (CoolProp's `(rho, T)` update returns two-phase states without
+    /// complaint) or not in the equation of state's range.
+    pub fn at_rho_t(&mut self, rho: f64, t: f64) -> Result<GasPoint, SolverError> {
+        let fluid = self.fluid().to_string();
+        let point = (|| {
+            self.state.update(Input::DmassT, rho, t)?;
+            if !self.state.is_single_phase()? {
+                return Ok(None);
+            }
+            self.read(rho, t).map(Some)
+        })()
+        .map_err(|e| fluid_error("gas", e))?;
+        point.ok_or_else(|| {
+            let p = self.state.get(Output::P).unwrap_or(f64::NAN);
+            SolverError::TwoPhase {
+                fluid,
+                p,
+                t,
+                crank_deg: None,
+            }
+        })
+    }
+
+    /// The state at `(P, T)` (the plenums), single-phase.
+    pub fn at_p_t(&mut self, p: f64, t: f64) -> Result<GasPoint, SolverError> {
+        self.state
+            .update(Input::PT, p, t)
+            .and_then(|_| self.state.get(Output::Dmass))
+            .map_err(|e| fluid_error("compressor", e))
+            .and_then(|rho| self.at_rho_t(rho, t))
+    }
+
+    /// The state at `(P, s)` (the isentropic discharge plenum).
+    pub fn at_p_s(&mut self, p: f64, s: f64) -> Result<GasPoint, SolverError> {
+        let (rho, t) = self
+            .state
+            .update(Input::PSmass, p, s)
+            .and_then(|_| Ok((self.state.get(Output::Dmass)?, self.state.get(Output::T)?)))
+            .map_err(|e| fluid_error("compressor", e))?;
+        self.at_rho_t(rho, t)
+    }
+
+    /// Newton's method on `T` at fixed `rho` for `f(T) = target` with
+    /// `df/dT` from the same state; from `t_guess`.
+    fn solve_t(
+        &mut self,
+        rho: f64,
+        t_guess: f64,
+        what: &'static str,
+        residual: impl Fn(&GasPoint) -> (f64, f64),
+    ) -> Result<GasPoint, SolverError> {
+        let mut t = t_guess;
+        for _ in 0..NEWTON_MAX {
+            let point = match self.at_rho_t(rho, t) {
+                Ok(point) => point,
+                // An iterate inside the dome (a guess too cold for the
+                // density): the gas lies above it, warm up and try again.
+                Err(SolverError::TwoPhase { .. }) => {
+                    t *= 1.05;
+                    continue;
+                }
+                Err(e) => return Err(e),
+            };
+            let (f, df) = residual(&point);
+            let step = f / df;
+            if !step.is_finite() {
+                break;
+            }
+            t -= step;
+            if step.abs() <= NEWTON_RTOL * t {
+                return self.at_rho_t(rho, t);
+            }
+        }
+        Err(SolverError::Case(format!(
+            "gas: no temperature of {} at rho = {rho} kg/m^3 with the given {what} \
+             (Newton's method from {t_guess} K did not converge)",
+            self.fluid()
+        )))
+    }
+
+    /// The state of density `rho` and pressure `p`: Newton on `T` with
+    /// `(dP/dT)_rho`.
+    pub fn at_rho_p(&mut self, rho: f64, p: f64, t_guess: f64) -> Result<GasPoint, SolverError> {
+        self.solve_t(rho, t_guess, "pressure", |g| (g.p - p, g.dp_dt))
+    }
+
+    /// The state of density `rho` on the isentrope `s`: Newton on `T` with
+    /// `(ds/dT)_rho = c_v / T`.
+    pub fn on_isentrope(
+        &mut self,
+        rho: f64,
+        s: f64,
+        t_guess: f64,
+    ) -> Result<GasPoint, SolverError> {
+        self.solve_t(rho, t_guess, "entropy", |g| (g.s - s, g.cv / g.t))
+    }
+}
+
+/// The first law of the open cylinder (adiabatic, no leakage) in
+/// temperature form, from its state `g` with mass `m` (kg) in volume `v`
+/// (m^3) changing at `v_rate` (m^3/s) and the flows `(mdot_k, h_k)` in
+/// (kg/s, J/kg; `h_k` upstream):
+///
+/// `dM/dt = sum mdot_k`,
+/// `M c_v dT/dt = -T (dP/dT)_rho (V' - (dM/dt)/rho) - h dM/dt + sum mdot_k h_k`.
+///
+/// Returns `(dM/dt, dT/dt)` in kg/s and K/s.
+pub fn temperature_rates(g: &GasPoint, m: f64, v_rate: f64, flows: &[(f64, f64)]) -> (f64, f64) {
+    let dm: f64 = flows.iter().map(|f| f.0).sum();
+    let inflow: f64 = flows.iter().map(|f| f.0 * f.1).sum();
+    let work = g.t * g.dp_dt * (v_rate - dm / g.rho);
+    (dm, (inflow - work - g.h * dm) / (m * g.cv))
+}
+
+/// The plenums and the capacity references of a real gas (docs/model.md):
+/// suction `(P_s, T_s)`, discharge `(P_d, s_s)`, the isentropic state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RealPlenums {
+    pub suction: GasPoint,
+    pub discharge: GasPoint,
+}
+
+impl RealPlenums {
+    /// The plenums of `gas` between `(p_s, t_s)` and `p_d`.
+    pub fn new(gas: &mut RealGas, p_s: f64, t_s: f64, p_d: f64) -> Result<Self, SolverError> {
+        let suction = gas.at_p_t(p_s, t_s)?;
+        let discharge = gas.at_p_s(p_d, suction.s)?;
+        Ok(Self { suction, discharge })
+    }
+
+    /// The ideal volumetric efficiency `1 - alpha (rho_d/rho_s - 1)`.
+    pub fn ideal_volumetric_efficiency(&self, alpha: f64) -> f64 {
+        1.0 - alpha * (self.discharge.rho / self.suction.rho - 1.0)
+    }
+
+    /// The isentropic work per unit of delivered mass `h(P_d, s_s) - h_s`,
+    /// J/kg.
+    pub fn isentropic_work_per_kg(&self) -> f64 {
+        self.discharge.h - self.suction.h
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn nitrogen() -> RealGas {
+        RealGas::new("Nitrogen", "HEOS").expect("CoolProp knows nitrogen")
+    }
+
+    #[test]
+    fn newton_finds_the_state_of_a_pressure_and_of_an_entropy() {
+        let mut g = RealGas::new("R404A", "HEOS").expect("R404A");
+        let a = g.at_p_t(2e5, 253.0).expect("suction");
+        let b = g.at_rho_p(a.rho, a.p, 300.0).expect("(rho, P)");
+        assert!((b.t / 253.0 - 1.0).abs() < 1e-12, "{}", b.t);
+        let c = g.on_isentrope(a.rho * 2.0, a.s, 253.0).expect("(rho, s)");
+        assert!((c.s - a.s).abs() < 1e-9 * a.s.abs(), "{} {}", c.s, a.s);
+        assert!(c.t > a.t && c.p > 2.0 * a.p);
+    }
+
+    #[test]
+    fn the_closed_cylinder_follows_its_isentrope() {
+        // With no flow, T' from the first law keeps s: integrate rho' =
+        // -rho V'/V and T' by RK4 along a compression to half the volume
+        // and compare with the isentrope at the end.
+        let mut g = RealGas::new("R404A", "HEOS").expect("R404A");
+        let start = g.at_p_t(2e5, 253.0).expect("suction");
+        let (m, v0, v_rate) = (start.rho * 1e-4, 1e-4, -1e-4);
+        let mut rhs = |y: [f64; 2], t: f64| {
+            let v = v0 + v_rate * t;
+            let point = g.at_rho_t(m / v, y[1]).expect("gas");
+            let (_, dt) = temperature_rates(&point, m, v_rate, &[]);
+            [0.0, dt]
+        };
+        let steps = 200;
+        let h = 0.5 / steps as f64;
+        let mut y = [0.0, start.t];
+        for i in 0..steps {
+            let t = i as f64 * h;
+            let add = |y: [f64; 2], k: [f64; 2], f: f64| [y[0] + f * k[0], y[1] + f * k[1]];
+            let k1 = rhs(y, t);
+            let k2 = rhs(add(y, k1, h / 2.0), t + h / 2.0);
+            let k3 = rhs(add(y, k2, h / 2.0), t + h / 2.0);
+            let k4 = rhs(add(y, k3, h), t + h);
+            y[1] += h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]);
+        }
+        let end = g
+            .on_isentrope(m / (v0 * 0.5), start.s, y[1])
+            .expect("isentrope");
+        assert!((y[1] / end.t - 1.0).abs() < 1e-9, "{} vs {}", y[1], end.t);
+    }
+
+    #[test]
+    fn nitrogen_at_low_pressure_is_the_perfect_gas() {
+        let mut g = nitrogen();
+        let r_g = g.gas_constant();
+        assert!((r_g / 296.8 - 1.0).abs() < 1e-3, "R_g = {r_g}");
+        let pl = RealPlenums::new(&mut g, 1e5, 300.0, 5e5).expect("plenums");
+        let n = pl.suction.kappa();
+        // The isentropic discharge temperature against the perfect gas's
+        // with the suction's exponent: 474.34 against 475.62 K, since
+        // kappa falls from 1.4012 at 300 K to 1.3957 at 474 K (c_p rises),
+        // not Z; with the mean exponent
+        // they agree to 4.4e-4 (SPEC's 1e-3 for nitrogen between 1 and 5 bar).
+        let n_d = pl.discharge.kappa();
+        assert!(
+            (n - 1.4012).abs() < 1e-4 && (n_d - 1.3957).abs() < 1e-4,
+            "{n} {n_d}"
+        );
+        let mean = 0.5 * (n + n_d);
+        let t_d = 300.0 * 5f64.powf((mean - 1.0) / mean);
+        assert!(
+            (pl.discharge.t / t_d - 1.0).abs() < 1e-3,
+            "{} vs {t_d}",
+            pl.discharge.t
+        );
+        let eta = pl.ideal_volumetric_efficiency(0.05);
+        let eta_perfect = 1.0 - 0.05 * (5f64.powf(1.0 / n) - 1.0);
+        // Measured 1.1e-4 (0.89222 against 0.89231).
+        assert!(
+            (eta / eta_perfect - 1.0).abs() < 1e-3,
+            "{eta} vs {eta_perfect}"
+        );
+        // The open-cylinder rates against the perfect gas's
+        // dP/dt = (n R_g / V) sum T_k mdot_k - n P V'/V.
+        let c = g.at_p_t(1.5e5, 300.0).expect("cylinder");
+        let (v, v_rate, mdot) = (1e-4, 2e-3, 1e-3);
+        let m = c.rho * v;
+        let flows = [(mdot, pl.suction.h)];
+        let (dm, dt) = temperature_rates(&c, m, v_rate, &flows);
+        let dp_real = {
+            let drho = (dm - c.rho * v_rate) / v;
+            let h = 1e-4 * c.rho;
+            let up = g.at_rho_t(c.rho + h, c.t).expect("gas").p;
+            let down = g.at_rho_t(c.rho - h, c.t).expect("gas").p;
+            (up - down) / (2.0 * h) * drho + c.dp_dt * dt
+        };
+        let dp_perfect = n * r_g / v * 300.0 * mdot - n * c.p * v_rate / v;
+        // Measured 3.1e-4 at 1.5 bar.
+        assert!(
+            (dp_real / dp_perfect - 1.0).abs() < 1e-3,
+            "{dp_real} vs {dp_perfect}"
+        );
+    }
+
+    #[test]
+    fn two_phase_states_are_refused() {
+        let mut g = RealGas::new("R134a", "HEOS").expect("R134a");
+        let e = g.at_rho_t(50.0, 263.0).expect_err("inside the dome");
+        let text = e.to_string();
+        assert!(text.contains("R134a") && text.contains("263"), "{text}");
+        let e = RealGas::new("R9999", "HEOS").expect_err("unknown");
+        assert!(e.to_string().contains("gas.fluid") && e.to_string().contains("R9999"));
+    }
+}
