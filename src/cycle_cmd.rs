@@ -223,7 +223,7 @@ fn write_last_cycle(out: &Path, case: &Case, run: &CycleRun) -> Result<(), CliEr
 pub fn run(args: &CycleArgs) -> Result<ExitCode, CliError> {
     let case = args.case.load()?;
     case.validate_cycle()?;
-    std::fs::create_dir_all(&args.out).map_err(write_err(&args.out))?;
+    crate::error::create_out_dir(&args.out)?;
     let start = Instant::now();
     let mut last = start;
     let mut progress = |k: usize, residual: f64| {

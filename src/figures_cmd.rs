@@ -117,10 +117,7 @@ pub(crate) fn with(base: &Case, sets: &[String]) -> Result<Case, CliError> {
 
 pub fn run(args: &FiguresArgs) -> Result<ExitCode, CliError> {
     let start = Instant::now();
-    std::fs::create_dir_all(&args.out).map_err(|source| CliError::Write {
-        path: args.out.display().to_string(),
-        source,
-    })?;
+    crate::error::create_out_dir(&args.out)?;
     let mut base = Case::default();
     if args.quick {
         base.film.elements = 50;

@@ -151,7 +151,15 @@ pub fn solve(args: &Film2dArgs) -> Result<Output2d, CliError> {
         p_suction: args.ps,
         p_cylinder: args.pc,
     };
-    // The pose is checked before the mesh is built.
+    // The pose is checked before the mesh is built, and the cells under
+    // the flags' names (the mesh would name its own counts).
+    for (flag, value, least) in [("--nr", args.nr, 2), ("--nphi", args.nphi, 8)] {
+        if value < least {
+            return Err(CliError::Input(format!(
+                "{flag} must be a whole number >= {least}, got {value}"
+            )));
+        }
+    }
     params.validate()?;
     pose.validate(params.r_outer)?;
     let t0 = Instant::now();

@@ -51,10 +51,7 @@ pub fn run(args: &HbcArgs) -> Result<ExitCode, CliError> {
     }
     let chamber = Chamber::new(case.hbc.clone())?;
     let states = chamber.sweep();
-    std::fs::create_dir_all(&args.out).map_err(|source| CliError::Write {
-        path: args.out.display().to_string(),
-        source,
-    })?;
+    crate::error::create_out_dir(&args.out)?;
     let csv_path = args.out.join("hbc.csv");
     let csv_err = |source| CliError::Csv {
         path: csv_path.display().to_string(),

@@ -33,6 +33,17 @@ impl CaseArgs {
 /// The case of a TOML file (default: the embedded case) with `table.key=value`
 /// overrides applied, checked.
 pub fn load_case(path: Option<&Path>, sets: &[String]) -> Result<Case, CliError> {
+    // Before the case file: `--set key value` makes the value the case
+    // file's name, and "cannot read case file 3" would hide the slip.
+    if let Some(s) = sets.iter().find(|s| !s.contains('=')) {
+        return Err(CliError::Input(format!(
+            "--set {s} has no '=': write --set {s}=VALUE (one argument){}",
+            path.map_or(String::new(), |p| format!(
+                "; {} was taken as the case file",
+                p.display()
+            ))
+        )));
+    }
     let mut case = match path {
         Some(path) => {
             let text = std::fs::read_to_string(path).map_err(|e| {
@@ -257,10 +268,7 @@ pub fn simulate(
 
 pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let case = args.case.load()?;
-    std::fs::create_dir_all(&args.out).map_err(|source| CliError::Write {
-        path: args.out.display().to_string(),
-        source,
-    })?;
+    crate::error::create_out_dir(&args.out)?;
     let ts = NumericCsv::create(&args.out.join("timeseries.csv"), &TIMESERIES_COLUMNS)?;
     let mut pr = NumericCsv::create(&args.out.join("profiles.csv"), &PROFILE_COLUMNS)?;
     let start = Instant::now();

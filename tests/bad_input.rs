@@ -191,3 +191,88 @@ fn command_line_errors_are_messages_not_panics() {
         );
     }
 }
+
+/// Case combinations and slips refused before any output exists, each with
+/// a message naming the keys or flags (issue 21, items 4 and 5).
+#[test]
+fn case_slips_are_refused_before_anything_is_written() {
+    let dir = std::env::temp_dir().join(format!("stiction-slips-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let out = dir.join("out");
+    let out_s = out.to_str().expect("utf-8 path");
+    let a_file = dir.join("a_file");
+    std::fs::write(&a_file, "").expect("a file");
+    let file_s = a_file.to_str().expect("utf-8 path");
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["--set", "film.model=closed-form", "--set", "film.cavitation=jfo"],
+            "film.model = \"closed-form\" is the full film, without cavitation: it takes film.cavitation = \"none\", got \"jfo\"",
+        ),
+        (
+            &["--set", "film.order=p2", "--set", "film.cavitation=reynolds"],
+            "film.order = \"p2\" (P2) takes film.cavitation = \"none\", got \"reynolds\"",
+        ),
+        (
+            &["--set", "valve.inertia_kg_m2=-1"],
+            "valve.inertia_kg_m2 must be finite and > 0, got -1",
+        ),
+        (
+            &["--set", "valve.tilt_stiffness_n_m_rad=-1"],
+            "valve.tilt_stiffness_n_m_rad must be finite and >= 0, got -1",
+        ),
+        (
+            &["--set", "film.viscosity_cst", "3"],
+            "--set film.viscosity_cst has no '=': write --set film.viscosity_cst=VALUE (one argument); 3 was taken as the case file",
+        ),
+        (
+            &["--set", "film.viscosty_cst=3"],
+            "unknown key film.viscosty_cst in --set \"film.viscosty_cst=3\", did you mean film.viscosity_cst?",
+        ),
+        (
+            &["--set", "flm.model=fem"],
+            "unknown table [flm] in --set \"flm.model=fem\", did you mean film?",
+        ),
+    ];
+    for command in ["run", "cycle"] {
+        for (args, expect) in cases {
+            let mut full = vec![command, "--out", out_s];
+            full.extend_from_slice(args);
+            let (code, _, stderr) = cli(&full);
+            assert_eq!(code, 2, "{full:?}: exit {code}, stderr {stderr}");
+            assert!(
+                stderr.contains(expect),
+                "{full:?}: {stderr:?} lacks {expect:?}"
+            );
+            assert!(!out.exists(), "{full:?} created {out_s}");
+        }
+        let (code, _, stderr) = cli(&[command, "--out", file_s]);
+        assert_eq!(code, 2, "{command} --out a file: {stderr}");
+        assert!(
+            stderr.contains(&format!("--out {file_s} is a file; it names the folder")),
+            "{stderr}"
+        );
+    }
+    for (args, expect) in [
+        (
+            &["film2d", "--nr", "0"][..],
+            "--nr must be a whole number >= 2, got 0",
+        ),
+        (
+            &["film2d", "--nphi", "4"][..],
+            "--nphi must be a whole number >= 8, got 4",
+        ),
+        (
+            &["stats", "no-such-table.csv"][..],
+            "cannot read CSV no-such-table.csv",
+        ),
+    ] {
+        let (code, _, stderr) = cli(args);
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(expect),
+            "{args:?}: {stderr:?} lacks {expect:?}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -24,7 +24,7 @@ pub fn merge(args: &MergeArgs) -> Result<ExitCode, CliError> {
     let mut header: Option<csv::StringRecord> = None;
     let mut rows: Vec<(usize, csv::StringRecord)> = Vec::new();
     for p in &args.shards {
-        let csv_err = |source| CliError::Csv {
+        let csv_err = |source| CliError::CsvRead {
             path: p.display().to_string(),
             source,
         };

@@ -472,7 +472,7 @@ pub fn csv_bytes(header: &[String], rows: &[Vec<String>]) -> Result<Vec<u8>, Cli
 /// `resume`), in the current rayon pool (see [`in_pool`]).
 pub fn run(study: &Study, out: &Path, resume: bool) -> Result<Ending, CliError> {
     install_signal_handler()?;
-    std::fs::create_dir_all(out).map_err(write_err(out))?;
+    crate::error::create_out_dir(out)?;
     let final_path = out.join(study.table);
     let partial_path = out.join(study.table.replace(".csv", ".partial.csv"));
     let def_path = out.join("study.json");

@@ -37,7 +37,7 @@ const INDEX_COLUMNS: [&str; 2] = ["case", "sample"];
 
 pub fn run(args: &StatsArgs) -> Result<ExitCode, CliError> {
     let path = args.table.display().to_string();
-    let csv_err = |source| CliError::Csv {
+    let csv_err = |source| CliError::CsvRead {
         path: path.clone(),
         source,
     };

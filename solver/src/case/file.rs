@@ -252,6 +252,32 @@ impl Case {
         Ok((params, settings))
     }
 
+    /// Keys that are valid alone but not together: the closed form has no
+    /// cavitation (it would silently run the full film), and the
+    /// cavitating films are P1 (the M-matrix property of their QP).
+    fn check_film_combinations(&self) -> Result<(), SolverError> {
+        let f = &self.film;
+        if f.cavitation == "none" {
+            return Ok(());
+        }
+        if f.model == "closed-form" {
+            return Err(SolverError::Case(format!(
+                "film.model = \"closed-form\" is the full film, without cavitation: it takes \
+                 film.cavitation = \"none\", got {:?} (film.model = \"fem\" resolves the \
+                 cavitating film)",
+                f.cavitation
+            )));
+        }
+        if f.order.parse() == Ok(ElementOrder::Quadratic) && f.model == "fem" {
+            return Err(SolverError::Case(format!(
+                "film.order = {:?} (P2) takes film.cavitation = \"none\", got {:?} (the \
+                 cavitating film is P1: the M-matrix property of its QP; set film.order = \"p1\")",
+                f.order, f.cavitation
+            )));
+        }
+        Ok(())
+    }
+
     /// The tilt of the valve on a 2-D film, with "auto" resolved.
     pub fn tilt(&self) -> Result<Tilt, SolverError> {
         let v = self.valve()?;
@@ -387,6 +413,18 @@ impl Case {
         self.cavitation()?;
         self.rupture()?;
         let tilt = self.tilt()?;
+        // The tilt's values are refused whatever the film model, so that
+        // a case does not change meaning when film.model changes.
+        check("valve.inertia_kg_m2", tilt.inertia, "finite and > 0", |v| {
+            v > 0.0
+        })?;
+        check(
+            "valve.tilt_stiffness_n_m_rad",
+            tilt.stiffness,
+            "finite and >= 0",
+            |v| v >= 0.0,
+        )?;
+        self.check_film_combinations()?;
         if self.viscosity()? > 0.0 {
             self.film()?;
             if self.film_kind()? == FilmForceKind::Fem2d {

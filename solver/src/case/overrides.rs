@@ -21,15 +21,20 @@ pub fn set<T: Serialize + DeserializeOwned>(
         Err(_) => toml::Value::String(raw.into()),
     };
     let mut tree = toml::Table::try_from(&*doc).map_err(|e| SolverError::Case(e.to_string()))?;
+    let tables: Vec<String> = tree.keys().cloned().collect();
     let section = tree
         .get_mut(table)
         .and_then(|t| t.as_table_mut())
         .ok_or_else(|| {
-            SolverError::Case(format!("unknown table [{table}] in --set {assignment:?}"))
+            SolverError::Case(format!(
+                "unknown table [{table}] in --set {assignment:?}{}",
+                suggestion(table, tables.iter(), "")
+            ))
         })?;
     if !section.contains_key(key) {
         return Err(SolverError::Case(format!(
-            "unknown key {table}.{key} in --set {assignment:?}"
+            "unknown key {table}.{key} in --set {assignment:?}{}",
+            suggestion(key, section.keys(), &format!("{table}."))
         )));
     }
     let value = match (section.get(key), value) {
@@ -41,4 +46,54 @@ pub fn set<T: Serialize + DeserializeOwned>(
         .try_into()
         .map_err(|e: toml::de::Error| SolverError::Case(format!("--set {assignment}: {e}")))?;
     Ok(())
+}
+
+/// ", did you mean film.viscosity_cst?" for the known name nearest to
+/// `name` by edit distance, if it is within a third of the name's length
+/// (at least 1); else nothing.
+fn suggestion<'a>(name: &str, known: impl Iterator<Item = &'a String>, prefix: &str) -> String {
+    let limit = (name.chars().count() / 3).max(1);
+    known
+        .map(|k| (edit_distance(name, k), k))
+        .filter(|(d, _)| *d <= limit)
+        .min()
+        .map_or(String::new(), |(_, k)| {
+            format!(", did you mean {prefix}{k}?")
+        })
+}
+
+/// Levenshtein distance between two names, by characters.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let next = (diagonal + usize::from(ca != *cb))
+                .min(row[j] + 1)
+                .min(row[j + 1] + 1);
+            diagonal = row[j + 1];
+            row[j + 1] = next;
+        }
+    }
+    row[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_nearest_name_is_suggested_when_near_enough() {
+        assert_eq!(edit_distance("viscosty", "viscosity"), 1);
+        assert_eq!(edit_distance("", "abc"), 3);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        let known = ["viscosity_cst".to_string(), "elements".to_string()];
+        assert_eq!(
+            suggestion("viscosty_cst", known.iter(), "film."),
+            ", did you mean film.viscosity_cst?"
+        );
+        assert_eq!(suggestion("nonsense", known.iter(), "film."), "");
+    }
 }
