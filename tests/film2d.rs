@@ -62,8 +62,11 @@ fn bad_poses_and_flags_are_errors_naming_them() {
     for (args, expect) in [
         (vec!["--ax", "-4e-3"], "the valve touches the seat"),
         (vec!["--h", "0"], "the valve touches the seat"),
-        (vec!["--nphi", "4"], "n_phi must be >= 8, got 4"),
-        (vec!["--nr", "1"], "at least 2 elements, got 1"),
+        (
+            vec!["--nphi", "4"],
+            "--nphi must be a whole number >= 8, got 4",
+        ),
+        (vec!["--nr", "1"], "--nr must be a whole number >= 2, got 1"),
         (
             vec!["--viscosity", "-1"],
             "viscosity mu (Pa s) must be finite and > 0, got -1",

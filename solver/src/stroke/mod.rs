@@ -7,6 +7,9 @@
 //!   and the record of its openings.
 //! * [`cylinder`]: slider-crank, Eq. 18, the plenums and the orifice flow.
 //! * [`gas`]: the gas in the cylinder: sealed, open, delivering ideally.
+//! * [`real_gas`]: the gas as a real fluid (CoolProp through
+//!   `stiction-fluid`): its states in `(rho, T)`, the first law of the open
+//!   cylinder in temperature form, the isentrope, the plenums.
 //! * [`film_model`]: the film force law a valve sees (FEM or closed form).
 //! * [`tilting_film`]: the 2-D film's loads on a valve that lifts and tilts.
 //! * [`integrator`]: the time integrators (Radau IIA(5), Dopri5, SDIRK2)
