@@ -104,15 +104,13 @@ fn sweep_of_viscosity_and_land_ratio_shards_and_merge() {
     assert_eq!(code, 0, "{err}");
     let m = read_csv(Path::new(&merged));
     assert_eq!(without_wall_time(&m), without_wall_time(&rows));
-    // A case that cannot run records its error and the sweep goes on.
+    // A case that fails while it runs (over its step budget) records its
+    // error and the sweep goes on; a case the checks refuse (cavitation
+    // with P2) stops the sweep before anything runs.
     let (code, _, err) = common::stiction(&[
         "sweep",
-        "--set",
-        "film.qp=active-set",
         "--vary",
-        "film.cavitation=none,reynolds",
-        "--vary",
-        "film.order=p1,p2",
+        "run.max_steps=5,100000",
         "--out",
         &d("err"),
     ]);
@@ -120,11 +118,26 @@ fn sweep_of_viscosity_and_land_ratio_shards_and_merge() {
     let e = read_csv(&dir.join("err/sweep.csv"));
     let ecol = e[0].len() - 1;
     assert!(
-        e[4][ecol].contains("P1"),
-        "cavitation with P2 must fail with the reason: {:?}",
-        e[4]
+        e[1][ecol].contains("step"),
+        "a run over its step budget must fail with the reason: {:?}",
+        e[1]
     );
-    assert!(e[1][ecol].is_empty());
+    assert!(e[2][ecol].is_empty());
+    let (code, _, err) = common::stiction(&[
+        "sweep",
+        "--vary",
+        "film.cavitation=none,reynolds",
+        "--vary",
+        "film.order=p1,p2",
+        "--out",
+        &d("refused"),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("film.order = \"p2\" (P2) takes film.cavitation = \"none\""),
+        "{err}"
+    );
+    assert!(!dir.join("refused").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -296,12 +296,20 @@ impl State {
         let lib = Library::get()?;
         let key = lib.outputs[output.slot()];
         let handle = self.handle;
+        self.finite(output, |api, code, buf, len| unsafe {
+            api.AbstractState_keyed_output(handle, key, code, buf, len)
+        })
+    }
+
+    /// A number from CoolProp, its message on failure and an error if it
+    /// is not finite, either way naming `output` and the state.
+    fn finite(
+        &self,
+        output: Output,
+        f: impl FnOnce(&CoolProp, *mut c_long, *mut c_char, c_long) -> f64,
+    ) -> Result<f64, FluidError> {
         let v = self
-            .call(|api| {
-                checked(|code, buf, len| unsafe {
-                    api.AbstractState_keyed_output(handle, key, code, buf, len)
-                })
-            })?
+            .call(|api| checked(|code, buf, len| f(api, code, buf, len)))?
             .map_err(|m| self.output_error(output, m))?;
         if v.is_finite() {
             Ok(v)
@@ -322,18 +330,9 @@ impl State {
             lib.outputs[constant.slot()],
         );
         let handle = self.handle;
-        let v = self
-            .call(|api| {
-                checked(|code, buf, len| unsafe {
-                    api.AbstractState_first_partial_deriv(handle, o, w, c, code, buf, len)
-                })
-            })?
-            .map_err(|m| self.output_error(of, m))?;
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(self.output_error(of, format!("{v}")))
-        }
+        self.finite(of, |api, code, buf, len| unsafe {
+            api.AbstractState_first_partial_deriv(handle, o, w, c, code, buf, len)
+        })
     }
 
     /// Whether the current state is one phase (liquid, gas or
