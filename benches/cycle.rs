@@ -66,5 +66,15 @@ fn cycle_to_pss(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, cycle_to_pss);
+/// The default cycle to periodic steady state, perfect gas against R404A
+/// (CoolProp, `HEOS`), side by side.
+fn real_gas_cycle(c: &mut Criterion) {
+    let mut g = c.benchmark_group("real_gas_cycle");
+    g.sample_size(10);
+    bench_cycle(&mut g, "perfect", &case(&[]));
+    bench_cycle(&mut g, "r404a_heos", &case(&["gas.model=coolprop"]));
+    g.finish();
+}
+
+criterion_group!(benches, cycle_to_pss, real_gas_cycle);
 criterion_main!(benches);

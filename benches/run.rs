@@ -12,6 +12,9 @@
 //!   level valve, a rest tilt of 1e-4 rad, and `reynolds` (active set) with
 //!   a rest tilt of 1e-3 rad.
 //!
+//! * `real_gas_run`: the default stroke, perfect gas against R404A
+//!   (CoolProp, `HEOS` and `BICUBIC&HEOS`).
+//!
 //! Run: `cargo bench --bench run`. Steps, evaluations and errors against
 //! the converged run: `cargo run --release --example stroke_accuracy`.
 
@@ -65,6 +68,32 @@ fn default_run(c: &mut Criterion) {
             "run.method=sdirk2",
             "run.max_step_deg=0.25",
         ]),
+    );
+    g.finish();
+}
+
+/// The default stroke with the perfect gas and with R404A from CoolProp
+/// (Helmholtz and bicubic backends) side by side. The process's first
+/// CoolProp state loads the fluid library (about 1.5 s), outside the
+/// measured iterations.
+fn real_gas_run(c: &mut Criterion) {
+    let mut g = c.benchmark_group("real_gas_run");
+    g.sample_size(10);
+    bench_case(&mut g, "perfect", &case(&[]));
+    let heos = case(&["gas.model=coolprop"]);
+    let (u0, o0) = stiction_fluid::call_counts();
+    run_case(&heos);
+    let (u1, o1) = stiction_fluid::call_counts();
+    println!(
+        "r404a_heos: {} CoolProp updates and {} outputs per stroke",
+        u1 - u0,
+        o1 - o0
+    );
+    bench_case(&mut g, "r404a_heos", &heos);
+    bench_case(
+        &mut g,
+        "r404a_bicubic",
+        &case(&["gas.model=coolprop", "gas.backend=BICUBIC&HEOS"]),
     );
     g.finish();
 }
@@ -149,6 +178,7 @@ criterion_group!(
     default_run,
     cavitating_run,
     tilting_run,
-    default_run_with_outputs
+    default_run_with_outputs,
+    real_gas_run
 );
 criterion_main!(benches);

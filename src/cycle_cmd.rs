@@ -104,7 +104,12 @@ pub fn summary_values(o: &CycleOutcome) -> Vec<(String, Value)> {
         ("residual".to_string(), num(r.residual)),
     ];
     out.extend(metric_values(r.cycles.last()));
-    let more: [(&str, Value); 11] = [
+    let more: [(&str, Value); 13] = [
+        ("gas_model", o.gas_model.clone().into()),
+        (
+            "gas_fluid",
+            o.gas_fluid.clone().map_or(Value::Null, Value::from),
+        ),
         ("suction_film_model", o.suction_model.clone().into()),
         ("discharge_film_model", o.discharge_model.clone().into()),
         ("suction_viscosity_cst", opt(o.viscosity_cst[0])),

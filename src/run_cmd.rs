@@ -147,6 +147,10 @@ pub struct SummaryJson {
     /// density), cSt: `film.viscosity_cst`, or the oil's at its
     /// temperature and dilution (`film.viscosity_model = "astm-d341"`).
     viscosity_cst: Option<f64>,
+    /// `gas.model` ("perfect" or "coolprop") and the fluid (null for the
+    /// perfect gas).
+    gas_model: String,
+    gas_fluid: Option<String>,
     rupture_deg: Option<f64>,
     tilt_at_rupture_rad: Option<f64>,
     ideal_opening_deg: f64,
@@ -195,6 +199,8 @@ pub fn summary_json(
     SummaryJson {
         film_model: model.into(),
         viscosity_cst: viscosity_cst(case),
+        gas_model: case.gas.model.clone(),
+        gas_fluid: (case.gas.model == "coolprop").then(|| case.gas.fluid.clone()),
         rupture_deg: s.rupture_deg,
         tilt_at_rupture_rad: s.tilt_at_rupture,
         ideal_opening_deg: s.ideal_opening_deg,

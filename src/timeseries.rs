@@ -15,7 +15,7 @@ use stiction_solver::stroke::valve::ValveRow;
 use crate::CliError;
 
 /// The columns of `timeseries.csv`, in order.
-pub const TIMESERIES_COLUMNS: [&str; 16] = [
+pub const TIMESERIES_COLUMNS: [&str; 17] = [
     "t_s",
     "crank_deg",
     "lift_m",
@@ -32,6 +32,7 @@ pub const TIMESERIES_COLUMNS: [&str; 16] = [
     "cavity_fraction",
     "tilt_x_rad",
     "tilt_y_rad",
+    "t_cyl_k",
 ];
 
 /// The columns of `profiles.csv`: a 1-D film's profile has a row per
@@ -157,6 +158,7 @@ impl Rows {
         self.number(rec.cavity_fraction);
         self.number(rec.tilt_x);
         self.number(rec.tilt_y);
+        self.number(rec.t_cyl);
         self.end_row();
     }
 

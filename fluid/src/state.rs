@@ -5,6 +5,7 @@
 
 use std::ffi::{c_char, CStr, CString};
 use std::os::raw::c_long;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use coolprop_sys::bindings::CoolProp;
 
@@ -148,6 +149,19 @@ const SINGLE_PHASES: [f64; 5] = [0.0, 1.0, 2.0, 3.0, 5.0];
 
 const MESSAGE: usize = 1000;
 
+/// State updates and outputs asked of CoolProp by this process, for
+/// benchmarks and reports.
+static UPDATES: AtomicU64 = AtomicU64::new(0);
+static OUTPUTS: AtomicU64 = AtomicU64::new(0);
+
+/// `(updates, outputs)` asked of CoolProp so far by this process.
+pub fn call_counts() -> (u64, u64) {
+    (
+        UPDATES.load(Ordering::Relaxed),
+        OUTPUTS.load(Ordering::Relaxed),
+    )
+}
+
 /// A CoolProp state of one fluid with one backend. Dropping it frees the
 /// native state.
 #[derive(Debug)]
@@ -243,6 +257,7 @@ impl State {
 
     /// Sets the state from an input pair.
     pub fn update(&mut self, input: Input, a: f64, b: f64) -> Result<(), FluidError> {
+        UPDATES.fetch_add(1, Ordering::Relaxed);
         let lib = Library::get()?;
         let pair = lib.inputs[input.slot()];
         let handle = self.handle;
@@ -308,6 +323,7 @@ impl State {
         output: Output,
         f: impl FnOnce(&CoolProp, *mut c_long, *mut c_char, c_long) -> f64,
     ) -> Result<f64, FluidError> {
+        OUTPUTS.fetch_add(1, Ordering::Relaxed);
         let v = self
             .call(|api| checked(|code, buf, len| f(api, code, buf, len)))?
             .map_err(|m| self.output_error(output, m))?;

@@ -104,7 +104,7 @@ type Columns<'py> = Vec<(&'static str, Bound<'py, PyAny>)>;
 /// buffer beside them); the vectors become the numpy arrays' buffers.
 struct TimeSeries {
     /// The numeric columns of timeseries.csv but film_intact, in order.
-    cols: [Vec<f64>; 15],
+    cols: [Vec<f64>; 16],
     intact: Vec<bool>,
 }
 
@@ -133,6 +133,7 @@ impl TimeSeries {
             r.cavity_fraction,
             r.tilt_x,
             r.tilt_y,
+            r.t_cyl,
         ];
         for (c, x) in self.cols.iter_mut().zip(row) {
             c.push(x);
@@ -142,7 +143,7 @@ impl TimeSeries {
 
     /// One numpy array per column of timeseries.csv (film_intact as bool).
     fn into_arrays(self, py: Python<'_>) -> Columns<'_> {
-        let [t, crank, lift, vel, gap, p_cyl, m_cyl, f_gas, f_surf, f_visc, f_spring, mdot, cav, tilt_x, tilt_y] =
+        let [t, crank, lift, vel, gap, p_cyl, m_cyl, f_gas, f_surf, f_visc, f_spring, mdot, cav, tilt_x, tilt_y, t_cyl] =
             self.cols.map(|c| c.into_pyarray(py).into_any());
         let arrays = [
             t,
@@ -161,6 +162,7 @@ impl TimeSeries {
             cav,
             tilt_x,
             tilt_y,
+            t_cyl,
         ];
         TIMESERIES_COLUMNS.iter().copied().zip(arrays).collect()
     }

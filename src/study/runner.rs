@@ -109,6 +109,8 @@ fn cycle_values(o: Option<&CycleOutcome>) -> Vec<(String, Value)> {
                 suction_model: String::new(),
                 discharge_model: String::new(),
                 viscosity_cst: [None; 2],
+                gas_model: String::new(),
+                gas_fluid: None,
                 error: None,
                 wall_time_s: 0.0,
             };

@@ -34,6 +34,9 @@ pub struct CycleOutcome {
     /// The films' viscosities (the dynamic ones over the oil's density),
     /// cSt: suction, discharge (None without a dynamic discharge valve).
     pub viscosity_cst: [Option<f64>; 2],
+    /// `gas.model` and the fluid (None for the perfect gas).
+    pub gas_model: String,
+    pub gas_fluid: Option<String>,
     pub error: Option<SolverError>,
     pub wall_time_s: f64,
 }
@@ -100,6 +103,8 @@ pub fn run_cycle(
         suction_model,
         discharge_model,
         viscosity_cst,
+        gas_model: case.gas.model.clone(),
+        gas_fluid: (case.gas.model == "coolprop").then(|| case.gas.fluid.clone()),
         error: result.err(),
         wall_time_s: start.elapsed().as_secs_f64(),
     })

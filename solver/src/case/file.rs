@@ -13,6 +13,7 @@ use crate::film::qp::{QpMethod, QpSettings};
 use crate::film2d::{Film2dParams, Film2dSettings};
 use crate::stroke::cylinder::Compressor;
 use crate::stroke::machine::Settings;
+use crate::stroke::real_gas::GasModel;
 use crate::stroke::simulation::{check_run_settings, OutputMode, RunSettings, StrokeMethod};
 use crate::stroke::valve::{RuptureCriterion, Side, Tilt, ValveData};
 use crate::study::dist::Distribution;
@@ -21,8 +22,7 @@ use crate::{ElementOrder, FilmParams, FilmSettings, Seat, SolverError};
 
 pub use super::tables::*;
 
-/// The universal gas constant, J/(mol K).
-pub const UNIVERSAL_GAS_CONSTANT: f64 = 8.314462618;
+pub use crate::stroke::real_gas::UNIVERSAL_GAS_CONSTANT;
 
 /// A whole case file.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -36,6 +36,7 @@ pub struct Case {
     pub montecarlo: MonteCarloCase,
     pub discharge_valve: DischargeValveCase,
     pub cycle: CycleCase,
+    pub gas: GasCase,
 }
 
 /// How the film force is computed.
@@ -289,6 +290,29 @@ impl Case {
         })
     }
 
+    /// The working gas.
+    pub fn gas_model(&self) -> Result<GasModel, SolverError> {
+        let g = &self.gas;
+        match g.model.as_str() {
+            "perfect" => Ok(GasModel::Perfect),
+            "coolprop" => {
+                if g.fluid.trim().is_empty() || g.backend.trim().is_empty() {
+                    return Err(SolverError::Case(format!(
+                        "gas.model = \"coolprop\" needs gas.fluid and gas.backend, got {:?} and {:?}",
+                        g.fluid, g.backend
+                    )));
+                }
+                Ok(GasModel::CoolProp {
+                    fluid: g.fluid.clone(),
+                    backend: g.backend.clone(),
+                })
+            }
+            other => Err(SolverError::Case(format!(
+                "gas.model must be \"perfect\" or \"coolprop\", got {other:?}"
+            ))),
+        }
+    }
+
     /// The film force model kind.
     pub fn film_kind(&self) -> Result<FilmForceKind, SolverError> {
         match self.film.model.as_str() {
@@ -425,6 +449,7 @@ impl Case {
             |v| v >= 0.0,
         )?;
         self.check_film_combinations()?;
+        self.gas_model()?;
         if self.viscosity()? > 0.0 {
             self.film()?;
             if self.film_kind()? == FilmForceKind::Fem2d {

@@ -421,6 +421,33 @@ impl Default for DischargeValveCase {
     }
 }
 
+/// `[gas]`: the working gas (docs/model.md, real refrigerants).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GasCase {
+    /// "perfect" (compressor.gas_constant_j_kg_k and polytropic_exponent)
+    /// or "coolprop" (the fluid's equation of state; those two keys are
+    /// then not used).
+    pub model: String,
+    /// Any CoolProp fluid name ("R404A", "R134a", "R290", "CO2",
+    /// "Nitrogen"), with gas.model = "coolprop".
+    pub fluid: String,
+    /// CoolProp's backend: "HEOS" (the Helmholtz equation of state) or a
+    /// tabular one over it ("BICUBIC&HEOS", "TTSE&HEOS": tables built at
+    /// the first use, then cached by CoolProp).
+    pub backend: String,
+}
+
+impl Default for GasCase {
+    fn default() -> Self {
+        Self {
+            model: "perfect".into(),
+            fluid: "R404A".into(),
+            backend: "HEOS".into(),
+        }
+    }
+}
+
 /// `[cycle]`: the compressor cycle at periodic steady state (`stiction cycle`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

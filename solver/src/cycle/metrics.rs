@@ -3,19 +3,12 @@
 //! energy balance, isentropic efficiency, the valve losses and each
 //! valve's angles, impacts and first-opening peaks.
 
-use crate::stroke::cylinder::Compressor;
+use crate::stroke::capacity::Capacity;
 use crate::stroke::gas;
 use crate::stroke::machine::Machine;
 use crate::stroke::output::Tally;
 use crate::stroke::valve::ValveLog;
-
-/// The ideal polytropic cycle's work `(n/(n-1)) P_s V_ind ((P_d/P_s)^((n-1)/n) - 1)`
-/// with `V_ind = eta_v,ideal A_c S`, J.
-pub fn ideal_work(c: &Compressor) -> f64 {
-    let n = c.exponent;
-    let v_ind = c.ideal_volumetric_efficiency() * c.swept_volume();
-    n / (n - 1.0) * c.p_suction * v_ind * ((c.p_discharge / c.p_suction).powf((n - 1.0) / n) - 1.0)
-}
+use crate::SolverError;
 
 /// The machine's books at a TDC: time, internal energy, mass and the flow
 /// through each valve so far.
@@ -29,21 +22,27 @@ pub struct Books {
 }
 
 impl Books {
-    fn of(m: &Machine) -> Self {
+    fn of(m: &Machine) -> Result<Self, SolverError> {
         let c = &m.compressor;
-        let (p, mass) = m.gas_now();
+        let (p, mass) = m.gas_now()?;
         let v = c.volume(c.omega * m.t);
         let discharge = match (&m.ideal, m.valves.len()) {
             (Some(ideal), _) => ideal.flow,
             (None, 2) => m.flow_through(1),
             _ => 0.0,
         };
-        Self {
+        // The real gas: M u(rho, T), on CoolProp's reference state, as
+        // the enthalpies of the flows are.
+        let energy = match m.real_point(m.t, p, mass)? {
+            Some(g) => mass * g.u,
+            None => gas::internal_energy(c, p, v),
+        };
+        Ok(Self {
             t: m.t,
-            energy: gas::internal_energy(c, p, v),
+            energy,
             mass,
             flow: [m.flow_through(0), discharge],
-        }
+        })
     }
 }
 
@@ -61,19 +60,19 @@ pub struct Ledger {
 
 impl Ledger {
     /// The books at the cycle's first TDC.
-    pub fn open(m: &Machine) -> Open {
-        Open(Books::of(m))
+    pub fn open(m: &Machine) -> Result<Open, SolverError> {
+        Ok(Open(Books::of(m)?))
     }
 }
 
 impl Open {
     /// The books at the cycle's closing TDC, with the tally since the opening.
-    pub fn close(self, m: &Machine) -> Ledger {
-        Ledger {
+    pub fn close(self, m: &Machine) -> Result<Ledger, SolverError> {
+        Ok(Ledger {
             start: self.0,
-            end: Books::of(m),
+            end: Books::of(m)?,
             tally: m.tally,
-        }
+        })
     }
 }
 
@@ -163,20 +162,16 @@ pub struct CycleMetrics {
 
 impl CycleMetrics {
     /// Cycle `k` from its ledger and the valves' logs.
-    pub fn of(k: usize, l: &Ledger, residual: f64, m: &Machine, m_cl: f64) -> Self {
+    pub fn of(k: usize, l: &Ledger, residual: f64, m: &Machine, cap: &Capacity) -> Self {
         let c = &m.compressor;
-        let n = c.exponent;
+        let m_cl = cap.clearance_mass;
         let deg = |t: f64| c.crank_deg(t - l.start.t);
         let inducted = l.end.flow[0] - l.start.flow[0];
         let delivered = -(l.end.flow[1] - l.start.flow[1]);
         let t = &l.tally;
         let work = t.work;
         let balance = t.h_out - t.h_in + (l.end.energy - l.start.energy);
-        let cp = gas::heat_capacity(c);
-        let isentropic = delivered
-            * cp
-            * c.t_suction
-            * ((c.p_discharge / c.p_suction).powf((n - 1.0) / n) - 1.0);
+        let isentropic = cap.isentropic_work(delivered);
         let suction = ValveMetrics::of(&m.valves[0].log, k, deg);
         let discharge = match (&m.ideal, m.valves.get(1)) {
             (Some(ideal), _) => {
@@ -195,7 +190,7 @@ impl CycleMetrics {
             residual,
             inducted_mass: inducted,
             delivered_mass: delivered,
-            volumetric_efficiency: inducted / c.swept_mass(),
+            volumetric_efficiency: inducted / cap.swept_mass,
             indicated_work: work,
             indicated_power: work * c.omega / (2.0 * std::f64::consts::PI),
             isentropic_efficiency: isentropic / work,

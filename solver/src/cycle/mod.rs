@@ -19,6 +19,7 @@
 pub mod metrics;
 pub mod periodic;
 
+use crate::stroke::real_gas::GasModel;
 use std::cell::RefCell;
 
 use crate::case::{Case, DischargeKind};
@@ -79,6 +80,8 @@ pub struct Cycle<'a> {
     pub output_step_deg: f64,
     /// Crank angles of film profiles in the last cycle, degrees from its TDC.
     pub profile_angles_deg: Vec<f64>,
+    /// The working gas.
+    pub gas: GasModel,
 }
 
 /// A film profile of the last cycle: the valve (0 suction, 1 discharge),
@@ -151,6 +154,7 @@ impl<'a> Cycle<'a> {
             output: case.output()?,
             output_step_deg: case.run.output_step_deg,
             profile_angles_deg: case.run.profile_angles_deg.clone(),
+            gas: case.gas_model()?,
         })
     }
 
@@ -167,14 +171,7 @@ impl<'a> Cycle<'a> {
         &mut self,
         mut progress: impl FnMut(usize, f64),
     ) -> (CycleRun, Result<(), SolverError>) {
-        let c = self.compressor;
-        let mut out = CycleRun {
-            clearance_mass: c.mass_at_handover(c.p_discharge, 0.0),
-            swept_mass: c.swept_mass(),
-            ideal_volumetric_efficiency: c.ideal_volumetric_efficiency(),
-            ideal_work: metrics::ideal_work(&c),
-            ..Default::default()
-        };
+        let mut out = CycleRun::default();
         let rows = RefCell::new(Vec::new());
         let profiles = RefCell::new(Vec::new());
         let result = self.cycles(&mut out, &rows, &profiles, &mut progress);
@@ -194,6 +191,9 @@ impl<'a> Cycle<'a> {
             valves.push(d.valve(Side::Discharge, reform, c.discharge_plenum()));
         }
         let mut m = Machine::new(c, valves, ideal, self.settings)?;
+        if let Some(real) = self.gas.cylinder(&c)? {
+            m = m.with_real_gas(real);
+        }
         m.tally.energy = true;
         Ok(m)
     }
@@ -214,6 +214,11 @@ impl<'a> Cycle<'a> {
             .map(|d| c.time_of_deg(*d))
             .collect();
         let mut m = self.machine()?;
+        let cap = m.capacity();
+        out.clearance_mass = cap.clearance_mass;
+        out.swept_mass = cap.swept_mass;
+        out.ideal_volumetric_efficiency = cap.ideal_volumetric_efficiency;
+        out.ideal_work = cap.ideal_work;
         let period = c.period();
         let mut on_row = |r: &Row| {
             rows.borrow_mut().push(*r);
@@ -225,7 +230,7 @@ impl<'a> Cycle<'a> {
         };
         let mut sink = Sink::new(&mut on_row, &mut on_profile, mode);
         sink.grid_dt = grid;
-        let mut start = TdcState::of(&m);
+        let mut start = TdcState::of(&m)?;
         let mut tallies = Vec::new();
         // Rows are wanted of the last cycle only, and which one that is shows
         // at its end: with films without a history each cycle runs without
@@ -283,7 +288,7 @@ impl<'a> Cycle<'a> {
             .iter()
             .enumerate()
             .map(|(k, (ledger, residual))| {
-                metrics::CycleMetrics::of(k, ledger, *residual, &m, out.clearance_mass)
+                metrics::CycleMetrics::of(k, ledger, *residual, &m, &cap)
             })
             .collect();
         result
@@ -304,7 +309,7 @@ fn one_cycle(
     m.cycle = k;
     sink.restart(t0, t1, profile_times, 0.5 * period);
     m.tally.reset();
-    let open = metrics::Ledger::open(m);
+    let open = metrics::Ledger::open(m)?;
     if k == 0 {
         let first = Span {
             t0: 0.0,
@@ -316,7 +321,7 @@ fn one_cycle(
     }
     m.advance(sink, t1)?;
     m.end_delivery(t1);
-    let end = TdcState::of(m);
+    let end = TdcState::of(m)?;
     let residual = start.residual(&end, &m.tally.speed, m);
-    Ok((open.close(m), residual, end))
+    Ok((open.close(m)?, residual, end))
 }

@@ -6,6 +6,7 @@
 use crate::stroke::layout::MAX_VALVES;
 use crate::stroke::machine::Machine;
 use crate::stroke::valve::Phase;
+use crate::SolverError;
 
 /// One valve at TDC.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,8 +30,8 @@ pub struct TdcState {
 
 impl TdcState {
     /// The machine's state now.
-    pub fn of(m: &Machine) -> Self {
-        let (pressure, mass) = m.gas_now();
+    pub fn of(m: &Machine) -> Result<Self, SolverError> {
+        let (pressure, mass) = m.gas_now()?;
         let valves = (0..m.valves.len())
             .map(|k| {
                 let q = m.coords_at(k, &m.y);
@@ -43,11 +44,11 @@ impl TdcState {
                 }
             })
             .collect();
-        Self {
+        Ok(Self {
             pressure,
             mass,
             valves,
-        }
+        })
     }
 
     /// The largest change from `self` to `next`, each scaled: `P_d`,
@@ -56,7 +57,7 @@ impl TdcState {
     /// intact) differs.
     pub fn residual(&self, next: &Self, speed: &[f64; MAX_VALVES], m: &Machine) -> f64 {
         let c = &m.compressor;
-        let m_cl = c.mass_at_handover(c.p_discharge, 0.0);
+        let m_cl = m.capacity().clearance_mass;
         let mut r = ((next.pressure - self.pressure) / c.p_discharge)
             .abs()
             .max(((next.mass - self.mass) / m_cl).abs());

@@ -208,6 +208,8 @@ impl Compressor {
             pressure: self.p_suction,
             density: self.suction_density(),
             temperature: self.t_suction,
+            enthalpy: self.perfect_enthalpy(self.t_suction),
+            kappa: self.exponent,
         }
     }
 
@@ -218,7 +220,14 @@ impl Compressor {
             pressure: self.p_discharge,
             density: self.p_discharge / (self.gas_constant * t_d),
             temperature: t_d,
+            enthalpy: self.perfect_enthalpy(t_d),
+            kappa: self.exponent,
         }
+    }
+
+    /// The perfect gas's enthalpy `c_p T`, J/kg (zero at 0 K).
+    fn perfect_enthalpy(&self, t: f64) -> f64 {
+        self.exponent * self.gas_constant / (self.exponent - 1.0) * t
     }
 
     /// Crank angle `Omega t` of a time, degrees.
@@ -238,12 +247,16 @@ impl Compressor {
 }
 
 /// A plenum the cylinder exchanges gas with through a valve: its constant
-/// pressure (Pa), density (kg/m^3) and temperature (K).
+/// pressure (Pa), density (kg/m^3), temperature (K), specific enthalpy
+/// (J/kg) and the exponent of the nozzle its inflow goes through (`n` for
+/// the perfect gas, `c_p/c_v` of the plenum state for a real one).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plenum {
     pub pressure: f64,
     pub density: f64,
     pub temperature: f64,
+    pub enthalpy: f64,
+    pub kappa: f64,
 }
 
 /// The polytropic law of a closed gas volume: `P = P_ref (V_ref / V)^n`, Pa.
@@ -303,20 +316,32 @@ pub fn throat_area_branch(r_inner: f64, lift: f64, full: bool) -> f64 {
     }
 }
 
+/// The cylinder's gas as a valve's flow sees it: pressure (Pa), mass (kg),
+/// volume (m^3) and the exponent of the nozzle its outflow goes through
+/// (`n`, or `c_p/c_v` of the cylinder's state for a real gas).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CylinderGas {
+    pub p: f64,
+    pub m: f64,
+    pub v: f64,
+    pub kappa: f64,
+}
+
 /// Mass flow into the cylinder through a throat of area `a` between a
-/// plenum and the cylinder state `(p_c, m_c)` in volume `v`, kg/s:
-/// from the plenum when `p_c` is below its pressure (positive), else out of
-/// the cylinder with its density `m_c / v` (negative). For the suction valve
-/// this is the inflow with its backflow; for the discharge valve the
-/// delivery (negative) with its backflow from the plenum.
-pub fn plenum_flow(plenum: &Plenum, n: f64, c_d: f64, a: f64, p_c: f64, m_c: f64, v: f64) -> f64 {
+/// plenum and the cylinder's gas `g`, kg/s: from the plenum when `p_c` is
+/// below its pressure (positive; the plenum's density and exponent), else
+/// out of the cylinder with its density `m_c / v` and exponent (negative).
+/// For the suction valve this is the inflow with its backflow; for the
+/// discharge valve the delivery (negative) with its backflow from the
+/// plenum.
+pub fn plenum_flow(plenum: &Plenum, c_d: f64, a: f64, g: &CylinderGas) -> f64 {
     if a == 0.0 {
         return 0.0;
     }
-    if p_c < plenum.pressure {
-        a * orifice_flux(plenum.pressure, plenum.density, p_c, n, c_d)
+    if g.p < plenum.pressure {
+        a * orifice_flux(plenum.pressure, plenum.density, g.p, plenum.kappa, c_d)
     } else {
-        -a * orifice_flux(p_c, m_c / v, plenum.pressure, n, c_d)
+        -a * orifice_flux(g.p, g.m / g.v, plenum.pressure, g.kappa, c_d)
     }
 }
 

@@ -29,11 +29,11 @@ impl Machine<'_> {
         let scan = self.compressor.time_of_deg(REST_SCAN_DEG);
         let tol = self.settings.event_tolerance;
         let none: StateAt = &|_, _| {};
-        let mut p0 = self.gas_at(self.t, &[]).0;
+        let mut p0 = self.gas_at(self.t, &[])?.0;
         while self.t < t_stop {
             let t0 = self.t;
             let t1 = (t0 + scan).min(t_stop);
-            let p1 = self.gas_at(t1, &[]).0;
+            let p1 = self.gas_at(t1, &[])?.0;
             let mut first: Option<(f64, EventId)> = None;
             for k in 0..self.valves.len() {
                 if !self.opens_with(k, p1)? {
@@ -42,7 +42,7 @@ impl Machine<'_> {
                 let (mut lo, mut hi) = (t0, t1);
                 while hi - lo > tol {
                     let mid = 0.5 * (lo + hi);
-                    if self.opens_with(k, self.gas_at(mid, &[]).0)? {
+                    if self.opens_with(k, self.gas_at(mid, &[])?.0)? {
                         hi = mid
                     } else {
                         lo = mid
@@ -52,16 +52,16 @@ impl Machine<'_> {
                     first = Some((hi, EventId::Valve(k, ValveEvent::Opens)));
                 }
             }
-            if let Some(hi) = self.delivery_starts_in(t0, t1, p0, p1) {
+            if let Some(hi) = self.delivery_starts_in(t0, t1, p0, p1)? {
                 if first.is_none_or(|(t, _)| hi < t) {
                     first = Some((hi, EventId::DeliveryStarts));
                 }
             }
             let (end, p_end) = match first {
-                Some((t, _)) => (t, self.gas_at(t, &[]).0),
+                Some((t, _)) => (t, self.gas_at(t, &[])?.0),
                 None => (t1, p1),
             };
-            self.exact_crossings(t0, end, p0, p_end);
+            self.exact_crossings(t0, end, p0, p_end)?;
             let span = Span {
                 t0,
                 t1: end,
@@ -90,29 +90,35 @@ impl Machine<'_> {
     /// The start of the ideal discharge's delivery in `(t0, t1]` of an
     /// exact interval, with the pressures `p0`, `p1` there: `P_c` reaching
     /// `P_d`, bisected.
-    fn delivery_starts_in(&self, t0: f64, t1: f64, p0: f64, p1: f64) -> Option<f64> {
+    fn delivery_starts_in(
+        &self,
+        t0: f64,
+        t1: f64,
+        p0: f64,
+        p1: f64,
+    ) -> Result<Option<f64>, SolverError> {
         if self.ideal.is_none() || !matches!(self.gas, Gas::Sealed(_)) {
-            return None;
+            return Ok(None);
         }
         let p_d = self.compressor.p_discharge;
         if !(p1 >= p_d && p0 < p_d) {
-            return None;
+            return Ok(None);
         }
         let (mut lo, mut hi) = (t0, t1);
         while hi - lo > self.settings.event_tolerance {
             let mid = 0.5 * (lo + hi);
-            if self.gas_at(mid, &[]).0 >= p_d {
+            if self.gas_at(mid, &[])?.0 >= p_d {
                 hi = mid
             } else {
                 lo = mid
             }
         }
-        Some(hi)
+        Ok(Some(hi))
     }
 
     /// The plenum-pressure crossings of the sealed valves in `(t0, t1]` of
     /// an exact interval with the pressures `p0`, `p1` there, bisected.
-    fn exact_crossings(&mut self, t0: f64, t1: f64, p0: f64, p1: f64) {
+    fn exact_crossings(&mut self, t0: f64, t1: f64, p0: f64, p1: f64) -> Result<(), SolverError> {
         let tol = self.settings.event_tolerance;
         for k in 0..self.valves.len() {
             let g = |m: &Self, p: f64| {
@@ -125,7 +131,7 @@ impl Machine<'_> {
             let (mut lo, mut hi) = (t0, t1);
             while hi - lo > tol {
                 let mid = 0.5 * (lo + hi);
-                if g(self, self.gas_at(mid, &[]).0) > 0.0 {
+                if g(self, self.gas_at(mid, &[])?.0) > 0.0 {
                     lo = mid
                 } else {
                     hi = mid
@@ -133,5 +139,6 @@ impl Machine<'_> {
             }
             self.valves[k].last_crossing = Some(hi);
         }
+        Ok(())
     }
 }

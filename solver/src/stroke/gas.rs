@@ -13,6 +13,8 @@
 //!   exact.
 
 use super::cylinder::{polytropic_pressure, Compressor, Plenum};
+use super::real_gas::{GasPoint, RealCylinder};
+use crate::SolverError;
 
 /// The gas while every valve is sealed: `P = P_ref (V_ref / V)^n` from
 /// `(t_ref, p_ref)`, constant mass.
@@ -30,6 +32,9 @@ pub struct Sealed {
     /// T_d (P/P_d)^((n-1)/n)`, equal to `mass` to round-off); None: the
     /// mass itself.
     pub handover_temperature: Option<f64>,
+    /// A real gas: the specific entropy it keeps, J/(kg K) (the pressure
+    /// is then that of the isentrope at `M/V`, [`RealCylinder`]).
+    pub entropy: Option<f64>,
 }
 
 impl Sealed {
@@ -41,7 +46,19 @@ impl Sealed {
             v_ref: c.volume(c.omega * t_ref),
             mass,
             handover_temperature: None,
+            entropy: None,
         }
+    }
+
+    /// The real gas's state at time `t`: the isentrope at `M/V(t)`.
+    pub fn real_state(
+        &self,
+        c: &Compressor,
+        real: &RealCylinder,
+        entropy: f64,
+        t: f64,
+    ) -> Result<GasPoint, SolverError> {
+        real.on_isentrope(self.mass / c.volume(c.omega * t), entropy)
     }
 
     /// The pressure at time `t`, Pa.
@@ -71,18 +88,36 @@ pub struct Delivery {
     pub m_start: f64,
     /// The held temperature, K.
     pub temperature: f64,
+    /// A real gas: the held state (`(P_d, T_c)` held, so `M = rho V`).
+    pub real: Option<GasPoint>,
 }
 
 impl Delivery {
-    /// `M = P_d V / (R_g T_c)` at time `t`, kg.
+    /// `M = P_d V / (R_g T_c)` (a real gas: `rho V`) at time `t`, kg.
     pub fn mass(&self, c: &Compressor, t: f64) -> f64 {
-        c.p_discharge * c.volume(c.omega * t) / (c.gas_constant * self.temperature)
+        match self.real {
+            Some(g) => g.rho * c.volume(c.omega * t),
+            None => c.p_discharge * c.volume(c.omega * t) / (c.gas_constant * self.temperature),
+        }
     }
 
-    /// The flow into the cylinder, `P_d V'/(R_g T_c)` (negative while
-    /// delivering), kg/s.
+    /// The flow into the cylinder, `P_d V'/(R_g T_c)` (a real gas: `rho
+    /// V'`; negative while delivering), kg/s.
     pub fn flow(&self, c: &Compressor, t: f64) -> f64 {
-        c.p_discharge * c.volume_rate(c.omega * t) / (c.gas_constant * self.temperature)
+        match self.real {
+            Some(g) => g.rho * c.volume_rate(c.omega * t),
+            None => {
+                c.p_discharge * c.volume_rate(c.omega * t) / (c.gas_constant * self.temperature)
+            }
+        }
+    }
+
+    /// The enthalpy the delivered gas carries, J/kg.
+    pub fn enthalpy(&self, c: &Compressor) -> f64 {
+        match self.real {
+            Some(g) => g.h,
+            None => heat_capacity(c) * self.temperature,
+        }
     }
 }
 
@@ -96,6 +131,16 @@ pub enum Gas {
 }
 
 impl Gas {
+    /// The real gas at TDC of the first cycle: sealed at the discharge
+    /// plenum's state `(P_d, s_s)`, the clearance mass `rho_d V_c`.
+    pub fn at_tdc_real(c: &Compressor, real: &RealCylinder) -> Self {
+        let d = real.plenums.discharge;
+        Gas::Sealed(Sealed {
+            entropy: Some(d.s),
+            ..Sealed::at(c, 0.0, d.p, d.rho * c.clearance_volume())
+        })
+    }
+
     /// The gas at TDC of the first cycle: sealed at `P_d` with the
     /// clearance mass `M_cl = P_d V_c/(R_g T_d)`, handing over by the
     /// polytropic temperature from `T_d`.
@@ -194,6 +239,7 @@ mod tests {
             t_start: 0.0,
             m_start: 0.0,
             temperature: 320.0,
+            real: None,
         };
         let t = 2.0;
         let h = 1e-7;

@@ -20,6 +20,7 @@ use super::gas::Gas;
 use super::integrator::IntegratorStats;
 use super::layout::Layout;
 use super::output::{Sink, Tally};
+use super::real_gas::{GasPoint, RealCylinder};
 use super::valve::{Coords, Phase, Valve, ValveEvent};
 
 pub use super::settings::{Settings, StrokeMethod};
@@ -66,6 +67,9 @@ pub struct Machine<'f> {
     pub tally: Tally,
     /// The mass handed to the open model at the first rupture, kg.
     pub handover_mass: Option<f64>,
+    /// Some: the gas is a real fluid (docs/model.md, real refrigerants);
+    /// None: the perfect gas of `compressor`.
+    pub real: Option<RealCylinder>,
 }
 
 /// A valve's state (its hardware and film stay).
@@ -184,6 +188,7 @@ impl<'f> Machine<'f> {
             cycle: 0,
             tally: Tally::default(),
             handover_mass: None,
+            real: None,
         };
         let p = compressor.p_discharge;
         for v in &mut m.valves {
@@ -202,17 +207,89 @@ impl<'f> Machine<'f> {
         self.compressor.crank_deg(t)
     }
 
-    /// `(P_c, M)` at time `t` with the integrated state `y`.
-    pub(crate) fn gas_at(&self, t: f64, y: &[f64]) -> (f64, f64) {
+    /// The machine with a real gas: its plenums for the valves, the gas at
+    /// TDC at the discharge plenum's state.
+    pub fn with_real_gas(mut self, real: RealCylinder) -> Self {
+        let pl = real.plenums;
+        for v in &mut self.valves {
+            let g = match v.side {
+                super::valve::Side::Suction => pl.suction,
+                super::valve::Side::Discharge => pl.discharge,
+            };
+            v.plenum = RealCylinder::plenum(&g);
+        }
+        self.gas = Gas::at_tdc_real(&self.compressor, &real);
+        self.real = Some(real);
+        self
+    }
+
+    /// `(P_c, M)` at time `t` with the integrated state `y`; an error only
+    /// where a real gas's state cannot be found.
+    pub(crate) fn gas_at(&self, t: f64, y: &[f64]) -> Result<(f64, f64), SolverError> {
         let c = &self.compressor;
-        match self.gas {
+        Ok(match self.gas {
             Gas::Open => {
                 let g = self.layout.gas.unwrap_or(0);
                 (y[g], y[g + 1])
             }
-            Gas::Sealed(s) => (s.pressure(c, t), s.mass),
+            Gas::Sealed(s) => match (s.entropy, &self.real) {
+                (Some(entropy), Some(real)) => (
+                    self.at_angle(t, s.real_state(c, real, entropy, t))?.p,
+                    s.mass,
+                ),
+                _ => (s.pressure(c, t), s.mass),
+            },
             Gas::Delivering(d) => (c.p_discharge, d.mass(c, t)),
+        })
+    }
+
+    /// The capacity references of the compressor and its gas.
+    pub fn capacity(&self) -> super::capacity::Capacity {
+        use super::capacity::Capacity;
+        match &self.real {
+            Some(r) => Capacity::real(&self.compressor, &r.plenums),
+            None => Capacity::perfect(&self.compressor),
         }
+    }
+
+    /// A real gas's state error with the crank angle of `t` added.
+    pub(crate) fn at_angle<T>(&self, t: f64, r: Result<T, SolverError>) -> Result<T, SolverError> {
+        r.map_err(|e| match e {
+            SolverError::TwoPhase {
+                fluid, p, t: temp, ..
+            } => SolverError::TwoPhase {
+                fluid,
+                p,
+                t: temp,
+                crank_deg: Some(self.deg(t)),
+            },
+            other => other,
+        })
+    }
+
+    /// The real gas's full state at `(P, M)` in the volume of time `t`.
+    pub(crate) fn real_point(
+        &self,
+        t: f64,
+        p: f64,
+        m: f64,
+    ) -> Result<Option<GasPoint>, SolverError> {
+        let Some(real) = &self.real else {
+            return Ok(None);
+        };
+        let c = &self.compressor;
+        let v = c.volume(c.omega * t);
+        self.at_angle(t, real.at_rho_p(m / v, p)).map(Some)
+    }
+
+    /// The gas sealed at `(t, P, M)` (a real gas keeps its entropy there).
+    pub(crate) fn seal(&mut self, t: f64, p: f64, m: f64) -> Result<(), SolverError> {
+        let mut s = super::gas::Sealed::at(&self.compressor, t, p, m);
+        if let Some(g) = self.real_point(t, p, m)? {
+            s.entropy = Some(g.s);
+        }
+        self.gas = Gas::Sealed(s);
+        Ok(())
     }
 
     /// Valve `k`'s coordinates with the integrated state `y`.
@@ -232,7 +309,7 @@ impl<'f> Machine<'f> {
     }
 
     /// `(P_c, M)` now.
-    pub fn gas_now(&self) -> (f64, f64) {
+    pub fn gas_now(&self) -> Result<(f64, f64), SolverError> {
         self.gas_at(self.t, &self.y)
     }
 

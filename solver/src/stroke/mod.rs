@@ -27,6 +27,7 @@
 //! * [`simulation`]: one suction stroke (`stiction run`): the machine with
 //!   the suction valve alone.
 
+pub mod capacity;
 pub mod cylinder;
 pub mod events;
 mod exact;

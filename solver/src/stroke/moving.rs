@@ -87,7 +87,7 @@ impl Machine<'_> {
 
     /// Event function `id` at `(t, y)`.
     fn event(&mut self, id: EventId, t: f64, y: &[f64]) -> Result<f64, SolverError> {
-        let (p, _) = self.gas_at(t, y);
+        let (p, _) = self.gas_at(t, y)?;
         self.event_with(id, y, p)
     }
 
@@ -109,7 +109,7 @@ impl Machine<'_> {
         t: f64,
         y: &[f64],
     ) -> Result<[f64; MAX_EVENTS], SolverError> {
-        let (p, _) = self.gas_at(t, y);
+        let (p, _) = self.gas_at(t, y)?;
         let mut g = [f64::NAN; MAX_EVENTS];
         for (gk, id) in g.iter_mut().zip(&list.ids[..list.n]) {
             *gk = self.event_with(*id, y, p)?;
@@ -204,7 +204,7 @@ impl Machine<'_> {
                 dense.dense(*t, &mut y[..dim]);
                 samples.t.push(*t);
                 msamples.t.push(*t);
-                let (p, _) = self.gas_at(*t, &y[..dim]);
+                let (p, _) = self.gas_at(*t, &y[..dim])?;
                 for (list, s) in [(&act, &mut samples), (&mark, &mut msamples)] {
                     for (id, w) in list.ids[..list.n].iter().zip(&list.watch) {
                         s.g.push(match w.sampled {
@@ -282,7 +282,7 @@ impl Machine<'_> {
     /// Commits the films with a history (jfo) of the valves on their films
     /// at an accepted state.
     fn commit_films(&mut self, t: f64, y: &[f64]) -> Result<(), SolverError> {
-        let (p, _) = self.gas_at(t, y);
+        let (p, _) = self.gas_at(t, y)?;
         for k in 0..self.valves.len() {
             if self.valves[k].phase != Phase::Film {
                 continue;

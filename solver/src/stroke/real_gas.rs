@@ -8,7 +8,11 @@
 //! given by `(rho, P)` or `(rho, s)` is found by Newton's method on `T`
 //! with the derivative from the same update.
 
+use std::cell::{Cell, RefCell};
+
 use stiction_fluid::{FluidError, Input, Output, State};
+
+use super::cylinder::{Compressor, CylinderGas, Plenum};
 
 use crate::SolverError;
 
@@ -29,8 +33,9 @@ pub struct GasPoint {
     /// Specific heats, J/(kg K).
     pub cv: f64,
     pub cp: f64,
-    /// `(dP/dT)_rho`, Pa/K.
+    /// `(dP/dT)_rho`, Pa/K, and `(dP/drho)_T`, Pa m^3/kg.
     pub dp_dt: f64,
+    pub dp_drho: f64,
 }
 
 impl GasPoint {
@@ -47,6 +52,13 @@ impl GasPoint {
 pub struct RealGas {
     state: State,
     molar_mass: f64,
+}
+
+/// What a Newton iteration on `T` matches.
+#[derive(Debug, Clone, Copy)]
+enum Target {
+    Pressure,
+    Entropy,
 }
 
 /// Newton's iterations on `T` end when the step is below this share of
@@ -92,6 +104,7 @@ impl RealGas {
             cv: s.get(Output::Cvmass)?,
             cp: s.get(Output::Cpmass)?,
             dp_dt: s.partial(Output::P, Output::T, Output::Dmass)?,
+            dp_drho: s.partial(Output::P, Output::Dmass, Output::T)?,
         })
     }
 
@@ -138,29 +151,42 @@ impl RealGas {
         self.at_rho_t(rho, t)
     }
 
-    /// Newton's method on `T` at fixed `rho` for `f(T) = target` with
-    /// `df/dT` from the same state; from `t_guess`.
+    /// One Newton iterate's evaluation at `(rho, T)`: the residual's
+    /// quantity and its `T`-derivative only (pressure and `(dP/dT)_rho`, or
+    /// entropy and `c_v/T`), None inside the dome.
+    fn probe(&mut self, rho: f64, t: f64, of: Target) -> Result<Option<(f64, f64)>, FluidError> {
+        let s = &mut self.state;
+        s.update(Input::DmassT, rho, t)?;
+        if !s.is_single_phase()? {
+            return Ok(None);
+        }
+        Ok(Some(match of {
+            Target::Pressure => (
+                s.get(Output::P)?,
+                s.partial(Output::P, Output::T, Output::Dmass)?,
+            ),
+            Target::Entropy => (s.get(Output::Smass)?, s.get(Output::Cvmass)? / t),
+        }))
+    }
+
+    /// Newton's method on `T` at fixed `rho` for the pressure or entropy
+    /// `target`, from `t_guess`; the full state at the root.
     fn solve_t(
         &mut self,
         rho: f64,
         t_guess: f64,
-        what: &'static str,
-        residual: impl Fn(&GasPoint) -> (f64, f64),
+        of: Target,
+        target: f64,
     ) -> Result<GasPoint, SolverError> {
         let mut t = t_guess;
         for _ in 0..NEWTON_MAX {
-            let point = match self.at_rho_t(rho, t) {
-                Ok(point) => point,
+            let Some((f, df)) = self.probe(rho, t, of).map_err(|e| fluid_error("gas", e))? else {
                 // An iterate inside the dome (a guess too cold for the
                 // density): the gas lies above it, warm up and try again.
-                Err(SolverError::TwoPhase { .. }) => {
-                    t *= 1.05;
-                    continue;
-                }
-                Err(e) => return Err(e),
+                t *= 1.05;
+                continue;
             };
-            let (f, df) = residual(&point);
-            let step = f / df;
+            let step = (f - target) / df;
             if !step.is_finite() {
                 break;
             }
@@ -170,16 +196,20 @@ impl RealGas {
             }
         }
         Err(SolverError::Case(format!(
-            "gas: no temperature of {} at rho = {rho} kg/m^3 with the given {what} \
+            "gas: no temperature of {} at rho = {rho} kg/m^3 with the {} {target} \
              (Newton's method from {t_guess} K did not converge)",
-            self.fluid()
+            self.fluid(),
+            match of {
+                Target::Pressure => "pressure (Pa)",
+                Target::Entropy => "entropy (J/(kg K))",
+            }
         )))
     }
 
     /// The state of density `rho` and pressure `p`: Newton on `T` with
     /// `(dP/dT)_rho`.
     pub fn at_rho_p(&mut self, rho: f64, p: f64, t_guess: f64) -> Result<GasPoint, SolverError> {
-        self.solve_t(rho, t_guess, "pressure", |g| (g.p - p, g.dp_dt))
+        self.solve_t(rho, t_guess, Target::Pressure, p)
     }
 
     /// The state of density `rho` on the isentrope `s`: Newton on `T` with
@@ -190,7 +220,140 @@ impl RealGas {
         s: f64,
         t_guess: f64,
     ) -> Result<GasPoint, SolverError> {
-        self.solve_t(rho, t_guess, "entropy", |g| (g.s - s, g.cv / g.t))
+        self.solve_t(rho, t_guess, Target::Entropy, s)
+    }
+}
+
+/// The working gas of a run: the perfect gas of the compressor's keys, or
+/// a CoolProp fluid.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum GasModel {
+    #[default]
+    Perfect,
+    CoolProp {
+        fluid: String,
+        backend: String,
+    },
+}
+
+impl GasModel {
+    /// The case's name of the model: "perfect" or "coolprop".
+    pub fn name(&self) -> &'static str {
+        match self {
+            GasModel::Perfect => "perfect",
+            GasModel::CoolProp { .. } => "coolprop",
+        }
+    }
+
+    /// The fluid's name (None for the perfect gas).
+    pub fn fluid(&self) -> Option<&str> {
+        match self {
+            GasModel::Perfect => None,
+            GasModel::CoolProp { fluid, .. } => Some(fluid),
+        }
+    }
+
+    /// The cylinder's real gas for `c` (None: the perfect gas).
+    pub fn cylinder(&self, c: &Compressor) -> Result<Option<RealCylinder>, SolverError> {
+        match self {
+            GasModel::Perfect => Ok(None),
+            GasModel::CoolProp { fluid, backend } => {
+                RealCylinder::new(fluid, backend, c.p_suction, c.t_suction, c.p_discharge).map(Some)
+            }
+        }
+    }
+}
+
+/// The real gas of a run's cylinder: the fluid's state (interior
+/// mutability: the machine reads the gas through `&self`), the last
+/// temperature found (the next Newton iteration's start) and the plenums.
+#[derive(Debug)]
+pub struct RealCylinder {
+    gas: RefCell<RealGas>,
+    guess: Cell<f64>,
+    pub plenums: RealPlenums,
+    /// The backend, for the summary.
+    pub backend: String,
+}
+
+impl RealCylinder {
+    /// `fluid` with `backend` between the suction state `(p_s, t_s)` and
+    /// `p_d`.
+    pub fn new(
+        fluid: &str,
+        backend: &str,
+        p_s: f64,
+        t_s: f64,
+        p_d: f64,
+    ) -> Result<Self, SolverError> {
+        let mut gas = RealGas::new(fluid, backend)?;
+        let plenums = RealPlenums::new(&mut gas, p_s, t_s, p_d)?;
+        Ok(Self {
+            gas: RefCell::new(gas),
+            guess: Cell::new(plenums.discharge.t),
+            plenums,
+            backend: backend.to_string(),
+        })
+    }
+
+    /// The fluid's name.
+    pub fn fluid(&self) -> String {
+        self.gas.borrow().fluid().to_string()
+    }
+
+    /// A plenum as the valve flow sees it.
+    pub fn plenum(g: &GasPoint) -> Plenum {
+        Plenum {
+            pressure: g.p,
+            density: g.rho,
+            temperature: g.t,
+            enthalpy: g.h,
+            kappa: g.kappa(),
+        }
+    }
+
+    fn remember(&self, r: Result<GasPoint, SolverError>) -> Result<GasPoint, SolverError> {
+        if let Ok(g) = &r {
+            self.guess.set(g.t);
+        }
+        r
+    }
+
+    /// The state of density `rho` and pressure `p` (the open cylinder).
+    pub fn at_rho_p(&self, rho: f64, p: f64) -> Result<GasPoint, SolverError> {
+        let r = self.gas.borrow_mut().at_rho_p(rho, p, self.guess.get());
+        self.remember(r)
+    }
+
+    /// The state of density `rho` on the isentrope `s` (the closed
+    /// cylinder).
+    pub fn on_isentrope(&self, rho: f64, s: f64) -> Result<GasPoint, SolverError> {
+        let r = self.gas.borrow_mut().on_isentrope(rho, s, self.guess.get());
+        self.remember(r)
+    }
+
+    /// The state at `(rho, T)`.
+    pub fn at_rho_t(&self, rho: f64, t: f64) -> Result<GasPoint, SolverError> {
+        self.gas.borrow_mut().at_rho_t(rho, t)
+    }
+
+    /// The cylinder's gas `(P, M)` in volume `v` for the valve flow.
+    pub fn cylinder_gas(
+        &self,
+        p: f64,
+        m: f64,
+        v: f64,
+    ) -> Result<(CylinderGas, GasPoint), SolverError> {
+        let g = self.at_rho_p(m / v, p)?;
+        Ok((
+            CylinderGas {
+                p,
+                m,
+                v,
+                kappa: g.kappa(),
+            },
+            g,
+        ))
     }
 }
 

@@ -7,6 +7,7 @@ use super::cylinder::Compressor;
 use super::film_model::{FilmForceModel, Profile};
 use super::machine::{Machine, Settings};
 use super::output::{Row, Sink};
+use super::real_gas::GasModel;
 use super::valve::{FilmReform, RuptureCriterion, Side, Tilt, Valve, ValveData};
 
 pub use super::machine::StrokeMethod;
@@ -33,6 +34,8 @@ pub struct Simulation<'a> {
     pub output: OutputMode,
     /// Crank-angle spacing of the grid output, degrees.
     pub output_step_deg: f64,
+    /// The working gas.
+    pub gas: GasModel,
 }
 
 /// One output row of the stroke.
@@ -45,6 +48,8 @@ pub struct Record {
     pub film_gap: f64,
     pub p_cyl: f64,
     pub m_cyl: f64,
+    /// The cylinder's temperature, K.
+    pub t_cyl: f64,
     pub f_gas: f64,
     pub f_surface: f64,
     pub f_viscous: f64,
@@ -70,6 +75,7 @@ impl From<&Row> for Record {
             film_gap: v.film_gap,
             p_cyl: r.p_cyl,
             m_cyl: r.m_cyl,
+            t_cyl: r.t_cyl,
             f_gas: v.f_gas,
             f_surface: v.f_surface,
             f_viscous: v.f_viscous,
@@ -151,6 +157,7 @@ impl<'a> Simulation<'a> {
             settings: case.settings()?,
             output: case.output()?,
             output_step_deg: r.output_step_deg,
+            gas: case.gas_model()?,
         })
     }
 
@@ -180,13 +187,16 @@ impl<'a> Simulation<'a> {
     ) -> (Summary, Result<(), SolverError>) {
         let c = self.compressor;
         let mut summary = Summary {
-            ideal_opening_deg: c.ideal_opening_angle().to_degrees(),
             end_deg: self.end_deg,
             ..Default::default()
         };
         if let Err(e) = self.validate() {
             return (Summary::default(), Err(e));
         }
+        let real = match self.gas.cylinder(&c) {
+            Ok(r) => r,
+            Err(e) => return (summary, Err(e)),
+        };
         let valve = Valve::new(
             Side::Suction,
             self.valve,
@@ -203,6 +213,10 @@ impl<'a> Simulation<'a> {
             Ok(m) => m,
             Err(e) => return (summary, Err(e)),
         };
+        if let Some(r) = real {
+            m = m.with_real_gas(r);
+        }
+        summary.ideal_opening_deg = m.capacity().ideal_opening.to_degrees();
         let t_end = c.time_of_deg(self.end_deg);
         let mut on_row = |r: &Row| on_record(&Record::from(r));
         let mut on_prof = |_: usize, deg: f64, p: &Profile| on_profile(deg, p);
@@ -224,8 +238,8 @@ impl<'a> Simulation<'a> {
             .sample_interval(&mut sink, start)
             .and_then(|()| m.advance(&mut sink, t_end));
         summary.cylinder_pressure_at_bdc = sink.p_bdc;
-        fill_summary(&mut summary, &m);
-        (summary, result)
+        let filled = fill_summary(&mut summary, &m);
+        (summary, result.and(filled))
     }
 
     fn validate(&self) -> Result<(), SolverError> {
@@ -261,7 +275,7 @@ impl<'a> Simulation<'a> {
 
 /// The stroke's summary from the machine's counters and its one valve's
 /// openings.
-fn fill_summary(s: &mut Summary, m: &Machine) {
+fn fill_summary(s: &mut Summary, m: &Machine) -> Result<(), SolverError> {
     let c = m.compressor;
     let deg = |t: f64| c.crank_deg(t);
     let v = &m.valves[0];
@@ -297,8 +311,9 @@ fn fill_summary(s: &mut Summary, m: &Machine) {
     let last = log.openings.last();
     s.closing_deg = last.and_then(|o| o.closing).map(deg);
     s.impacts = log.openings.iter().map(|o| o.impacts).sum();
-    let m0 = c.mass_at_handover(c.p_discharge, 0.0);
-    let (_, mass) = m.gas_now();
+    let cap = m.capacity();
+    let m0 = cap.clearance_mass;
+    let (_, mass) = m.gas_now()?;
     if !v.phase().film_intact() {
         let m_h = m.handover_mass.unwrap_or(m0);
         s.mass_balance_error = ((mass - m_h) - m.flow_through(0)).abs() / mass;
@@ -308,9 +323,10 @@ fn fill_summary(s: &mut Summary, m: &Machine) {
     s.clearance_mass = m0;
     s.trapped_mass = if v.phase().film_intact() { m0 } else { mass };
     s.inducted_mass = s.trapped_mass - s.clearance_mass;
-    s.volumetric_efficiency = s.inducted_mass / c.swept_mass();
-    s.ideal_volumetric_efficiency = c.ideal_volumetric_efficiency();
+    s.volumetric_efficiency = s.inducted_mass / cap.swept_mass;
+    s.ideal_volumetric_efficiency = cap.ideal_volumetric_efficiency;
     s.suction_loss = last.and_then(|o| o.loss_at_close).unwrap_or(log.loss);
+    Ok(())
 }
 
 /// The numeric `[run]` settings of a simulation, for [`check_run_settings`].

@@ -9,10 +9,11 @@
 //! ([`super::layout::Branches`]) and the kinks are events, so no step
 //! integrates across one.
 
-use super::cylinder::{plenum_flow, throat_area_branch};
+use super::cylinder::{plenum_flow, throat_area_branch, CylinderGas};
 use super::gas;
 use super::layout::{Branches, MAX_VALVES};
 use super::machine::Machine;
+use super::real_gas;
 use crate::stroke::integrator::OdeSystem;
 use crate::SolverError;
 
@@ -31,7 +32,7 @@ impl OdeSystem for Moving<'_, '_> {
         let m = &mut *self.m;
         let lay = m.layout;
         let c = m.compressor;
-        let (p, mass) = m.gas_at(t, y);
+        let (p, mass) = m.gas_at(t, y)?;
         let deg = c.crank_deg(t);
         for (k, v) in m.valves.iter_mut().enumerate() {
             let (o, d) = lay.valve[k];
@@ -44,6 +45,16 @@ impl OdeSystem for Moving<'_, '_> {
             return Ok(());
         };
         let (vol, vrate) = c.volume_and_rate(c.omega * t);
+        let real = match &m.real {
+            Some(r) => Some(m.at_angle(t, r.at_rho_p(mass / vol, p))?),
+            None => None,
+        };
+        let g_c = CylinderGas {
+            p,
+            m: mass,
+            v: vol,
+            kappa: real.map_or(c.exponent, |g| g.kappa()),
+        };
         let mut flows = [(0.0, 0.0); MAX_VALVES];
         let mut n = 0;
         for (k, v) in m.valves.iter().enumerate() {
@@ -51,23 +62,28 @@ impl OdeSystem for Moving<'_, '_> {
             let d = v.data;
             let z = y[lay.valve[k].0];
             let a = throat_area_branch(d.port_radius, z, self.branches[k].full_throat);
-            let mdot = plenum_flow(
-                &v.plenum,
-                c.exponent,
-                d.discharge_coefficient,
-                a,
-                p,
-                mass,
-                vol,
-            );
+            let mdot = plenum_flow(&v.plenum, d.discharge_coefficient, a, &g_c);
             out[q] = mdot;
-            flows[n] = (
-                mdot,
-                gas::upstream_temperature(&c, &v.plenum, mdot, p, mass, vol),
-            );
+            // The upstream state: the perfect gas's temperature, the real
+            // gas's enthalpy.
+            flows[n] = match real {
+                Some(gp) => (mdot, if mdot > 0.0 { v.plenum.enthalpy } else { gp.h }),
+                None => (
+                    mdot,
+                    gas::upstream_temperature(&c, &v.plenum, mdot, p, mass, vol),
+                ),
+            };
             n += 1;
         }
-        let (dm, dp) = gas::open_rates(&c, &flows[..n], p, vol, vrate);
+        let (dm, dp) = match real {
+            // dP/dt = (dP/drho)_T rho' + (dP/dT)_rho T', rho' = (M' - rho V')/V.
+            Some(gp) => {
+                let (dm, dt) = real_gas::temperature_rates(&gp, mass, vrate, &flows[..n]);
+                let drho = (dm - gp.rho * vrate) / vol;
+                (dm, gp.dp_drho * drho + gp.dp_dt * dt)
+            }
+            None => gas::open_rates(&c, &flows[..n], p, vol, vrate),
+        };
         out[g] = dp;
         out[g + 1] = dm;
         Ok(())
@@ -84,7 +100,7 @@ impl OdeSystem for Moving<'_, '_> {
         known.fill(false);
         let m = &mut *self.m;
         let lay = m.layout;
-        let (p, _) = m.gas_at(t, y);
+        let (p, _) = m.gas_at(t, y)?;
         for (k, v) in m.valves.iter_mut().enumerate() {
             let (o, d) = lay.valve[k];
             if d > 0 {

@@ -19,7 +19,7 @@ impl Machine<'_> {
             let y = self.y.clone();
             self.emit_row(sink, t, &y)?;
         }
-        let (p_c, _) = self.gas_at(t, &self.y);
+        let (p_c, _) = self.gas_at(t, &self.y)?;
         self.unpack();
         match id {
             EventId::Valve(k, e) => self.valve_event(k, e, t, p_c)?,
@@ -27,7 +27,7 @@ impl Machine<'_> {
         }
         self.pack();
         let y = self.y.clone();
-        self.observe_point(t, &y);
+        self.observe_point(t, &y)?;
         self.emit_row(sink, t, &y)
     }
 
@@ -40,7 +40,7 @@ impl Machine<'_> {
         id: EventId,
     ) -> Result<(), SolverError> {
         let t = self.t;
-        let (p_c, _) = self.gas_at(t, &[]);
+        let (p_c, _) = self.gas_at(t, &[])?;
         match id {
             EventId::Valve(k, _) => {
                 let from_film = self.valves[k].phase == Phase::Resting;
@@ -120,8 +120,11 @@ impl Machine<'_> {
         v.q = [v.q[0].max(0.0), v.q[1], 0.0, 0.0, 0.0, 0.0];
         v.phase = Phase::Free;
         if let Gas::Sealed(s) = self.gas {
-            let p = s.pressure(&c, t);
-            let m = s.handover_mass(&c, t, p);
+            let p = self.gas_at(t, &[])?.0;
+            let m = match s.entropy {
+                Some(_) => s.mass,
+                None => s.handover_mass(&c, t, p),
+            };
             self.handover_mass.get_or_insert(m);
             self.pm = (p, m);
             self.gas = Gas::Open;
@@ -149,7 +152,7 @@ impl Machine<'_> {
         v.last_crossing = None;
         self.land(k, t, p_c)?;
         if self.valves.iter().all(|v| v.phase != Phase::Free) {
-            self.gas = Gas::Sealed(Sealed::at(&self.compressor, t, self.pm.0, self.pm.1));
+            self.seal(t, self.pm.0, self.pm.1)?;
         }
         Ok(())
     }
@@ -201,7 +204,6 @@ impl Machine<'_> {
     /// film (its history restarts: a full film at rest), or off the seat.
     fn open(&mut self, k: usize, t: f64, p_c: f64) -> Result<(), SolverError> {
         let cycle = self.cycle;
-        let c = self.compressor;
         let v = &mut self.valves[k];
         match v.phase {
             Phase::Resting => {
@@ -219,7 +221,7 @@ impl Machine<'_> {
                 v.log.lift_off(t, cycle, None, v.last_crossing);
                 self.check_not_delivering(t)?;
                 if let Gas::Sealed(s) = self.gas {
-                    self.pm = (s.pressure(&c, t), s.mass);
+                    self.pm = (self.gas_at(t, &[])?.0, s.mass);
                     self.gas = Gas::Open;
                 }
             }
@@ -243,10 +245,15 @@ impl Machine<'_> {
             });
         };
         let temperature = c.p_discharge * c.volume(c.omega * t) / (s.mass * c.gas_constant);
+        let real = match s.entropy {
+            Some(_) => self.real_point(t, c.p_discharge, s.mass)?,
+            None => None,
+        };
         self.gas = Gas::Delivering(Delivery {
             t_start: t,
             m_start: s.mass,
-            temperature,
+            temperature: real.map_or(temperature, |g| g.t),
+            real,
         });
         if let Some(ideal) = self.ideal.as_mut() {
             ideal.deliveries.push((self.cycle, t, None));
@@ -268,6 +275,10 @@ impl Machine<'_> {
                 last.2 = Some(t);
             }
         }
-        self.gas = Gas::Sealed(Sealed::at(&c, t, c.p_discharge, mass));
+        self.gas = Gas::Sealed(Sealed {
+            // A real gas stays on the held state's isentrope.
+            entropy: d.real.map(|g| g.s),
+            ..Sealed::at(&c, t, c.p_discharge, mass)
+        });
     }
 }

@@ -10,7 +10,7 @@
 //! The spring law is the branch the step started on (the stop is an event).
 
 use super::{Phase, Valve};
-use crate::stroke::cylinder::{plenum_flow, throat_area, Compressor};
+use crate::stroke::cylinder::{plenum_flow, throat_area, CylinderGas};
 use crate::SolverError;
 
 /// A valve's columns of an output row.
@@ -145,15 +145,15 @@ impl Valve<'_> {
         self.phase == Phase::Film && self.film.as_ref().is_some_and(|f| f.has_history())
     }
 
-    /// The valve's row at time `t`, coordinates `q`, with the cylinder at
-    /// `(p_c, m_c)` in volume `v`.
+    /// The valve's row at time `t`, coordinates `q`, with the cylinder's
+    /// gas `g`.
     pub(crate) fn row(
         &mut self,
-        c: &Compressor,
         t: f64,
         q: &[f64],
-        (p_c, m_c, v): (f64, f64, f64),
+        g: &CylinderGas,
     ) -> Result<ValveRow, SolverError> {
+        let p_c = g.p;
         let d = self.data;
         let z = q[0];
         let mut r = ValveRow {
@@ -178,26 +178,23 @@ impl Valve<'_> {
         } else {
             let (port, back) = self.pressures(p_c);
             r.f_gas = d.ruptured_gas_force(port, back);
-            r.mdot = self.flow_at(c, z, p_c, m_c, v);
+            r.mdot = self.flow_at(z, g);
         }
         Ok(r)
     }
 
     /// The flow into the cylinder through the valve at lift `z` (0 while
     /// sealed), kg/s.
-    pub(crate) fn flow_at(&self, c: &Compressor, z: f64, p_c: f64, m_c: f64, v: f64) -> f64 {
+    pub(crate) fn flow_at(&self, z: f64, g: &CylinderGas) -> f64 {
         if self.phase != Phase::Free {
             return 0.0;
         }
         let d = self.data;
         plenum_flow(
             &self.plenum,
-            c.exponent,
             d.discharge_coefficient,
             throat_area(d.port_radius, z),
-            p_c,
-            m_c,
-            v,
+            g,
         )
     }
 }
