@@ -62,9 +62,15 @@ impl Case {
         view.film.initial_thickness_m = d.film_thickness_m;
         view.film.viscosity_cst = d.viscosity_cst;
         view.film.initial_tilt_rad = 0.0;
-        // The same oil, at the discharge plenum's temperature unless given.
+        // The same oil, at the discharge plenum's temperature unless given
+        // (a real gas's: the isentropic discharge state's).
         if view.film.oil_temperature_k == Auto::Auto {
-            view.film.oil_temperature_k = Auto::Value(self.compressor()?.t_discharge());
+            let c = self.compressor()?;
+            let t_d = match self.gas_model()?.cylinder(&c)? {
+                Some(real) => real.plenums.discharge.t,
+                None => c.t_discharge(),
+            };
+            view.film.oil_temperature_k = Auto::Value(t_d);
         }
         Ok(view)
     }

@@ -13,7 +13,7 @@ use crate::film::qp::{QpMethod, QpSettings};
 use crate::film2d::{Film2dParams, Film2dSettings};
 use crate::stroke::cylinder::Compressor;
 use crate::stroke::machine::Settings;
-use crate::stroke::real_gas::GasModel;
+use crate::stroke::real_gas::{GasModel, RealGas};
 use crate::stroke::simulation::{check_run_settings, OutputMode, RunSettings, StrokeMethod};
 use crate::stroke::valve::{RuptureCriterion, Side, Tilt, ValveData};
 use crate::study::dist::Distribution;
@@ -163,6 +163,24 @@ impl Case {
     /// temperature `t` and its molar mass (kg/mol), for the dilution.
     fn refrigerant_liquid(&self, t: f64) -> Result<(f64, f64), SolverError> {
         let f = &self.film;
+        if let GasModel::CoolProp { fluid, backend } = self.gas_model()? {
+            // The fluid's own liquid (its range checked) unless a value is given.
+            let mut gas = RealGas::new(&fluid, &backend)?;
+            let key = match f.oil_temperature_k {
+                Auto::Auto => "film.oil_temperature_k (auto: the suction temperature)",
+                Auto::Value(_) => "film.oil_temperature_k",
+            };
+            let mu_r = match f.refrigerant_liquid_viscosity_pa_s {
+                Auto::Value(v) => check(
+                    "film.refrigerant_liquid_viscosity_pa_s",
+                    v,
+                    "finite and > 0",
+                    |v| v > 0.0,
+                )?,
+                Auto::Auto => gas.saturated_liquid_viscosity(t, key)?,
+            };
+            return Ok((mu_r, gas.molar_mass()));
+        }
         let mu_r = match f.refrigerant_liquid_viscosity_pa_s {
             Auto::Value(v) => check(
                 "film.refrigerant_liquid_viscosity_pa_s",
@@ -449,7 +467,10 @@ impl Case {
             |v| v >= 0.0,
         )?;
         self.check_film_combinations()?;
-        self.gas_model()?;
+        // A real gas's fluid, backend and plenum states are checked here,
+        // before anything is written (the first CoolProp state of a
+        // process loads its fluid library: about 1.5 s).
+        self.gas_model()?.cylinder(&self.compressor()?)?;
         if self.viscosity()? > 0.0 {
             self.film()?;
             if self.film_kind()? == FilmForceKind::Fem2d {

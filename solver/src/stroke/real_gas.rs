@@ -52,18 +52,30 @@ impl GasPoint {
 pub struct RealGas {
     state: State,
     molar_mass: f64,
+    /// The last state found by Newton: what it matched, at which density
+    /// and value; the start of the next iteration.
+    last: Option<(Target, f64, f64, GasPoint)>,
+    /// The last few states found, for a state asked again (an implicit
+    /// integrator's Newton iterations revisit its stage times, where the
+    /// sealed gas's state depends on the time alone).
+    recent: [Option<(Target, f64, f64, GasPoint)>; RECENT],
+    next: usize,
 }
 
+/// How many states [`RealGas`] remembers.
+const RECENT: usize = 8;
+
 /// What a Newton iteration on `T` matches.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Target {
     Pressure,
     Entropy,
 }
 
-/// Newton's iterations on `T` end when the step is below this share of
-/// `T`: CoolProp's own states are consistent to about 1e-13.
-const NEWTON_RTOL: f64 = 1e-13;
+/// Newton's iterations on `T` end with the step after one below this
+/// share of `T` (quadratic convergence: the error is then about its
+/// square, below CoolProp's own consistency of about 1e-13).
+const NEWTON_ACCEPT: f64 = 1e-7;
 const NEWTON_MAX: usize = 50;
 
 fn fluid_error(key: &'static str, e: FluidError) -> SolverError {
@@ -79,12 +91,44 @@ impl RealGas {
         let molar_mass = state
             .get(Output::MolarMass)
             .map_err(|e| fluid_error("gas.fluid", e))?;
-        Ok(Self { state, molar_mass })
+        Ok(Self {
+            state,
+            molar_mass,
+            last: None,
+            recent: [None; RECENT],
+            next: 0,
+        })
     }
 
     /// The fluid's name.
     pub fn fluid(&self) -> &str {
         self.state.fluid()
+    }
+
+    /// The molar mass, kg/mol.
+    pub fn molar_mass(&self) -> f64 {
+        self.molar_mass
+    }
+
+    /// The saturated liquid's viscosity at `t`, Pa s; an error naming
+    /// `key` when `t` is outside the liquid's range, from the triple point
+    /// to the critical point.
+    pub fn saturated_liquid_viscosity(&mut self, t: f64, key: &str) -> Result<f64, SolverError> {
+        let range = |s: &State| -> Result<(f64, f64), FluidError> {
+            Ok((s.get(Output::TTriple)?, s.get(Output::TCritical)?))
+        };
+        let (t_tr, t_c) = range(&self.state).map_err(|e| fluid_error("gas.fluid", e))?;
+        if !(t >= t_tr && t < t_c) {
+            return Err(SolverError::Case(format!(
+                "{key} = {t} K is outside the liquid range of {} (triple point {t_tr} K to \
+                 critical point {t_c} K), where a dissolved refrigerant has a viscosity",
+                self.fluid()
+            )));
+        }
+        self.state
+            .update(Input::QT, 0.0, t)
+            .and_then(|_| self.state.get(Output::Viscosity))
+            .map_err(|e| fluid_error("gas.fluid", e))
     }
 
     /// The specific gas constant `R / M_w`, J/(kg K).
@@ -94,12 +138,14 @@ impl RealGas {
 
     fn read(&self, rho: f64, t: f64) -> Result<GasPoint, FluidError> {
         let s = &self.state;
+        let (p, h) = (s.get(Output::P)?, s.get(Output::Hmass)?);
         Ok(GasPoint {
             rho,
             t,
-            p: s.get(Output::P)?,
-            u: s.get(Output::Umass)?,
-            h: s.get(Output::Hmass)?,
+            p,
+            // u = h - P/rho: one output fewer per state.
+            u: h - p / rho,
+            h,
             s: s.get(Output::Smass)?,
             cv: s.get(Output::Cvmass)?,
             cp: s.get(Output::Cpmass)?,
@@ -169,6 +215,22 @@ impl RealGas {
         }))
     }
 
+    /// The temperature of `(rho, target)` to first order from the last
+    /// state found: `dT = (dP - (dP/drho)_T drho) / (dP/dT)_rho`, or with
+    /// `(ds/dT)_rho = c_v/T` and `(ds/drho)_T = -(dP/dT)_rho / rho^2`,
+    /// `dT = (T/c_v)(ds + (dP/dT)_rho drho / rho^2)`. Its error is of second
+    /// order in the change, so Newton usually ends after one probe.
+    fn linearised_guess(&self, rho: f64, of: Target, target: f64) -> Option<f64> {
+        let (_, _, _, g) = self.last?;
+        let drho = rho - g.rho;
+        let dt = match of {
+            Target::Pressure => (target - g.p - g.dp_drho * drho) / g.dp_dt,
+            Target::Entropy => g.t / g.cv * (target - g.s + g.dp_dt * drho / (g.rho * g.rho)),
+        };
+        let t = g.t + dt;
+        (t.is_finite() && t > 0.0 && (dt / g.t).abs() < 0.2).then_some(t)
+    }
+
     /// Newton's method on `T` at fixed `rho` for the pressure or entropy
     /// `target`, from `t_guess`; the full state at the root.
     fn solve_t(
@@ -178,11 +240,21 @@ impl RealGas {
         of: Target,
         target: f64,
     ) -> Result<GasPoint, SolverError> {
-        let mut t = t_guess;
+        let hit = self
+            .recent
+            .iter()
+            .flatten()
+            .find(|(o, r, v, _)| *o == of && *r == rho && *v == target);
+        if let Some(&(_, _, _, g)) = hit {
+            return Ok(g);
+        }
+        let mut t = self.linearised_guess(rho, of, target).unwrap_or(t_guess);
+        let mut dome = false;
         for _ in 0..NEWTON_MAX {
             let Some((f, df)) = self.probe(rho, t, of).map_err(|e| fluid_error("gas", e))? else {
                 // An iterate inside the dome (a guess too cold for the
                 // density): the gas lies above it, warm up and try again.
+                dome = true;
                 t *= 1.05;
                 continue;
             };
@@ -191,9 +263,39 @@ impl RealGas {
                 break;
             }
             t -= step;
-            if step.abs() <= NEWTON_RTOL * t {
-                return self.at_rho_t(rho, t);
+            // Newton converges quadratically: after a step of relative
+            // size e the error is of order e^2, so a step below 1e-7 T
+            // leaves T within about 1e-14 T (tested).
+            if step.abs() <= NEWTON_ACCEPT * t {
+                let g = self.at_rho_t(rho, t)?;
+                self.last = Some((of, rho, target, g));
+                self.recent[self.next] = self.last;
+                self.next = (self.next + 1) % RECENT;
+                return Ok(g);
             }
+        }
+        if dome {
+            // The isentrope or isobar crosses into the dome at this
+            // density: name the equilibrium state there.
+            let input = match of {
+                Target::Pressure => None,
+                Target::Entropy => Some(Input::DmassSmass),
+            };
+            let state = match input {
+                Some(i) => self
+                    .state
+                    .update(i, rho, target)
+                    .and_then(|_| Ok((self.state.get(Output::P)?, self.state.get(Output::T)?)))
+                    .ok(),
+                None => Some((target, t)),
+            };
+            let (p, t) = state.unwrap_or((f64::NAN, t));
+            return Err(SolverError::TwoPhase {
+                fluid: self.fluid().to_string(),
+                p,
+                t,
+                crank_deg: None,
+            });
         }
         Err(SolverError::Case(format!(
             "gas: no temperature of {} at rho = {rho} kg/m^3 with the {} {target} \
@@ -415,6 +517,13 @@ mod tests {
         let a = g.at_p_t(2e5, 253.0).expect("suction");
         let b = g.at_rho_p(a.rho, a.p, 300.0).expect("(rho, P)");
         assert!((b.t / 253.0 - 1.0).abs() < 1e-12, "{}", b.t);
+        // From guesses near and far, the state matches to round-off.
+        for guess in [253.0 * (1.0 + 1e-6), 254.0, 400.0] {
+            let c = g
+                .at_rho_p(a.rho * 1.01, a.p * 1.02, guess)
+                .expect("(rho, P)");
+            assert!((c.p / (a.p * 1.02) - 1.0).abs() < 1e-13, "{guess}: {}", c.p);
+        }
         let c = g.on_isentrope(a.rho * 2.0, a.s, 253.0).expect("(rho, s)");
         assert!((c.s - a.s).abs() < 1e-9 * a.s.abs(), "{} {}", c.s, a.s);
         assert!(c.t > a.t && c.p > 2.0 * a.p);
