@@ -572,7 +572,7 @@ mod tests {
         // with the suction's exponent: 474.34 against 475.62 K, since
         // kappa falls from 1.4012 at 300 K to 1.3957 at 474 K (c_p rises),
         // not Z; with the mean exponent
-        // they agree to 4.4e-4 (SPEC's 1e-3 for nitrogen between 1 and 5 bar).
+        // they agree to 4.4e-4 (the 1e-3 asked of nitrogen between 1 and 5 bar).
         let n_d = pl.discharge.kappa();
         assert!(
             (n - 1.4012).abs() < 1e-4 && (n_d - 1.3957).abs() < 1e-4,
