@@ -379,8 +379,10 @@ pub fn run(args: &FiguresArgs) -> Result<ExitCode, CliError> {
     crate::tilt_figures::delay_against_tilt(dir, &base, args.quick)?;
     crate::cycle_figures::cost_at_periodic_steady_state(dir, &base, args.quick)?;
     crate::cycle_figures::delay_against_speed(dir, &base, args.quick)?;
+    crate::gas_figures::oil_temperature_and_dilution(dir, &base, args.quick)?;
+    crate::gas_figures::real_against_perfect_stroke(dir, &base)?;
     println!(
-        "figures: 17 figures (PNG, SVG, CSV) in {:.1} s -> {}",
+        "figures: 19 figures (PNG, SVG, CSV) in {:.1} s -> {}",
         start.elapsed().as_secs_f64(),
         dir.display()
     );

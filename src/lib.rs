@@ -23,6 +23,7 @@ pub mod error;
 pub mod figures_cmd;
 pub mod film2d_cmd;
 pub mod film_cmd;
+pub mod gas_figures;
 pub mod hbc_cmd;
 pub mod land;
 pub mod plot;

@@ -117,6 +117,10 @@ where
     draw_curves(&mut chart, series, legend)
 }
 
+/// A legend position that draws none: for a panel of a stack whose curves
+/// another panel's legend names.
+pub const NO_LEGEND: SeriesLabelPosition = SeriesLabelPosition::Coordinate(i32::MIN, i32::MIN);
+
 /// The curves of `series` on `chart` (finite points only) and their legend
 /// at `legend`: a dashed curve with an empty label takes the colour of the
 /// curve before it and has no legend entry.
@@ -151,10 +155,23 @@ where
         };
         let drawn = drawn.map_err(|x| e(&x))?;
         if !companion {
+            // The legend's sample is drawn as the curve is: dashed or whole.
+            let dashed = s.dashed;
             drawn.label(s.label).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
+                let style = color.stroke_width(3);
+                let ((a0, a1), (b0, b1)) = if dashed {
+                    ((0, 9), (15, 24))
+                } else {
+                    ((0, 24), (0, 24))
+                };
+                EmptyElement::at((x, y))
+                    + PathElement::new(vec![(a0, 0), (a1, 0)], style)
+                    + PathElement::new(vec![(b0, 0), (b1, 0)], style)
             });
         }
+    }
+    if legend == NO_LEGEND {
+        return Ok(());
     }
     chart
         .configure_series_labels()

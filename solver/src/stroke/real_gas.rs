@@ -249,12 +249,16 @@ impl RealGas {
             return Ok(g);
         }
         let mut t = self.linearised_guess(rho, of, target).unwrap_or(t_guess);
-        let mut dome = false;
+        // The warmest iterate inside the dome: (P_sat, T).
+        let mut dome: Option<(f64, f64)> = None;
         for _ in 0..NEWTON_MAX {
             let Some((f, df)) = self.probe(rho, t, of).map_err(|e| fluid_error("gas", e))? else {
                 // An iterate inside the dome (a guess too cold for the
                 // density): the gas lies above it, warm up and try again.
-                dome = true;
+                let p_sat = self.state.get(Output::P).unwrap_or(f64::NAN);
+                if dome.is_none_or(|(_, t_d)| t > t_d) {
+                    dome = Some((p_sat, t));
+                }
                 t *= 1.05;
                 continue;
             };
@@ -274,22 +278,29 @@ impl RealGas {
                 return Ok(g);
             }
         }
-        if dome {
-            // The isentrope or isobar crosses into the dome at this
-            // density: name the equilibrium state there.
-            let input = match of {
-                Target::Pressure => None,
-                Target::Entropy => Some(Input::DmassSmass),
-            };
-            let state = match input {
-                Some(i) => self
+        if let Some((p_dome, t_dome)) = dome {
+            // The isentrope or isobar enters the dome at this density: name
+            // the equilibrium state there (CoolProp's (rho, s) flash, when
+            // it lands in the dome below the critical point), else the
+            // warmest iterate found inside it.
+            let flash = match of {
+                Target::Entropy => self
                     .state
-                    .update(i, rho, target)
-                    .and_then(|_| Ok((self.state.get(Output::P)?, self.state.get(Output::T)?)))
-                    .ok(),
-                None => Some((target, t)),
+                    .update(Input::DmassSmass, rho, target)
+                    .and_then(|_| {
+                        Ok((
+                            self.state.get(Output::P)?,
+                            self.state.get(Output::T)?,
+                            self.state.is_single_phase()?,
+                            self.state.get(Output::TCritical)?,
+                        ))
+                    })
+                    .ok()
+                    .filter(|&(p, t, single, t_c)| !single && p.is_finite() && t < t_c - 0.01)
+                    .map(|(p, t, _, _)| (p, t)),
+                Target::Pressure => Some((target, t_dome)),
             };
-            let (p, t) = state.unwrap_or((f64::NAN, t));
+            let (p, t) = flash.unwrap_or((p_dome, t_dome));
             return Err(SolverError::TwoPhase {
                 fluid: self.fluid().to_string(),
                 p,
