@@ -153,7 +153,7 @@ pub fn oil_temperature_and_dilution(dir: &Path, base: &Case, quick: bool) -> Res
 pub fn real_against_perfect_stroke(dir: &Path, base: &Case) -> Result<(), CliError> {
     let gases = [
         ("R404A (CoolProp)", "gas.model=coolprop"),
-        ("perfect gas, n = 1.16", "gas.model=perfect"),
+        ("perfect gas (n = 1.16)", "gas.model=perfect"),
     ];
     let runs: Vec<Vec<Record>> = gases
         .par_iter()

@@ -183,7 +183,7 @@ fn figures_are_written_with_their_data() {
     let (code, out, err) =
         common::stiction(&["figures", "--quick", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("17 figures"), "{out}");
+    assert!(out.contains("19 figures"), "{out}");
     let names = [
         "fig2_lift_vs_viscosity",
         "fig3_lift_velocity",
@@ -290,6 +290,42 @@ fn figures_are_written_with_their_data() {
         assert!(d.windows(2).all(|w| w[1] > w[0]), "{film}: {d:?}");
     }
     assert!(std::fs::metadata(dir.join("fig14_delay_vs_initial_tilt.png")).is_ok());
+    // The oil's temperature with R404A: at 0 C every dilution has a point,
+    // the delay falling with the dilution; at -40 C the undiluted and 10 %
+    // oils hold the valve until the gas reaches its dome, said on the
+    // console.
+    let rows = read_csv(&dir.join("fig17_oil_temperature.csv"));
+    let at = |series: &str, t: f64| -> Option<f64> {
+        rows[1..]
+            .iter()
+            .find(|r| r[0] == series && r[1].parse::<f64>().unwrap() == t)
+            .map(|r| r[2].parse().unwrap())
+    };
+    let delay = |w: &str, t: f64| {
+        at(
+            &format!("opening delay (crank deg): {w} % R404A in the oil"),
+            t,
+        )
+    };
+    let warm: Vec<f64> = ["0", "10", "20", "30"]
+        .iter()
+        .map(|w| delay(w, 0.0).expect("a point at 0 C"))
+        .collect();
+    assert!(warm.windows(2).all(|w| w[1] < w[0]), "{warm:?}");
+    assert!(delay("0", -40.0).is_none() && delay("30", -40.0).is_some());
+    assert!(
+        out.contains("fig17: no point at -40 C, dilution 0: the gas R404A is not a single phase")
+    );
+    // The stroke with R404A and with the perfect gas: the same start at P_d.
+    let rows = read_csv(&dir.join("fig18_real_gas_stroke.csv"));
+    for gas in ["R404A (CoolProp)", "perfect gas (n = 1.16)"] {
+        let first = rows[1..]
+            .iter()
+            .find(|r| r[0] == format!("cylinder pressure (bar): {gas}"))
+            .expect(gas);
+        let (deg, bar): (f64, f64) = (first[1].parse().unwrap(), first[2].parse().unwrap());
+        assert_eq!((deg, bar), (0.0, 5.0));
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 
