@@ -234,7 +234,10 @@ impl<'f> Machine<'f> {
             }
             Gas::Sealed(s) => match (s.entropy, &self.real) {
                 (Some(entropy), Some(real)) => (
-                    self.at_angle(t, s.real_state(c, real, entropy, t))?.p,
+                    self.at_angle(
+                        t,
+                        real.isentrope_pressure(s.mass / c.volume(c.omega * t), entropy),
+                    )?,
                     s.mass,
                 ),
                 _ => (s.pressure(c, t), s.mass),

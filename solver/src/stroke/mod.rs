@@ -34,6 +34,7 @@ mod exact;
 pub mod film_model;
 pub mod gas;
 pub mod integrator;
+pub mod isentrope;
 pub(crate) mod layout;
 pub mod machine;
 mod moving;

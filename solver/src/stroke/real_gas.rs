@@ -13,6 +13,7 @@ use std::cell::{Cell, RefCell};
 use stiction_fluid::{FluidError, Input, Output, State};
 
 use super::cylinder::{Compressor, CylinderGas, Plenum};
+use super::isentrope::IsentropeTable;
 
 use crate::SolverError;
 
@@ -384,6 +385,8 @@ impl GasModel {
 pub struct RealCylinder {
     gas: RefCell<RealGas>,
     guess: Cell<f64>,
+    /// The closed phases' isentropes, interpolated in the density.
+    isentropes: RefCell<IsentropeTable>,
     pub plenums: RealPlenums,
     /// The backend, for the summary.
     pub backend: String,
@@ -404,6 +407,7 @@ impl RealCylinder {
         Ok(Self {
             gas: RefCell::new(gas),
             guess: Cell::new(plenums.discharge.t),
+            isentropes: RefCell::new(IsentropeTable::default()),
             plenums,
             backend: backend.to_string(),
         })
@@ -443,6 +447,22 @@ impl RealCylinder {
     pub fn on_isentrope(&self, rho: f64, s: f64) -> Result<GasPoint, SolverError> {
         let r = self.gas.borrow_mut().on_isentrope(rho, s, self.guess.get());
         self.remember(r)
+    }
+
+    /// The pressure at density `rho` on the isentrope `s` (the closed
+    /// cylinder), Pa: interpolated ([`IsentropeTable`]), or solved where the
+    /// interpolant cannot be built.
+    pub fn isentrope_pressure(&self, rho: f64, s: f64) -> Result<f64, SolverError> {
+        let table = self.isentropes.borrow_mut().pressure(
+            &mut self.gas.borrow_mut(),
+            rho,
+            s,
+            self.guess.get(),
+        )?;
+        match table {
+            Some(p) => Ok(p),
+            None => self.on_isentrope(rho, s).map(|g| g.p),
+        }
     }
 
     /// The state at `(rho, T)`.
