@@ -163,6 +163,15 @@ impl Case {
     /// temperature `t` and its molar mass (kg/mol), for the dilution.
     fn refrigerant_liquid(&self, t: f64) -> Result<(f64, f64), SolverError> {
         let f = &self.film;
+        let given = match f.refrigerant_liquid_viscosity_pa_s {
+            Auto::Value(v) => Some(check(
+                "film.refrigerant_liquid_viscosity_pa_s",
+                v,
+                "finite and > 0",
+                |v| v > 0.0,
+            )?),
+            Auto::Auto => None,
+        };
         if let GasModel::CoolProp { fluid, backend } = self.gas_model()? {
             // The fluid's own liquid (its range checked) unless a value is given.
             let mut gas = RealGas::new(&fluid, &backend)?;
@@ -170,33 +179,20 @@ impl Case {
                 Auto::Auto => "film.oil_temperature_k (auto: the suction temperature)",
                 Auto::Value(_) => "film.oil_temperature_k",
             };
-            let mu_r = match f.refrigerant_liquid_viscosity_pa_s {
-                Auto::Value(v) => check(
-                    "film.refrigerant_liquid_viscosity_pa_s",
-                    v,
-                    "finite and > 0",
-                    |v| v > 0.0,
-                )?,
-                Auto::Auto => gas.saturated_liquid_viscosity(t, key)?,
+            let mu_r = match given {
+                Some(v) => v,
+                None => gas.saturated_liquid_viscosity(t, key)?,
             };
             return Ok((mu_r, gas.molar_mass()));
         }
-        let mu_r = match f.refrigerant_liquid_viscosity_pa_s {
-            Auto::Value(v) => check(
-                "film.refrigerant_liquid_viscosity_pa_s",
-                v,
-                "finite and > 0",
-                |v| v > 0.0,
-            )?,
-            Auto::Auto => {
-                return Err(SolverError::Case(format!(
-                    "film.dilution = {} needs film.refrigerant_liquid_viscosity_pa_s (the \
-                     refrigerant's saturated-liquid viscosity at the oil temperature {t} K, Pa s) \
-                     with the perfect gas",
-                    f.dilution
-                )))
-            }
-        };
+        let mu_r = given.ok_or_else(|| {
+            SolverError::Case(format!(
+                "film.dilution = {} needs film.refrigerant_liquid_viscosity_pa_s (the \
+                 refrigerant's saturated-liquid viscosity at the oil temperature {t} K, Pa s) \
+                 with the perfect gas",
+                f.dilution
+            ))
+        })?;
         let r_g = check(
             "compressor.gas_constant_j_kg_k",
             self.compressor.gas_constant_j_kg_k,

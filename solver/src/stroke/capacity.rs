@@ -3,8 +3,6 @@
 //! volumetric efficiency and opening angle, and the isentropic work, for
 //! the perfect gas (closed forms in `n`) or a real one (its plenums).
 
-use std::f64::consts::PI;
-
 use super::cylinder::Compressor;
 use super::gas;
 use super::real_gas::RealPlenums;
@@ -61,7 +59,7 @@ impl Capacity {
             clearance_mass: d.rho * c.clearance_volume(),
             swept_mass,
             ideal_volumetric_efficiency: eta,
-            ideal_opening: angle_of_volume(c, target),
+            ideal_opening: c.angle_of_volume(target),
             isentropic_factors: [pl.isentropic_work_per_kg(), 1.0, 1.0],
             ideal_work: eta * swept_mass * pl.isentropic_work_per_kg(),
         }
@@ -75,19 +73,4 @@ impl Capacity {
         let [a, b, c] = self.isentropic_factors;
         mass * a * b * c
     }
-}
-
-/// The crank angle in `(0, pi)` where the cylinder's volume is `target`,
-/// by bisection, rad.
-fn angle_of_volume(c: &Compressor, target: f64) -> f64 {
-    let (mut lo, mut hi) = (0.0, PI);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if c.volume(mid) < target {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
 }

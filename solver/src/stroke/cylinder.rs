@@ -154,6 +154,12 @@ impl Compressor {
     pub fn ideal_opening_angle(&self) -> f64 {
         let target =
             self.clearance_volume() * (self.p_discharge / self.p_suction).powf(1.0 / self.exponent);
+        self.angle_of_volume(target)
+    }
+
+    /// The crank angle in `(0, pi)` where the volume is `target`, by
+    /// bisection, rad.
+    pub fn angle_of_volume(&self, target: f64) -> f64 {
         let (mut lo, mut hi) = (0.0, PI);
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
