@@ -324,7 +324,12 @@ fn figures_are_written_with_their_data() {
             .find(|r| r[0] == format!("cylinder pressure (bar): {gas}"))
             .expect(gas);
         let (deg, bar): (f64, f64) = (first[1].parse().unwrap(), first[2].parse().unwrap());
-        assert_eq!((deg, bar), (0.0, 5.0));
+        // The real gas's closed phase is its interpolated isentrope (4e-15
+        // off at TDC).
+        assert!(
+            deg == 0.0 && (bar - 5.0).abs() < 1e-12,
+            "{gas}: {deg} {bar}"
+        );
     }
     std::fs::remove_dir_all(&dir).ok();
 }

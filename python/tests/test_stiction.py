@@ -107,6 +107,25 @@ def test_case_dicts_round_trip_through_toml(tmp_path: Path) -> None:
     assert d.summary["film_model"] == "closed-form"
 
 
+def test_a_real_refrigerant_through_the_same_keys(cli: str, tmp_path: Path) -> None:
+    """gas.model = "coolprop" from Python as from the command line: the same
+    summary, the fluid named, the cylinder's temperature in the rows."""
+    sets = {"gas.model": "coolprop", "gas.fluid": "R404A"}
+    r = stiction.run(set=sets)
+    assert r.summary["gas_model"] == "coolprop" and r.summary["gas_fluid"] == "R404A"
+    assert r.timeseries["t_cyl_k"][0] > 280.0  # the isentropic discharge state, 282 K
+    out = tmp_path / "rg"
+    subprocess.run(
+        [cli, "run", "--set", "gas.model=coolprop", "--set", "run.output=none", "--out", str(out)],
+        check=True,
+        capture_output=True,
+    )
+    expected = json.loads((out / "summary.json").read_text())
+    assert r.summary["rupture_deg"] == expected["rupture_deg"]
+    with pytest.raises(ValueError, match="R9999"):
+        stiction.run(set={"gas.model": "coolprop", "gas.fluid": "R9999"})
+
+
 def test_bad_keys_and_values_raise_value_error_with_the_cli_message(cli: str) -> None:
     out = subprocess.run(
         [cli, "run", "--set", "film.viscosity_cst=-5"], capture_output=True, text=True
