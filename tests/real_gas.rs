@@ -289,5 +289,28 @@ fn bad_fluids_and_states_are_refused_with_their_names() {
         assert!(err.contains(e), "{err:?} lacks {e:?}");
     }
     assert!(!err.contains("NaN"), "{err}");
+    // R404A held shut by a cold, undiluted oil: refused where its isentrope
+    // meets the dew line of CoolProp's (T, Q) saturation (64.960 deg,
+    // 0.5307 bar, 215.151 K by an independent scan), not where CoolProp's
+    // (rho, T) phase would first say two-phase (67.45 deg).
+    let (code, _, err) = common::stiction(&[
+        "run",
+        "--out",
+        out_s,
+        "--set",
+        "gas.model=coolprop",
+        "--set",
+        "film.viscosity_model=astm-d341",
+        "--set",
+        "film.oil_temperature_k=233.15",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    for e in [
+        "R404A is not a single phase at crank 64.96",
+        "P = 5307",
+        "T = 215.15",
+    ] {
+        assert!(err.contains(e), "{err:?} lacks {e:?}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -13,6 +13,7 @@
 //! is not built; the exact solve answers there (and names the dome when it
 //! is reached).
 
+use super::dew_line::clenshaw;
 use super::real_gas::{GasPoint, RealGas};
 use crate::SolverError;
 
@@ -105,17 +106,6 @@ fn build(gas: &mut RealGas, k: i64, s: f64, guess: f64) -> Result<Option<Segment
     }
     c[0] *= 0.5;
     Ok(Some(Segment { s, k, c }))
-}
-
-/// `sum_m c_m T_m(x)` by Clenshaw's recurrence.
-fn clenshaw(c: &[f64], x: f64) -> f64 {
-    let (mut b1, mut b2) = (0.0, 0.0);
-    for &cm in c.iter().skip(1).rev() {
-        let b0 = 2.0 * x * b1 - b2 + cm;
-        b2 = b1;
-        b1 = b0;
-    }
-    c[0] + x * b1 - b2
 }
 
 #[cfg(test)]

@@ -29,6 +29,7 @@
 
 pub mod capacity;
 pub mod cylinder;
+pub mod dew_line;
 pub mod events;
 mod exact;
 pub mod film_model;

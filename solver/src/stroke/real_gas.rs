@@ -13,6 +13,7 @@ use std::cell::{Cell, RefCell};
 use stiction_fluid::{FluidError, Input, Output, State};
 
 use super::cylinder::{Compressor, CylinderGas, Plenum};
+use super::dew_line::DewLine;
 use super::isentrope::IsentropeTable;
 
 use crate::SolverError;
@@ -53,6 +54,8 @@ impl GasPoint {
 pub struct RealGas {
     state: State,
     molar_mass: f64,
+    /// The saturation densities, for the dome check of every state.
+    dew: DewLine,
     /// The last state found by Newton: what it matched, at which density
     /// and value; the start of the next iteration.
     last: Option<(Target, f64, f64, GasPoint)>,
@@ -92,9 +95,11 @@ impl RealGas {
         let molar_mass = state
             .get(Output::MolarMass)
             .map_err(|e| fluid_error("gas.fluid", e))?;
+        let dew = DewLine::new(&state).map_err(|e| fluid_error("gas.fluid", e))?;
         Ok(Self {
             state,
             molar_mass,
+            dew,
             last: None,
             recent: [None; RECENT],
             next: 0,
@@ -162,7 +167,9 @@ impl RealGas {
         let fluid = self.fluid().to_string();
         let point = (|| {
             self.state.update(Input::DmassT, rho, t)?;
-            if !self.state.is_single_phase()? {
+            // CoolProp's phase, and the dome of its own saturation curve
+            // (the two disagree for pseudo-pure fluids).
+            if !self.state.is_single_phase()? || self.dew.inside(rho, t)? {
                 return Ok(None);
             }
             self.read(rho, t).map(Some)
