@@ -89,6 +89,7 @@ def test_case_dicts_round_trip_through_toml(tmp_path: Path) -> None:
     case = stiction.default_case()
     assert set(case) == {
         "compressor", "valve", "film", "rupture", "run", "montecarlo", "discharge_valve", "cycle",
+        "gas",
     }
     assert case["film"]["viscosity_cst"] == 400.0
     path = tmp_path / "case.toml"
@@ -121,7 +122,9 @@ def test_a_real_refrigerant_through_the_same_keys(cli: str, tmp_path: Path) -> N
         capture_output=True,
     )
     expected = json.loads((out / "summary.json").read_text())
-    assert r.summary["rupture_deg"] == expected["rupture_deg"]
+    # Not to the bit: a real gas's states come from Newton's method started
+    # from the last state, and the output rows add states (1e-16 measured).
+    assert abs(r.summary["rupture_deg"] / expected["rupture_deg"] - 1) < 1e-12
     with pytest.raises(ValueError, match="R9999"):
         stiction.run(set={"gas.model": "coolprop", "gas.fluid": "R9999"})
 
