@@ -119,9 +119,9 @@ pub fn oil_temperature_and_dilution(dir: &Path, base: &Case, quick: bool) -> Res
         "y",
         &curves,
     )?;
-    // One legend, in the efficiency panel where no curve runs (-14.5 to
-    // -5 C, below 0.853); the delay panel has none.
-    let legends = [NO_LEGEND, SeriesLabelPosition::Coordinate(536, 73)];
+    // One legend, in the efficiency panel where no curve runs (-30 to -20
+    // C, below 0.856); the delay panel has none.
+    let legends = [NO_LEGEND, SeriesLabelPosition::Coordinate(212, 82)];
     let panels: Vec<Panel> = metrics
         .iter()
         .zip(curves.chunks(labels.len()))
