@@ -8,16 +8,29 @@
 //!
 //! `ln rho_v(T)` and `ln rho_l(T)` are interpolated on segments of
 //! [`WIDTH`] K at [`NODES`] Chebyshev points from CoolProp's `(T, Q)`
-//! flashes, built when first asked for; the segment that holds the
-//! critical point, where the densities meet with an infinite slope, is
-//! not interpolated: there the flashes answer directly.
+//! flashes, built when first asked for and shared by every run of the
+//! process (a segment is a property of the fluid and backend: a study
+//! builds each once); the segment that holds the critical point, where
+//! the densities meet with an infinite slope, is not interpolated: there
+//! the flashes answer directly.
+
+use std::collections::HashMap;
+use std::sync::{OnceLock, RwLock};
 
 use stiction_fluid::{FluidError, Input, Output, State};
 
 /// Width of a segment, K.
-pub const WIDTH: f64 = 2.0;
+pub const WIDTH: f64 = 5.0;
 /// Chebyshev points per segment.
-pub const NODES: usize = 10;
+pub const NODES: usize = 12;
+
+/// The segments built in this process, by fluid and backend.
+type Shared = RwLock<HashMap<(String, String, i64), Segment>>;
+
+fn shared() -> &'static Shared {
+    static SEGMENTS: OnceLock<Shared> = OnceLock::new();
+    SEGMENTS.get_or_init(Default::default)
+}
 
 /// One segment `[k W, (k + 1) W]` K: the coefficients of `ln rho_v` and
 /// `ln rho_l`.
@@ -72,7 +85,7 @@ impl DewLine {
             let seg = match self.segments.iter().find(|s| s.k == k) {
                 Some(s) => *s,
                 None => {
-                    let s = self.build(k)?;
+                    let s = self.shared_segment(k)?;
                     self.segments.push(s);
                     s
                 }
@@ -84,6 +97,29 @@ impl DewLine {
             )
         };
         Ok(rho > rho_v && rho < rho_l)
+    }
+
+    /// Segment `k` from the process's segments, built there if new.
+    fn shared_segment(&mut self, k: i64) -> Result<Segment, FluidError> {
+        let key = (
+            self.state.fluid().to_string(),
+            self.state.backend().to_string(),
+            k,
+        );
+        let known = shared()
+            .read()
+            .unwrap_or_else(|e| e.into_inner())
+            .get(&key)
+            .copied();
+        if let Some(s) = known {
+            return Ok(s);
+        }
+        let s = self.build(k)?;
+        shared()
+            .write()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert(key, s);
+        Ok(s)
     }
 
     fn build(&mut self, k: i64) -> Result<Segment, FluidError> {
