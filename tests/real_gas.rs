@@ -266,20 +266,21 @@ fn bad_fluids_and_states_are_refused_with_their_names() {
     // R134a from 1.5 bar and 263 K: the closed re-expansion enters the
     // dome before the film lets go (measured at 62.18 deg, 0.578 bar and
     // 235.5 K with the default film).
-    let (code, _, err) = common::stiction(&[
-        "run",
-        "--out",
-        out_s,
-        "--set",
-        "gas.model=coolprop",
-        "--set",
+    // A run with the real gas and `sets`, which must stop: its message.
+    let stopped = |sets: &[&str]| -> String {
+        let mut args = vec!["run", "--out", out_s, "--set", "gas.model=coolprop"];
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        let (code, _, err) = common::stiction(&args);
+        assert_eq!(code, 2, "{sets:?}: {err}");
+        err
+    };
+    let err = stopped(&[
         "gas.fluid=R134a",
-        "--set",
         "compressor.suction_pressure_pa=1.5e5",
-        "--set",
         "compressor.suction_temperature_k=263",
     ]);
-    assert_eq!(code, 2, "{err}");
     for e in [
         "R134a is not a single phase at crank 62.",
         "P = ",
@@ -293,18 +294,10 @@ fn bad_fluids_and_states_are_refused_with_their_names() {
     // meets the dew line of CoolProp's (T, Q) saturation (64.960 deg,
     // 0.5307 bar, 215.151 K by an independent scan), not where CoolProp's
     // (rho, T) phase would first say two-phase (67.45 deg).
-    let (code, _, err) = common::stiction(&[
-        "run",
-        "--out",
-        out_s,
-        "--set",
-        "gas.model=coolprop",
-        "--set",
+    let err = stopped(&[
         "film.viscosity_model=astm-d341",
-        "--set",
         "film.oil_temperature_k=233.15",
     ]);
-    assert_eq!(code, 2, "{err}");
     for e in [
         "R404A is not a single phase at crank 64.96",
         "P = 5307",

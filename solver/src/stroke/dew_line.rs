@@ -143,10 +143,10 @@ impl DewLine {
 }
 
 /// The Chebyshev coefficients of values at the points `cos(pi (j +
-/// 1/2)/n)`.
-fn chebyshev(f: &[f64; NODES]) -> [f64; NODES] {
-    let n = NODES as f64;
-    let mut c = [0.0; NODES];
+/// 1/2)/n)`: `c_m = (2/n) sum_j f_j cos(pi m (j + 1/2)/n)`, `c_0` halved.
+pub(crate) fn chebyshev<const N: usize>(f: &[f64; N]) -> [f64; N] {
+    let n = N as f64;
+    let mut c = [0.0; N];
     for (m, cm) in c.iter_mut().enumerate() {
         let sum: f64 = f
             .iter()

@@ -13,7 +13,7 @@
 //! is not built; the exact solve answers there (and names the dome when it
 //! is reached).
 
-use super::dew_line::clenshaw;
+use super::dew_line::{chebyshev, clenshaw};
 use super::real_gas::{GasPoint, RealGas};
 use crate::SolverError;
 
@@ -95,16 +95,7 @@ fn build(gas: &mut RealGas, k: i64, s: f64, guess: f64) -> Result<Option<Segment
         t = point.t;
         *fj = point.p.ln();
     }
-    let mut c = [0.0; NODES];
-    for (m, cm) in c.iter_mut().enumerate() {
-        let sum: f64 = f
-            .iter()
-            .enumerate()
-            .map(|(j, fj)| fj * (std::f64::consts::PI * m as f64 * (j as f64 + 0.5) / n).cos())
-            .sum();
-        *cm = 2.0 / n * sum;
-    }
-    c[0] *= 0.5;
+    let c = chebyshev(&f);
     Ok(Some(Segment { s, k, c }))
 }
 
