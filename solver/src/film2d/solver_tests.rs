@@ -1,5 +1,6 @@
 //! The 2-D film solver against the closed forms, its symmetry and its
-//! reduction to the 1-D solver.
+//! reduction to the 1-D solver: `solver.rs`'s unit tests, compiled only
+//! as its `#[cfg(test)]` module (their `unwrap()`s are test code).
 
 use super::*;
 use std::f64::consts::PI;
