@@ -59,8 +59,8 @@ pub struct Film2dArgs {
     /// Cavitation pressure p_cav, Pa absolute (with --cavitation reynolds).
     #[arg(long, default_value_t = 30e3, allow_hyphen_values = true)]
     p_cav: f64,
-    /// QP solver of the cavitation problem: clarabel (reference) or active-set.
-    #[arg(long, default_value = "clarabel")]
+    /// QP solver of the cavitation problem: active-set (default, exact) or clarabel (reference).
+    #[arg(long, default_value = "active-set")]
     qp: String,
     /// Print one JSON object instead of the human-readable report.
     #[arg(long)]

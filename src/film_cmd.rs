@@ -43,8 +43,8 @@ pub struct FilmArgs {
     /// Cavitation pressure p_cav, Pa absolute (used with --cavitation reynolds).
     #[arg(long, default_value_t = 30e3, allow_hyphen_values = true)]
     p_cav: f64,
-    /// QP solver of the cavitation problem: clarabel (reference) or active-set (fast, exact).
-    #[arg(long, default_value = "clarabel")]
+    /// QP solver of the cavitation problem: active-set (default: fast, exact) or clarabel (reference).
+    #[arg(long, default_value = "active-set")]
     qp: String,
 }
 

@@ -384,7 +384,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
             case.compressor.suction_pressure_pa,
         )?;
     }
-    print_summary(&json, &args.out);
+    print_summary(&json, &case, &args.out);
     Ok(ExitCode::SUCCESS)
 }
 
@@ -441,9 +441,14 @@ fn plot_run(base: &Path, trace: &[[f64; 5]], p_suction: f64) -> Result<(), CliEr
     )
 }
 
-fn print_summary(s: &SummaryJson, out: &Path) {
+fn print_summary(s: &SummaryJson, case: &Case, out: &Path) {
     let f = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.2}"));
-    println!("stiction run ({} film) -> {}", s.film_model, out.display());
+    // The models in the header: the film, its cavitation and QP solver.
+    let models = match case.film.cavitation.as_str() {
+        "none" => format!("{} film", s.film_model),
+        c => format!("{} film, {c} cavitation, {} QP", s.film_model, case.film.qp),
+    };
+    println!("stiction run ({models}) -> {}", out.display());
     println!(
         "  ideal opening (Eq. 18)     {:.2} deg",
         s.ideal_opening_deg

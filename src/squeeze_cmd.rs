@@ -50,8 +50,8 @@ pub struct SqueezeArgs {
     /// Cavitation pressure p_cav, Pa absolute.
     #[arg(long, default_value_t = 30e3, allow_hyphen_values = true)]
     p_cav: f64,
-    /// QP solver: clarabel (reference) or active-set (fast, exact).
-    #[arg(long, default_value = "clarabel")]
+    /// QP solver: active-set (default: fast, exact) or clarabel (reference).
+    #[arg(long, default_value = "active-set")]
     qp: String,
     /// Output CSV (t_s,h_m,f_film_n,cavity_inner_m,cavity_outer_m,oil_volume_m3,
     /// volume_balance_error_m3,p_min_pa,qp_iterations).

@@ -307,7 +307,7 @@ def film(**kw: Any) -> Dict[str, Any]:
     ``beta`` contact angle, deg [0]; ``inner_meniscus`` (bool); ``nodes``
     elements [200]; ``grading`` [1]; ``order`` "p1" | "p2"; ``seat`` "flat"
     | "cone:DEG" | "groove:R1:R2:DEPTH"; ``cavitation`` "none" |
-    "reynolds"; ``p_cav`` Pa [30e3]; ``qp`` "clarabel" | "active-set".
+    "reynolds"; ``p_cav`` Pa [30e3]; ``qp`` "active-set" (default) | "clarabel".
 
     Raises ValueError (the command line's message) for an unknown keyword
     or a bad value.

@@ -214,7 +214,8 @@ pub struct FilmCase {
     pub cavitation: String,
     /// p_cav, Pa.
     pub cavitation_pressure_pa: f64,
-    /// "clarabel" or "active-set".
+    /// "active-set" (default: exact, fast) or "clarabel" (the interior-point
+    /// reference, polished on its active set).
     pub qp: String,
     /// The roughness floor h_r, m: a film squeezed by a closed valve stops
     /// thinning there (asperity contact carries the load); >= 0 and below
@@ -259,7 +260,7 @@ impl Default for FilmCase {
             seat: "flat".into(),
             cavitation: "none".into(),
             cavitation_pressure_pa: 30e3,
-            qp: "clarabel".into(),
+            qp: "active-set".into(),
             roughness_m: 0.5e-6,
             viscosity_model: "fixed".into(),
             viscosity_40c_cst: 32.0,

@@ -87,7 +87,9 @@ pub struct QpSettings {
 impl Default for QpSettings {
     fn default() -> Self {
         Self {
-            method: QpMethod::Clarabel,
+            // The active set: exact and 20-40x faster on these films;
+            // clarabel is the reference, one setting away.
+            method: QpMethod::ActiveSet,
             tolerance: 1e-12,
             max_iter: 200,
             polish: true,
@@ -527,6 +529,7 @@ mod tests {
         };
         let mut c = QpSolver::new(
             QpSettings {
+                method: QpMethod::Clarabel,
                 max_iter: 1,
                 ..Default::default()
             },
