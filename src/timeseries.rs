@@ -163,16 +163,7 @@ impl Rows {
     }
 
     fn valve(&mut self, v: &ValveRow) {
-        for x in [
-            v.lift,
-            v.velocity,
-            v.film_gap,
-            v.f_gas,
-            v.f_surface,
-            v.f_viscous,
-            v.f_spring,
-            v.mdot,
-        ] {
+        for x in v.motion_and_forces() {
             self.number(x);
         }
         self.bytes

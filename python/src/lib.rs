@@ -258,20 +258,9 @@ fn cycle_series<'py>(
             r.t_cyl,
         ];
         for (k, v) in r.valves.iter().enumerate() {
-            row.extend([
-                v.lift,
-                v.velocity,
-                v.film_gap,
-                v.f_gas,
-                v.f_surface,
-                v.f_viscous,
-                v.f_spring,
-                v.mdot,
-                f64::NAN,
-                v.cavity_fraction,
-                v.tilt_x,
-                v.tilt_y,
-            ]);
+            row.extend(v.motion_and_forces());
+            // film_intact's column holds a placeholder: it goes out as bool.
+            row.extend([f64::NAN, v.cavity_fraction, v.tilt_x, v.tilt_y]);
             intact[k].push(v.film_intact);
         }
         for (c, x) in cols.iter_mut().zip(row) {

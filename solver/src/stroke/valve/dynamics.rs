@@ -37,6 +37,24 @@ pub struct ValveRow {
     pub tilt_rate_y: f64,
 }
 
+impl ValveRow {
+    /// The numeric columns before `film_intact`, in the order of the
+    /// output tables: lift, velocity, film gap, the three film forces, the
+    /// spring force, the flow.
+    pub fn motion_and_forces(&self) -> [f64; 8] {
+        [
+            self.lift,
+            self.velocity,
+            self.film_gap,
+            self.f_gas,
+            self.f_surface,
+            self.f_viscous,
+            self.f_spring,
+            self.mdot,
+        ]
+    }
+}
+
 impl Valve<'_> {
     /// The rates of the valve's slice `y` of the state at time `t` with
     /// the cylinder at `p_c`, into `out` (the same length); `above_stop`
