@@ -12,7 +12,7 @@ use std::cell::{Cell, RefCell};
 
 use stiction_fluid::{FluidError, Input, Output, State};
 
-use super::cylinder::{Compressor, CylinderGas, Plenum};
+use super::cylinder::{Compressor, Plenum};
 use super::dew_line::DewLine;
 use super::isentrope::IsentropeTable;
 
@@ -475,25 +475,6 @@ impl RealCylinder {
     /// The state at `(rho, T)`.
     pub fn at_rho_t(&self, rho: f64, t: f64) -> Result<GasPoint, SolverError> {
         self.gas.borrow_mut().at_rho_t(rho, t)
-    }
-
-    /// The cylinder's gas `(P, M)` in volume `v` for the valve flow.
-    pub fn cylinder_gas(
-        &self,
-        p: f64,
-        m: f64,
-        v: f64,
-    ) -> Result<(CylinderGas, GasPoint), SolverError> {
-        let g = self.at_rho_p(m / v, p)?;
-        Ok((
-            CylinderGas {
-                p,
-                m,
-                v,
-                kappa: g.kappa(),
-            },
-            g,
-        ))
     }
 }
 
