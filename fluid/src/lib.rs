@@ -14,4 +14,4 @@ mod state;
 
 pub use error::FluidError;
 pub use library::library_path;
-pub use state::{call_counts, Input, Output, State};
+pub use state::{call_counts, is_single_phase, Input, Output, State};

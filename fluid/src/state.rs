@@ -147,6 +147,12 @@ impl Output {
 /// the critical point itself and unknown do not.
 const SINGLE_PHASES: [f64; 5] = [0.0, 1.0, 2.0, 3.0, 5.0];
 
+/// Whether CoolProp's phase index `phase` (the output [`Output::Phase`])
+/// is one phase (liquid, gas or supercritical).
+pub fn is_single_phase(phase: f64) -> bool {
+    SINGLE_PHASES.contains(&phase)
+}
+
 const MESSAGE: usize = 1000;
 
 /// State updates and outputs asked of CoolProp by this process, for
@@ -282,6 +288,69 @@ impl State {
         }
     }
 
+    /// Sets the state from an input pair and reads five outputs in one
+    /// call into CoolProp (`AbstractState_update_and_5_out`): each call
+    /// through CoolProp's C interface costs about 150 ns of its own
+    /// (floating-point environment and error handling) whatever it
+    /// computes, so a state read in one call instead of six saves most of
+    /// that. An error as [`update`](Self::update) and [`get`](Self::get)
+    /// give it.
+    pub fn update_and_get(
+        &mut self,
+        input: Input,
+        a: f64,
+        b: f64,
+        outputs: [Output; 5],
+    ) -> Result<[f64; 5], FluidError> {
+        UPDATES.fetch_add(1, Ordering::Relaxed);
+        OUTPUTS.fetch_add(5, Ordering::Relaxed);
+        let lib = Library::get()?;
+        let pair = lib.inputs[input.slot()];
+        let mut keys = outputs.map(|o| lib.outputs[o.slot()]);
+        let mut v = [f64::NAN; 5];
+        let handle = self.handle;
+        let result = self.call(|api| {
+            let [o0, o1, o2, o3, o4] = &mut v;
+            checked(|code, buf, len| unsafe {
+                api.AbstractState_update_and_5_out(
+                    handle,
+                    pair,
+                    &a,
+                    &b,
+                    1,
+                    keys.as_mut_ptr(),
+                    o0,
+                    o1,
+                    o2,
+                    o3,
+                    o4,
+                    code,
+                    buf,
+                    len,
+                )
+            })
+        })?;
+        if let Err(message) = result {
+            self.last = None;
+            return Err(FluidError::State {
+                fluid: self.fluid.clone(),
+                input: input.describe(a, b),
+                message,
+            });
+        }
+        self.last = Some((input, a, b));
+        match outputs.iter().zip(&v).find(|(_, x)| !x.is_finite()) {
+            // The batched call reports a failed update as non-finite
+            // outputs, without CoolProp's message: the plain update gives
+            // it (or, if the state is fine, the output is the error).
+            Some((&o, x)) => Err(match self.update(input, a, b) {
+                Err(e) => e,
+                Ok(()) => self.output_error(o, format!("{x}")),
+            }),
+            None => Ok(v),
+        }
+    }
+
     fn describe_state(&self) -> String {
         self.last
             .map_or("no state".to_string(), |(i, a, b)| i.describe(a, b))
@@ -354,8 +423,7 @@ impl State {
     /// Whether the current state is one phase (liquid, gas or
     /// supercritical): not two-phase, not the critical point.
     pub fn is_single_phase(&self) -> Result<bool, FluidError> {
-        let phase = self.get(Output::Phase)?;
-        Ok(SINGLE_PHASES.contains(&phase))
+        Ok(is_single_phase(self.get(Output::Phase)?))
     }
 }
 
@@ -408,6 +476,32 @@ mod tests {
         // No state after a failed update: outputs refuse, naming that.
         let e = s.get(Output::T).expect_err("no state");
         assert!(e.to_string().contains("no state"), "{e}");
+    }
+
+    #[test]
+    fn one_call_reads_what_five_calls_read() {
+        let mut s = State::new("R404A", "HEOS").expect("R404A");
+        let outs = [
+            Output::P,
+            Output::Hmass,
+            Output::Cvmass,
+            Output::Cpmass,
+            Output::Phase,
+        ];
+        let v = s
+            .update_and_get(Input::DmassT, 9.9, 253.0, outs)
+            .expect("a gas state");
+        s.update(Input::DmassT, 9.9, 253.0).expect("a gas state");
+        for (o, x) in outs.iter().zip(v) {
+            assert_eq!(x, s.get(*o).expect("output"), "{o:?}");
+        }
+        // The state stays set for further outputs.
+        assert!(s.get(Output::Smass).is_ok());
+        let e = s
+            .update_and_get(Input::PT, -5.0, 300.0, outs)
+            .expect_err("negative pressure");
+        assert!(e.to_string().contains("P = -5 Pa"), "{e}");
+        assert!(s.get(Output::T).is_err());
     }
 
     #[test]

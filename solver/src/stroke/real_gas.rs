@@ -10,7 +10,7 @@
 
 use std::cell::{Cell, RefCell};
 
-use stiction_fluid::{FluidError, Input, Output, State};
+use stiction_fluid::{is_single_phase, FluidError, Input, Output, State};
 
 use super::cylinder::{Compressor, Plenum};
 use super::dew_line::DewLine;
@@ -142,47 +142,50 @@ impl RealGas {
         UNIVERSAL_GAS_CONSTANT / self.molar_mass
     }
 
-    fn read(&self, rho: f64, t: f64) -> Result<GasPoint, FluidError> {
-        let s = &self.state;
-        let (p, h) = (s.get(Output::P)?, s.get(Output::Hmass)?);
-        Ok(GasPoint {
-            rho,
-            t,
-            p,
-            // u = h - P/rho: one output fewer per state.
-            u: h - p / rho,
-            h,
-            s: s.get(Output::Smass)?,
-            cv: s.get(Output::Cvmass)?,
-            cp: s.get(Output::Cpmass)?,
-            dp_dt: s.partial(Output::P, Output::T, Output::Dmass)?,
-            dp_drho: s.partial(Output::P, Output::Dmass, Output::T)?,
-        })
-    }
+    /// The outputs of a state read in the update's own call (the rest,
+    /// entropy and the two partial derivatives, take a call each).
+    const READ: [Output; 5] = [
+        Output::P,
+        Output::Hmass,
+        Output::Cvmass,
+        Output::Cpmass,
+        Output::Phase,
+    ];
 
     /// The state at `(rho, T)`; an error if it is not a single phase
     /// (CoolProp's `(rho, T)` update returns two-phase states without
     /// complaint) or not in the equation of state's range.
     pub fn at_rho_t(&mut self, rho: f64, t: f64) -> Result<GasPoint, SolverError> {
-        let fluid = self.fluid().to_string();
         let point = (|| {
-            self.state.update(Input::DmassT, rho, t)?;
+            let [p, h, cv, cp, phase] =
+                self.state
+                    .update_and_get(Input::DmassT, rho, t, Self::READ)?;
             // CoolProp's phase, and the dome of its own saturation curve
             // (the two disagree for pseudo-pure fluids).
-            if !self.state.is_single_phase()? || self.dew.inside(rho, t)? {
-                return Ok(None);
+            if !is_single_phase(phase) || self.dew.inside(rho, t)? {
+                return Ok(Err(p));
             }
-            self.read(rho, t).map(Some)
+            let s = &self.state;
+            Ok(Ok(GasPoint {
+                rho,
+                t,
+                p,
+                // u = h - P/rho: one output fewer per state.
+                u: h - p / rho,
+                h,
+                s: s.get(Output::Smass)?,
+                cv,
+                cp,
+                dp_dt: s.partial(Output::P, Output::T, Output::Dmass)?,
+                dp_drho: s.partial(Output::P, Output::Dmass, Output::T)?,
+            }))
         })()
         .map_err(|e| fluid_error("gas", e))?;
-        point.ok_or_else(|| {
-            let p = self.state.get(Output::P).unwrap_or(f64::NAN);
-            SolverError::TwoPhase {
-                fluid,
-                p,
-                t,
-                crank_deg: None,
-            }
+        point.map_err(|p| SolverError::TwoPhase {
+            fluid: self.fluid().to_string(),
+            p,
+            t,
+            crank_deg: None,
         })
     }
 
@@ -209,17 +212,30 @@ impl RealGas {
     /// quantity and its `T`-derivative only (pressure and `(dP/dT)_rho`, or
     /// entropy and `c_v/T`), None inside the dome.
     fn probe(&mut self, rho: f64, t: f64, of: Target) -> Result<Option<(f64, f64)>, FluidError> {
-        let s = &mut self.state;
-        s.update(Input::DmassT, rho, t)?;
-        if !s.is_single_phase()? {
+        // Only what the residual needs: each caloric output evaluates the
+        // ideal-gas part anew (pressure and phase repeat for free).
+        let outputs = match of {
+            Target::Pressure => [Output::P, Output::Phase, Output::P, Output::P, Output::P],
+            Target::Entropy => [
+                Output::Smass,
+                Output::Cvmass,
+                Output::Phase,
+                Output::Phase,
+                Output::Phase,
+            ],
+        };
+        let [f, second, third, ..] = self.state.update_and_get(Input::DmassT, rho, t, outputs)?;
+        let phase = if of == Target::Pressure {
+            second
+        } else {
+            third
+        };
+        if !is_single_phase(phase) {
             return Ok(None);
         }
         Ok(Some(match of {
-            Target::Pressure => (
-                s.get(Output::P)?,
-                s.partial(Output::P, Output::T, Output::Dmass)?,
-            ),
-            Target::Entropy => (s.get(Output::Smass)?, s.get(Output::Cvmass)? / t),
+            Target::Pressure => (f, self.state.partial(Output::P, Output::T, Output::Dmass)?),
+            Target::Entropy => (f, second / t),
         }))
     }
 
