@@ -99,7 +99,7 @@ fn library_errors_name_parameter_and_value() {
         gap: -1e-6,
         ..state()
     })
-    .contains("got -0.000001"));
+    .contains("got -1e-6"));
     assert!(solve_err(FilmState {
         gap_rate: f64::INFINITY,
         ..state()
@@ -233,6 +233,15 @@ fn case_slips_are_refused_before_anything_is_written() {
             &["--set", "flm.model=fem"],
             "unknown table [flm] in --set \"flm.model=fem\", did you mean film?",
         ),
+        (
+            &["--set", "film.elements=100.5"],
+            "film.elements takes a whole number, got 100.5 in --set \"film.elements=100.5\"",
+        ),
+        (
+            // Short numbers, not the 300 digits of -1e-300 written out.
+            &["--set", "film.viscosity_cst=-1e-300"],
+            "film.viscosity_cst must be finite and >= 0, got -1e-300\n",
+        ),
     ];
     for command in ["run", "cycle"] {
         for (args, expect) in cases {
@@ -266,6 +275,17 @@ fn case_slips_are_refused_before_anything_is_written() {
             &["stats", "no-such-table.csv"][..],
             "cannot read CSV no-such-table.csv",
         ),
+        (
+            &[
+                "montecarlo",
+                "--dist",
+                "film.elements=uniform:100:200",
+                "--out",
+                out_s,
+            ][..],
+            "film.elements takes whole numbers and the distributions draw real ones; vary it \
+             with stiction sweep --vary film.elements=V1,V2,... instead",
+        ),
     ] {
         let (code, _, stderr) = cli(args);
         assert_eq!(code, 2, "{args:?}: {stderr}");
@@ -273,6 +293,7 @@ fn case_slips_are_refused_before_anything_is_written() {
             stderr.contains(expect),
             "{args:?}: {stderr:?} lacks {expect:?}"
         );
+        assert!(!out.exists(), "{args:?} created {out_s}");
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -19,7 +19,7 @@ use stiction::film_cmd::{self, FilmArgs};
 use stiction::run_cmd::{load_case, simulate, summary_json};
 use stiction::study::montecarlo::sample_cases;
 use stiction::study::runner::{header, in_pool, rows_in_memory, StudyCase, StudyCommand};
-use stiction::study::sweep::{product, Axis};
+use stiction::study::sweep::{axis, product, Axis};
 use stiction::timeseries::{
     cycle_columns, CYCLE_PROFILE_COLUMNS, PROFILE_COLUMNS, TIMESERIES_COLUMNS,
 };
@@ -439,6 +439,12 @@ fn sweep(
                 .map_err(|e| CliError::Input(format!("vary: {e}")))?;
             let mut axes = Vec::new();
             for (key, values) in &vary {
+                // A string takes the command line's form: "V1,V2,..." or
+                // "START:STOP:COUNT".
+                if let Some(text) = values.as_str() {
+                    axes.push(axis(key, text, &format!("vary {key}={text:?}"))?);
+                    continue;
+                }
                 let list = values.as_array().ok_or_else(|| {
                     CliError::Input(format!(
                         "vary {key}: expected a list of values, got {values}"

@@ -371,7 +371,9 @@ def sweep(
     command: str = "run",
 ) -> List[Dict[str, Any]]:
     """A parameter study: the product of ``vary`` (``{"table.key": [values]}``,
-    the last key varying fastest), run in parallel on ``threads`` threads
+    or the command line's string forms ``"V1,V2,..."`` and
+    ``"START:STOP:COUNT"``, COUNT values with both ends: ``{"film.viscosity_cst":
+    "100:1000:10"}``; the last key varying fastest), run in parallel on ``threads`` threads
     (default: all cores). One dict per case, the columns of ``sweep.csv``:
     ``case``, the varied keys, every summary metric, ``error`` (None unless
     the case failed). ``command="cycle"`` runs each case's cycle to periodic

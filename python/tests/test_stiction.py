@@ -234,6 +234,14 @@ def test_sweep_and_montecarlo_rows_equal_the_cli_tables(cli: str, tmp_path: Path
             else:
                 assert v == float(field), h
     assert [r["delay_deg"] for r in rows[::2]] == sorted(r["delay_deg"] for r in rows[::2])
+    # The command line's string forms: a range and a comma list.
+    ranged = stiction.sweep(
+        {"film.viscosity_cst": "100:1000:3", "valve.land_ratio": "1.1,1.3"}, threads=2
+    )
+    assert [r["film.viscosity_cst"] for r in ranged] == [100.0, 100.0, 550.0, 550.0, 1000.0, 1000.0]
+    assert [r["delay_deg"] for r in ranged[::2]][0::2] == [rows[0]["delay_deg"], rows[4]["delay_deg"]]
+    with pytest.raises(ValueError, match="a range has three parts"):
+        stiction.sweep({"film.viscosity_cst": "100:1000"})
 
     dist = {"film.viscosity_cst": "uniform:100:1000", "film.initial_thickness_m": "lognormal:25.4e-6:0.3"}
     subprocess.run(

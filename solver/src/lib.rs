@@ -31,7 +31,7 @@ pub mod film2d;
 pub mod stroke;
 pub mod study;
 
-pub use error::SolverError;
+pub use error::{short, SolverError};
 pub use film::cavitation::{CavitatingFilm, CavitationModel, CavitationSolution};
 pub use film::linalg::LinearSolver;
 pub use film::qp::{QpMethod, QpSettings};

@@ -51,12 +51,24 @@ pub struct Axis {
 
 /// Parses `table.key=V1,V2` or `table.key=START:STOP:COUNT`.
 pub fn parse_axis(spec: &str) -> Result<Axis, CliError> {
+    let what = format!("--vary {spec:?}");
+    let (key, list) = spec.split_once('=').ok_or_else(|| {
+        CliError::Input(format!(
+            "{what}: no '='; expected table.key=V1,V2,... or table.key=START:STOP:COUNT"
+        ))
+    })?;
+    axis(key, list, &what)
+}
+
+/// The axis of `key` with the values `list`, `V1,V2,...` or
+/// `START:STOP:COUNT` (COUNT values, ends included); errors begin with
+/// `what` (the flag or argument that gave them).
+pub fn axis(key: &str, list: &str, what: &str) -> Result<Axis, CliError> {
     let bad = |why: &str| {
         CliError::Input(format!(
-            "--vary {spec:?}: {why}; expected table.key=V1,V2,... or table.key=START:STOP:COUNT"
+            "{what}: {why}; expected table.key=V1,V2,... or table.key=START:STOP:COUNT"
         ))
     };
-    let (key, list) = spec.split_once('=').ok_or_else(|| bad("no '='"))?;
     let key = key.trim();
     if !key.contains('.') || key.starts_with('.') || key.ends_with('.') {
         return Err(bad("the key must be table.key"));

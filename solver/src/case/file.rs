@@ -65,6 +65,11 @@ impl Case {
         crate::case::overrides::set(self, assignment)
     }
 
+    /// Whether `table.key` takes whole numbers (`film.elements`).
+    pub fn takes_integer(&self, key: &str) -> bool {
+        crate::case::overrides::holds_integer(self, key)
+    }
+
     /// Crank speed Omega, rad/s.
     pub fn omega(&self) -> f64 {
         2.0 * PI * self.compressor.speed_rpm / 60.0

@@ -39,6 +39,16 @@ pub fn set<T: Serialize + DeserializeOwned>(
     }
     let value = match (section.get(key), value) {
         (Some(toml::Value::Float(_)), toml::Value::Integer(i)) => toml::Value::Float(i as f64),
+        // 1e2 is the whole number 100; 100.5 is refused by name.
+        (Some(toml::Value::Integer(_)), toml::Value::Float(f)) => {
+            if f.fract() != 0.0 || f.abs() >= 2f64.powi(53) {
+                return Err(SolverError::Case(format!(
+                    "{table}.{key} takes a whole number, got {} in --set {assignment:?}",
+                    crate::short(f)
+                )));
+            }
+            toml::Value::Integer(f as i64)
+        }
         (_, v) => v,
     };
     section.insert(key.into(), value);
@@ -46,6 +56,19 @@ pub fn set<T: Serialize + DeserializeOwned>(
         .try_into()
         .map_err(|e: toml::de::Error| SolverError::Case(format!("--set {assignment}: {e}")))?;
     Ok(())
+}
+
+/// Whether `table.key` of `doc` holds a whole number (an integer key).
+pub fn holds_integer<T: Serialize>(doc: &T, path: &str) -> bool {
+    let Some((table, key)) = path.trim().split_once('.') else {
+        return false;
+    };
+    toml::Table::try_from(doc).is_ok_and(|tree| {
+        matches!(
+            tree.get(table).and_then(|t| t.get(key)),
+            Some(toml::Value::Integer(_))
+        )
+    })
 }
 
 /// ", did you mean film.viscosity_cst?" for the known name nearest to

@@ -124,6 +124,12 @@ impl MonteCarlo {
     /// The valid values of every key are an interval, so its ends suffice.
     pub fn check_support(&self, base: &Case) -> Result<(), SolverError> {
         for (key, dist) in &self.dists {
+            if base.takes_integer(key) {
+                return Err(SolverError::Case(format!(
+                    "{key} = {dist}: {key} takes whole numbers and the distributions draw real \
+                     ones; vary it with stiction sweep --vary {key}=V1,V2,... instead"
+                )));
+            }
             let s = dist.support();
             for probe in probes(&s) {
                 let mut case = base.clone();
