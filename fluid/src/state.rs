@@ -3,9 +3,11 @@
 //! per-call error message (never its global one, so that errors are
 //! attributable under concurrent use).
 
+use std::collections::HashMap;
 use std::ffi::{c_char, CStr, CString};
 use std::os::raw::c_long;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Mutex, OnceLock};
 
 use coolprop_sys::bindings::CoolProp;
 
@@ -213,6 +215,24 @@ impl State {
             backend: backend.to_string(),
             message,
         };
+        if let Some(handle) = pooled(fluid, backend) {
+            let state = State {
+                handle,
+                fluid: fluid.to_string(),
+                backend: backend.to_string(),
+                exclusive: is_tabular(backend),
+                last: None,
+            };
+            // A handle may come back with a phase imposed: lift it.
+            state
+                .call(|api| {
+                    checked(|code, buf, len| unsafe {
+                        api.AbstractState_unspecify_phase(handle, code, buf, len)
+                    })
+                })?
+                .map_err(refuse)?;
+            return Ok(state);
+        }
         let c_fluid = CString::new(fluid).map_err(|_| refuse("a NUL in the name".into()))?;
         let c_backend = CString::new(backend).map_err(|_| refuse("a NUL in the backend".into()))?;
         // Construction loads fluid data and may build tables: exclusive.
@@ -230,9 +250,7 @@ impl State {
             handle,
             fluid: fluid.to_string(),
             backend: backend.to_string(),
-            exclusive: backend.contains('&')
-                || backend.contains("BICUBIC")
-                || backend.contains("TTSE"),
+            exclusive: is_tabular(backend),
             last: None,
         })
     }
@@ -420,6 +438,27 @@ impl State {
         })
     }
 
+    /// Every later update takes the gas phase (CoolProp's `phase_gas`)
+    /// without determining it: a `(rho, T)` update is then the equation of
+    /// state's value there, also inside the dome (the metastable vapour),
+    /// and costs about 1.2 us where CoolProp's own phase determination
+    /// near the saturation curve costs tens of microseconds. The caller
+    /// judges the dome itself; [`Output::Phase`] then answers gas.
+    pub fn impose_gas_phase(&mut self) -> Result<(), FluidError> {
+        let handle = self.handle;
+        let phase = CString::new("phase_gas").expect("no NUL");
+        self.call(|api| {
+            checked(|code, buf, len| unsafe {
+                api.AbstractState_specify_phase(handle, phase.as_ptr(), code, buf, len)
+            })
+        })?
+        .map_err(|message| FluidError::Fluid {
+            fluid: self.fluid.clone(),
+            backend: self.backend.clone(),
+            message,
+        })
+    }
+
     /// Whether the current state is one phase (liquid, gas or
     /// supercritical): not two-phase, not the critical point.
     pub fn is_single_phase(&self) -> Result<bool, FluidError> {
@@ -427,8 +466,45 @@ impl State {
     }
 }
 
+/// Whether `backend` is tabular (global tables: calls take the lock
+/// exclusively).
+fn is_tabular(backend: &str) -> bool {
+    backend.contains('&') || backend.contains("BICUBIC") || backend.contains("TTSE")
+}
+
+/// Handles of dropped states, by fluid and backend, for the next state of
+/// the same fluid: a new CoolProp state costs about 90 us (R404A, HEOS),
+/// and a study makes several per case.
+type Pool = Mutex<HashMap<(String, String), Vec<c_long>>>;
+
+fn pool() -> &'static Pool {
+    static POOL: OnceLock<Pool> = OnceLock::new();
+    POOL.get_or_init(Default::default)
+}
+
+/// At most this many idle handles are kept per fluid and backend.
+const POOLED: usize = 64;
+
+fn pooled(fluid: &str, backend: &str) -> Option<c_long> {
+    pool()
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .get_mut(&(fluid.to_string(), backend.to_string()))?
+        .pop()
+}
+
 impl Drop for State {
     fn drop(&mut self) {
+        {
+            let mut pool = pool().lock().unwrap_or_else(|e| e.into_inner());
+            let idle = pool
+                .entry((self.fluid.clone(), self.backend.clone()))
+                .or_default();
+            if idle.len() < POOLED {
+                idle.push(self.handle);
+                return;
+            }
+        }
         if let Ok(lib) = Library::get() {
             let handle = self.handle;
             let api = lib.exclusive();
@@ -502,6 +578,53 @@ mod tests {
             .expect_err("negative pressure");
         assert!(e.to_string().contains("P = -5 Pa"), "{e}");
         assert!(s.get(Output::T).is_err());
+    }
+
+    #[test]
+    fn an_imposed_gas_phase_gives_the_equation_of_states_value() {
+        let mut free = State::new("R404A", "HEOS").expect("R404A");
+        let mut gas = State::new("R404A", "HEOS").expect("R404A");
+        gas.impose_gas_phase().expect("phase_gas");
+        // A superheated state: the same numbers either way.
+        for s in [&mut free, &mut gas] {
+            s.update(Input::DmassT, 9.9, 253.0).expect("gas");
+        }
+        for o in [Output::P, Output::Hmass, Output::Smass, Output::Cvmass] {
+            assert_eq!(free.get(o).expect("o"), gas.get(o).expect("o"), "{o:?}");
+        }
+        // Just inside the dome: CoolProp's own phase says two-phase, the
+        // imposed one gives the metastable vapour, a little above the
+        // saturation pressure.
+        free.update(Input::QT, 1.0, 240.0).expect("saturation");
+        let (rho_v, p_sat) = (
+            free.get(Output::Dmass).expect("rho"),
+            free.get(Output::P).expect("p"),
+        );
+        free.update(Input::DmassT, rho_v * 1.1, 240.0)
+            .expect("two-phase");
+        assert!(!free.is_single_phase().expect("phase"));
+        gas.update(Input::DmassT, rho_v * 1.1, 240.0)
+            .expect("metastable");
+        assert!(gas.is_single_phase().expect("phase"));
+        let p = gas.get(Output::P).expect("p");
+        assert!(p > p_sat && p < 1.1 * p_sat, "{p} against {p_sat}");
+    }
+
+    #[test]
+    fn a_pooled_handle_comes_back_without_its_imposed_phase() {
+        let mut free = State::new("R134a", "HEOS").expect("R134a");
+        free.update(Input::QT, 1.0, 263.0).expect("saturation");
+        let rho_v = free.get(Output::Dmass).expect("density");
+        for _ in 0..3 {
+            let mut gas = State::new("R134a", "HEOS").expect("R134a");
+            gas.impose_gas_phase().expect("phase_gas");
+        }
+        // However many handles went back to the pool with the gas phase
+        // imposed, a new state determines its phase again.
+        let mut s = State::new("R134a", "HEOS").expect("R134a");
+        s.update(Input::DmassT, rho_v * 1.5, 263.0)
+            .expect("two-phase");
+        assert!(!s.is_single_phase().expect("phase"));
     }
 
     #[test]
