@@ -177,7 +177,7 @@ impl Case {
             )?),
             Auto::Auto => None,
         };
-        if let GasModel::CoolProp { fluid, backend } = self.gas_model()? {
+        if let GasModel::CoolProp { fluid, backend, .. } = self.gas_model()? {
             // The fluid's own liquid (its range checked) unless a value is given.
             let mut gas = RealGas::new(&fluid, &backend)?;
             let key = match f.oil_temperature_k {
@@ -324,6 +324,7 @@ impl Case {
                 Ok(GasModel::CoolProp {
                     fluid: g.fluid.clone(),
                     backend: g.backend.clone(),
+                    interpolate: g.interpolate,
                 })
             }
             other => Err(SolverError::Case(format!(

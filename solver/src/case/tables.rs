@@ -437,6 +437,12 @@ pub struct GasCase {
     /// tabular one over it ("BICUBIC&HEOS", "TTSE&HEOS": tables built at
     /// the first use, then cached by CoolProp).
     pub backend: String,
+    /// The cylinder's single-phase states interpolated on Chebyshev
+    /// patches in (ln rho, T), built from the backend's states on first use
+    /// and shared by the process (within the equation of state's
+    /// round-off, 2e-15 measured, at a fraction of its cost); false: every
+    /// state from the backend.
+    pub interpolate: bool,
 }
 
 impl Default for GasCase {
@@ -445,6 +451,7 @@ impl Default for GasCase {
             model: "perfect".into(),
             fluid: "R404A".into(),
             backend: "HEOS".into(),
+            interpolate: true,
         }
     }
 }

@@ -62,6 +62,12 @@ impl DewLine {
         })
     }
 
+    /// Whether `t` is below the fluid's triple point (no gas state to
+    /// speak of: the model refuses it as it refuses the dome).
+    pub fn below_triple(&self, t: f64) -> bool {
+        t < self.t_triple
+    }
+
     /// `(rho_v, rho_l)` at `t` from CoolProp's flashes.
     fn flash(&mut self, t: f64) -> Result<(f64, f64), FluidError> {
         self.state.update(Input::QT, 1.0, t)?;

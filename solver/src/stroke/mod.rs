@@ -9,7 +9,10 @@
 //! * [`gas`]: the gas in the cylinder: sealed, open, delivering ideally.
 //! * [`real_gas`]: the gas as a real fluid (CoolProp through
 //!   `stiction-fluid`): its states in `(rho, T)`, the first law of the open
-//!   cylinder in temperature form, the isentrope, the plenums.
+//!   cylinder in temperature form, the isentrope, the plenums;
+//!   [`eos_table`]: its single-phase states interpolated in `(ln rho, T)`;
+//!   [`isentrope`] and [`dew_line`]: the closed phases' isentropes and the
+//!   saturation curve, interpolated.
 //! * [`film_model`]: the film force law a valve sees (FEM or closed form).
 //! * [`tilting_film`]: the 2-D film's loads on a valve that lifts and tilts.
 //! * [`integrator`]: the time integrators (Radau IIA(5), Dopri5, SDIRK2)
@@ -30,6 +33,7 @@
 pub mod capacity;
 pub mod cylinder;
 pub mod dew_line;
+pub mod eos_table;
 pub mod events;
 mod exact;
 pub mod film_model;

@@ -10,10 +10,11 @@
 
 use std::cell::{Cell, RefCell};
 
-use stiction_fluid::{is_single_phase, FluidError, Input, Output, State};
+use stiction_fluid::{FluidError, Input, Output, State};
 
 use super::cylinder::{Compressor, Plenum};
 use super::dew_line::DewLine;
+use super::eos_table::{self, EosTable, Quantities};
 use super::isentrope::IsentropeTable;
 
 use crate::SolverError;
@@ -52,10 +53,17 @@ impl GasPoint {
 /// run is single-threaded; a study makes one per case).
 #[derive(Debug)]
 pub struct RealGas {
+    /// The fluid's state for the flashes (plenums, saturation, messages).
     state: State,
+    /// The cylinder's `(rho, T)` states: the gas phase imposed, the dome
+    /// judged by [`DewLine`] (CoolProp's own phase determination near the
+    /// saturation curve costs tens of microseconds a state).
+    gas: State,
     molar_mass: f64,
     /// The saturation densities, for the dome check of every state.
     dew: DewLine,
+    /// The interpolated states (None: every state from CoolProp).
+    table: Option<EosTable>,
     /// The last state found by Newton: what it matched, at which density
     /// and value; the start of the next iteration.
     last: Option<(Target, f64, f64, GasPoint)>,
@@ -96,14 +104,27 @@ impl RealGas {
             .get(Output::MolarMass)
             .map_err(|e| fluid_error("gas.fluid", e))?;
         let dew = DewLine::new(&state).map_err(|e| fluid_error("gas.fluid", e))?;
+        let mut gas = state.try_clone().map_err(|e| fluid_error("gas.fluid", e))?;
+        gas.impose_gas_phase()
+            .map_err(|e| fluid_error("gas.fluid", e))?;
         Ok(Self {
             state,
+            gas,
             molar_mass,
             dew,
+            table: None,
             last: None,
             recent: [None; RECENT],
             next: 0,
         })
+    }
+
+    /// The gas with its single-phase states interpolated ([`EosTable`]:
+    /// within the equation of state's round-off, a fraction of its cost) or
+    /// every state from CoolProp.
+    pub fn interpolated(mut self, on: bool) -> Self {
+        self.table = on.then(EosTable::default);
+        self
     }
 
     /// The fluid's name.
@@ -142,51 +163,43 @@ impl RealGas {
         UNIVERSAL_GAS_CONSTANT / self.molar_mass
     }
 
-    /// The outputs of a state read in the update's own call (the rest,
-    /// entropy and the two partial derivatives, take a call each).
-    const READ: [Output; 5] = [
-        Output::P,
-        Output::Hmass,
-        Output::Cvmass,
-        Output::Cpmass,
-        Output::Phase,
-    ];
+    /// The state's quantities at `(rho, T)`: interpolated where the table
+    /// has the patch, else CoolProp's; `Err(P)` for a state that is not a
+    /// single phase or lies inside the dome.
+    fn quantities(&mut self, rho: f64, t: f64) -> Result<Result<Quantities, f64>, FluidError> {
+        if let Some(table) = self.table.as_mut() {
+            if let Some((q, near_dome)) = table.at(&mut self.gas, &mut self.dew, rho, t)? {
+                let inside = near_dome && self.dew.inside(rho, t)?;
+                return Ok(if inside { Err(q[0]) } else { Ok(q) });
+            }
+        }
+        eos_table::exact(&mut self.gas, &mut self.dew, rho, t)
+    }
 
     /// The state at `(rho, T)`; an error if it is not a single phase
     /// (CoolProp's `(rho, T)` update returns two-phase states without
     /// complaint) or not in the equation of state's range.
     pub fn at_rho_t(&mut self, rho: f64, t: f64) -> Result<GasPoint, SolverError> {
-        let point = (|| {
-            let [p, h, cv, cp, phase] =
-                self.state
-                    .update_and_get(Input::DmassT, rho, t, Self::READ)?;
-            // CoolProp's phase, and the dome of its own saturation curve
-            // (the two disagree for pseudo-pure fluids).
-            if !is_single_phase(phase) || self.dew.inside(rho, t)? {
-                return Ok(Err(p));
-            }
-            let s = &self.state;
-            Ok(Ok(GasPoint {
+        match self.quantities(rho, t).map_err(|e| fluid_error("gas", e))? {
+            Ok([p, h, s, cv, cp, dp_dt, dp_drho]) => Ok(GasPoint {
                 rho,
                 t,
                 p,
-                // u = h - P/rho: one output fewer per state.
                 u: h - p / rho,
                 h,
-                s: s.get(Output::Smass)?,
+                s,
                 cv,
                 cp,
-                dp_dt: s.partial(Output::P, Output::T, Output::Dmass)?,
-                dp_drho: s.partial(Output::P, Output::Dmass, Output::T)?,
-            }))
-        })()
-        .map_err(|e| fluid_error("gas", e))?;
-        point.map_err(|p| SolverError::TwoPhase {
-            fluid: self.fluid().to_string(),
-            p,
-            t,
-            crank_deg: None,
-        })
+                dp_dt,
+                dp_drho,
+            }),
+            Err(p) => Err(SolverError::TwoPhase {
+                fluid: self.fluid().to_string(),
+                p,
+                t,
+                crank_deg: None,
+            }),
+        }
     }
 
     /// The state at `(P, T)` (the plenums), single-phase.
@@ -210,31 +223,44 @@ impl RealGas {
 
     /// One Newton iterate's evaluation at `(rho, T)`: the residual's
     /// quantity and its `T`-derivative only (pressure and `(dP/dT)_rho`, or
-    /// entropy and `c_v/T`), None inside the dome.
+    /// entropy and `c_v/T`), of the gas phase's equation of state (the
+    /// metastable vapour inside the dome: smooth across the dew line, so
+    /// that the iteration converges there too and its root is judged);
+    /// None below the triple point.
     fn probe(&mut self, rho: f64, t: f64, of: Target) -> Result<Option<(f64, f64)>, FluidError> {
+        if self.dew.below_triple(t) {
+            return Ok(None);
+        }
+        if let Some(table) = self.table.as_mut() {
+            // P and (dP/dT)_rho, or s and c_v.
+            let which = match of {
+                Target::Pressure => [0, 5],
+                Target::Entropy => [2, 3],
+            };
+            if let Some(([f, df], _)) =
+                table.pair_at(&mut self.gas, &mut self.dew, rho, t, which)?
+            {
+                return Ok(Some(match of {
+                    Target::Pressure => (f, df),
+                    Target::Entropy => (f, df / t),
+                }));
+            }
+        }
         // Only what the residual needs: each caloric output evaluates the
-        // ideal-gas part anew (pressure and phase repeat for free).
+        // ideal-gas part anew (a repeated output comes for free).
         let outputs = match of {
-            Target::Pressure => [Output::P, Output::Phase, Output::P, Output::P, Output::P],
+            Target::Pressure => [Output::P; 5],
             Target::Entropy => [
                 Output::Smass,
                 Output::Cvmass,
-                Output::Phase,
-                Output::Phase,
-                Output::Phase,
+                Output::Cvmass,
+                Output::Cvmass,
+                Output::Cvmass,
             ],
         };
-        let [f, second, third, ..] = self.state.update_and_get(Input::DmassT, rho, t, outputs)?;
-        let phase = if of == Target::Pressure {
-            second
-        } else {
-            third
-        };
-        if !is_single_phase(phase) {
-            return Ok(None);
-        }
+        let [f, second, ..] = self.gas.update_and_get(Input::DmassT, rho, t, outputs)?;
         Ok(Some(match of {
-            Target::Pressure => (f, self.state.partial(Output::P, Output::T, Output::Dmass)?),
+            Target::Pressure => (f, self.gas.partial(Output::P, Output::T, Output::Dmass)?),
             Target::Entropy => (f, second / t),
         }))
     }
@@ -273,16 +299,10 @@ impl RealGas {
             return Ok(g);
         }
         let mut t = self.linearised_guess(rho, of, target).unwrap_or(t_guess);
-        // The warmest iterate inside the dome: (P_sat, T).
-        let mut dome: Option<(f64, f64)> = None;
         for _ in 0..NEWTON_MAX {
             let Some((f, df)) = self.probe(rho, t, of).map_err(|e| fluid_error("gas", e))? else {
-                // An iterate inside the dome (a guess too cold for the
-                // density): the gas lies above it, warm up and try again.
-                let p_sat = self.state.get(Output::P).unwrap_or(f64::NAN);
-                if dome.is_none_or(|(_, t_d)| t > t_d) {
-                    dome = Some((p_sat, t));
-                }
+                // An iterate below the triple point (a guess too cold):
+                // warm up and try again.
                 t *= 1.05;
                 continue;
             };
@@ -295,42 +315,17 @@ impl RealGas {
             // size e the error is of order e^2, so a step below 1e-7 T
             // leaves T within about 1e-14 T (tested).
             if step.abs() <= NEWTON_ACCEPT * t {
-                let g = self.at_rho_t(rho, t)?;
+                let g = match self.at_rho_t(rho, t) {
+                    Err(SolverError::TwoPhase { p, .. }) => {
+                        return Err(self.entering_the_dome(rho, of, target, p, t))
+                    }
+                    r => r?,
+                };
                 self.last = Some((of, rho, target, g));
                 self.recent[self.next] = self.last;
                 self.next = (self.next + 1) % RECENT;
                 return Ok(g);
             }
-        }
-        if let Some((p_dome, t_dome)) = dome {
-            // The isentrope or isobar enters the dome at this density: name
-            // the equilibrium state there (CoolProp's (rho, s) flash, when
-            // it lands in the dome below the critical point), else the
-            // warmest iterate found inside it.
-            let flash = match of {
-                Target::Entropy => self
-                    .state
-                    .update(Input::DmassSmass, rho, target)
-                    .and_then(|_| {
-                        Ok((
-                            self.state.get(Output::P)?,
-                            self.state.get(Output::T)?,
-                            self.state.is_single_phase()?,
-                            self.state.get(Output::TCritical)?,
-                        ))
-                    })
-                    .ok()
-                    .filter(|&(p, t, single, t_c)| !single && p.is_finite() && t < t_c - 0.01)
-                    .map(|(p, t, _, _)| (p, t)),
-                Target::Pressure => Some((target, t_dome)),
-            };
-            let (p, t) = flash.unwrap_or((p_dome, t_dome));
-            return Err(SolverError::TwoPhase {
-                fluid: self.fluid().to_string(),
-                p,
-                t,
-                crank_deg: None,
-            });
         }
         Err(SolverError::Case(format!(
             "gas: no temperature of {} at rho = {rho} kg/m^3 with the {} {target} \
@@ -341,6 +336,44 @@ impl RealGas {
                 Target::Entropy => "entropy (J/(kg K))",
             }
         )))
+    }
+
+    /// The error of a state `(rho, target)` inside the dome, whose
+    /// metastable vapour is at `(p, t)`: an isentrope names the equilibrium
+    /// state there (CoolProp's `(rho, s)` flash, when it lands in the dome
+    /// below the critical point), an isobar its own pressure.
+    fn entering_the_dome(
+        &mut self,
+        rho: f64,
+        of: Target,
+        target: f64,
+        p: f64,
+        t: f64,
+    ) -> SolverError {
+        let flash = match of {
+            Target::Entropy => self
+                .state
+                .update(Input::DmassSmass, rho, target)
+                .and_then(|_| {
+                    Ok((
+                        self.state.get(Output::P)?,
+                        self.state.get(Output::T)?,
+                        self.state.is_single_phase()?,
+                        self.state.get(Output::TCritical)?,
+                    ))
+                })
+                .ok()
+                .filter(|&(p, t, single, t_c)| !single && p.is_finite() && t < t_c - 0.01)
+                .map(|(p, t, _, _)| (p, t)),
+            Target::Pressure => Some((target, t)),
+        };
+        let (p, t) = flash.unwrap_or((p, t));
+        SolverError::TwoPhase {
+            fluid: self.fluid().to_string(),
+            p,
+            t,
+            crank_deg: None,
+        }
     }
 
     /// The state of density `rho` and pressure `p`: Newton on `T` with
@@ -370,6 +403,8 @@ pub enum GasModel {
     CoolProp {
         fluid: String,
         backend: String,
+        /// The single-phase states interpolated (`gas.interpolate`).
+        interpolate: bool,
     },
 }
 
@@ -394,9 +429,19 @@ impl GasModel {
     pub fn cylinder(&self, c: &Compressor) -> Result<Option<RealCylinder>, SolverError> {
         match self {
             GasModel::Perfect => Ok(None),
-            GasModel::CoolProp { fluid, backend } => {
-                RealCylinder::new(fluid, backend, c.p_suction, c.t_suction, c.p_discharge).map(Some)
-            }
+            GasModel::CoolProp {
+                fluid,
+                backend,
+                interpolate,
+            } => RealCylinder::new(
+                fluid,
+                backend,
+                *interpolate,
+                c.p_suction,
+                c.t_suction,
+                c.p_discharge,
+            )
+            .map(Some),
         }
     }
 }
@@ -421,11 +466,12 @@ impl RealCylinder {
     pub fn new(
         fluid: &str,
         backend: &str,
+        interpolate: bool,
         p_s: f64,
         t_s: f64,
         p_d: f64,
     ) -> Result<Self, SolverError> {
-        let mut gas = RealGas::new(fluid, backend)?;
+        let mut gas = RealGas::new(fluid, backend)?.interpolated(interpolate);
         let plenums = RealPlenums::new(&mut gas, p_s, t_s, p_d)?;
         Ok(Self {
             gas: RefCell::new(gas),
