@@ -7,7 +7,9 @@
 //! * `cycle_to_pss/ideal_discharge`: the suction valve on its film, the
 //!   ideal discharge;
 //! * `cycle_to_pss/squeeze_reynolds`: squeezed films with `reynolds`
-//!   cavitation (active set).
+//!   cavitation (active set);
+//! * `real_gas_cycle`: the default cycle, perfect gas against R404A
+//!   (CoolProp's `HEOS`, every state exact and interpolated, the default).
 //!
 //! The time per cycle is the figure over the cycles run (reported by the
 //! bench as `cycles`); `stiction cycle` as a whole process and PDSim side
@@ -35,12 +37,14 @@ fn bench_cycle(
         let mut cycle = Cycle::from_case(c, as_dyn(&mut suction), as_dyn(&mut discharge)).unwrap();
         cycle.run(|_, _| {}).unwrap()
     };
+    let t0 = std::time::Instant::now();
     let r = once();
     println!(
-        "{name}: {} cycles, periodic {}, {} steps",
+        "{name}: {} cycles, periodic {}, {} steps; the process's first run {:.1} ms",
         r.cycles.len(),
         r.periodic,
-        r.stats.steps
+        r.stats.steps,
+        t0.elapsed().as_secs_f64() * 1e3
     );
     g.bench_function(name, |b| b.iter(|| black_box(once())));
 }
@@ -72,6 +76,11 @@ fn real_gas_cycle(c: &mut Criterion) {
     let mut g = c.benchmark_group("real_gas_cycle");
     g.sample_size(10);
     bench_cycle(&mut g, "perfect", &case(&[]));
+    bench_cycle(
+        &mut g,
+        "r404a_heos_exact",
+        &case(&["gas.model=coolprop", "gas.interpolate=false"]),
+    );
     bench_cycle(&mut g, "r404a_heos", &case(&["gas.model=coolprop"]));
     g.finish();
 }

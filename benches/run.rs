@@ -13,7 +13,8 @@
 //!   a rest tilt of 1e-3 rad.
 //!
 //! * `real_gas_run`: the default stroke, perfect gas against R404A
-//!   (CoolProp, `HEOS` and `BICUBIC&HEOS`).
+//!   (CoolProp, `HEOS` interpolated, the default, and exact, and
+//!   `BICUBIC&HEOS`).
 //!
 //! Run: `cargo bench --bench run`. Steps, evaluations and errors against
 //! the converged run: `cargo run --release --example stroke_accuracy`.
@@ -80,15 +81,25 @@ fn real_gas_run(c: &mut Criterion) {
     let mut g = c.benchmark_group("real_gas_run");
     g.sample_size(10);
     bench_case(&mut g, "perfect", &case(&[]));
+    // Every state from CoolProp, then interpolated (the default): the
+    // first stroke builds the patches it enters, the later ones find them.
+    let exact = case(&["gas.model=coolprop", "gas.interpolate=false"]);
     let heos = case(&["gas.model=coolprop"]);
-    let (u0, o0) = stiction_fluid::call_counts();
-    run_case(&heos);
-    let (u1, o1) = stiction_fluid::call_counts();
-    println!(
-        "r404a_heos: {} CoolProp updates and {} outputs per stroke",
-        u1 - u0,
-        o1 - o0
-    );
+    for (name, c) in [("r404a_heos_exact", &exact), ("r404a_heos", &heos)] {
+        for pass in ["first", "second"] {
+            let (u0, o0) = stiction_fluid::call_counts();
+            let t0 = std::time::Instant::now();
+            run_case(c);
+            let (u1, o1) = stiction_fluid::call_counts();
+            println!(
+                "{name}, {pass} stroke of the process: {:.2} ms, {} CoolProp updates and {} outputs",
+                t0.elapsed().as_secs_f64() * 1e3,
+                u1 - u0,
+                o1 - o0
+            );
+        }
+    }
+    bench_case(&mut g, "r404a_heos_exact", &exact);
     bench_case(&mut g, "r404a_heos", &heos);
     bench_case(
         &mut g,
