@@ -13,6 +13,7 @@ use serde::ser::{Serialize, SerializeMap, Serializer};
 use serde_json::Value;
 use stiction_solver::case::Case;
 use stiction_solver::cycle::{CycleMetrics, CycleRun, ValveMetrics};
+use stiction_solver::study::decimal;
 pub use stiction_validation::cycle_run::{run_cycle, CycleOutcome};
 
 use crate::run_cmd::CaseArgs;
@@ -135,13 +136,14 @@ pub fn summary_values(o: &CycleOutcome) -> Vec<(String, Value)> {
     out
 }
 
-/// A value as a table cell: numbers in `{:e}`, null empty.
+/// A value as a table cell: numbers as plain shortest decimals
+/// ([`decimal`]), null empty.
 pub fn cell(v: &Value) -> String {
     match v {
         Value::Null => String::new(),
         Value::Number(n) => match (n.as_u64(), n.as_f64()) {
             (Some(i), _) if !n.is_f64() => i.to_string(),
-            (_, Some(x)) => format!("{x:e}"),
+            (_, Some(x)) => decimal(x),
             _ => n.to_string(),
         },
         Value::String(s) => s.clone(),
@@ -181,7 +183,7 @@ pub fn cycles_table(run: &CycleRun) -> (Vec<String>, Vec<Vec<String>>) {
         .map(|m| {
             let mut row = vec![m.cycle.to_string()];
             row.extend(metric_values(Some(m)).iter().map(|(_, v)| cell(v)));
-            row.push(format!("{:e}", m.residual));
+            row.push(decimal(m.residual));
             row
         })
         .collect();

@@ -7,6 +7,7 @@ use serde::Serialize;
 use stiction_solver::case::Case;
 use stiction_solver::stroke::film_model::FilmForceModel;
 use stiction_solver::stroke::simulation::{Record, Simulation, Summary};
+use stiction_solver::study::decimal;
 use stiction_solver::SolverError;
 use stiction_validation::closed_form_film::film_for_case;
 
@@ -76,8 +77,8 @@ pub struct RunArgs {
 impl SummaryJson {
     /// The metrics as (column, value) in a fixed order, for sweep tables.
     pub fn columns(&self) -> Vec<(&'static str, String)> {
-        let o = |v: Option<f64>| v.map(|x| format!("{x:e}")).unwrap_or_default();
-        let f = |x: f64| format!("{x:e}");
+        let o = |v: Option<f64>| v.map(decimal).unwrap_or_default();
+        let f = decimal;
         vec![
             ("film_model", self.film_model.clone()),
             ("viscosity_cst", o(self.viscosity_cst)),

@@ -358,7 +358,7 @@ fn stats_of_a_study_table_skip_failed_rows_and_text_columns() {
     // A failed row (its value must not count), a text column, an index.
     std::fs::write(
         &table,
-        "case,film_model,delay_deg,error\n0,fem,3.5,\n1,fem,-1.25,\n2,fem,99,QP failed\n3,fem,10.0,\n4,fem,7.75,\n",
+        "case,film_model,delay_deg,closing_deg,error\n0,fem,3.5,200,\n1,fem,-1.25,,\n2,fem,99,1,QP failed\n3,fem,10.0,210,\n4,fem,7.75,220,\n",
     )
     .unwrap();
     let out = dir.join("stats.json");
@@ -370,6 +370,12 @@ fn stats_of_a_study_table_skip_failed_rows_and_text_columns() {
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(stdout.contains("5 rows, 1 failed"), "{stdout}");
+    // One row that succeeded has no closing: the count is explained.
+    assert!(
+        stdout.contains("of the 4 rows that succeeded, these have none")
+            && stdout.contains(": closing_deg 1"),
+        "{stdout}"
+    );
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     let m = &v["metrics"];

@@ -135,6 +135,22 @@ pub fn print_stats(stats: &StatsJson) {
         );
     }
     println!("{} rows, {} failed", stats.rows, stats.failed);
+    // A count below the rows that succeeded: cells left empty, a metric the
+    // run had no value for (no closing within the run, no rupture).
+    let succeeded = stats.rows - stats.failed;
+    let short: Vec<String> = stats
+        .metrics
+        .iter()
+        .filter(|(_, s)| s.n < succeeded)
+        .map(|(name, s)| format!("{name} {}", succeeded - s.n))
+        .collect();
+    if !short.is_empty() {
+        println!(
+            "n counts the rows with a value; of the {succeeded} rows that succeeded, these have \
+             none (an empty cell: the run had no such event, e.g. no closing before its end): {}",
+            short.join(", ")
+        );
+    }
 }
 
 /// Writes the statistics as JSON.
