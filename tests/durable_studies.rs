@@ -256,6 +256,27 @@ fn a_study_killed_part_way_and_resumed_equals_the_uninterrupted_one() {
         expected
     );
     assert!(!out.join("sweep.partial.csv").exists());
+    // Resumed again: complete, nothing runs.
+    let (code, stdout, err) = common::stiction(&resume);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        stdout.contains("the study is complete, all 24 cases were in the folder; nothing to run"),
+        "{stdout}"
+    );
+    // The finished study is not overwritten by another one without --force.
+    other.pop();
+    let (code, _, err) = common::stiction(&other);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("holds a finished study")
+            && err.contains("of another definition; pass --force to overwrite it")
+            && err.contains("definition.vary.0.values"),
+        "{err}"
+    );
+    assert_eq!(
+        without_wall_time(&read_table(&out.join("sweep.csv"))),
+        expected
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

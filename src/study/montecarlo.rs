@@ -70,6 +70,10 @@ pub struct MonteCarloArgs {
     /// interruption); the study must be the one the folder was started with.
     #[arg(long)]
     resume: bool,
+    /// Start over in an output folder that holds another study (finished
+    /// or not), overwriting it.
+    #[arg(long, conflicts_with = "resume")]
+    force: bool,
     /// Output directory: samples.csv, stats.json and the figures; while
     /// running, study.json and samples.partial.csv (the finished samples).
     #[arg(long, default_value = "out/montecarlo")]
@@ -133,7 +137,11 @@ fn montecarlo(args: &MonteCarloArgs) -> Result<ExitCode, CliError> {
         definition,
         cases,
     };
-    let ending = runner::run(&study, &args.out, args.resume)?;
+    let start = runner::Start {
+        resume: args.resume,
+        force: args.force,
+    };
+    let ending = runner::run(&study, &args.out, start)?;
     let code = runner::conclude("montecarlo", &ending, shard);
     if let Ending::Complete(report) = &ending {
         let stats = table_stats(

@@ -472,7 +472,8 @@ pub fn csv_bytes(header: &[String], rows: &[Vec<String>]) -> Result<Vec<u8>, Cli
 
 /// Runs the cases of `study` that `out` lacks (all of them unless
 /// `resume`), in the current rayon pool (see [`in_pool`]).
-pub fn run(study: &Study, out: &Path, resume: bool) -> Result<Ending, CliError> {
+pub fn run(study: &Study, out: &Path, start: Start) -> Result<Ending, CliError> {
+    let Start { resume, force } = start;
     install_signal_handler()?;
     crate::error::create_out_dir(out)?;
     let final_path = out.join(study.table);
@@ -490,17 +491,10 @@ pub fn run(study: &Study, out: &Path, resume: bool) -> Result<Ending, CliError> 
         (true, Some(old)) => {
             let diff = differences(&old, &definition);
             if !diff.is_empty() {
-                const SHOWN: usize = 8;
-                let more = diff.len().saturating_sub(SHOWN);
                 return Err(CliError::Input(format!(
-                    "--resume: {} holds another study; what differs:\n  {}{}",
+                    "--resume: {} holds another study; what differs:\n  {}",
                     out.display(),
-                    diff[..diff.len().min(SHOWN)].join("\n  "),
-                    if more > 0 {
-                        format!("\n  ... and {more} more")
-                    } else {
-                        String::new()
-                    }
+                    listed(&diff)
                 )));
             }
             done = read_rows(&final_path, &header, &wanted, false)?;
@@ -513,16 +507,39 @@ pub fn run(study: &Study, out: &Path, resume: bool) -> Result<Ending, CliError> 
                 out.display()
             )));
         }
-        (false, _) if partial_path.exists() => {
+        (false, _) if partial_path.exists() && !force => {
             return Err(CliError::Input(format!(
-                "{} holds an unfinished study ({}); pass --resume to finish it, or delete it to start over",
+                "{} holds an unfinished study ({}); pass --resume to finish it, or --force to start over",
                 out.display(),
                 partial_path.display()
             )));
         }
-        _ => {
+        (_, stored) => {
+            if final_path.exists() && !force {
+                // A finished study is not overwritten by another one.
+                let diff = stored.as_ref().map(|old| differences(old, &definition));
+                if diff.as_ref().is_none_or(|d| !d.is_empty()) {
+                    return Err(CliError::Input(format!(
+                        "{} holds a finished study ({}) {}; pass --force to overwrite it, or \
+                         choose another --out{}",
+                        out.display(),
+                        final_path.display(),
+                        match diff {
+                            Some(_) => "of another definition",
+                            None => "without a readable study.json",
+                        },
+                        match diff {
+                            Some(d) => format!("; what differs:\n  {}", listed(&d)),
+                            None => String::new(),
+                        }
+                    )));
+                }
+            }
             if final_path.exists() {
                 std::fs::remove_file(&final_path).map_err(write_err(&final_path))?;
+            }
+            if partial_path.exists() {
+                std::fs::remove_file(&partial_path).map_err(write_err(&partial_path))?;
             }
             write_atomically(
                 &def_path,
@@ -611,6 +628,27 @@ pub fn run(study: &Study, out: &Path, resume: bool) -> Result<Ending, CliError> 
     Ok(Ending::Complete(report))
 }
 
+/// How a study run starts in its folder.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Start {
+    /// Finish the study the folder holds (`--resume`).
+    pub resume: bool,
+    /// Start over whatever the folder holds (`--force`).
+    pub force: bool,
+}
+
+/// Differences of two definitions for a message: the first few, then a
+/// count.
+fn listed(diff: &[String]) -> String {
+    const SHOWN: usize = 8;
+    let more = diff.len().saturating_sub(SHOWN);
+    let mut text = diff[..diff.len().min(SHOWN)].join("\n  ");
+    if more > 0 {
+        text.push_str(&format!("\n  ... and {more} more"));
+    }
+    text
+}
+
 /// The command line of this process with `--resume`, for the message of an
 /// interrupted study.
 fn resume_command() -> String {
@@ -660,6 +698,15 @@ pub fn conclude(
         .map(|(k, n)| format!(" (shard {k}/{n})"))
         .unwrap_or_default();
     match ending {
+        Ending::Complete(r) if r.ran == 0 && r.resumed == r.cases && r.cases > 0 => {
+            println!(
+                "{kind}: the study{shard} is complete, all {} cases were in the folder; nothing \
+                 to run -> {}",
+                r.cases,
+                r.table.display()
+            );
+            std::process::ExitCode::SUCCESS
+        }
         Ending::Complete(r) => {
             println!(
                 "{kind}: {} cases{shard}, {} run now{} in {:.2} s ({} failed; durability {:.1} ms) -> {}",

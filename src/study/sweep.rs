@@ -36,6 +36,10 @@ pub struct SweepArgs {
     /// the study must be the one the folder was started with.
     #[arg(long)]
     resume: bool,
+    /// Start over in an output folder that holds another study (finished
+    /// or not), overwriting it.
+    #[arg(long, conflicts_with = "resume")]
+    force: bool,
     /// Output directory: sweep.csv, and while running study.json and
     /// sweep.partial.csv (the finished cases).
     #[arg(long, default_value = "out/sweep")]
@@ -202,6 +206,10 @@ fn sweep(args: &SweepArgs) -> Result<ExitCode, CliError> {
             })
             .collect(),
     };
-    let ending = runner::run(&study, &args.out, args.resume)?;
+    let start = runner::Start {
+        resume: args.resume,
+        force: args.force,
+    };
+    let ending = runner::run(&study, &args.out, start)?;
     Ok(runner::conclude("sweep", &ending, shard))
 }
