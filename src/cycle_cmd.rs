@@ -257,6 +257,9 @@ pub fn run(args: &CycleArgs) -> Result<ExitCode, CliError> {
         crate::cycle_plots::draw(&args.out, &case, run)?;
     }
     print_summary(&outcome, &case, &args.out);
+    if args.plot {
+        crate::plot::print_written(&args.out, &crate::cycle_plots::FIGURES);
+    }
     if !run.periodic {
         eprintln!(
             "warning: no periodic steady state after cycle.max_cycles = {} cycles (residual {:.2e} > \

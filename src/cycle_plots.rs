@@ -36,6 +36,10 @@ pub fn ideal_cycle(case: &Case) -> Result<Vec<(f64, f64)>, CliError> {
     Ok(pts.into_iter().map(|(v, p)| (v * 1e6, p * 1e-5)).collect())
 }
 
+/// The figures `--plot` draws, each as PNG and SVG: the p-V diagram and
+/// the cylinder pressure with both lifts.
+pub const FIGURES: [&str; 2] = ["pv", "cycle"];
+
 /// Writes `pv.png/svg` and `cycle.png/svg` into `out`.
 pub fn draw(out: &Path, case: &Case, run: &CycleRun) -> Result<(), CliError> {
     let deg0 = 360.0 * run.cycles.len().saturating_sub(1) as f64;
@@ -46,7 +50,7 @@ pub fn draw(out: &Path, case: &Case, run: &CycleRun) -> Result<(), CliError> {
         .collect();
     let ideal = ideal_cycle(case)?;
     log_log_chart(
-        &out.join("pv"),
+        &out.join(FIGURES[0]),
         "p–V diagram of the periodic cycle",
         "cylinder volume (cm^3)",
         "cylinder pressure (bar)",
@@ -90,7 +94,7 @@ pub fn draw(out: &Path, case: &Case, run: &CycleRun) -> Result<(), CliError> {
         dashed: true,
     };
     stacked_chart(
-        &out.join("cycle"),
+        &out.join(FIGURES[1]),
         "The periodic cycle",
         "crank angle from TDC (deg)",
         &[

@@ -15,7 +15,7 @@ use stiction_solver::case::Case;
 use stiction_solver::stroke::simulation::{Record, Summary};
 
 use crate::figures_cmd::write_series_csv;
-use crate::plot::{stacked_chart, Panel, Series, SeriesLabelPosition, NO_LEGEND};
+use crate::plot::{px, stacked_chart, Panel, Series, SeriesLabelPosition, NO_LEGEND};
 use crate::run_cmd::simulate;
 use crate::CliError;
 
@@ -121,7 +121,10 @@ pub fn oil_temperature_and_dilution(dir: &Path, base: &Case, quick: bool) -> Res
     )?;
     // One legend, in the efficiency panel where no curve runs (-30 to -20
     // C, below 0.856); the delay panel has none.
-    let legends = [NO_LEGEND, SeriesLabelPosition::Coordinate(212, 82)];
+    let legends = [
+        NO_LEGEND,
+        SeriesLabelPosition::Coordinate(px(212) as i32, px(82) as i32),
+    ];
     let panels: Vec<Panel> = metrics
         .iter()
         .zip(curves.chunks(labels.len()))

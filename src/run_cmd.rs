@@ -386,6 +386,9 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
         )?;
     }
     print_summary(&json, &case, &args.out);
+    if args.plot {
+        crate::plot::print_written(&args.out, &["run"]);
+    }
     Ok(ExitCode::SUCCESS)
 }
 

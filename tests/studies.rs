@@ -347,7 +347,50 @@ fn run_plot_draws_the_stroke() {
     }
     let svg = std::fs::read_to_string(dir.join("run.svg")).unwrap();
     assert!(svg.contains("crank angle (deg)") && svg.contains("velocity (m/s)"));
+    // Nominal size, drawn on a finer canvas.
+    assert!(svg.starts_with("<svg width=\"1000\" height=\"1100\" viewBox=\"0 0 4000 4400\""));
+    // The curves are anti-aliased along their paths: of the pixels of the
+    // first curve's colour (over white), a share is partly covered.
+    // Measured 0.29; drawn on whole nominal pixels it was 0.049.
+    let share = partly_covered_share(&dir.join("run.png"), [230, 25, 75]);
+    assert!(share > 0.2, "{share}");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Of the pixels of an RGB PNG that lie between white and `colour` (a
+/// curve's pixels over the white background), the share strictly between
+/// the two: covered in part.
+fn partly_covered_share(path: &std::path::Path, colour: [u8; 3]) -> f64 {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    let d: Vec<f64> = colour.iter().map(|&c| 255.0 - f64::from(c)).collect();
+    let dd: f64 = d.iter().map(|x| x * x).sum();
+    let (mut full, mut partial) = (0usize, 0usize);
+    for p in buf[..info.buffer_size()].chunks_exact(3) {
+        // The coverage t of the nearest point on the segment white -> colour.
+        let t = p
+            .iter()
+            .zip(&d)
+            .map(|(&v, dk)| (255.0 - f64::from(v)) * dk)
+            .sum::<f64>()
+            / dd;
+        let off = p
+            .iter()
+            .zip(&d)
+            .map(|(&v, dk)| (f64::from(v) - (255.0 - t * dk)).abs())
+            .fold(0.0, f64::max);
+        if off <= 2.0 {
+            if t > 0.97 {
+                full += 1;
+            } else if t > 0.03 {
+                partial += 1;
+            }
+        }
+    }
+    partial as f64 / (full + partial) as f64
 }
 
 #[test]

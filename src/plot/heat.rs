@@ -60,7 +60,8 @@ where
     DB::ErrorType: 'static,
 {
     let e = |x: &dyn std::fmt::Display| x.to_string();
-    let (map_area, bar_area) = area.split_horizontally(area.dim_in_pixel().0 as i32 - 150);
+    let (map_area, bar_area) =
+        area.split_horizontally(area.dim_in_pixel().0 as i32 - px(150) as i32);
     let rings = panel.radii.len();
     let n_phi = panel.n_phi;
     let (r0, r1) = (panel.radii[0], panel.radii[rings - 1]);
@@ -72,10 +73,10 @@ where
         });
     let span = if hi > lo { hi - lo } else { 1.0 };
     let mut chart = ChartBuilder::on(&map_area)
-        .caption(&panel.caption, ("sans-serif", 19))
-        .margin(10)
-        .x_label_area_size(45)
-        .y_label_area_size(70)
+        .caption(&panel.caption, font(19))
+        .margin(px(10))
+        .x_label_area_size(px(45))
+        .y_label_area_size(px(70))
         .build_cartesian_2d(0.0..360.0, r0..r1)
         .map_err(|x| e(&x))?;
     chart
@@ -84,10 +85,12 @@ where
         .y_desc(y_label)
         .x_labels(9)
         .x_label_formatter(&|v: &f64| format!("{v:.0}"))
-        .label_style(("sans-serif", 15))
-        .axis_desc_style(("sans-serif", 16))
+        .label_style(font(15))
+        .axis_desc_style(font(16))
         .light_line_style(TRANSPARENT)
         .bold_line_style(TRANSPARENT)
+        .axis_style(BLACK.stroke_width(px(1)))
+        .set_all_tick_mark_size(px(5))
         .draw()
         .map_err(|x| e(&x))?;
     let r_edges = dual_edges(panel.radii);
@@ -136,15 +139,15 @@ where
         .draw_series(
             edges
                 .into_iter()
-                .map(|p| PathElement::new(p, WHITE.stroke_width(2))),
+                .map(|p| PathElement::new(p, WHITE.stroke_width(px(2)))),
         )
         .map_err(|x| e(&x))?;
     // The colour bar.
     let mut bar = ChartBuilder::on(&bar_area)
-        .margin_top(40)
-        .margin_bottom(55)
-        .margin_right(10)
-        .y_label_area_size(80)
+        .margin_top(px(40))
+        .margin_bottom(px(55))
+        .margin_right(px(10))
+        .y_label_area_size(px(80))
         .build_cartesian_2d(0.0..1.0, lo..lo + span)
         .map_err(|x| e(&x))?;
     let decimals = (2.0 - span.log10().floor()).clamp(0.0, 6.0) as usize;
@@ -154,10 +157,12 @@ where
         .y_desc(bar_label)
         .y_labels(5)
         .y_label_formatter(&|v: &f64| format!("{:.*}", decimals, v))
-        .label_style(("sans-serif", 14))
-        .axis_desc_style(("sans-serif", 15))
+        .label_style(font(14))
+        .axis_desc_style(font(15))
         .light_line_style(TRANSPARENT)
         .bold_line_style(TRANSPARENT)
+        .axis_style(BLACK.stroke_width(px(1)))
+        .set_all_tick_mark_size(px(5))
         .draw()
         .map_err(|x| e(&x))?;
     let steps = 64;
@@ -183,7 +188,7 @@ pub fn heat_map(
     let height = 60 + 250 * panels.len() as u32;
     render(base, (1000, height), |root| {
         let e = |x: &dyn std::fmt::Display| x.to_string();
-        let root = root.titled(title, ("sans-serif", 24)).map_err(|x| e(&x))?;
+        let root = root.titled(title, font(24)).map_err(|x| e(&x))?;
         let areas = root.split_evenly((panels.len().max(1), 1));
         for (area, p) in areas.iter().zip(panels) {
             draw_heat_panel(area, p, labels.0, labels.1, labels.2)?;

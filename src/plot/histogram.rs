@@ -63,22 +63,25 @@ pub fn histogram_chart(
     let top = bins.iter().map(|b| b.2).max().unwrap_or(1).max(1) as f64 * 1.08;
     render(base, (1000, 700), |root| {
         let e = |x: &dyn std::fmt::Display| x.to_string();
-        let root = root.titled(title, ("sans-serif", 26)).map_err(|x| e(&x))?;
-        let (upper, lower) = root.split_vertically(360);
+        let root = root.titled(title, font(26)).map_err(|x| e(&x))?;
+        let (upper, lower) = root.split_vertically(px(360));
         let mut chart = ChartBuilder::on(&upper)
-            .margin(18)
-            .margin_right(36)
-            .x_label_area_size(40)
-            .y_label_area_size(95)
+            .margin(px(18))
+            .margin_right(px(36))
+            .x_label_area_size(px(40))
+            .y_label_area_size(px(95))
             .build_cartesian_2d(x0..x1, 0.0..top)
             .map_err(|x| e(&x))?;
         chart
             .configure_mesh()
             .y_desc("samples per bin")
-            .label_style(("sans-serif", 17))
-            .axis_desc_style(("sans-serif", 19))
+            .label_style(font(17))
+            .axis_desc_style(font(19))
             .y_label_formatter(&|v: &f64| format!("{v:.0}"))
             .light_line_style(TRANSPARENT)
+            .bold_line_style(BLACK.mix(0.2).stroke_width(px(1)))
+            .axis_style(BLACK.stroke_width(px(1)))
+            .set_all_tick_mark_size(px(5))
             .draw()
             .map_err(|x| e(&x))?;
         let fill = Palette99::pick(0).mix(0.55).filled();
@@ -92,7 +95,7 @@ pub fn histogram_chart(
             .draw_series(bins.iter().map(|&(a, b, c)| {
                 Rectangle::new(
                     [(a, 0.0), (b, c as f64)],
-                    Palette99::pick(0).stroke_width(1),
+                    Palette99::pick(0).stroke_width(px(1)),
                 )
             }))
             .map_err(|x| e(&x))?;
@@ -115,8 +118,10 @@ pub fn histogram_chart(
             x_label,
             "fraction of samples <= x",
             &panel,
-            // An ECDF rises from lower left to upper right: upper left is free.
-            SeriesLabelPosition::UpperLeft,
+            // An ECDF runs from 0 at the left to 1 at the right; with the
+            // long right tail of a delay it is near 1 well before the right
+            // end, so the lower right stays clear of it.
+            SeriesLabelPosition::LowerRight,
             Some((x0, x1)),
         )
     })

@@ -48,24 +48,27 @@ pub fn log_log_chart(
     render(base, (1000, 700), |root| {
         let e = |x: &dyn std::fmt::Display| x.to_string();
         let mut chart = ChartBuilder::on(root)
-            .caption(title, ("sans-serif", 26))
-            .margin(18)
-            .margin_right(36)
-            .x_label_area_size(55)
-            .y_label_area_size(95)
+            .caption(title, font(26))
+            .margin(px(18))
+            .margin_right(px(36))
+            .x_label_area_size(px(55))
+            .y_label_area_size(px(95))
             .build_cartesian_2d(log_range(x0, x1), log_range(y0, y1))
             .map_err(|x| e(&x))?;
         chart
             .configure_mesh()
             .x_desc(x_label)
             .y_desc(y_label)
-            .label_style(("sans-serif", 17))
-            .axis_desc_style(("sans-serif", 19))
+            .label_style(font(17))
+            .axis_desc_style(font(19))
             .x_labels(12)
             .y_labels(12)
             .x_label_formatter(&|v| short(*v))
             .y_label_formatter(&|v| short(*v))
             .light_line_style(TRANSPARENT)
+            .bold_line_style(BLACK.mix(0.2).stroke_width(px(1)))
+            .axis_style(BLACK.stroke_width(px(1)))
+            .set_all_tick_mark_size(px(5))
             .draw()
             .map_err(|x| e(&x))?;
         let shown: Vec<Series> = series

@@ -13,6 +13,26 @@ use plotters::prelude::*;
 use crate::CliError;
 
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+/// Drawing units per nominal pixel. plotters places every vertex on a whole
+/// pixel of its canvas, so the charts are drawn on a canvas of `SCALE`
+/// times the nominal size (the SVG's `viewBox`; its `width` and `height`
+/// stay nominal), which puts the curves' vertices on half pixels of the
+/// PNG, rasterised at twice the nominal size: a curve is anti-aliased along
+/// its path instead of being a staircase of nominal pixels (the default
+/// stroke's PNG: 29 % of its curve's pixels partly covered, 4.9 % drawn on
+/// nominal pixels).
+pub const SCALE: u32 = 4;
+
+/// `v` nominal pixels (sizes, margins, fonts, widths) in drawing units.
+pub const fn px(v: u32) -> u32 {
+    v * SCALE
+}
+
+/// The chart font at `size` nominal pixels.
+pub fn font(size: u32) -> (&'static str, u32) {
+    ("sans-serif", px(size))
+}
 static REGISTER: Once = Once::new();
 
 /// One curve of a chart.
@@ -93,23 +113,26 @@ where
     };
     let mut builder = ChartBuilder::on(area);
     if let Some(c) = caption {
-        builder.caption(c, ("sans-serif", 26));
+        builder.caption(c, font(26));
     }
     let mut chart = builder
-        .margin(18)
+        .margin(px(18))
         // Room for the last x tick label, centred on the right edge.
-        .margin_right(36)
-        .x_label_area_size(55)
-        .y_label_area_size(95)
+        .margin_right(px(36))
+        .x_label_area_size(px(55))
+        .y_label_area_size(px(95))
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|x| e(&x))?;
     chart
         .configure_mesh()
         .x_desc(x_label)
         .y_desc(y_label)
-        .label_style(("sans-serif", 17))
-        .axis_desc_style(("sans-serif", 19))
+        .label_style(font(17))
+        .axis_desc_style(font(19))
         .y_label_formatter(&ylab)
+        .axis_style(BLACK.stroke_width(px(1)))
+        .bold_line_style(BLACK.mix(0.2).stroke_width(px(1)))
+        .set_all_tick_mark_size(px(5))
         // No minor grid: cleaner figures, and PNGs a fifth of the size.
         .light_line_style(TRANSPARENT)
         .draw()
@@ -149,20 +172,26 @@ where
             .copied()
             .filter(|p| p.0.is_finite() && p.1.is_finite());
         let drawn = if s.dashed {
-            chart.draw_series(DashedLineSeries::new(points, 9, 6, color.stroke_width(2)))
+            chart.draw_series(DashedLineSeries::new(
+                points,
+                px(9),
+                px(6),
+                color.stroke_width(px(2)),
+            ))
         } else {
-            chart.draw_series(LineSeries::new(points, color.stroke_width(2)))
+            chart.draw_series(LineSeries::new(points, color.stroke_width(px(2))))
         };
         let drawn = drawn.map_err(|x| e(&x))?;
         if !companion {
             // The legend's sample is drawn as the curve is: dashed or whole.
             let dashed = s.dashed;
             drawn.label(s.label).legend(move |(x, y)| {
-                let style = color.stroke_width(3);
+                let style = color.stroke_width(px(3));
+                let u = px(1) as i32;
                 let ((a0, a1), (b0, b1)) = if dashed {
-                    ((0, 9), (15, 24))
+                    ((0, 9 * u), (15 * u, 24 * u))
                 } else {
-                    ((0, 24), (0, 24))
+                    ((0, 24 * u), (0, 24 * u))
                 };
                 EmptyElement::at((x, y))
                     + PathElement::new(vec![(a0, 0), (a1, 0)], style)
@@ -175,9 +204,11 @@ where
     }
     chart
         .configure_series_labels()
+        .margin(px(5))
+        .legend_area_size(px(30))
         .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 17))
+        .border_style(BLACK.stroke_width(px(1)))
+        .label_font(font(17))
         .position(legend)
         .draw()
         .map_err(|x| e(&x))?;
@@ -197,8 +228,9 @@ fn font_database() -> Arc<resvg::usvg::fontdb::Database> {
     .clone()
 }
 
-/// Draws with `paint` into an SVG of `size` pixels, writes `base.svg`, and
-/// rasterises the same SVG to `base.png` at twice the size.
+/// Draws with `paint` into an SVG of `size` nominal pixels (a canvas of
+/// [`SCALE`] times that), writes `base.svg`, and rasterises the same SVG to
+/// `base.png` at twice the nominal size.
 fn render(
     base: &Path,
     size: (u32, u32),
@@ -210,13 +242,20 @@ fn render(
     let fail =
         |p: &Path, msg: String| CliError::Input(format!("cannot draw {}: {msg}", p.display()));
     let mut svg = String::new();
+    let canvas = (px(size.0), px(size.1));
     {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, canvas).into_drawing_area();
         root.fill(&WHITE)
             .map_err(|x| fail(&svg_path, x.to_string()))?;
         paint(&root).map_err(|m| fail(&svg_path, m))?;
         root.present().map_err(|x| fail(&svg_path, x.to_string()))?;
     }
+    // The nominal size, the canvas as the viewBox.
+    let svg = svg.replacen(
+        &format!("<svg width=\"{}\" height=\"{}\"", canvas.0, canvas.1),
+        &format!("<svg width=\"{}\" height=\"{}\"", size.0, size.1),
+        1,
+    );
     std::fs::write(&svg_path, &svg).map_err(|source| CliError::Write {
         path: svg_path.display().to_string(),
         source,
@@ -227,6 +266,7 @@ fn render(
     };
     opt.fontdb = font_database();
     let tree = resvg::usvg::Tree::from_str(&svg, &opt).map_err(|x| fail(&png, x.to_string()))?;
+    // usvg maps the viewBox onto the nominal size.
     let scale = 2.0;
     let (w, h) = (size.0 * 2, size.1 * 2);
     let mut pixmap = resvg::tiny_skia::Pixmap::new(w, h)
@@ -254,6 +294,15 @@ fn write_rgb_png(path: &Path, w: u32, h: u32, rgba: &[u8]) -> Result<(), String>
     enc.set_filter(png::FilterType::Paeth);
     let mut writer = enc.write_header().map_err(|e| e.to_string())?;
     writer.write_image_data(&rgb).map_err(|e| e.to_string())
+}
+
+/// Prints the figures `names` (each `.png` and `.svg`) written in `dir`.
+pub fn print_written(dir: &Path, names: &[&str]) {
+    let files: Vec<String> = names
+        .iter()
+        .flat_map(|n| ["png", "svg"].map(|e| dir.join(format!("{n}.{e}")).display().to_string()))
+        .collect();
+    println!("  plots: {}", files.join(", "));
 }
 
 /// Writes `base.png` and `base.svg` (1000 x 650 px), legend upper right.
@@ -373,7 +422,7 @@ pub fn stacked_chart(
     let height = 60 + 260 * panels.len() as u32;
     render(base, (1000, height), |root| {
         let e = |x: &dyn std::fmt::Display| x.to_string();
-        let root = root.titled(title, ("sans-serif", 26)).map_err(|x| e(&x))?;
+        let root = root.titled(title, font(26)).map_err(|x| e(&x))?;
         let areas = root.split_evenly((panels.len(), 1));
         for (area, p) in areas.iter().zip(panels) {
             draw_panel(
