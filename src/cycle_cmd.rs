@@ -13,7 +13,7 @@ use serde::ser::{Serialize, SerializeMap, Serializer};
 use serde_json::Value;
 use stiction_solver::case::Case;
 use stiction_solver::cycle::{CycleMetrics, CycleRun, ValveMetrics};
-use stiction_solver::study::decimal;
+use stiction_solver::decimal;
 pub use stiction_validation::cycle_run::{run_cycle, CycleOutcome};
 
 use crate::run_cmd::CaseArgs;

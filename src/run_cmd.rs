@@ -5,9 +5,9 @@ use std::time::Instant;
 use clap::Args;
 use serde::Serialize;
 use stiction_solver::case::Case;
+use stiction_solver::decimal;
 use stiction_solver::stroke::film_model::FilmForceModel;
 use stiction_solver::stroke::simulation::{Record, Simulation, Summary};
-use stiction_solver::study::decimal;
 use stiction_solver::SolverError;
 use stiction_validation::closed_form_film::film_for_case;
 

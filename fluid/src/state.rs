@@ -446,10 +446,9 @@ impl State {
     /// judges the dome itself; [`Output::Phase`] then answers gas.
     pub fn impose_gas_phase(&mut self) -> Result<(), FluidError> {
         let handle = self.handle;
-        let phase = CString::new("phase_gas").expect("no NUL");
         self.call(|api| {
             checked(|code, buf, len| unsafe {
-                api.AbstractState_specify_phase(handle, phase.as_ptr(), code, buf, len)
+                api.AbstractState_specify_phase(handle, c"phase_gas".as_ptr(), code, buf, len)
             })
         })?
         .map_err(|message| FluidError::Fluid {

@@ -6,7 +6,7 @@ use thiserror::Error;
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum SolverError {
     /// A scalar parameter outside its admissible range (includes NaN/inf).
-    #[error("{name} must be {requirement}, got {}", short(*.value))]
+    #[error("{name} must be {requirement}, got {}", crate::decimal(*.value))]
     Parameter {
         name: &'static str,
         requirement: &'static str,
@@ -77,48 +77,5 @@ pub(crate) fn check(
             requirement,
             value,
         })
-    }
-}
-
-/// `x` for a message: as written (`0.9`, `300`, `-1`), or with an exponent
-/// where plain digits would be long (`1e-300`, `2.5e-5`, `3e20`), never
-/// hundreds of digits.
-pub fn short(x: f64) -> String {
-    let a = x.abs();
-    if a != 0.0 && a.is_finite() && !(1e-4..1e16).contains(&a) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn numbers_in_messages_are_short() {
-        for (x, text) in [
-            (0.9, "0.9"),
-            (300.0, "300"),
-            (-1.0, "-1"),
-            (0.0, "0"),
-            (-1e-300, "-1e-300"),
-            (2.5e-5, "2.5e-5"),
-            (3e20, "3e20"),
-            (f64::NAN, "NaN"),
-            (f64::INFINITY, "inf"),
-        ] {
-            assert_eq!(short(x), text);
-        }
-        let e = SolverError::Parameter {
-            name: "film.viscosity_cst",
-            requirement: "finite and >= 0",
-            value: -1e-300,
-        };
-        assert_eq!(
-            e.to_string(),
-            "film.viscosity_cst must be finite and >= 0, got -1e-300"
-        );
     }
 }

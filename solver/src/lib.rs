@@ -17,7 +17,8 @@
 //!   helical blade chamber).
 //! * [`study`]: statistics over the runs of a study (sweeps, Monte Carlo).
 //!
-//! The types most callers need are re-exported here.
+//! The types most callers need are re-exported here, with the one error
+//! type and [`decimal`], numbers as tables and messages write them.
 
 // Index loops over several coupled arrays read closer to the equations.
 #![allow(clippy::needless_range_loop)]
@@ -28,13 +29,15 @@ pub mod cycle;
 mod error;
 pub mod film;
 pub mod film2d;
+mod numbers;
 pub mod stroke;
 pub mod study;
 
-pub use error::{short, SolverError};
+pub use error::SolverError;
 pub use film::cavitation::{CavitatingFilm, CavitationModel, CavitationSolution};
 pub use film::linalg::LinearSolver;
 pub use film::qp::{QpMethod, QpSettings};
 pub use film::seat::Seat;
 pub use film::{FilmParams, FilmSettings, FilmSolution, FilmSolver, FilmState};
+pub use numbers::decimal;
 pub use stiction_mesh::ElementOrder;

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::Args;
 
-use super::runner::{csv_bytes, write_atomically};
+use super::folder::{csv_bytes, write_atomically};
 use crate::CliError;
 
 /// Puts shard tables back together in case order.

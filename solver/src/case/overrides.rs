@@ -44,7 +44,7 @@ pub fn set<T: Serialize + DeserializeOwned>(
             if f.fract() != 0.0 || f.abs() >= 2f64.powi(53) {
                 return Err(SolverError::Case(format!(
                     "{table}.{key} takes a whole number, got {} in --set {assignment:?}",
-                    crate::short(f)
+                    crate::decimal(f)
                 )));
             }
             toml::Value::Integer(f as i64)

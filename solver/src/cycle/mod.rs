@@ -19,7 +19,7 @@
 pub mod metrics;
 pub mod periodic;
 
-use crate::stroke::real_gas::GasModel;
+use crate::stroke::real_cylinder::GasModel;
 use std::cell::RefCell;
 
 use crate::case::{Case, DischargeKind};

@@ -5,7 +5,7 @@
 
 use super::cylinder::Compressor;
 use super::gas;
-use super::real_gas::RealPlenums;
+use super::real_cylinder::RealPlenums;
 
 /// The capacity references of a compressor and its gas.
 #[derive(Debug, Clone, Copy, PartialEq)]

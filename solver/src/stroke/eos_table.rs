@@ -138,10 +138,9 @@ impl EosTable {
         rho: f64,
         t: f64,
     ) -> Result<Option<(Quantities, bool)>, FluidError> {
-        let Some((i, tx, ty)) = self.locate(state, dew, rho, t)? else {
+        let Some((p, tx, ty)) = self.locate(state, dew, rho, t)? else {
             return Ok(None);
         };
-        let p = self.patch_at(i);
         let q = std::array::from_fn(|q| evaluate(&p.series[q], &tx, &ty));
         Ok(Some((q, !p.clear)))
     }
@@ -156,29 +155,19 @@ impl EosTable {
         t: f64,
         which: [usize; 2],
     ) -> Result<Option<([f64; 2], bool)>, FluidError> {
-        let Some((i, tx, ty)) = self.locate(state, dew, rho, t)? else {
+        let Some((p, tx, ty)) = self.locate(state, dew, rho, t)? else {
             return Ok(None);
         };
-        let p = self.patch_at(i);
         Ok(Some((
             which.map(|q| evaluate(&p.series[q], &tx, &ty)),
             !p.clear,
         )))
     }
 
-    /// Local patch `i` (one that is interpolated).
-    fn patch_at(&self, i: usize) -> &Patch {
-        self.local[i]
-            .1
-            .as_ref()
-            .as_ref()
-            .expect("located patches are interpolated")
-    }
-
     /// The coarsest interpolated patch holding `(rho, t)` (near the dome a
-    /// coarse patch reaches into it and a finer one may not): its index
-    /// among this run's patches and the Chebyshev polynomials' values at
-    /// the state in the patch's coordinates.
+    /// coarse patch reaches into it and a finer one may not), and the
+    /// Chebyshev polynomials' values at the state in the patch's
+    /// coordinates.
     #[allow(clippy::type_complexity)]
     fn locate(
         &mut self,
@@ -186,7 +175,7 @@ impl EosTable {
         dew: &mut DewLine,
         rho: f64,
         t: f64,
-    ) -> Result<Option<(usize, [f64; NODES], [f64; NODES])>, FluidError> {
+    ) -> Result<Option<(&Patch, [f64; NODES], [f64; NODES])>, FluidError> {
         if !(rho > 0.0 && t > 0.0 && rho.is_finite() && t.is_finite()) {
             return Ok(None);
         }
@@ -200,7 +189,7 @@ impl EosTable {
                 // The patch's own coordinates in [-1, 1].
                 let tx = chebyshev_values(2.0 * (x - key.1 as f64) - 1.0);
                 let ty = chebyshev_values(2.0 * (y - key.2 as f64) - 1.0);
-                return Ok(Some((i, tx, ty)));
+                return Ok(self.local[i].1.as_ref().as_ref().map(|p| (p, tx, ty)));
             }
         }
         Ok(None)

@@ -13,7 +13,8 @@
 //!   exact.
 
 use super::cylinder::{polytropic_pressure, Compressor, Plenum};
-use super::real_gas::{GasPoint, RealCylinder};
+use super::real_cylinder::RealCylinder;
+use super::real_gas::GasPoint;
 use crate::SolverError;
 
 /// The gas while every valve is sealed: `P = P_ref (V_ref / V)^n` from

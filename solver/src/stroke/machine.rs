@@ -20,7 +20,8 @@ use super::gas::Gas;
 use super::integrator::IntegratorStats;
 use super::layout::Layout;
 use super::output::{Sink, Tally};
-use super::real_gas::{GasPoint, RealCylinder};
+use super::real_cylinder::RealCylinder;
+use super::real_gas::GasPoint;
 use super::valve::{Coords, Phase, Valve, ValveEvent};
 
 pub use super::settings::{Settings, StrokeMethod};

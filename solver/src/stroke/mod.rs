@@ -8,8 +8,10 @@
 //! * [`cylinder`]: slider-crank, Eq. 18, the plenums and the orifice flow.
 //! * [`gas`]: the gas in the cylinder: sealed, open, delivering ideally.
 //! * [`real_gas`]: the gas as a real fluid (CoolProp through
-//!   `stiction-fluid`): its states in `(rho, T)`, the first law of the open
-//!   cylinder in temperature form, the isentrope, the plenums;
+//!   `stiction-fluid`): its states in `(rho, T)`, and those of a pressure
+//!   or an entropy by Newton's method; [`real_cylinder`]: a run's real gas,
+//!   the first law of the open cylinder in temperature form, the
+//!   isentropes, the plenums;
 //!   [`eos_table`]: its single-phase states interpolated in `(ln rho, T)`;
 //!   [`isentrope`] and [`dew_line`]: the closed phases' isentropes and the
 //!   saturation curve, interpolated.
@@ -44,6 +46,7 @@ pub(crate) mod layout;
 pub mod machine;
 mod moving;
 pub mod output;
+pub mod real_cylinder;
 pub mod real_gas;
 pub mod sampling;
 mod settings;

@@ -7,7 +7,7 @@ use super::cylinder::Compressor;
 use super::film_model::{FilmForceModel, Profile};
 use super::machine::{Machine, Settings};
 use super::output::{Row, Sink};
-use super::real_gas::GasModel;
+use super::real_cylinder::GasModel;
 use super::valve::{FilmReform, RuptureCriterion, Side, Tilt, Valve, ValveData};
 
 pub use super::machine::StrokeMethod;

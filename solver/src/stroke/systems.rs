@@ -13,7 +13,7 @@ use super::cylinder::{plenum_flow, throat_area_branch, CylinderGas};
 use super::gas;
 use super::layout::{Branches, MAX_VALVES};
 use super::machine::Machine;
-use super::real_gas;
+use super::real_cylinder;
 use crate::stroke::integrator::OdeSystem;
 use crate::SolverError;
 
@@ -78,7 +78,7 @@ impl OdeSystem for Moving<'_, '_> {
         let (dm, dp) = match real {
             // dP/dt = (dP/drho)_T rho' + (dP/dT)_rho T', rho' = (M' - rho V')/V.
             Some(gp) => {
-                let (dm, dt) = real_gas::temperature_rates(&gp, mass, vrate, &flows[..n]);
+                let (dm, dt) = real_cylinder::temperature_rates(&gp, mass, vrate, &flows[..n]);
                 let drho = (dm - gp.rho * vrate) / vol;
                 (dm, gp.dp_drho * drho + gp.dp_dt * dt)
             }

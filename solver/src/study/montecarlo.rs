@@ -98,7 +98,7 @@ impl MonteCarlo {
     /// that were set (shortest round-trip), checked.
     pub fn case(&self, base: &Case, i: usize) -> Result<(Vec<String>, Case), SolverError> {
         let mut case = base.clone();
-        let values: Vec<String> = self.draw(i).iter().map(|&v| super::decimal(v)).collect();
+        let values: Vec<String> = self.draw(i).iter().map(|&v| crate::decimal(v)).collect();
         for ((key, _), v) in self.dists.iter().zip(&values) {
             case.set(&format!("{key}={v}"))?;
         }
