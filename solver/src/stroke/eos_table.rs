@@ -60,8 +60,10 @@ type Coefficients = Option<Patch>;
 /// 1) w_r]`, `T` in `[j w_T, (j + 1) w_T]` with the widths `w = W / 2^l`.
 type Key = (u32, i64, i64);
 
-/// Finer levels tried where a patch reaches into the dome: down to
-/// patches of 0.025 in `ln rho` by 2 K.
+/// The levels of patches, each half the last in both directions: a
+/// patch whose series fails its check (near the spinodal deep inside the
+/// dome) or where CoolProp has no gas state gives way to the next level,
+/// down to patches of 0.00625 in `ln rho` by 0.5 K.
 pub const LEVELS: u32 = 6;
 
 type Shared = RwLock<HashMap<(String, String, Key), Arc<Coefficients>>>;
@@ -128,9 +130,9 @@ impl EosTable {
     /// holding it is not interpolated (the caller asks CoolProp). `state`
     /// and `dew` build a patch not yet built in this process.
     ///
-    /// The answer's flag says whether the state may lie inside the dome
-    /// (its patch's points are all outside, but the dome may reach into a
-    /// corner): then the caller checks the state itself.
+    /// The answer's flag says whether the dome reaches into the patch: the
+    /// series is the gas phase's, also inside the dome, so the caller then
+    /// checks the state itself.
     pub fn at(
         &mut self,
         state: &mut State,
