@@ -92,36 +92,42 @@ pub fn run(args: &SqueezeArgs) -> Result<ExitCode, CliError> {
             ..Default::default()
         },
     };
-    if let Some(dir) = std::path::Path::new(&args.out)
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-    {
-        std::fs::create_dir_all(dir).map_err(|source| CliError::Write {
-            path: dir.display().to_string(),
+    // The table is opened with the first row (the state at t = 0 solved):
+    // a run refused by its checks, or by its first solve, leaves nothing.
+    let open = || -> Result<csv::Writer<std::fs::File>, CliError> {
+        let csv_err = |source| CliError::Csv {
+            path: args.out.clone(),
             source,
-        })?;
-    }
-    let csv_err = |source| CliError::Csv {
-        path: args.out.clone(),
-        source,
+        };
+        if let Some(dir) = std::path::Path::new(&args.out)
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+        {
+            std::fs::create_dir_all(dir).map_err(|source| CliError::Write {
+                path: dir.display().to_string(),
+                source,
+            })?;
+        }
+        let mut w = csv::Writer::from_path(&args.out).map_err(csv_err)?;
+        w.write_record([
+            "t_s",
+            "h_m",
+            "f_film_n",
+            "cavity_inner_m",
+            "cavity_outer_m",
+            "oil_volume_m3",
+            "volume_balance_error_m3",
+            "p_min_pa",
+            "qp_iterations",
+        ])
+        .map_err(csv_err)?;
+        Ok(w)
     };
-    let mut w = csv::Writer::from_path(&args.out).map_err(csv_err)?;
-    w.write_record([
-        "t_s",
-        "h_m",
-        "f_film_n",
-        "cavity_inner_m",
-        "cavity_outer_m",
-        "oil_volume_m3",
-        "volume_balance_error_m3",
-        "p_min_pa",
-        "qp_iterations",
-    ])
-    .map_err(csv_err)?;
+    let mut writer: Option<csv::Writer<std::fs::File>> = None;
     let start = Instant::now();
     let mut last_report = start;
     let opt = |v: Option<f64>| v.map(|x| format!("{x:e}")).unwrap_or_default();
-    let mut write_error: Option<csv::Error> = None;
+    let mut write_error: Option<CliError> = None;
     let result = squeeze::run(params, settings, &run, |r| {
         let rec = [
             format!("{:e}", r.t),
@@ -134,7 +140,17 @@ pub fn run(args: &SqueezeArgs) -> Result<ExitCode, CliError> {
             format!("{:e}", r.p_min),
             r.qp_iterations.to_string(),
         ];
-        if let Err(e) = w.write_record(&rec) {
+        let written = match writer.as_mut() {
+            Some(w) => Ok(w),
+            None => open().map(|w| writer.insert(w)),
+        }
+        .and_then(|w| {
+            w.write_record(&rec).map_err(|source| CliError::Csv {
+                path: args.out.clone(),
+                source,
+            })
+        });
+        if let Err(e) = written {
             write_error = Some(e);
             return Err(SolverError::Qp("output stopped".into()));
         }
@@ -148,12 +164,14 @@ pub fn run(args: &SqueezeArgs) -> Result<ExitCode, CliError> {
         }
         Ok(())
     });
-    w.flush().map_err(|source| CliError::Write {
-        path: args.out.clone(),
-        source,
-    })?;
+    if let Some(w) = writer.as_mut() {
+        w.flush().map_err(|source| CliError::Write {
+            path: args.out.clone(),
+            source,
+        })?;
+    }
     if let Some(e) = write_error {
-        return Err(csv_err(e));
+        return Err(e);
     }
     let summary = result?;
     let mut out = std::io::stdout().lock();

@@ -262,7 +262,18 @@ fn case_slips_are_refused_before_anything_is_written() {
             "{stderr}"
         );
     }
+    let squeeze_out = format!("{out_s}/squeeze.csv");
     for (args, expect) in [
+        (
+            // Refused by its checks: no folder, no table.
+            &["squeeze", "--amplitude", "1.5", "--out", &squeeze_out][..],
+            "sine amplitude a must be in [0, 1) (the gap must stay open), got 1.5",
+        ),
+        (
+            // Refused by its first solve: the same.
+            &["squeeze", "--pc", "-5", "--out", &squeeze_out][..],
+            "cylinder pressure P_c (Pa) must be finite and > 0 (absolute), got -5",
+        ),
         (
             &["film2d", "--nr", "0"][..],
             "--nr must be a whole number >= 2, got 0",
