@@ -119,7 +119,9 @@ where
         .margin(px(18))
         // Room for the last x tick label, centred on the right edge.
         .margin_right(px(36))
-        .x_label_area_size(px(55))
+        // A panel without an axis label (one of a stack above the bottom
+        // one) needs room for its tick labels only.
+        .x_label_area_size(px(if x_label.is_empty() { 30 } else { 55 }))
         .y_label_area_size(px(95))
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|x| e(&x))?;
@@ -399,7 +401,8 @@ pub struct Panel<'a> {
 }
 
 /// Panels stacked on one shared x-axis range (each with its own y-axis
-/// and units), `base.png` and `base.svg`, 1000 px wide, 260 px per panel.
+/// and units, the x-axis label once, under the bottom panel), `base.png`
+/// and `base.svg`, 1000 px wide, 260 px per panel.
 pub fn stacked_chart(
     base: &Path,
     title: &str,
@@ -424,11 +427,13 @@ pub fn stacked_chart(
         let e = |x: &dyn std::fmt::Display| x.to_string();
         let root = root.titled(title, font(26)).map_err(|x| e(&x))?;
         let areas = root.split_evenly((panels.len(), 1));
-        for (area, p) in areas.iter().zip(panels) {
+        let last = panels.len().saturating_sub(1);
+        for (k, (area, p)) in areas.iter().zip(panels).enumerate() {
             draw_panel(
                 area,
                 None,
-                x_label,
+                // One axis label under the stack.
+                if k == last { x_label } else { "" },
                 p.y_label,
                 &p.series,
                 p.legend.clone(),
