@@ -418,10 +418,39 @@ fn film2d(py: Python<'_>, argv: Vec<String>) -> PyResult<String> {
 /// A study's rows: (header, rows as the strings of the CSV table).
 type Table = (Vec<String>, Vec<Vec<String>>);
 
+/// `shard` (`(k, n)`: the cases `i` with `i mod n = k`), checked.
+fn checked_shard(shard: Option<(usize, usize)>) -> Result<Option<(usize, usize)>, CliError> {
+    match shard {
+        Some((k, n)) if n == 0 || k >= n => Err(CliError::Input(format!(
+            "shard must be (k, n) with 0 <= k < n, got ({k}, {n})"
+        ))),
+        _ => Ok(shard),
+    }
+}
+
+/// The study's table: its header and, for each case in order, its row
+/// (with `plan`, nothing run: a row holding only the case index, for the
+/// Python layer to split the study among an executor's workers).
+fn study_table(
+    index_column: &str,
+    params: &[String],
+    cases: &[StudyCase],
+    command: StudyCommand,
+    plan: bool,
+) -> Table {
+    let rows = if plan {
+        cases.iter().map(|c| vec![c.index.to_string()]).collect()
+    } else {
+        rows_in_memory(cases, command)
+    };
+    (header(index_column, params, command), rows)
+}
+
 /// The product of `vary_json` (`{"table.key": [values]}`, in order),
-/// its rows as in sweep.csv.
+/// its rows as in sweep.csv (of the cases of `shard` only, if given).
 #[pyfunction]
-#[pyo3(signature = (vary_json, case_json=None, case_path=None, sets_json=None, threads=None, command_name="run"))]
+#[pyo3(signature = (vary_json, case_json=None, case_path=None, sets_json=None, threads=None, command_name="run", shard=None, plan=false))]
+#[allow(clippy::too_many_arguments)] // the keyword arguments of stiction.sweep
 fn sweep(
     py: Python<'_>,
     vary_json: &str,
@@ -430,6 +459,8 @@ fn sweep(
     sets_json: Option<&str>,
     threads: Option<usize>,
     command_name: &str,
+    shard: Option<(usize, usize)>,
+    plan: bool,
 ) -> PyResult<Table> {
     py.detach(|| {
         in_pool(threads, || {
@@ -471,20 +502,22 @@ fn sweep(
                     case,
                 })
                 .collect();
+            let shard = checked_shard(shard)?;
+            let cases: Vec<StudyCase> = cases
+                .into_iter()
+                .filter(|c| shard.is_none_or(|(k, n)| c.index % n == k))
+                .collect();
             let params: Vec<String> = axes.iter().map(|a| a.key.clone()).collect();
-            Ok((
-                header("case", &params, command),
-                rows_in_memory(&cases, command),
-            ))
+            Ok(study_table("case", &params, &cases, command, plan))
         })
     })
     .map_err(value_error)
 }
 
 /// A Monte Carlo study (`dist_json`: `{"table.key": "DIST"}`), its rows as
-/// in samples.csv.
+/// in samples.csv (of the samples of `shard` only, if given).
 #[pyfunction]
-#[pyo3(signature = (dist_json, samples, seed, case_json=None, case_path=None, sets_json=None, threads=None, command_name="run"))]
+#[pyo3(signature = (dist_json, samples, seed, case_json=None, case_path=None, sets_json=None, threads=None, command_name="run", shard=None, plan=false))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of stiction.montecarlo
 fn montecarlo(
     py: Python<'_>,
@@ -496,6 +529,8 @@ fn montecarlo(
     sets_json: Option<&str>,
     threads: Option<usize>,
     command_name: &str,
+    shard: Option<(usize, usize)>,
+    plan: bool,
 ) -> PyResult<Table> {
     py.detach(|| {
         in_pool(threads, || {
@@ -517,12 +552,9 @@ fn montecarlo(
             }
             let mc = MonteCarlo::new(samples, seed, dists)?;
             base.montecarlo = Default::default();
-            let cases = sample_cases(&mc, &base, None, command)?;
+            let cases = sample_cases(&mc, &base, checked_shard(shard)?, command)?;
             let params: Vec<String> = mc.dists().iter().map(|(k, _)| k.clone()).collect();
-            Ok((
-                header("sample", &params, command),
-                rows_in_memory(&cases, command),
-            ))
+            Ok(study_table("sample", &params, &cases, command, plan))
         })
     })
     .map_err(value_error)

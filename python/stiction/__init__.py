@@ -15,7 +15,8 @@ Main entry points:
   cycle's time series);
 - :func:`film` one quasi-static film solve (``stiction film --json``);
 - :func:`sweep` and :func:`montecarlo` studies over many strokes, in
-  parallel, one row per case;
+  parallel, one row per case (on this machine's cores, or split into shards
+  on a cluster through an executor such as a ``dask.distributed.Client``);
 - :func:`default_case`, :func:`load_case`, :func:`case_toml` case files as
   nested dicts.
 
@@ -27,7 +28,7 @@ from __future__ import annotations
 
 import json
 import os
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Protocol, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -36,6 +37,7 @@ from . import _native
 __all__ = [
     "Cycle",
     "CycleError",
+    "Executor",
     "Run",
     "RunError",
     "case_toml",
@@ -362,6 +364,83 @@ def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> List[Dict[st
     return [{h: value(f) for h, f in zip(header, r)} for r in rows]
 
 
+class Executor(Protocol):
+    """What :func:`sweep` and :func:`montecarlo` need of an executor: the
+    ``submit`` of ``concurrent.futures`` (a ``dask.distributed.Client``, a
+    ``ProcessPoolExecutor``, ...), returning futures with ``result()``."""
+
+    def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Any: ...
+
+
+def _workers(executor: Any) -> int:
+    """How many tasks the executor runs at once, as far as it says: a Dask
+    client's worker threads, a ``concurrent.futures`` pool's workers, or
+    this machine's cores."""
+    info = getattr(executor, "scheduler_info", None)
+    if callable(info):
+        try:
+            workers = info().get("workers", {})
+            slots = sum(int(w.get("nthreads", 1)) for w in workers.values())
+            if slots > 0:
+                return slots
+        except Exception:  # an executor that only looks like a client
+            pass
+    slots = getattr(executor, "_max_workers", None)
+    if isinstance(slots, int) and slots > 0:
+        return slots
+    return os.cpu_count() or 1
+
+
+def _shard_rows(kind: str, args: Dict[str, Any], shard: Tuple[int, int]) -> Tuple[List[str], List[List[str]]]:
+    """One shard of a study, on a worker: the rows of its cases."""
+    from stiction import _native as native
+
+    return getattr(native, kind)(**args, shard=shard)
+
+
+def _study(
+    kind: str,
+    args: Dict[str, Any],
+    executor: Optional[Executor],
+    shards: Optional[int],
+) -> List[Dict[str, Any]]:
+    """A study's rows: here, or split into shards on ``executor``'s workers
+    and merged in case order."""
+    native = getattr(_native, kind)
+    if executor is None:
+        if shards is not None:
+            raise ValueError("shards is the number of tasks sent to an executor; give executor= too")
+        header, rows = native(**args)
+        return _table(header, rows)
+    if not callable(getattr(executor, "submit", None)):
+        raise TypeError(
+            f"executor must have a submit(fn, *args) method returning futures "
+            f"(a dask.distributed.Client, a concurrent.futures executor); got {type(executor).__name__}"
+        )
+    if shards is not None and (isinstance(shards, bool) or not isinstance(shards, int) or shards < 1):
+        raise ValueError(f"shards must be a whole number >= 1, got {shards!r}")
+    # Every case is checked here, before a task is sent: a bad key is a
+    # ValueError at once, not one per worker.
+    header, plan = native(**args, plan=True)
+    cases = len(plan)
+    # A few shards per worker even out cases of unequal cost.
+    n = max(1, min(cases, shards if shards is not None else 4 * _workers(executor)))
+    futures = [executor.submit(_shard_rows, kind, args, (k, n)) for k in range(n)]
+    rows: List[List[str]] = []
+    for future in futures:
+        shard_header, shard_rows = future.result()
+        if list(shard_header) != list(header):  # pragma: no cover - a mixed-version cluster
+            raise RuntimeError(
+                "a worker returned other columns than this process expects: is the same "
+                "stiction version installed on the workers?"
+            )
+        rows.extend(shard_rows)
+    rows.sort(key=lambda r: int(r[0]))
+    if len(rows) != cases:  # pragma: no cover - an executor that lost a task
+        raise RuntimeError(f"the executor returned {len(rows)} rows for {cases} cases")
+    return _table(header, rows)
+
+
 def sweep(
     vary: Mapping[str, Sequence[Any]],
     case: CaseLike = None,
@@ -369,6 +448,8 @@ def sweep(
     set: Optional[Mapping[str, Any]] = None,
     threads: Optional[int] = None,
     command: str = "run",
+    executor: Optional[Executor] = None,
+    shards: Optional[int] = None,
 ) -> List[Dict[str, Any]]:
     """A parameter study: the product of ``vary`` (``{"table.key": [values]}``,
     or the command line's string forms ``"V1,V2,..."`` and
@@ -378,7 +459,17 @@ def sweep(
     ``case``, the varied keys, every summary metric, ``error`` (None unless
     the case failed). ``command="cycle"`` runs each case's cycle to periodic
     steady state (the keys of the cycle's summary). Every case is checked
-    before anything runs."""
+    before anything runs.
+
+    With ``executor`` (a ``dask.distributed.Client``, or any object whose
+    ``submit(fn, *args)`` returns futures with ``result()``), the cases are
+    split into ``shards`` tasks (default: four per worker thread the
+    executor reports; case ``i`` goes to shard ``i mod shards``), run on
+    the executor's workers and merged in case order: the same rows as a
+    local run, but for ``wall_time_s``. Each task then runs its cases on
+    ``threads`` threads (default 1: the executor's slots are the
+    parallelism). The workers need this package installed, at this
+    version."""
     def values(v: Any) -> Any:
         # Lists, tuples, ranges and numpy arrays become lists of plain
         # numbers; anything else goes as it is (and is refused by name).
@@ -386,13 +477,13 @@ def sweep(
             return v
         return [x.item() if hasattr(x, "item") else x for x in v]
 
-    header, rows = _native.sweep(
-        json.dumps({k: values(v) for k, v in vary.items()}),
-        threads=threads,
+    args = dict(
+        vary_json=json.dumps({k: values(v) for k, v in vary.items()}),
+        threads=threads if threads is not None or executor is None else 1,
         command_name=command,
         **_case_args(case, set),
     )
-    return _table(header, rows)
+    return _study("sweep", args, executor, shards)
 
 
 def montecarlo(
@@ -404,6 +495,8 @@ def montecarlo(
     seed: int = 0,
     threads: Optional[int] = None,
     command: str = "run",
+    executor: Optional[Executor] = None,
+    shards: Optional[int] = None,
 ) -> List[Dict[str, Any]]:
     """A Monte Carlo study: ``dist`` maps case keys to distributions,
     ``uniform:LO:HI``, ``normal:MEAN:SD``, ``lognormal:MEDIAN:S`` or
@@ -412,13 +505,15 @@ def montecarlo(
     for the same study. One dict per sample: ``sample``, each drawn key,
     every summary metric, ``error``; ``command="cycle"`` as for
     :func:`sweep`. A distribution whose support leaves its key's valid range
-    is a ValueError before anything runs."""
-    header, rows = _native.montecarlo(
-        json.dumps(dict(dist)),
-        samples,
-        seed,
-        threads=threads,
+    is a ValueError before anything runs. ``executor`` and ``shards`` as
+    for :func:`sweep`: the samples drawn on the workers are the samples
+    drawn here."""
+    args = dict(
+        dist_json=json.dumps(dict(dist)),
+        samples=samples,
+        seed=seed,
+        threads=threads if threads is not None or executor is None else 1,
         command_name=command,
         **_case_args(case, set),
     )
-    return _table(header, rows)
+    return _study("montecarlo", args, executor, shards)

@@ -32,6 +32,8 @@ def sweep(
     sets_json: Optional[str] = None,
     threads: Optional[int] = None,
     command_name: str = "run",
+    shard: Optional[Tuple[int, int]] = None,
+    plan: bool = False,
 ) -> Tuple[List[str], List[List[str]]]: ...
 def montecarlo(
     dist_json: str,
@@ -42,4 +44,6 @@ def montecarlo(
     sets_json: Optional[str] = None,
     threads: Optional[int] = None,
     command_name: str = "run",
+    shard: Optional[Tuple[int, int]] = None,
+    plan: bool = False,
 ) -> Tuple[List[str], List[List[str]]]: ...
