@@ -9,6 +9,10 @@
    Rust, outputs kept in memory).
 2. Throughput of two Python threads running cases against one thread
    running the same number (GIL released), three repetitions.
+3. A Monte Carlo study on a Dask LocalCluster of two worker processes
+   (one thread each) against the same study run here on two threads, and
+   whether their rows are equal (all but wall_time_s); skipped without
+   dask.distributed.
 """
 
 import statistics
@@ -52,6 +56,32 @@ def throughput(per_thread: int = 150) -> None:
         print(f"{2 * per_thread} runs: one thread {one:.3f} s, two threads {two:.3f} s: {one / two:.2f}x")
 
 
+def dask_study(samples: int = 2000) -> None:
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        print("dask study: skipped (pip install distributed)")
+        return
+    dist = {"film.viscosity_cst": "uniform:100:1000", "film.initial_thickness_m": "lognormal:25.4e-6:0.3"}
+    t = time.perf_counter()
+    local = stiction.montecarlo(dist, samples=samples, seed=1, threads=2)
+    here = time.perf_counter() - t
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with Client(cluster) as client:
+            t = time.perf_counter()
+            rows = stiction.montecarlo(dist, samples=samples, seed=1, executor=client)
+            there = time.perf_counter() - t
+
+    def strip(rs: list) -> list:
+        return [{k: v for k, v in r.items() if k != "wall_time_s"} for r in rs]
+
+    print(
+        f"montecarlo, {samples} samples: here on 2 threads {here:.3f} s, on 2 Dask workers {there:.3f} s "
+        f"({there / here:.2f}x), {len(rows)} rows, equal: {strip(rows) == strip(local)}"
+    )
+
+
 if __name__ == "__main__":
     timed_runs()
     throughput()
+    dask_study()
