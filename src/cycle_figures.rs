@@ -142,6 +142,7 @@ pub fn cost_at_periodic_steady_state(dir: &Path, base: &Case, quick: bool) -> Re
                 dashed: true,
             });
             Panel {
+                secondary: None,
                 y_label: name,
                 legend,
                 series,
@@ -153,6 +154,7 @@ pub fn cost_at_periodic_steady_state(dir: &Path, base: &Case, quick: bool) -> Re
         "Fig. 15: the cost of stiction at periodic steady state",
         "suction oil's kinematic viscosity (cSt)",
         &panels,
+        &[],
     )
 }
 
@@ -198,6 +200,7 @@ pub fn delay_against_speed(dir: &Path, base: &Case, quick: bool) -> Result<(), C
     }
     write_series_csv(dir, "fig16_delay_against_speed", "speed_rpm", "y", &curves)?;
     let panel = |y_label, a: usize, legend| Panel {
+        secondary: None,
         y_label,
         legend,
         series: vec![
@@ -225,5 +228,6 @@ pub fn delay_against_speed(dir: &Path, base: &Case, quick: bool) -> Result<(), C
             ),
             panel("film at lift-off (um)", 1, SeriesLabelPosition::UpperRight),
         ],
+        &[],
     )
 }

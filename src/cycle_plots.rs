@@ -99,6 +99,7 @@ pub fn draw(out: &Path, case: &Case, run: &CycleRun) -> Result<(), CliError> {
         "crank angle from TDC (deg)",
         &[
             Panel {
+                secondary: None,
                 y_label: "pressure (bar)",
                 series: vec![
                     curve("cylinder", &p),
@@ -108,15 +109,18 @@ pub fn draw(out: &Path, case: &Case, run: &CycleRun) -> Result<(), CliError> {
                 legend: SeriesLabelPosition::UpperMiddle,
             },
             Panel {
+                secondary: None,
                 y_label: "suction lift (mm)",
                 series: vec![curve("suction valve", &lift_s)],
                 legend: SeriesLabelPosition::UpperRight,
             },
             Panel {
+                secondary: None,
                 y_label: "discharge lift (mm)",
                 series: vec![curve("discharge valve", &lift_d)],
                 legend: SeriesLabelPosition::UpperLeft,
             },
         ],
+        &[],
     )
 }

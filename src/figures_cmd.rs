@@ -552,6 +552,7 @@ fn cost_of_stiction(dir: &Path, base: &Case, quick: bool) -> Result<(), CliError
     .collect();
     write_series_csv(dir, "fig12_cost_of_stiction", "viscosity_cst", "y", &curves)?;
     let panel = |y_label, with_film, without, legend| Panel {
+        secondary: None,
         y_label,
         legend,
         series: vec![
@@ -585,5 +586,6 @@ fn cost_of_stiction(dir: &Path, base: &Case, quick: bool) -> Result<(), CliError
                 SeriesLabelPosition::UpperLeft,
             ),
         ],
+        &[],
     )
 }

@@ -130,6 +130,7 @@ pub fn oil_temperature_and_dilution(dir: &Path, base: &Case, quick: bool) -> Res
         .zip(curves.chunks(labels.len()))
         .zip(legends)
         .map(|(((name, _), c), legend)| Panel {
+            secondary: None,
             y_label: name,
             legend,
             series: labels
@@ -148,6 +149,7 @@ pub fn oil_temperature_and_dilution(dir: &Path, base: &Case, quick: bool) -> Res
         "Fig. 17: a POE 32 diluted by R404A: the stroke against the oil's temperature",
         "oil temperature (C)",
         &panels,
+        &[],
     )
 }
 
@@ -191,6 +193,7 @@ pub fn real_against_perfect_stroke(dir: &Path, base: &Case) -> Result<(), CliErr
         .zip(curves.chunks(gases.len()))
         .zip(legends)
         .map(|(((name, _), c), legend)| Panel {
+            secondary: None,
             y_label: name,
             legend,
             series: gases
@@ -210,5 +213,6 @@ pub fn real_against_perfect_stroke(dir: &Path, base: &Case) -> Result<(), CliErr
         "Fig. 18: the default suction stroke, R404A from CoolProp and the perfect gas",
         "crank angle (deg)",
         &panels,
+        &[],
     )
 }

@@ -2,7 +2,8 @@
 //! work, so that the command line (`src/main.rs`) and the Python package
 //! (`python/`) run the same code and report the same errors.
 //!
-//! * [`run_cmd`]: one suction stroke (`stiction run`, `stiction case`);
+//! * [`run_cmd`]: one suction stroke (`stiction run`, `stiction case`),
+//!   with its figure in [`run_plot`];
 //! * [`cycle_cmd`]: the compressor cycle at periodic steady state
 //!   (`stiction cycle`), with its figures in [`cycle_plots`];
 //! * [`film_cmd`]: one quasi-static film solve (`stiction film`);
@@ -28,6 +29,7 @@ pub mod hbc_cmd;
 pub mod land;
 pub mod plot;
 pub mod run_cmd;
+pub mod run_plot;
 pub mod squeeze_cmd;
 pub mod study;
 pub mod tilt_figures;

@@ -11,6 +11,7 @@ use stiction_solver::stroke::simulation::{Record, Simulation, Summary};
 use stiction_solver::SolverError;
 use stiction_validation::closed_form_film::film_for_case;
 
+use crate::run_plot::{plot_run, Trace};
 use crate::timeseries::{NumericCsv, PROFILE_COLUMNS, TIMESERIES_COLUMNS};
 use crate::CliError;
 
@@ -281,7 +282,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let start = Instant::now();
     let mut last = start;
     let r_i = case.valve.port_radius_m;
-    let mut trace: Vec<[f64; 5]> = Vec::new();
+    let mut trace = Trace::default();
     let mut pr_err: Option<std::io::Error> = None;
     let mut rows = 0u64;
     // Rows are formatted and written on a second thread while the stroke
@@ -310,20 +311,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
                     }
                 }
                 if args.plot {
-                    // The force on the valve: the film's while it is intact,
-                    // the gas force C_F A_p (P_s - P_c) after rupture.
-                    let force = if rec.film_intact {
-                        rec.f_gas + rec.f_surface + rec.f_viscous
-                    } else {
-                        rec.f_gas
-                    };
-                    trace.push([
-                        rec.crank_deg,
-                        rec.lift * 1e3,
-                        rec.velocity,
-                        rec.p_cyl * 1e-5,
-                        force,
-                    ]);
+                    trace.push(rec);
                 }
                 rows += 1;
                 if rows % 1024 == 0 && last.elapsed().as_secs_f64() > 1.0 {
@@ -383,6 +371,8 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
             &args.out.join("run"),
             &trace,
             case.compressor.suction_pressure_pa,
+            json.rupture_deg,
+            case.film.model == "fem2d",
         )?;
     }
     print_summary(&json, &case, &args.out);
@@ -390,59 +380,6 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
         crate::plot::print_written(&args.out, &["run"]);
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// `run.png` / `run.svg`: lift, velocity, cylinder and suction pressure,
-/// and the force on the valve, stacked on one crank-angle axis.
-fn plot_run(base: &Path, trace: &[[f64; 5]], p_suction: f64) -> Result<(), CliError> {
-    use crate::plot::{stacked_chart, Panel, Series, SeriesLabelPosition};
-
-    let pick = |k: usize| -> Vec<(f64, f64)> { trace.iter().map(|t| (t[0], t[k])).collect() };
-    let (lift, velocity, p_cyl, force) = (pick(1), pick(2), pick(3), pick(4));
-    let ends = [
-        trace.first().map_or(0.0, |t| t[0]),
-        trace.last().map_or(0.0, |t| t[0]),
-    ];
-    let p_s: Vec<(f64, f64)> = ends.iter().map(|&x| (x, p_suction * 1e-5)).collect();
-    let curve = |label, points| Series {
-        label,
-        points,
-        dashed: false,
-    };
-    stacked_chart(
-        base,
-        "Suction stroke",
-        "crank angle (deg)",
-        &[
-            Panel {
-                y_label: "lift (mm)",
-                series: vec![curve("lift", &lift)],
-                legend: SeriesLabelPosition::UpperRight,
-            },
-            Panel {
-                y_label: "velocity (m/s)",
-                series: vec![curve("velocity", &velocity)],
-                legend: SeriesLabelPosition::UpperRight,
-            },
-            Panel {
-                y_label: "pressure (bar)",
-                series: vec![
-                    curve("cylinder", &p_cyl),
-                    Series {
-                        label: "suction",
-                        points: &p_s,
-                        dashed: true,
-                    },
-                ],
-                legend: SeriesLabelPosition::UpperRight,
-            },
-            Panel {
-                y_label: "force on the valve (N)",
-                series: vec![curve("film (intact), then gas (ruptured)", &force)],
-                legend: SeriesLabelPosition::UpperRight,
-            },
-        ],
-    )
 }
 
 fn print_summary(s: &SummaryJson, case: &Case, out: &Path) {

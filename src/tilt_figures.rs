@@ -277,15 +277,18 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
         "log10 a_0 (rad)",
         &[
             Panel {
+                secondary: None,
                 y_label: "log10 (delay - level delay) (deg)",
                 series: series(0),
                 legend: SeriesLabelPosition::UpperLeft,
             },
             Panel {
+                secondary: None,
                 y_label: "log10 (tilt at rupture / a_0)",
                 series: series(1),
                 legend: SeriesLabelPosition::LowerLeft,
             },
         ],
-    )
+            &[],
+        )
 }

@@ -347,6 +347,17 @@ fn run_plot_draws_the_stroke() {
     }
     let svg = std::fs::read_to_string(dir.join("run.svg")).unwrap();
     assert!(svg.contains("crank angle (deg)") && svg.contains("velocity (m/s)"));
+    // The rupture marked (at summary.json's angle) and the lift on the
+    // film on its own axis; no tilt panel for a level valve.
+    let summary = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    let rupture: f64 = serde_json::from_str::<serde_json::Value>(&summary).unwrap()["rupture_deg"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        svg.contains(&format!("rupture {rupture:.2} deg")),
+        "{rupture}"
+    );
+    assert!(svg.contains("lift on the film (um)") && !svg.contains("tilt (mrad)"));
     // Nominal size, drawn on a finer canvas.
     assert!(svg.starts_with("<svg width=\"1000\" height=\"1100\" viewBox=\"0 0 4000 4400\""));
     // The curves are anti-aliased along their paths: of the pixels of the
@@ -354,6 +365,22 @@ fn run_plot_draws_the_stroke() {
     // Measured 0.29; drawn on whole nominal pixels it was 0.049.
     let share = partly_covered_share(&dir.join("run.png"), [230, 25, 75]);
     assert!(share > 0.2, "{share}");
+    std::fs::remove_dir_all(&dir).ok();
+    // A valve that can tilt gets a fifth panel, its tilt.
+    let (code, _, err) = common::stiction(&[
+        "run",
+        "--plot",
+        "--set",
+        "film.model=fem2d",
+        "--set",
+        "film.initial_tilt_rad=2e-4",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let svg = std::fs::read_to_string(dir.join("run.svg")).unwrap();
+    assert!(svg.contains("tilt (mrad)") && svg.contains("tilt a_x"));
+    assert!(svg.starts_with("<svg width=\"1000\" height=\"1360\""));
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -112,17 +112,18 @@ pub fn histogram_chart(
             points: &steps,
             dashed: false,
         }];
+        let frame = Frame {
+            x_range: Some((x0, x1)),
+            ..Frame::new(x_label, "fraction of samples <= x")
+        };
         draw_panel(
             &lower,
-            None,
-            x_label,
-            "fraction of samples <= x",
+            &frame,
             &panel,
             // An ECDF runs from 0 at the left to 1 at the right; with the
             // long right tail of a delay it is near 1 well before the right
             // end, so the lower right stays clear of it.
             SeriesLabelPosition::LowerRight,
-            Some((x0, x1)),
         )
     })
 }

@@ -80,7 +80,8 @@ pub fn log_log_chart(
                 dashed: s.dashed,
             })
             .collect();
-        draw_curves(&mut chart, &shown, legend)
+        draw_curves(&mut chart, &shown)?;
+        draw_legend(&mut chart, legend)
     })
 }
 

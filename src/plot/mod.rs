@@ -7,6 +7,8 @@
 use std::path::Path;
 use std::sync::{Arc, Once, OnceLock};
 
+use plotters::coord::types::RangedCoordf64;
+use plotters::element::ComposedElement;
 pub use plotters::prelude::SeriesLabelPosition;
 use plotters::prelude::*;
 
@@ -82,53 +84,160 @@ fn bounds(series: &[Series]) -> (f64, f64, f64, f64) {
     (x0, x1, y0, y1)
 }
 
-/// Draws one chart into `area`: axes, curves, legend.
-#[allow(clippy::too_many_arguments)] // one chart: its area, texts, curves and legend
-fn draw_panel<DB: DrawingBackend>(
-    area: &DrawingArea<DB, plotters::coord::Shift>,
-    caption: Option<&str>,
-    x_label: &str,
-    y_label: &str,
-    series: &[Series],
-    legend: SeriesLabelPosition,
+/// What one chart shows besides its curves: texts, the x range, the
+/// vertical markers and a second y-axis.
+struct Frame<'a> {
+    caption: Option<&'a str>,
+    x_label: &'a str,
+    y_label: &'a str,
+    /// The x range (default: the curves' extent).
     x_range: Option<(f64, f64)>,
-) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    let e = |x: &dyn std::fmt::Display| x.to_string();
-    let (mut x0, mut x1, y0, y1) = bounds(series);
-    if let Some((a, b)) = x_range {
-        (x0, x1) = (a, b);
+    markers: &'a [Marker<'a>],
+    /// Names each marker in the legend (the top panel of a stack; the
+    /// others draw the lines alone).
+    marker_labels: bool,
+    secondary: Option<&'a Secondary<'a>>,
+    /// Keeps room on the right for a second axis that another panel of the
+    /// stack has.
+    room_right: bool,
+}
+
+impl<'a> Frame<'a> {
+    fn new(x_label: &'a str, y_label: &'a str) -> Self {
+        Frame {
+            caption: None,
+            x_label,
+            y_label,
+            x_range: None,
+            markers: &[],
+            marker_labels: false,
+            secondary: None,
+            room_right: false,
+        }
     }
-    // Tick labels with as many decimals as the range needs, and no "-0".
+}
+
+/// A vertical line across a chart at `x` (an event: the film's rupture),
+/// dashed grey, named in the legend.
+pub struct Marker<'a> {
+    pub x: f64,
+    pub label: &'a str,
+}
+
+/// Curves on a second y-axis, on the right (a quantity of another scale:
+/// the micron-scale lift on the film beside the millimetre lift after).
+pub struct Secondary<'a> {
+    pub y_label: &'a str,
+    pub series: Vec<Series<'a>>,
+}
+
+/// Tick labels with as many decimals as the range `y0..y1` needs, and no
+/// "-0".
+fn tick_label(y0: f64, y1: f64) -> impl Fn(&f64) -> String {
     let decimals = (2.0 - (y1 - y0).log10().floor()).clamp(0.0, 8.0) as usize;
-    let ylab = move |v: &f64| {
+    move |v: &f64| {
         let s = format!("{:.*}", decimals, v);
         if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
             s[1..].to_string()
         } else {
             s
         }
-    };
+    }
+}
+
+/// Draws one chart into `area`: axes, markers, curves, legend.
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    frame: &Frame,
+    series: &[Series],
+    legend: SeriesLabelPosition,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |x: &dyn std::fmt::Display| x.to_string();
+    let (mut x0, mut x1, y0, y1) = bounds(series);
+    if let Some((a, b)) = frame.x_range {
+        (x0, x1) = (a, b);
+    }
     let mut builder = ChartBuilder::on(area);
-    if let Some(c) = caption {
+    if let Some(c) = frame.caption {
         builder.caption(c, font(26));
     }
-    let mut chart = builder
+    builder
         .margin(px(18))
-        // Room for the last x tick label, centred on the right edge.
-        .margin_right(px(36))
+        // Room for the last x tick label, centred on the right edge (or,
+        // in a stack with a second axis, for that axis: every panel's plot
+        // is then as wide).
+        .margin_right(px(if frame.room_right { 103 } else { 36 }))
         // A panel without an axis label (one of a stack above the bottom
         // one) needs room for its tick labels only.
-        .x_label_area_size(px(if x_label.is_empty() { 30 } else { 55 }))
-        .y_label_area_size(px(95))
+        .x_label_area_size(px(if frame.x_label.is_empty() { 30 } else { 55 }))
+        .y_label_area_size(px(95));
+    if frame.secondary.is_some() {
+        builder.right_y_label_area_size(px(95)).margin_right(px(8));
+    }
+    let chart = builder
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|x| e(&x))?;
+    let Some(second) = frame.secondary else {
+        let mut chart = chart;
+        configure_mesh(&mut chart, frame, (y0, y1))?;
+        draw_markers(&mut chart, frame, (y0, y1))?;
+        draw_curves(&mut chart, series)?;
+        return draw_legend(&mut chart, legend);
+    };
+    // The second axis takes the right label area before the mesh is drawn
+    // (the primary's tick labels would go there too).
+    let (_, _, s0, s1) = bounds(&second.series);
+    let mut chart = chart.set_secondary_coord(x0..x1, s0..s1);
+    configure_mesh(&mut chart, frame, (y0, y1))?;
+    let slab = tick_label(s0, s1);
+    chart
+        .configure_secondary_axes()
+        .y_desc(second.y_label)
+        .label_style(font(17))
+        .axis_desc_style(font(19))
+        .y_label_formatter(&slab)
+        .axis_style(BLACK.stroke_width(px(1)))
+        .draw()
+        .map_err(|x| e(&x))?;
+    draw_markers(&mut chart, frame, (y0, y1))?;
+    draw_curves(&mut chart, series)?;
+    // The secondary curves follow the primary ones in the palette and the
+    // legend; their labels say which axis they belong to.
+    let first = series.iter().filter(|s| !is_companion(s)).count();
+    for (k, s) in second.series.iter().enumerate() {
+        let color = Palette99::pick(first + k).to_rgba();
+        let points = s
+            .points
+            .iter()
+            .copied()
+            .filter(|p| p.0.is_finite() && p.1.is_finite());
+        chart
+            .draw_secondary_series(LineSeries::new(points, color.stroke_width(px(2))))
+            .map_err(|x| e(&x))?
+            .label(s.label)
+            .legend(move |at| legend_sample(color, false, at));
+    }
+    draw_legend(&mut chart, legend)
+}
+
+/// The axes, grid and tick labels of a chart over `y0..y1`.
+fn configure_mesh<'a, DB>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    frame: &Frame,
+    (y0, y1): (f64, f64),
+) -> Result<(), String>
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+{
+    let ylab = tick_label(y0, y1);
     chart
         .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
+        .x_desc(frame.x_label)
+        .y_desc(frame.y_label)
         .label_style(font(17))
         .axis_desc_style(font(19))
         .y_label_formatter(&ylab)
@@ -138,21 +247,75 @@ where
         // No minor grid: cleaner figures, and PNGs a fifth of the size.
         .light_line_style(TRANSPARENT)
         .draw()
-        .map_err(|x| e(&x))?;
-    draw_curves(&mut chart, series, legend)
+        .map_err(|x| x.to_string())
+}
+
+/// The dashed vertical lines of `frame.markers` over `y0..y1`, with legend
+/// entries if the frame names them.
+fn draw_markers<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    frame: &Frame,
+    (y0, y1): (f64, f64),
+) -> Result<(), String>
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let grey = BLACK.mix(0.55);
+    for m in frame.markers.iter().filter(|m| m.x.is_finite()) {
+        let drawn = chart
+            .draw_series(DashedLineSeries::new(
+                [(m.x, y0), (m.x, y1)],
+                px(6),
+                px(4),
+                grey.stroke_width(px(2)),
+            ))
+            .map_err(|x| x.to_string())?;
+        if frame.marker_labels {
+            drawn
+                .label(m.label)
+                .legend(move |at| legend_sample(grey, true, at));
+        }
+    }
+    Ok(())
 }
 
 /// A legend position that draws none: for a panel of a stack whose curves
 /// another panel's legend names.
 pub const NO_LEGEND: SeriesLabelPosition = SeriesLabelPosition::Coordinate(i32::MIN, i32::MIN);
 
-/// The curves of `series` on `chart` (finite points only) and their legend
-/// at `legend`: a dashed curve with an empty label takes the colour of the
-/// curve before it and has no legend entry.
+/// A dashed curve with an empty label: the companion (a fit) of the curve
+/// before it, in its colour and without a legend entry.
+fn is_companion(s: &Series) -> bool {
+    s.dashed && s.label.is_empty()
+}
+
+/// The legend's sample of a curve, drawn as the curve is: dashed or whole.
+fn legend_sample<DB: DrawingBackend>(
+    color: RGBAColor,
+    dashed: bool,
+    (x, y): (i32, i32),
+) -> ComposedElement<(i32, i32), DB, PathElement<(i32, i32)>, PathElement<(i32, i32)>> {
+    let style = color.stroke_width(px(3));
+    let u = px(1) as i32;
+    let ((a0, a1), (b0, b1)) = if dashed {
+        ((0, 9 * u), (15 * u, 24 * u))
+    } else {
+        ((0, 24 * u), (0, 24 * u))
+    };
+    EmptyElement::at((x, y))
+        + PathElement::new(vec![(a0, 0), (a1, 0)], style)
+        + PathElement::new(vec![(b0, 0), (b1, 0)], style)
+}
+
+/// The curves of `series` on `chart` (finite points only), each with its
+/// legend entry: a dashed curve with an empty label takes the colour of
+/// the curve before it and has no legend entry.
 fn draw_curves<'a, DB, X, Y>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     series: &[Series],
-    legend: SeriesLabelPosition,
 ) -> Result<(), String>
 where
     DB: DrawingBackend + 'a,
@@ -163,7 +326,7 @@ where
     let e = |x: &dyn std::fmt::Display| x.to_string();
     let mut next = 0;
     for s in series {
-        let companion = s.dashed && s.label.is_empty() && next > 0;
+        let companion = is_companion(s) && next > 0;
         if !companion {
             next += 1;
         }
@@ -185,22 +348,26 @@ where
         };
         let drawn = drawn.map_err(|x| e(&x))?;
         if !companion {
-            // The legend's sample is drawn as the curve is: dashed or whole.
             let dashed = s.dashed;
-            drawn.label(s.label).legend(move |(x, y)| {
-                let style = color.stroke_width(px(3));
-                let u = px(1) as i32;
-                let ((a0, a1), (b0, b1)) = if dashed {
-                    ((0, 9 * u), (15 * u, 24 * u))
-                } else {
-                    ((0, 24 * u), (0, 24 * u))
-                };
-                EmptyElement::at((x, y))
-                    + PathElement::new(vec![(a0, 0), (a1, 0)], style)
-                    + PathElement::new(vec![(b0, 0), (b1, 0)], style)
-            });
+            drawn
+                .label(s.label)
+                .legend(move |at| legend_sample(color, dashed, at));
         }
     }
+    Ok(())
+}
+
+/// The legend of the curves drawn on `chart`, at `legend`.
+fn draw_legend<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    legend: SeriesLabelPosition,
+) -> Result<(), String>
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
     if legend == NO_LEGEND {
         return Ok(());
     }
@@ -213,7 +380,7 @@ where
         .label_font(font(17))
         .position(legend)
         .draw()
-        .map_err(|x| e(&x))?;
+        .map_err(|x| x.to_string())?;
     Ok(())
 }
 
@@ -362,7 +529,11 @@ pub fn line_chart_at(
         })
         .collect();
     render(base, (1000, 650), |root| {
-        draw_panel(root, Some(title), x_label, y_label, &shown, legend, None)
+        let frame = Frame {
+            caption: Some(title),
+            ..Frame::new(x_label, y_label)
+        };
+        draw_panel(root, &frame, &shown, legend)
     })
 }
 
@@ -393,21 +564,24 @@ fn coincides_with(series: &[Series], i: usize) -> Option<(usize, f64)> {
 }
 
 /// One panel of a stacked chart: its y-axis label, curves and where its
-/// legend goes.
+/// legend goes, and curves on a second y-axis if any.
 pub struct Panel<'a> {
     pub y_label: &'a str,
     pub series: Vec<Series<'a>>,
     pub legend: SeriesLabelPosition,
+    pub secondary: Option<Secondary<'a>>,
 }
 
 /// Panels stacked on one shared x-axis range (each with its own y-axis
 /// and units, the x-axis label once, under the bottom panel), `base.png`
-/// and `base.svg`, 1000 px wide, 260 px per panel.
+/// and `base.svg`, 1000 px wide, 260 px per panel; `markers` cross every
+/// panel, labelled in the top one.
 pub fn stacked_chart(
     base: &Path,
     title: &str,
     x_label: &str,
     panels: &[Panel],
+    markers: &[Marker],
 ) -> Result<(), CliError> {
     let all: Vec<&Series> = panels.iter().flat_map(|p| p.series.iter()).collect();
     let (mut x0, mut x1) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -429,16 +603,16 @@ pub fn stacked_chart(
         let areas = root.split_evenly((panels.len(), 1));
         let last = panels.len().saturating_sub(1);
         for (k, (area, p)) in areas.iter().zip(panels).enumerate() {
-            draw_panel(
-                area,
-                None,
+            let frame = Frame {
+                x_range: Some((x0, x1)),
+                markers,
+                marker_labels: k == 0,
+                secondary: p.secondary.as_ref(),
+                room_right: p.secondary.is_none() && panels.iter().any(|q| q.secondary.is_some()),
                 // One axis label under the stack.
-                if k == last { x_label } else { "" },
-                p.y_label,
-                &p.series,
-                p.legend.clone(),
-                Some((x0, x1)),
-            )?;
+                ..Frame::new(if k == last { x_label } else { "" }, p.y_label)
+            };
+            draw_panel(area, &frame, &p.series, p.legend.clone())?;
         }
         Ok(())
     })

@@ -1,0 +1,151 @@
+//! `run --plot`: the stroke's figure, `run.png` / `run.svg`. Lift (with the
+//! micron-scale lift on the film on a second axis), velocity, cylinder and
+//! suction pressure, the force on the valve and, for a valve that tilts,
+//! its tilt, stacked on one crank-angle axis with the film's rupture
+//! marked across them.
+
+use std::path::Path;
+
+use stiction_solver::stroke::simulation::Record;
+
+use crate::plot::{stacked_chart, Marker, Panel, Secondary, Series, SeriesLabelPosition};
+use crate::CliError;
+
+/// The rows of the figure, gathered as the stroke is integrated.
+#[derive(Default)]
+pub struct Trace {
+    crank_deg: Vec<f64>,
+    lift_mm: Vec<f64>,
+    /// The lift while the film is intact, um (NaN after: no curve).
+    film_lift_um: Vec<f64>,
+    velocity: Vec<f64>,
+    p_cyl_bar: Vec<f64>,
+    force_n: Vec<f64>,
+    tilt_x_mrad: Vec<f64>,
+    tilt_y_mrad: Vec<f64>,
+}
+
+impl Trace {
+    pub fn push(&mut self, rec: &Record) {
+        self.crank_deg.push(rec.crank_deg);
+        self.lift_mm.push(rec.lift * 1e3);
+        self.film_lift_um.push(if rec.film_intact {
+            rec.lift * 1e6
+        } else {
+            f64::NAN
+        });
+        self.velocity.push(rec.velocity);
+        self.p_cyl_bar.push(rec.p_cyl * 1e-5);
+        // The force on the valve: the film's while it is intact, the gas
+        // force C_F A_p (P_s - P_c) after rupture.
+        self.force_n.push(if rec.film_intact {
+            rec.f_gas + rec.f_surface + rec.f_viscous
+        } else {
+            rec.f_gas
+        });
+        self.tilt_x_mrad.push(rec.tilt_x * 1e3);
+        self.tilt_y_mrad.push(rec.tilt_y * 1e3);
+    }
+
+    fn against_crank(&self, y: &[f64]) -> Vec<(f64, f64)> {
+        self.crank_deg
+            .iter()
+            .copied()
+            .zip(y.iter().copied())
+            .collect()
+    }
+}
+
+fn curve<'a>(label: &'a str, points: &'a [(f64, f64)]) -> Series<'a> {
+    Series {
+        label,
+        points,
+        dashed: false,
+    }
+}
+
+/// Writes `base.png` and `base.svg`. `p_suction` in Pa; `rupture_deg` the
+/// film's rupture (marked if the film ruptured); `tilting` adds the tilt
+/// panel.
+pub fn plot_run(
+    base: &Path,
+    trace: &Trace,
+    p_suction: f64,
+    rupture_deg: Option<f64>,
+    tilting: bool,
+) -> Result<(), CliError> {
+    let lift = trace.against_crank(&trace.lift_mm);
+    let film_lift = trace.against_crank(&trace.film_lift_um);
+    let velocity = trace.against_crank(&trace.velocity);
+    let p_cyl = trace.against_crank(&trace.p_cyl_bar);
+    let force = trace.against_crank(&trace.force_n);
+    let (tilt_x, tilt_y) = (
+        trace.against_crank(&trace.tilt_x_mrad),
+        trace.against_crank(&trace.tilt_y_mrad),
+    );
+    let ends = [
+        trace.crank_deg.first().copied().unwrap_or(0.0),
+        trace.crank_deg.last().copied().unwrap_or(0.0),
+    ];
+    let p_s: Vec<(f64, f64)> = ends.iter().map(|&x| (x, p_suction * 1e-5)).collect();
+    // On the millimetre axis the lift on the film (microns) is a flat
+    // line: it gets the right-hand axis, over the film phase only.
+    let lifts_on_film = film_lift.iter().any(|p| p.1.is_finite() && p.1 > 0.0);
+    let mut panels = vec![
+        Panel {
+            y_label: "lift (mm)",
+            series: vec![curve("lift", &lift)],
+            legend: SeriesLabelPosition::UpperRight,
+            secondary: lifts_on_film.then(|| Secondary {
+                y_label: "lift on the film (um)",
+                series: vec![curve("lift on the film (right axis, um)", &film_lift)],
+            }),
+        },
+        Panel {
+            y_label: "velocity (m/s)",
+            series: vec![curve("velocity", &velocity)],
+            legend: SeriesLabelPosition::UpperRight,
+            secondary: None,
+        },
+        Panel {
+            y_label: "pressure (bar)",
+            series: vec![
+                curve("cylinder", &p_cyl),
+                Series {
+                    label: "suction",
+                    points: &p_s,
+                    dashed: true,
+                },
+            ],
+            legend: SeriesLabelPosition::UpperRight,
+            secondary: None,
+        },
+        Panel {
+            y_label: "force on the valve (N)",
+            series: vec![curve("film (intact), then gas (ruptured)", &force)],
+            legend: SeriesLabelPosition::UpperRight,
+            secondary: None,
+        },
+    ];
+    if tilting {
+        panels.push(Panel {
+            y_label: "tilt (mrad)",
+            series: vec![curve("tilt a_x", &tilt_x), curve("tilt a_y", &tilt_y)],
+            legend: SeriesLabelPosition::UpperRight,
+            secondary: None,
+        });
+    }
+    let label = rupture_deg.map(|d| format!("rupture {d:.2} deg"));
+    let markers: Vec<Marker> = rupture_deg
+        .iter()
+        .zip(&label)
+        .map(|(&x, label)| Marker { x, label })
+        .collect();
+    stacked_chart(
+        base,
+        "Suction stroke",
+        "crank angle (deg)",
+        &panels,
+        &markers,
+    )
+}
