@@ -134,12 +134,14 @@ pub fn cost_at_periodic_steady_state(dir: &Path, base: &Case, quick: bool) -> Re
                     label,
                     points: pts,
                     dashed: false,
+                    marked: false,
                 })
                 .collect();
             series.push(Series {
                 label: "no film on either valve",
                 points: &c[mems.len()].1,
                 dashed: true,
+                marked: false,
             });
             Panel {
                 secondary: None,
@@ -208,11 +210,13 @@ pub fn delay_against_speed(dir: &Path, base: &Case, quick: bool) -> Result<(), C
                 label: mems[0].0,
                 points: &curves[a].1,
                 dashed: false,
+                marked: false,
             },
             Series {
                 label: mems[1].0,
                 points: &curves[a + 2].1,
                 dashed: false,
+                marked: false,
             },
         ],
     };

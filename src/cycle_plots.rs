@@ -59,11 +59,13 @@ pub fn draw(out: &Path, case: &Case, run: &CycleRun) -> Result<(), CliError> {
                 label: "cycle",
                 points: &pv,
                 dashed: false,
+                marked: false,
             },
             Series {
                 label: "ideal polytropic cycle",
                 points: &ideal,
                 dashed: true,
+                marked: false,
             },
         ],
         SeriesLabelPosition::UpperRight,
@@ -87,11 +89,13 @@ pub fn draw(out: &Path, case: &Case, run: &CycleRun) -> Result<(), CliError> {
         label,
         points,
         dashed: false,
+        marked: false,
     };
     let dashed = |label, points| Series {
         label,
         points,
         dashed: true,
+        marked: false,
     };
     stacked_chart(
         &out.join(FIGURES[1]),

@@ -101,6 +101,7 @@ fn figure(
             label: l,
             points: p,
             dashed: false,
+            marked: false,
         })
         .collect();
     line_chart(&dir.join(name), title, x, y, &s)
@@ -560,11 +561,13 @@ fn cost_of_stiction(dir: &Path, base: &Case, quick: bool) -> Result<(), CliError
                 label: "with the oil film",
                 points: with_film,
                 dashed: false,
+                marked: false,
             },
             Series {
                 label: "no film (zero viscosity)",
                 points: without,
                 dashed: true,
+                marked: false,
             },
         ],
     };

@@ -140,6 +140,7 @@ pub fn oil_temperature_and_dilution(dir: &Path, base: &Case, quick: bool) -> Res
                     label,
                     points: pts,
                     dashed: false,
+                    marked: false,
                 })
                 .collect(),
         })
@@ -204,6 +205,7 @@ pub fn real_against_perfect_stroke(dir: &Path, base: &Case) -> Result<(), CliErr
                     label,
                     points: pts,
                     dashed: k == 1,
+                    marked: false,
                 })
                 .collect(),
         })

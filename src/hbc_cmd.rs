@@ -100,11 +100,13 @@ pub fn run(args: &HbcArgs) -> Result<ExitCode, CliError> {
                 label: "(A) V1 only",
                 points: &a,
                 dashed: false,
+                marked: false,
             },
             Series {
                 label: "(B) V1 + V2 (groove)",
                 points: &b,
                 dashed: false,
+                marked: false,
             },
         ],
     )?;
@@ -127,11 +129,13 @@ pub fn run(args: &HbcArgs) -> Result<ExitCode, CliError> {
                 label: "(A) V1 only",
                 points: &pa,
                 dashed: false,
+                marked: false,
             },
             Series {
                 label: "(B) V1 + V2 (groove)",
                 points: &pb,
                 dashed: false,
+                marked: false,
             },
         ],
     )?;

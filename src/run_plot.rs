@@ -61,6 +61,7 @@ fn curve<'a>(label: &'a str, points: &'a [(f64, f64)]) -> Series<'a> {
         label,
         points,
         dashed: false,
+        marked: false,
     }
 }
 
@@ -115,6 +116,7 @@ pub fn plot_run(
                     label: "suction",
                     points: &p_s,
                     dashed: true,
+                    marked: false,
                 },
             ],
             legend: SeriesLabelPosition::UpperRight,

@@ -12,7 +12,7 @@ use stiction_solver::case::Case;
 use stiction_solver::stroke::simulation::Summary;
 
 use crate::figures_cmd::{trace, with};
-use crate::plot::{heat_map, stacked_chart, HeatPanel, Panel, Series, SeriesLabelPosition};
+use crate::plot::{heat_map, stacked_chart, HeatPanel, Marker, Panel, Series, SeriesLabelPosition};
 use crate::run_cmd::simulate;
 use crate::CliError;
 
@@ -229,45 +229,33 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
         }
     }
     flush(&mut w, &path)?;
-    // A dashed vertical line at the contact, over each panel's range.
-    let marks: Vec<Vec<(f64, f64)>> = (0..2)
-        .map(|k| match contact {
-            Some(a) => {
-                let ys = curves[k].iter().flatten().map(|p| p.1);
-                let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), y| {
-                    (l.min(y), h.max(y))
-                });
-                if lo.is_finite() {
-                    vec![(a.log10(), lo), (a.log10(), hi)]
-                } else {
-                    Vec::new()
-                }
-            }
-            None => Vec::new(),
-        })
-        .collect();
     let series = |k: usize| {
-        let mut s = vec![
+        vec![
             Series {
                 label: "full film",
                 points: &curves[k][0],
                 dashed: false,
+                marked: true,
             },
             Series {
                 label: "reynolds (p_cav 30 kPa)",
                 points: &curves[k][1],
                 dashed: false,
+                marked: true,
             },
-        ];
-        if !marks[k].is_empty() {
-            s.push(Series {
-                label: "full film: the thin edge reaches the seat",
-                points: &marks[k],
-                dashed: true,
-            });
-        }
-        s
+        ]
     };
+    // The contact, a dashed vertical line across both panels.
+    let contact_label =
+        contact.map(|a| format!("full film: the thin edge reaches the seat (a_0 = {a:e} rad)"));
+    let markers: Vec<Marker> = contact
+        .iter()
+        .zip(&contact_label)
+        .map(|(a, label)| Marker {
+            x: a.log10(),
+            label,
+        })
+        .collect();
     stacked_chart(
         &dir.join("fig14_delay_vs_initial_tilt"),
         &format!(
@@ -280,7 +268,7 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
                 secondary: None,
                 y_label: "log10 (delay - level delay) (deg)",
                 series: series(0),
-                legend: SeriesLabelPosition::UpperLeft,
+                legend: SeriesLabelPosition::LowerRight,
             },
             Panel {
                 secondary: None,
@@ -289,6 +277,6 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
                 legend: SeriesLabelPosition::LowerLeft,
             },
         ],
-            &[],
+            &markers,
         )
 }

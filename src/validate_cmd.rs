@@ -6,7 +6,7 @@ use clap::Args;
 use stiction_validation::convergence::{table, Series};
 use stiction_validation::suite::{self, Report};
 
-use crate::plot::{line_chart_at, Series as Curve};
+use crate::plot::{line_chart_at, line_chart_legend_below, Series as Curve};
 use crate::CliError;
 use plotters::prelude::SeriesLabelPosition;
 
@@ -205,30 +205,35 @@ fn write_report(report: &Report, base: &Path) -> Result<(), CliError> {
                 label,
                 points: data,
                 dashed: false,
+                marked: false,
             });
             if let Some(f) = fit {
                 curves.push(Curve {
                     label: "",
                     points: f,
                     dashed: true,
+                    marked: false,
                 });
             }
         }
         if !curves.is_empty() {
-            line_chart_at(
-                &base.join(stem),
-                title,
-                "log10 N (elements, 1/(X - 1) or time steps)",
-                "log10 error",
-                &curves,
-                // Errors fall to the right; the 2-D family's long labels
-                // would span the lower edge, so its legend sits top right.
-                if *stem == "film2d" {
-                    SeriesLabelPosition::UpperRight
-                } else {
-                    SeriesLabelPosition::LowerLeft
-                },
-            )?;
+            let (x_label, y_label) = ("log10 N (elements, 1/(X - 1) or time steps)", "log10 error");
+            let chart = &base.join(stem);
+            // Errors fall to the right, so the lower left is clear; the
+            // 2-D family's many long labels would cover its curves
+            // anywhere inside, so its legend goes under the chart.
+            if *stem == "film2d" {
+                line_chart_legend_below(chart, title, x_label, y_label, &curves)?;
+            } else {
+                line_chart_at(
+                    chart,
+                    title,
+                    x_label,
+                    y_label,
+                    &curves,
+                    SeriesLabelPosition::LowerLeft,
+                )?;
+            }
             let _ = writeln!(md, "![{title}: error against N]({dir_name}/{stem}.png)\n");
             let _ = writeln!(
                 md,

@@ -48,34 +48,44 @@ fn dual_edges(nodes: &[f64]) -> Vec<f64> {
     e
 }
 
-/// Draws one heat-map panel and its colour bar into `area`.
+/// The range of the colour scale: every panel's values (one scale, one
+/// colour bar).
+fn value_range(panels: &[HeatPanel]) -> (f64, f64) {
+    let (lo, hi) = panels
+        .iter()
+        .flat_map(|p| p.value.iter())
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    if !lo.is_finite() {
+        (0.0, 1.0)
+    } else if hi > lo {
+        (lo, hi)
+    } else {
+        (lo, lo + 1.0)
+    }
+}
+
+/// Draws one heat-map panel into `area`, coloured over `lo..hi`.
 fn draw_heat_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     panel: &HeatPanel,
-    x_label: &str,
-    y_label: &str,
-    bar_label: &str,
+    (x_label, y_label): (&str, &str),
+    (lo, hi): (f64, f64),
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
     let e = |x: &dyn std::fmt::Display| x.to_string();
-    let (map_area, bar_area) =
-        area.split_horizontally(area.dim_in_pixel().0 as i32 - px(150) as i32);
     let rings = panel.radii.len();
     let n_phi = panel.n_phi;
     let (r0, r1) = (panel.radii[0], panel.radii[rings - 1]);
-    let (lo, hi) = panel
-        .value
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(*v), b.max(*v))
-        });
-    let span = if hi > lo { hi - lo } else { 1.0 };
-    let mut chart = ChartBuilder::on(&map_area)
+    let span = hi - lo;
+    let mut chart = ChartBuilder::on(area)
         .caption(&panel.caption, font(19))
         .margin(px(10))
-        .x_label_area_size(px(45))
+        .x_label_area_size(px(if x_label.is_empty() { 30 } else { 50 }))
         .y_label_area_size(px(70))
         .build_cartesian_2d(0.0..360.0, r0..r1)
         .map_err(|x| e(&x))?;
@@ -142,30 +152,46 @@ where
                 .map(|p| PathElement::new(p, WHITE.stroke_width(px(2)))),
         )
         .map_err(|x| e(&x))?;
-    // The colour bar.
-    let mut bar = ChartBuilder::on(&bar_area)
+    Ok(())
+}
+
+/// The colour bar of `lo..hi` over the height of `area`, its tick labels
+/// and `label` on its right.
+fn draw_colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    (lo, hi): (f64, f64),
+    label: &str,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |x: &dyn std::fmt::Display| x.to_string();
+    let span = hi - lo;
+    let mut bar = ChartBuilder::on(area)
         .margin_top(px(40))
-        .margin_bottom(px(55))
-        .margin_right(px(10))
-        .y_label_area_size(px(80))
-        .build_cartesian_2d(0.0..1.0, lo..lo + span)
+        .margin_bottom(px(60))
+        .margin_left(px(10))
+        .margin_right(px(5))
+        .y_label_area_size(0)
+        .right_y_label_area_size(px(62))
+        .build_cartesian_2d(0.0..1.0, lo..hi)
         .map_err(|x| e(&x))?;
     let decimals = (2.0 - span.log10().floor()).clamp(0.0, 6.0) as usize;
     bar.configure_mesh()
         .disable_x_mesh()
         .disable_x_axis()
-        .y_desc(bar_label)
-        .y_labels(5)
+        .y_desc(label)
+        .y_labels(8)
         .y_label_formatter(&|v: &f64| format!("{:.*}", decimals, v))
-        .label_style(font(14))
-        .axis_desc_style(font(15))
+        .label_style(font(15))
+        .axis_desc_style(font(16))
         .light_line_style(TRANSPARENT)
         .bold_line_style(TRANSPARENT)
         .axis_style(BLACK.stroke_width(px(1)))
         .set_all_tick_mark_size(px(5))
         .draw()
         .map_err(|x| e(&x))?;
-    let steps = 64;
+    let steps = 128;
     bar.draw_series((0..steps).map(|k| {
         let (a, b) = (k as f64 / steps as f64, (k + 1) as f64 / steps as f64);
         Rectangle::new(
@@ -178,7 +204,9 @@ where
 }
 
 /// Heat maps of nodal fields on the land, stacked (1000 px wide, 250 px
-/// per panel), each with its own colour bar; `base.png` and `base.svg`.
+/// per panel) on one colour scale, its colour bar on the right over the
+/// whole height; `base.png` and `base.svg`. `labels`: the x-axis (under
+/// the bottom panel), the y-axis and the colour bar.
 pub fn heat_map(
     base: &Path,
     title: &str,
@@ -186,13 +214,17 @@ pub fn heat_map(
     panels: &[HeatPanel],
 ) -> Result<(), CliError> {
     let height = 60 + 250 * panels.len() as u32;
+    let range = value_range(panels);
     render(base, (1000, height), |root| {
         let e = |x: &dyn std::fmt::Display| x.to_string();
         let root = root.titled(title, font(24)).map_err(|x| e(&x))?;
-        let areas = root.split_evenly((panels.len().max(1), 1));
-        for (area, p) in areas.iter().zip(panels) {
-            draw_heat_panel(area, p, labels.0, labels.1, labels.2)?;
+        let (maps, bar) = root.split_horizontally(px(1000 - 120) as i32);
+        let areas = maps.split_evenly((panels.len().max(1), 1));
+        let last = panels.len().saturating_sub(1);
+        for (k, (area, p)) in areas.iter().zip(panels).enumerate() {
+            let x_label = if k == last { labels.0 } else { "" };
+            draw_heat_panel(area, p, (x_label, labels.1), range)?;
         }
-        Ok(())
+        draw_colour_bar(&bar, range, labels.2)
     })
 }

@@ -111,6 +111,7 @@ pub fn histogram_chart(
             label: "empirical distribution function",
             points: &steps,
             dashed: false,
+            marked: false,
         }];
         let frame = Frame {
             x_range: Some((x0, x1)),

@@ -78,6 +78,7 @@ pub fn log_log_chart(
                 label: s.label,
                 points: pts,
                 dashed: s.dashed,
+                marked: false,
             })
             .collect();
         draw_curves(&mut chart, &shown)?;

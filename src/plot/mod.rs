@@ -45,6 +45,9 @@ pub struct Series<'a> {
     /// A dashed curve with an empty label takes the colour of the curve
     /// before it and has no legend entry (the fit of that curve).
     pub dashed: bool,
+    /// A marker at every point (computed points joined by lines: each
+    /// marked point is a run).
+    pub marked: bool,
 }
 
 fn register() {
@@ -93,7 +96,7 @@ struct Frame<'a> {
     /// The x range (default: the curves' extent).
     x_range: Option<(f64, f64)>,
     markers: &'a [Marker<'a>],
-    /// Names each marker in the legend (the top panel of a stack; the
+    /// Names each marker in the legend (the bottom panel of a stack; the
     /// others draw the lines alone).
     marker_labels: bool,
     secondary: Option<&'a Secondary<'a>>,
@@ -292,6 +295,23 @@ fn is_companion(s: &Series) -> bool {
     s.dashed && s.label.is_empty()
 }
 
+/// Each curve's colour, and whether it is a companion (a fit) of the curve
+/// before it: a companion takes that curve's colour, the others the
+/// palette in turn.
+fn colours(series: &[Series]) -> Vec<(RGBAColor, bool)> {
+    let mut next = 0;
+    series
+        .iter()
+        .map(|s| {
+            let companion = is_companion(s) && next > 0;
+            if !companion {
+                next += 1;
+            }
+            (Palette99::pick(next - 1).to_rgba(), companion)
+        })
+        .collect()
+}
+
 /// The legend's sample of a curve, drawn as the curve is: dashed or whole.
 fn legend_sample<DB: DrawingBackend>(
     color: RGBAColor,
@@ -324,13 +344,7 @@ where
     Y: Ranged<ValueType = f64>,
 {
     let e = |x: &dyn std::fmt::Display| x.to_string();
-    let mut next = 0;
-    for s in series {
-        let companion = is_companion(s) && next > 0;
-        if !companion {
-            next += 1;
-        }
-        let color = Palette99::pick(next - 1).to_rgba();
+    for (s, (color, companion)) in series.iter().zip(colours(series)) {
         let points = s
             .points
             .iter()
@@ -352,6 +366,15 @@ where
             drawn
                 .label(s.label)
                 .legend(move |at| legend_sample(color, dashed, at));
+        }
+        if s.marked {
+            let points = s
+                .points
+                .iter()
+                .filter(|p| p.0.is_finite() && p.1.is_finite());
+            chart
+                .draw_series(points.map(|&p| Circle::new(p, px(4), color.filled())))
+                .map_err(|x| e(&x))?;
         }
     }
     Ok(())
@@ -425,6 +448,7 @@ fn render(
         &format!("<svg width=\"{}\" height=\"{}\"", size.0, size.1),
         1,
     );
+    let svg = fix_rects(&svg);
     std::fs::write(&svg_path, &svg).map_err(|source| CliError::Write {
         path: svg_path.display().to_string(),
         source,
@@ -447,6 +471,34 @@ fn render(
         &mut pixmap.as_mut(),
     );
     write_rgb_png(&png, w, h, pixmap.data()).map_err(|m| fail(&png, m))
+}
+
+/// `svg` with its filled rectangles (heat-map cells, colour bars, bars)
+/// drawn with crisp edges: they are axis-aligned and tile the plane, and
+/// anti-aliased each shared edge would show as a faint seam of the
+/// background. Outlined rectangles (legend frames) get a line of one
+/// nominal pixel, as the axes have: plotters writes them with no width,
+/// a hairline of the finer canvas.
+fn fix_rects(svg: &str) -> String {
+    let mut out = String::with_capacity(svg.len() + svg.len() / 8);
+    let mut rest = svg;
+    while let Some(i) = rest.find("<rect ") {
+        let (before, from) = rest.split_at(i);
+        out.push_str(before);
+        let end = from.find('>').map_or(from.len(), |j| j + 1);
+        let (element, after) = from.split_at(end);
+        if element.contains("stroke=\"none\"") {
+            out.push_str("<rect shape-rendering=\"crispEdges\" ");
+        } else if element.contains("stroke-width") {
+            out.push_str("<rect ");
+        } else {
+            out.push_str(&format!("<rect stroke-width=\"{}\" ", px(1)));
+        }
+        out.push_str(&element["<rect ".len()..]);
+        rest = after;
+    }
+    out.push_str(rest);
+    out
 }
 
 /// Writes opaque RGBA pixels as an RGB PNG at the best compression.
@@ -501,8 +553,66 @@ pub fn line_chart_at(
     series: &[Series],
     legend: SeriesLabelPosition,
 ) -> Result<(), CliError> {
-    // A curve that lies on an earlier one is dashed, and its legend says so.
-    let labels: Vec<Option<String>> = (0..series.len())
+    let labels = coincidence_labels(series);
+    let shown = with_labels(series, &labels);
+    render(base, (1000, 650), |root| {
+        let frame = Frame {
+            caption: Some(title),
+            ..Frame::new(x_label, y_label)
+        };
+        draw_panel(root, &frame, &shown, legend)
+    })
+}
+
+/// [`line_chart`] with the legend under the chart, one entry a line, off
+/// the data whatever the curves do (for many curves with long labels).
+pub fn line_chart_legend_below(
+    base: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+) -> Result<(), CliError> {
+    let labels = coincidence_labels(series);
+    let shown = with_labels(series, &labels);
+    let entries: Vec<(RGBAColor, &Series)> = colours(&shown)
+        .into_iter()
+        .zip(&shown)
+        .filter(|((_, companion), _)| !companion)
+        .map(|((c, _), s)| (c, s))
+        .collect();
+    const ROW: u32 = 26;
+    let below = 20 + ROW * entries.len() as u32;
+    render(base, (1000, 650 + below), |root| {
+        let e = |x: &dyn std::fmt::Display| x.to_string();
+        let (chart, legend) = root.split_vertically(px(650));
+        let frame = Frame {
+            caption: Some(title),
+            ..Frame::new(x_label, y_label)
+        };
+        draw_panel(&chart, &frame, &shown, NO_LEGEND)?;
+        // Aligned with the plot's left edge (margin + y label area).
+        let x = px(18 + 95) as i32;
+        for (k, (color, s)) in entries.iter().enumerate() {
+            let y = px(ROW * k as u32 + ROW / 2) as i32;
+            legend
+                .draw(&legend_sample(*color, s.dashed, (x, y)))
+                .map_err(|x| e(&x))?;
+            let text = Text::new(
+                s.label.to_string(),
+                (x + px(32) as i32, y - px(10) as i32),
+                font(17),
+            );
+            legend.draw(&text).map_err(|x| e(&x))?;
+        }
+        Ok(())
+    })
+}
+
+/// For each curve that lies on an earlier one, its legend label saying so
+/// (it is then drawn dashed).
+fn coincidence_labels(series: &[Series]) -> Vec<Option<String>> {
+    (0..series.len())
         .map(|i| {
             coincides_with(series, i).map(|(j, d)| {
                 // The other curve by its name alone (its own notes, such as
@@ -518,23 +628,21 @@ pub fn line_chart_at(
                 )
             })
         })
-        .collect();
-    let shown: Vec<Series> = series
+        .collect()
+}
+
+/// `series` with the labels of [`coincidence_labels`], dashed where given.
+fn with_labels<'a>(series: &[Series<'a>], labels: &'a [Option<String>]) -> Vec<Series<'a>> {
+    series
         .iter()
-        .zip(&labels)
+        .zip(labels)
         .map(|(s, l)| Series {
             label: l.as_deref().unwrap_or(s.label),
             points: s.points,
             dashed: s.dashed || l.is_some(),
+            marked: s.marked,
         })
-        .collect();
-    render(base, (1000, 650), |root| {
-        let frame = Frame {
-            caption: Some(title),
-            ..Frame::new(x_label, y_label)
-        };
-        draw_panel(root, &frame, &shown, legend)
-    })
+        .collect()
 }
 
 /// The first earlier curve that curve `i` lies on — same abscissae, every
@@ -575,7 +683,7 @@ pub struct Panel<'a> {
 /// Panels stacked on one shared x-axis range (each with its own y-axis
 /// and units, the x-axis label once, under the bottom panel), `base.png`
 /// and `base.svg`, 1000 px wide, 260 px per panel; `markers` cross every
-/// panel, labelled in the top one.
+/// panel, named in the bottom one's legend.
 pub fn stacked_chart(
     base: &Path,
     title: &str,
@@ -606,7 +714,7 @@ pub fn stacked_chart(
             let frame = Frame {
                 x_range: Some((x0, x1)),
                 markers,
-                marker_labels: k == 0,
+                marker_labels: k == last,
                 secondary: p.secondary.as_ref(),
                 room_right: p.secondary.is_none() && panels.iter().any(|q| q.secondary.is_some()),
                 // One axis label under the stack.
