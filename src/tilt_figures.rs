@@ -246,14 +246,12 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
         ]
     };
     // The contact, a dashed vertical line across both panels.
-    let contact_label =
-        contact.map(|a| format!("full film: the thin edge reaches the seat (a_0 = {a:e} rad)"));
+    // (Short: the legend sits in the lower panel's clear corner.)
     let markers: Vec<Marker> = contact
         .iter()
-        .zip(&contact_label)
-        .map(|(a, label)| Marker {
+        .map(|a| Marker {
             x: a.log10(),
-            label,
+            label: "thin edge on the seat (full film)",
         })
         .collect();
     stacked_chart(

@@ -32,9 +32,11 @@ pub enum SolverError {
     /// A real gas's state left the single phase (two-phase, or below the
     /// triple point).
     #[error(
-        "the gas {fluid} is not a single phase{}: P = {p} Pa, T = {t} K (two-phase or \
+        "the gas {fluid} is not a single phase{}: P = {} Pa, T = {} K (two-phase or \
          below the triple point; the model holds for a superheated or supercritical gas)",
-        .crank_deg.map(|d| format!(" at crank {d:.3} deg")).unwrap_or_default()
+        .crank_deg.map(|d| format!(" at crank {d:.3} deg")).unwrap_or_default(),
+        crate::numbers::significant(*.p, 6),
+        crate::numbers::significant(*.t, 6)
     )]
     TwoPhase {
         fluid: String,

@@ -39,5 +39,5 @@ pub use film::linalg::LinearSolver;
 pub use film::qp::{QpMethod, QpSettings};
 pub use film::seat::Seat;
 pub use film::{FilmParams, FilmSettings, FilmSolution, FilmSolver, FilmState};
-pub use numbers::decimal;
+pub use numbers::{decimal, significant};
 pub use stiction_mesh::ElementOrder;

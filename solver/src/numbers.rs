@@ -15,9 +15,26 @@ pub fn decimal(x: f64) -> String {
     }
 }
 
+/// `x` rounded to `digits` significant digits, as [`decimal`] writes it:
+/// a state in a message (`P = 53071.4 Pa`), where the last digits of a
+/// double would only hide the magnitude.
+pub fn significant(x: f64, digits: usize) -> String {
+    let rounded: f64 = format!("{:.*e}", digits.max(1) - 1, x).parse().unwrap_or(x);
+    decimal(rounded)
+}
+
 #[cfg(test)]
 mod tests {
-    use super::decimal;
+    use super::{decimal, significant};
+
+    #[test]
+    fn significant_digits_round_then_print_short() {
+        assert_eq!(significant(53071.42212795641, 6), "53071.4");
+        assert_eq!(significant(215.1513268664636, 6), "215.151");
+        assert_eq!(significant(200000.0, 6), "200000");
+        assert_eq!(significant(1.0000004e-7, 6), "1e-7");
+        assert_eq!(significant(f64::NAN, 6), "NaN");
+    }
 
     #[test]
     fn numbers_are_plain_shortest_decimals() {
