@@ -4,7 +4,7 @@ use std::time::Instant;
 
 use clap::Args;
 use stiction_solver::film::squeeze::{self, GapMotion, SqueezeRun};
-use stiction_solver::{CavitationModel, QpMethod, QpSettings, SolverError};
+use stiction_solver::{CavitationModel, JfoScheme, QpMethod, QpSettings, SolverError};
 
 use crate::land::LandArgs;
 use crate::CliError;
@@ -53,6 +53,10 @@ pub struct SqueezeArgs {
     /// QP solver: active-set (default: fast, exact) or clarabel (reference).
     #[arg(long, default_value = "active-set")]
     qp: String,
+    /// The jfo film's time scheme: bdf2 (second order, after an Euler first
+    /// step) or euler (first order).
+    #[arg(long, default_value = "bdf2")]
+    jfo_scheme: String,
     /// Output CSV (t_s,h_m,f_film_n,cavity_inner_m,cavity_outer_m,oil_volume_m3,
     /// volume_balance_error_m3,p_min_pa,qp_iterations).
     #[arg(long, default_value = "out/squeeze.csv")]
@@ -63,6 +67,10 @@ pub fn run(args: &SqueezeArgs) -> Result<ExitCode, CliError> {
     let (params, settings) = args.land.film()?;
     let model: CavitationModel = args.cavitation.parse().map_err(CliError::Input)?;
     let method: QpMethod = args.qp.parse().map_err(CliError::Input)?;
+    let scheme: JfoScheme = args
+        .jfo_scheme
+        .parse()
+        .map_err(|e| CliError::Input(format!("--jfo-scheme: {e}")))?;
     let motion = match args.motion.as_str() {
         "ramp" => GapMotion::Ramp {
             h0: args.h0,
@@ -91,6 +99,7 @@ pub fn run(args: &SqueezeArgs) -> Result<ExitCode, CliError> {
             method,
             ..Default::default()
         },
+        scheme,
     };
     // The table is opened with the first row (the state at t = 0 solved):
     // a run refused by its checks, or by its first solve, leaves nothing.

@@ -5,7 +5,7 @@ use proptest::prelude::*;
 use stiction_solver::film::squeeze::{self, SqueezeRecord};
 use stiction_solver::{
     CavitatingFilm, CavitationModel, ElementOrder, FilmParams, FilmSettings, FilmSolver, FilmState,
-    QpMethod, QpSettings, SolverError,
+    JfoScheme, QpMethod, QpSettings, SolverError,
 };
 use stiction_validation::cavity::ReynoldsCavity;
 
@@ -124,7 +124,17 @@ fn sine_run(
     dt: f64,
     t_end: f64,
 ) -> (Vec<SqueezeRecord>, squeeze::SqueezeSummary) {
-    let run = stiction_validation::suite::sine_squeeze(model, dt, t_end);
+    sine_run_with(model, JfoScheme::Bdf2, dt, t_end)
+}
+
+fn sine_run_with(
+    model: CavitationModel,
+    scheme: JfoScheme,
+    dt: f64,
+    t_end: f64,
+) -> (Vec<SqueezeRecord>, squeeze::SqueezeSummary) {
+    let mut run = stiction_validation::suite::sine_squeeze(model, dt, t_end);
+    run.scheme = scheme;
     let mut rows = Vec::new();
     let summary = squeeze::run(params(), FilmSettings::default().elements(100), &run, |r| {
         rows.push(*r);
@@ -181,43 +191,48 @@ fn jfo_first_step_from_a_full_film_is_reynolds() {
 }
 
 #[test]
-fn jfo_converges_at_order_one_in_dt() {
+fn jfo_converges_at_second_order_with_bdf2_and_first_with_euler() {
     // At t = 2 ms the film is cavitated. The oil volume and the impulse
-    // (integral of the force) converge at order 1.00 for dt = t/100..t/800
-    // (examples/jfo_dt.rs, reference t/25600). The force itself is
-    // pre-asymptotic until the rupture front has crossed the nodes in the
-    // same steps as the reference (orders 0.08, -0.17, 1.01 from t/50), so
-    // the integrated quantities are the measure here.
+    // (the integral of the force) converge at the scheme's order; the force
+    // itself jumps where a node refills and converges at first order only
+    // (the validation suite's jfo-dt-force series), but its jumps integrate
+    // away in the impulse.
     let t_end = 2e-3;
-    let measure = |dt: f64| {
-        let (rows, _) = sine_run(CavitationModel::Jfo, dt, t_end);
-        let last = *rows.last().unwrap();
-        assert!(
-            last.cavity_inner.is_some(),
-            "the film must be cavitated at t_end"
-        );
-        let impulse: f64 = rows
-            .windows(2)
-            .map(|w| 0.5 * (w[0].f_film + w[1].f_film) * (w[1].t - w[0].t))
-            .sum();
-        (last.oil_volume, impulse)
-    };
-    let reference = measure(t_end / 12800.0);
-    let errs: Vec<(f64, f64)> = [100.0, 200.0, 400.0, 800.0]
-        .iter()
-        .map(|k| {
-            let m = measure(t_end / k);
-            ((m.0 - reference.0).abs(), (m.1 - reference.1).abs())
-        })
-        .collect();
-    for w in errs.windows(2) {
-        let (ov, oi) = ((w[0].0 / w[1].0).log2(), (w[0].1 / w[1].1).log2());
-        println!("jfo orders: oil volume {ov:.3}, impulse {oi:.3}");
-        // Measured 1.00 to 1.05 (the reference's own error adds a little at the finest step).
-        assert!(
-            (ov - 1.0).abs() < 0.1 && (oi - 1.0).abs() < 0.1,
-            "orders {ov} {oi}"
-        );
+    for (scheme, volume_order) in [(JfoScheme::Bdf2, 2.0), (JfoScheme::Euler, 1.0)] {
+        let measure = |dt: f64| {
+            let (rows, _) = sine_run_with(CavitationModel::Jfo, scheme, dt, t_end);
+            let last = *rows.last().unwrap();
+            assert!(
+                last.cavity_inner.is_some(),
+                "the film must be cavitated at t_end"
+            );
+            let impulse: f64 = rows
+                .windows(2)
+                .map(|w| 0.5 * (w[0].f_film + w[1].f_film) * (w[1].t - w[0].t))
+                .sum();
+            (last.oil_volume, impulse)
+        };
+        let reference = measure(t_end / 12800.0);
+        let errs: Vec<(f64, f64)> = [100.0, 200.0, 400.0, 800.0]
+            .iter()
+            .map(|k| {
+                let m = measure(t_end / k);
+                ((m.0 - reference.0).abs(), (m.1 - reference.1).abs())
+            })
+            .collect();
+        for w in errs.windows(2) {
+            let (ov, oi) = ((w[0].0 / w[1].0).log2(), (w[0].1 / w[1].1).log2());
+            println!("jfo {scheme:?} orders: oil volume {ov:.3}, impulse {oi:.3}");
+            // Measured: BDF2 oil volume 2.01, 2.01, 2.01, impulse 4.38 (the
+            // coarsest pair, pre-asymptotic), 1.95, 1.96; Euler 1.01 to 1.05
+            // for both (the reference's own error adds a little at the
+            // finest step).
+            assert!(
+                (ov - volume_order).abs() < 0.1,
+                "{scheme:?}: oil volume order {ov}"
+            );
+            assert!(oi > volume_order - 0.15, "{scheme:?}: impulse order {oi}");
+        }
     }
 }
 

@@ -229,8 +229,12 @@ fn bad_case_files_name_the_key_and_the_value() {
             "run.method must be \"radau5-dopri5\", \"radau5\" or \"sdirk2\", got \"rk4\"",
         ),
         (
-            write("n.toml", "[run]\njfo_rtol = 0\n"),
-            "run.jfo_rtol must be in [1e-10, 1e-2], got 0",
+            write("n.toml", "[run]\njfo_rtol = 1e-4\n"),
+            "run.jfo_rtol was removed: the jfo film's time error is now under the integrator's control at run.rtol",
+        ),
+        (
+            write("o.toml", "[film]\njfo_scheme = \"rk4\"\n"),
+            "film.jfo_scheme: jfo scheme must be bdf2 or euler, got \"rk4\"",
         ),
     ];
     for (path, expect) in &cases {

@@ -35,6 +35,7 @@ pub mod study;
 
 pub use error::SolverError;
 pub use film::cavitation::{CavitatingFilm, CavitationModel, CavitationSolution};
+pub use film::jfo::JfoScheme;
 pub use film::linalg::LinearSolver;
 pub use film::qp::{QpMethod, QpSettings};
 pub use film::seat::Seat;

@@ -312,12 +312,16 @@ fn colours(series: &[Series]) -> Vec<(RGBAColor, bool)> {
         .collect()
 }
 
+/// A legend sample: two segments (one line drawn twice, or a dash and a gap).
+type LegendSample<DB> =
+    ComposedElement<(i32, i32), DB, PathElement<(i32, i32)>, PathElement<(i32, i32)>>;
+
 /// The legend's sample of a curve, drawn as the curve is: dashed or whole.
 fn legend_sample<DB: DrawingBackend>(
     color: RGBAColor,
     dashed: bool,
     (x, y): (i32, i32),
-) -> ComposedElement<(i32, i32), DB, PathElement<(i32, i32)>, PathElement<(i32, i32)>> {
+) -> LegendSample<DB> {
     let style = color.stroke_width(px(3));
     let u = px(1) as i32;
     let ((a0, a1), (b0, b1)) = if dashed {

@@ -21,7 +21,9 @@ pub fn film_for_case(case: &Case) -> Result<Option<Box<dyn FilmForceModel>>, Sol
     Ok(Some(match case.film_kind()? {
         FilmForceKind::Fem => {
             let (cav, p_cav, qp) = case.cavitation()?;
-            Box::new(FemFilm::new(params, settings, cav, p_cav, qp)?)
+            Box::new(
+                FemFilm::new(params, settings, cav, p_cav, qp)?.with_jfo_scheme(case.jfo_scheme()?),
+            )
         }
         FilmForceKind::ClosedForm => Box::new(ClosedFormFilm::new(params)?),
         FilmForceKind::Fem2d => {

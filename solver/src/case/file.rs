@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::check;
 use crate::film::cavitation::CavitationModel;
+use crate::film::jfo::JfoScheme;
 use crate::film::oil::{yokozeki, Walther};
 use crate::film::qp::{QpMethod, QpSettings};
 use crate::film2d::{Film2dParams, Film2dSettings};
@@ -40,6 +41,21 @@ pub struct Case {
     pub gas: GasCase,
 }
 
+/// Keys that were removed, and what replaced them: a case that still sets
+/// one is refused with this, not with "unknown key".
+pub(crate) const REMOVED_KEYS: &[(&str, &str, &str)] = &[(
+    "run",
+    "jfo_rtol",
+    "the jfo film's time error is now under the integrator's control at run.rtol \
+     (its BDF2 step's error estimate joins the integrator's); delete the key, and set \
+     run.rtol for the accuracy you want",
+)];
+
+/// The refusal of a removed key.
+pub(crate) fn removed(table: &str, key: &str, why: &str) -> SolverError {
+    SolverError::Case(format!("{table}.{key} was removed: {why}"))
+}
+
 /// How the film force is computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FilmForceKind {
@@ -49,8 +65,16 @@ pub enum FilmForceKind {
 }
 
 impl Case {
-    /// Parses TOML; unknown keys and wrong types are errors naming the key.
+    /// Parses TOML; unknown keys and wrong types are errors naming the key
+    /// (a key that was removed says what replaced it).
     pub fn from_toml(text: &str) -> Result<Self, SolverError> {
+        if let Ok(tree) = toml::from_str::<toml::Table>(text) {
+            for (table, key, why) in REMOVED_KEYS {
+                if tree.get(*table).and_then(|t| t.get(*key)).is_some() {
+                    return Err(removed(table, key, why));
+                }
+            }
+        }
         toml::from_str(text).map_err(|e| SolverError::Case(e.to_string()))
     }
 
@@ -368,6 +392,14 @@ impl Case {
         ))
     }
 
+    /// The `jfo` film's time scheme (`film.jfo_scheme`).
+    pub fn jfo_scheme(&self) -> Result<JfoScheme, SolverError> {
+        self.film
+            .jfo_scheme
+            .parse()
+            .map_err(|e: String| SolverError::Case(format!("film.jfo_scheme: {e}")))
+    }
+
     /// The rupture criterion.
     pub fn rupture(&self) -> Result<RuptureCriterion, SolverError> {
         let r = &self.rupture;
@@ -410,7 +442,6 @@ impl Case {
         let r = &self.run;
         Ok(Settings {
             rtol: r.rtol,
-            jfo_rtol: r.jfo_rtol,
             event_tolerance: r.event_tolerance_s,
             max_step_deg: r.max_step_deg,
             method: self.method()?,
@@ -497,7 +528,6 @@ impl Case {
         check_run_settings(&RunSettings {
             end_deg: r.end_deg,
             rtol: r.rtol,
-            jfo_rtol: r.jfo_rtol,
             output_step_deg: r.output_step_deg,
             event_tolerance_s: r.event_tolerance_s,
             max_step_deg: r.max_step_deg,

@@ -217,6 +217,10 @@ pub struct FilmCase {
     /// "active-set" (default: exact, fast) or "clarabel" (the interior-point
     /// reference, polished on its active set).
     pub qp: String,
+    /// The `jfo` film's time scheme: "bdf2" (default, second order, its
+    /// local error under the integrator's control at run.rtol) or "euler"
+    /// (first order, for comparison).
+    pub jfo_scheme: String,
     /// The roughness floor h_r, m: a film squeezed by a closed valve stops
     /// thinning there (asperity contact carries the load); >= 0 and below
     /// every film thickness.
@@ -261,6 +265,7 @@ impl Default for FilmCase {
             cavitation: "none".into(),
             cavitation_pressure_pa: 30e3,
             qp: "active-set".into(),
+            jfo_scheme: "bdf2".into(),
             roughness_m: 0.5e-6,
             viscosity_model: "fixed".into(),
             viscosity_40c_cst: 32.0,
@@ -309,10 +314,6 @@ pub struct RunCase {
     pub event_tolerance_s: f64,
     /// Largest step, crank degrees.
     pub max_step_deg: f64,
-    /// Relative tolerance of the film phase when the film has a history
-    /// (`film.cavitation = "jfo"`): its implicit-Euler film is first order
-    /// in the step, so the valve cannot be more accurate than it.
-    pub jfo_rtol: f64,
     /// Integrators: "radau5-dopri5" (Radau IIA(5) on the film, Dopri5 after
     /// rupture), "radau5" or "sdirk2" (the former order-2 method).
     pub method: String,
@@ -333,7 +334,6 @@ impl Default for RunCase {
             // and rupture (51.9 deg) in the default case.
             profile_angles_deg: vec![30.0, 40.0, 45.0, 50.0],
             rtol: 1e-6,
-            jfo_rtol: 1e-4,
             event_tolerance_s: 1e-10,
             max_step_deg: 5.0,
             method: "radau5-dopri5".into(),

@@ -9,14 +9,16 @@
 //! * `reynolds` (Swift–Stieber): `q = K p_cav 1 + (Dirichlet terms) + b`,
 //!   `b = hdot w_i`, the squeeze load. `theta_f = 1` in the flux balance; the
 //!   model does not conserve oil (the defect is `2 pi sum lambda`).
-//! * `jfo` (Jakobsson–Floberg–Olsson / Elrod–Adams): implicit Euler on
-//!   `theta_f h` with the lumped volumes `V_i = integral r phi_i h dr`:
-//!   `(K p)_i + (theta_i^{n+1} V_i^{n+1} - theta_i^n V_i^n)/dt = 0`, so
-//!   `q = K p_cav 1 + (Dirichlet terms) + (V^{n+1} - theta^n V^n)/dt` and
-//!   `theta^{n+1} = 1 - lambda dt / V^{n+1}`. The interior oil volume
-//!   changes by exactly `dt` times the boundary inflow `2 pi sum_D (K p)_D`
-//!   (rows of `K` sum to zero), whatever the accuracy of the QP solve,
-//!   because `theta` is recovered from the exact residual.
+//! * `jfo` (Jakobsson–Floberg–Olsson / Elrod–Adams): `theta_f h` advanced
+//!   in time ([`crate::film::jfo`]: variable-step BDF2, or implicit Euler)
+//!   with the lumped volumes `V_i = integral r phi_i h dr`:
+//!   `(K p)_i + a0 theta_i^{n+1} V_i^{n+1} + a1 m_i^n + a2 m_i^{n-1} = 0`
+//!   (`m = theta V`), so `q = K p_cav 1 + (Dirichlet terms) + a0 V^{n+1} +
+//!   a1 m^n + a2 m^{n-1}` and `theta^{n+1} = 1 - lambda / (a0 V^{n+1})`.
+//!   The oil balance `a0 M^{n+1} + a1 M^n + a2 M^{n-1} = ` the boundary
+//!   inflow `2 pi sum_D (K p)_D` holds to round-off (rows of `K` sum to
+//!   zero), whatever the accuracy of the QP solve, because `theta` is
+//!   recovered from the exact residual.
 //!
 //! Only P1 elements: their stiffness is an M-matrix, which makes the QP's
 //! solution order-preserving and `theta_f >= 0`; the condensed P2 operator
@@ -31,8 +33,13 @@ use std::f64::consts::PI;
 use stiction_mesh::ElementOrder;
 
 use crate::error::check;
+use crate::film::jfo::{JfoHistory, JfoScheme, StepWeights};
 use crate::film::qp::{BoundQp, QpSettings, QpSolver};
 use crate::{FilmParams, FilmSettings, FilmSolver, FilmState, SolverError};
+
+/// A film fraction below zero by more than this is a lost positivity, not
+/// round-off of the QP's residual.
+const THETA_ROUND_OFF: f64 = 1e-12;
 
 /// Cavitation model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -42,7 +49,8 @@ pub enum CavitationModel {
     None,
     /// Swift–Stieber, non-mass-conserving.
     Reynolds,
-    /// Jakobsson–Floberg–Olsson, mass-conserving, first order in time.
+    /// Jakobsson–Floberg–Olsson, mass-conserving (second order in time
+    /// with [`JfoScheme::Bdf2`]).
     Jfo,
 }
 
@@ -97,6 +105,19 @@ pub struct CavitationSolution {
     pub oil_volume: f64,
     /// Boundary inflow `2 pi sum_D (K p)_D`, m^3/s.
     pub boundary_inflow: f64,
+    /// `jfo`: the step's oil balance, `dt (a0 M^{n+1} + a1 M^n + a2 M^{n-1}
+    /// - inflow)` with `M` the oil volume, m^3 (round-off).
+    pub balance_error: f64,
+    /// `jfo`: the order of the step (1 Euler, 2 BDF2; 0 for a quasi-static
+    /// solve), and whether a BDF2 step left `theta_f < 0` and was taken
+    /// again by Euler.
+    pub step_order: u8,
+    pub positivity_fallback: bool,
+    /// `jfo`: the step's local error estimate relative to the full film
+    /// (None while the history is short; [`crate::film::jfo`]).
+    pub local_error: Option<f64>,
+    /// Smallest film fraction of the interior nodes (1 for a full film).
+    pub theta_min: f64,
 }
 
 /// The cavitating film: a P1 [`FilmSolver`] for the operator, a QP solver,
@@ -111,12 +132,14 @@ pub struct CavitatingFilm {
     lambda: Vec<f64>,
     /// Lumped volumes at the current step's gap, all vertices.
     volume: Vec<f64>,
-    /// Committed JFO state over the interior nodes.
-    theta_n: Vec<f64>,
-    volume_n: Vec<f64>,
-    /// Pending JFO state of the last step, committed by [`Self::commit`].
-    theta_pending: Vec<f64>,
-    volume_pending: Vec<f64>,
+    /// The committed JFO contents and steps.
+    history: JfoHistory,
+    /// Pending JFO contents of the last step, committed by [`Self::commit`].
+    mass_pending: Vec<f64>,
+    /// The last step: its length, state and solution (a step asked again
+    /// at the same state, as the integrator's error check and its commit
+    /// do, costs no second QP).
+    last_step: Option<(f64, FilmState, CavitationSolution)>,
 }
 
 impl CavitatingFilm {
@@ -150,12 +173,23 @@ impl CavitatingFilm {
             w: vec![0.0; m],
             lambda: vec![0.0; m],
             volume: vec![0.0; n + 1],
-            theta_n: vec![1.0; m],
-            volume_n: vec![0.0; m],
-            theta_pending: vec![1.0; m],
-            volume_pending: vec![0.0; m],
+            history: JfoHistory::new(JfoScheme::default(), m),
+            mass_pending: vec![0.0; m],
+            last_step: None,
             film,
         })
+    }
+
+    /// The `jfo` film's time scheme (default BDF2); resets its history.
+    pub fn with_scheme(mut self, scheme: JfoScheme) -> Self {
+        self.history = JfoHistory::new(scheme, self.mass_pending.len());
+        self.last_step = None;
+        self
+    }
+
+    /// The `jfo` film's time scheme.
+    pub fn scheme(&self) -> JfoScheme {
+        self.history.scheme()
     }
 
     /// The underlying full-film solver (mesh, operator, parameters).
@@ -248,21 +282,24 @@ impl CavitatingFilm {
         Ok(sol)
     }
 
-    /// Sets the committed JFO state to a full film at `gap`.
+    /// Sets the committed JFO state to a full film at `gap`, with no step
+    /// before it.
     pub fn reset_full_film(&mut self, gap: f64) -> Result<(), SolverError> {
         check("film gap h (m)", gap, "finite and > 0", |v| v > 0.0)?;
         self.film.operator().nodal_volume(gap, &mut self.volume);
         let n = self.volume.len() - 1;
-        self.theta_n.fill(1.0);
-        self.volume_n.copy_from_slice(&self.volume[1..n]);
+        self.history.reset(&self.volume[1..n]);
+        self.last_step = None;
         self.qp.reset();
         Ok(())
     }
 
-    /// One implicit-Euler `jfo` step of length `dt` from the committed
-    /// state to `state.gap` (the state's `gap_rate` is not used: the step
-    /// sees the change of the lumped volumes). Call [`Self::commit`] to
-    /// accept it; without that, the next step starts from the same state.
+    /// One `jfo` step of length `dt` from the committed state to
+    /// `state.gap` (the state's `gap_rate` is not used: the step sees the
+    /// change of the lumped volumes), by the film's scheme: BDF2 once a
+    /// step has been committed, Euler for the first and for a BDF2 step
+    /// that would leave `theta_f < 0`. Call [`Self::commit`] to accept it;
+    /// without that, the next step starts from the same state.
     pub fn step_jfo(
         &mut self,
         state: &FilmState,
@@ -270,27 +307,58 @@ impl CavitatingFilm {
     ) -> Result<CavitationSolution, SolverError> {
         check("time step dt (s)", dt, "finite and > 0", |v| v > 0.0)?;
         state.validate()?;
+        if let Some((t, s, sol)) = &self.last_step {
+            let same = (s.gap, s.p_suction, s.p_cylinder)
+                == (state.gap, state.p_suction, state.p_cylinder);
+            if *t == dt && same {
+                return Ok(sol.clone());
+            }
+        }
         let (p0, pn, raised) = self.boundary_values(state)?;
         self.film.assemble(state.gap)?;
         self.film
             .operator()
             .nodal_volume(state.gap, &mut self.volume);
+        let mut sol = self.step_with(state, self.history.weights(dt, false), (p0, pn, raised))?;
+        if sol.theta_min < -THETA_ROUND_OFF {
+            // BDF2 is not positivity-preserving; Euler is (M-matrix).
+            sol = self.step_with(state, self.history.weights(dt, true), (p0, pn, raised))?;
+            sol.positivity_fallback = true;
+        }
+        self.last_step = Some((dt, *state, sol.clone()));
+        Ok(sol)
+    }
+
+    /// The step with weights `w` at the assembled gap and its volumes.
+    fn step_with(
+        &mut self,
+        state: &FilmState,
+        w: StepWeights,
+        (p0, pn, raised): (f64, f64, bool),
+    ) -> Result<CavitationSolution, SolverError> {
         let n = self.q.len() + 1;
         for (i, q) in self.q.iter_mut().enumerate() {
-            *q = (self.volume[i + 1] - self.theta_n[i] * self.volume_n[i]) / dt;
+            *q = w.a[0] * self.volume[i + 1] + self.history.known_rate(&w, i);
         }
         self.add_boundary_terms(p0, pn);
         let iterations = self.solve_qp()?;
         let mut sol = self.finish(state, p0, pn, raised, iterations);
-        let mut oil = 0.0;
+        let (mut oil, mut theta_min) = (0.0, 1.0f64);
         for i in 1..n {
-            let theta = 1.0 - self.lambda[i - 1] * dt / self.volume[i];
+            let theta = 1.0 - self.lambda[i - 1] / (w.a[0] * self.volume[i]);
             sol.theta[i] = theta;
-            self.theta_pending[i - 1] = theta;
-            self.volume_pending[i - 1] = self.volume[i];
-            oil += theta * self.volume[i];
+            theta_min = theta_min.min(theta);
+            self.mass_pending[i - 1] = theta * self.volume[i];
+            oil += self.mass_pending[i - 1];
         }
         sol.oil_volume = 2.0 * PI * oil;
+        sol.theta_min = theta_min;
+        sol.step_order = w.order;
+        sol.balance_error =
+            w.dt * (2.0 * PI * (w.a[0] * oil + self.history.known_total(&w)) - sol.boundary_inflow);
+        sol.local_error = self
+            .history
+            .error(&w, &self.mass_pending, &self.volume[1..n]);
         // Cavitated: film fraction below one by more than the solver noise.
         let cav: Vec<bool> = sol.theta[1..n].iter().map(|&t| t < 1.0 - 1e-9).collect();
         self.set_cavity(&mut sol, &cav, None);
@@ -300,19 +368,14 @@ impl CavitatingFilm {
     /// Accepts the last [`Self::step_jfo`]: its film state becomes the
     /// committed one.
     pub fn commit(&mut self) {
-        std::mem::swap(&mut self.theta_n, &mut self.theta_pending);
-        std::mem::swap(&mut self.volume_n, &mut self.volume_pending);
+        if let Some((dt, _, _)) = self.last_step.take() {
+            self.history.commit(&self.mass_pending, dt);
+        }
     }
 
     /// Oil volume of the committed JFO state, m^3.
     pub fn committed_oil_volume(&self) -> f64 {
-        2.0 * PI
-            * self
-                .theta_n
-                .iter()
-                .zip(&self.volume_n)
-                .map(|(t, v)| t * v)
-                .sum::<f64>()
+        2.0 * PI * self.history.mass().iter().sum::<f64>()
     }
 
     /// Pressure, force, minimum and boundary inflow from the QP solution.
@@ -352,6 +415,11 @@ impl CavitatingFilm {
             dirichlet_raised: raised,
             oil_volume: 0.0,
             boundary_inflow: inflow,
+            balance_error: 0.0,
+            step_order: 0,
+            positivity_fallback: false,
+            local_error: None,
+            theta_min: 1.0,
         }
     }
 

@@ -11,12 +11,14 @@
 //!   symbolic analysis done once) and the Thomas reference sweep.
 //! * [`cavitation`]: the `reynolds` and `jfo` cavitation models
 //!   (docs/model.md, cavitation) as bound-constrained QPs.
+//! * [`jfo`]: the `jfo` film's time steps (BDF2, Euler) and their error.
 //! * [`qp`]: the bound-constrained QP of cavitation, solved by clarabel
 //!   (reference) or a warm-started active-set method (exact, fast).
 //! * [`squeeze`]: prescribed gap motion with fixed pressures, any model.
 
 pub mod cavitation;
 pub mod full;
+pub mod jfo;
 pub mod linalg;
 pub mod oil;
 pub mod qp;

@@ -163,7 +163,7 @@ impl std::fmt::Debug for QpSolver {
 impl QpSolver {
     /// Workspaces for problems of order `n`.
     pub fn new(settings: QpSettings, n: usize) -> Result<Self, SolverError> {
-        let lin = TridiagonalSolver::new(LinearSolver::Cholesky, n)?;
+        let lin = TridiagonalSolver::new(LinearSolver::Thomas, n)?;
         Ok(Self {
             settings,
             n,

@@ -3,17 +3,20 @@
 //!
 //! `none` and `reynolds` are quasi-static: each output time solves the film
 //! at `h(t)` with `dh/dt` from the motion. `jfo` steps the film state
-//! `theta_f h` by implicit Euler from a full film at `t = 0`.
+//! `theta_f h` from a full film at `t = 0` by its scheme (BDF2 after an
+//! Euler first step, or Euler throughout).
 //!
 //! The oil volume is `2 pi sum_i theta_i V_i` over the interior nodes
 //! (`theta = 1` for `none`/`reynolds`, whose flux balance assumes a full
 //! film), and the balance error of a step is the change of that volume less
-//! `dt` times the boundary inflow at the end of the step. It is round-off for
-//! `jfo`, `O(dt^2)` for the full film, and the mass defect of Swift–Stieber
-//! for a cavitating `reynolds` film.
+//! `dt` times the boundary inflow at the end of the step (`jfo`: the same
+//! under the step's BDF2 weights). It is round-off for `jfo`, `O(dt^2)` for
+//! the full film, and the mass defect of Swift–Stieber for a cavitating
+//! `reynolds` film.
 
 use crate::error::check;
 use crate::film::cavitation::{CavitatingFilm, CavitationModel};
+use crate::film::jfo::JfoScheme;
 use crate::film::qp::QpSettings;
 use crate::{FilmParams, FilmSettings, FilmSolver, FilmState, SolverError};
 
@@ -105,6 +108,8 @@ pub struct SqueezeRun {
     pub model: CavitationModel,
     pub p_cav: f64,
     pub qp: QpSettings,
+    /// The `jfo` film's time scheme.
+    pub scheme: JfoScheme,
 }
 
 /// Largest number of steps a run may take.
@@ -177,9 +182,9 @@ pub fn run(
     let steps = steps_f as usize;
     let mut film = match run.model {
         CavitationModel::None => Film::Full(Box::new(FilmSolver::new(params, settings)?)),
-        _ => Film::Cavitating(Box::new(CavitatingFilm::new(
-            params, settings, run.p_cav, run.qp,
-        )?)),
+        _ => Film::Cavitating(Box::new(
+            CavitatingFilm::new(params, settings, run.p_cav, run.qp)?.with_scheme(run.scheme),
+        )),
     };
     let state = |t: f64| FilmState {
         gap: run.motion.gap(t),
@@ -210,7 +215,7 @@ pub fn run(
             gap: st.gap,
             ..Default::default()
         };
-        let inflow = match &mut film {
+        let balance = match &mut film {
             Film::Full(f) => {
                 let sol = f.solve(&st)?;
                 rec.f_film = sol.f_film;
@@ -219,8 +224,10 @@ pub fn run(
                 let n = volume.len() - 1;
                 rec.oil_volume = 2.0 * std::f64::consts::PI * volume[1..n].iter().sum::<f64>();
                 let k_all = &f.assembled().vertex;
-                2.0 * std::f64::consts::PI
-                    * (k_all.row_times(0, &sol.pressure) + k_all.row_times(n, &sol.pressure))
+                Balance::Inflow(
+                    2.0 * std::f64::consts::PI
+                        * (k_all.row_times(0, &sol.pressure) + k_all.row_times(n, &sol.pressure)),
+                )
             }
             Film::Cavitating(c) => {
                 let sol = if run.model == CavitationModel::Jfo {
@@ -254,11 +261,19 @@ pub fn run(
                 rec.oil_volume = sol.oil_volume;
                 rec.qp_iterations = sol.qp_iterations;
                 summary.qp_iterations += sol.qp_iterations as u64;
-                sol.boundary_inflow
+                if run.model == CavitationModel::Jfo {
+                    // The balance under the step's own weights (BDF2 or Euler).
+                    Balance::Step(sol.balance_error)
+                } else {
+                    Balance::Inflow(sol.boundary_inflow)
+                }
             }
         };
         if k > 0 {
-            rec.balance_error = rec.oil_volume - previous_volume - dt * inflow;
+            rec.balance_error = match balance {
+                Balance::Step(e) => e,
+                Balance::Inflow(inflow) => rec.oil_volume - previous_volume - dt * inflow,
+            };
             let rel = (rec.balance_error / rec.oil_volume).abs();
             summary.max_relative_balance_error = summary.max_relative_balance_error.max(rel);
         }
@@ -266,6 +281,14 @@ pub fn run(
         on_record(&rec)?;
     }
     Ok(summary)
+}
+
+/// How a step's oil balance is judged: by the boundary inflow over the
+/// step (`V^{n+1} - V^n - dt inflow`: the full film, `reynolds`), or by
+/// the step's own residual under its weights (`jfo`).
+enum Balance {
+    Inflow(f64),
+    Step(f64),
 }
 
 #[cfg(test)]
@@ -298,6 +321,7 @@ mod tests {
                 method: QpMethod::ActiveSet,
                 ..Default::default()
             },
+            scheme: JfoScheme::Bdf2,
         };
         let params = FilmParams::new(7e-3, 8.4e-3, 0.38);
         let mut rows = 0;

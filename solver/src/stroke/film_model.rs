@@ -6,6 +6,7 @@
 //! `M_x`, `M_y` at a pose ([`FilmForceModel::loads_at`]).
 
 use crate::film::cavitation::{CavitatingFilm, CavitationModel};
+use crate::film::jfo::JfoScheme;
 use crate::film::qp::QpSettings;
 pub use crate::film2d::Pose;
 use crate::{FilmParams, FilmSettings, FilmSolver, FilmState, SolverError};
@@ -117,6 +118,21 @@ pub trait FilmForceModel {
     /// Whether the force depends on a film history (`jfo`).
     fn has_history(&self) -> bool {
         false
+    }
+
+    /// The local error of the film's own time step from the committed time
+    /// to `t` at the given state, relative to the full film's contents
+    /// (`jfo`; None without a history, or while it is too short for an
+    /// estimate).
+    fn step_error(
+        &mut self,
+        t: f64,
+        gap: f64,
+        p_s: f64,
+        p_c: f64,
+    ) -> Result<Option<f64>, SolverError> {
+        let _ = (t, gap, p_s, p_c);
+        Ok(None)
     }
 
     /// Restarts the history: a full film at rest at `gap` at time `t`.
@@ -284,6 +300,15 @@ impl FemFilm {
         })
     }
 
+    /// The `jfo` film's time scheme (default BDF2; no effect on other
+    /// films).
+    pub fn with_jfo_scheme(mut self, scheme: JfoScheme) -> Self {
+        if self.jfo.is_some() {
+            self.cavitating = self.cavitating.map(|c| c.with_scheme(scheme));
+        }
+        self
+    }
+
     /// The squeezing valve's full-film scaling when it applies at `pose`:
     /// a `reynolds` film, `dh/dt <= 0`, both rim pressures at or above `p_cav`.
     fn squeeze_scaling(&self, pose: &Pose) -> Option<FlatScaling> {
@@ -446,6 +471,25 @@ impl FilmForceModel for FemFilm {
 
     fn has_history(&self) -> bool {
         self.jfo.is_some()
+    }
+
+    fn step_error(
+        &mut self,
+        t: f64,
+        gap: f64,
+        p_s: f64,
+        p_c: f64,
+    ) -> Result<Option<f64>, SolverError> {
+        let (Some(h), Some(c)) = (self.jfo, self.cavitating.as_mut()) else {
+            return Ok(None);
+        };
+        let dt = t - h.t_commit;
+        if dt <= 0.0 {
+            return Ok(None);
+        }
+        // The step the commit at the same state takes (the film caches it).
+        Ok(c.step_jfo(&FilmState::new(gap, 0.0, p_s, p_c), dt)?
+            .local_error)
     }
 
     fn force_at(

@@ -7,7 +7,7 @@
 
 use super::events::{self, Samples, Watch};
 use super::gas::Gas;
-use super::integrator::{self, StepSettings, Stepper, Tolerances};
+use super::integrator::{self, StepSettings, Stepper, SystemError, Tolerances};
 use super::layout::{Branches, MAX_DIM, MAX_VALVES};
 use super::machine::{EventId, Machine};
 use super::output::{Sink, Span, StateAt, STEP_SAMPLES};
@@ -19,14 +19,14 @@ use crate::SolverError;
 const MAX_EVENTS: usize = 12;
 
 impl Machine<'_> {
-    /// Tolerances and step limits of the moving interval: `run.rtol`, or
-    /// `run.jfo_rtol` while a film with a history moves.
+    /// Tolerances and step limits of the moving interval, `run.rtol` (a
+    /// film with a history adds its own error to the step's,
+    /// [`Self::film_step_error`]).
     fn step_settings(&self) -> StepSettings {
-        let history = self.valves.iter().any(|v| v.film_history());
         let s = &self.settings;
         StepSettings {
             tolerances: Tolerances {
-                rtol: if history { s.jfo_rtol } else { s.rtol },
+                rtol: s.rtol,
                 atol: self.atol(),
             },
             h_max: self.compressor.time_of_deg(s.max_step_deg),
@@ -277,6 +277,42 @@ impl Machine<'_> {
             g0 = g1;
             m0 = m1;
         }
+    }
+
+    /// The largest local error of the films with a history (jfo) over a
+    /// step ending at `(t, y)`, relative to the full film and over
+    /// `run.rtol`: the film's time error under the integrator's control.
+    pub(crate) fn film_step_error(
+        &mut self,
+        t: f64,
+        y: &[f64],
+    ) -> Result<SystemError, SolverError> {
+        if !self.valves.iter().any(|v| v.film_history()) {
+            return Ok(SystemError::NONE);
+        }
+        let (p, _) = self.gas_at(t, y)?;
+        let mut worst = 0.0f64;
+        for k in 0..self.valves.len() {
+            if !self.valves[k].film_history() {
+                continue;
+            }
+            let q = self.coords_at(k, y);
+            let v = &mut self.valves[k];
+            let gap = v.initial_gap + q[0];
+            let (port, back) = v.pressures(p);
+            if let Some(f) = v.film.as_mut() {
+                if let Some(e) = f.step_error(t, gap, port, back)? {
+                    worst = worst.max(e);
+                }
+            }
+        }
+        // BDF2's local error scales as h^3 (an Euler step's as h^2: the
+        // first step after a reset, or a positivity fallback, sized as if
+        // BDF2's).
+        Ok(SystemError {
+            norm: worst / self.settings.rtol,
+            power: 3.0,
+        })
     }
 
     /// Commits the films with a history (jfo) of the valves on their films

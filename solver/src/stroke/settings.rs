@@ -61,8 +61,6 @@ impl FromStr for StrokeMethod {
 pub struct Settings {
     /// Relative tolerance of the local error.
     pub rtol: f64,
-    /// Relative tolerance while a film with a history (jfo) moves.
-    pub jfo_rtol: f64,
     /// Event location tolerance, s.
     pub event_tolerance: f64,
     /// Largest step, degrees of crank.

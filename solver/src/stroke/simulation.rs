@@ -264,7 +264,6 @@ impl<'a> Simulation<'a> {
         check_run_settings(&RunSettings {
             end_deg: self.end_deg,
             rtol: self.settings.rtol,
-            jfo_rtol: self.settings.jfo_rtol,
             output_step_deg: self.output_step_deg,
             event_tolerance_s: self.settings.event_tolerance,
             max_step_deg: self.settings.max_step_deg,
@@ -333,7 +332,6 @@ fn fill_summary(s: &mut Summary, m: &Machine) -> Result<(), SolverError> {
 pub(crate) struct RunSettings {
     pub end_deg: f64,
     pub rtol: f64,
-    pub jfo_rtol: f64,
     pub output_step_deg: f64,
     pub event_tolerance_s: f64,
     pub max_step_deg: f64,
@@ -348,9 +346,6 @@ pub(crate) fn check_run_settings(r: &RunSettings) -> Result<(), SolverError> {
     })?;
     check("run.rtol", r.rtol, "in [1e-12, 1e-3]", |v| {
         (1e-12..=1e-3).contains(&v)
-    })?;
-    check("run.jfo_rtol", r.jfo_rtol, "in [1e-10, 1e-2]", |v| {
-        (1e-10..=1e-2).contains(&v)
     })?;
     check(
         "run.output_step_deg",

@@ -14,7 +14,7 @@ use super::gas;
 use super::layout::{Branches, MAX_VALVES};
 use super::machine::Machine;
 use super::real_cylinder;
-use crate::stroke::integrator::OdeSystem;
+use crate::stroke::integrator::{OdeSystem, SystemError};
 use crate::SolverError;
 
 /// The moving parts of a machine as one ODE.
@@ -112,5 +112,9 @@ impl OdeSystem for Moving<'_, '_> {
 
     fn jacobian_depends_on_stage_time(&self) -> bool {
         self.m.valves.iter().any(|v| v.film_history())
+    }
+
+    fn step_error(&mut self, t: f64, y: &[f64]) -> Result<SystemError, SolverError> {
+        self.m.film_step_error(t, y)
     }
 }

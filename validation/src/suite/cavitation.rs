@@ -1,6 +1,6 @@
 //! The cavitation cases: the `reynolds` model against the semi-analytic
 //! free boundary, the full film's return, and the `jfo` oil balance and
-//! first order in time.
+//! order in time (BDF2 second, Euler first; the force first for both).
 
 use stiction_solver::{FilmSettings, FilmSolver, FilmState, SolverError};
 
@@ -12,7 +12,7 @@ pub const CAVITY_ELEMENTS: [usize; 7] = [16, 32, 64, 128, 256, 512, 1024];
 
 /// The `reynolds` model against the semi-analytic free boundary for both
 /// QP solvers, the return of the full film when `p_cav` is below its
-/// minimum, and the `jfo` model's oil balance and first order in time.
+/// minimum, and the `jfo` model's oil balance and order in time.
 ///
 /// Measured (BENCHMARKS.md): force error 2.4e-6 at N = 1024 and fitted
 /// order 2.08; edge errors 3e-7 of the land at N = 1024, fitted order 2.0 to
@@ -46,13 +46,14 @@ pub fn sine_squeeze(
             method: QpMethod::ActiveSet,
             ..Default::default()
         },
+        scheme: stiction_solver::JfoScheme::Bdf2,
     }
 }
 
 pub fn cavitation_series() -> Result<Vec<Series>, SolverError> {
     use crate::cavity::ReynoldsCavity;
     use stiction_solver::film::squeeze;
-    use stiction_solver::{CavitatingFilm, CavitationModel, QpMethod, QpSettings};
+    use stiction_solver::{CavitatingFilm, CavitationModel, JfoScheme, QpMethod, QpSettings};
 
     let exact = ReynoldsCavity::opening_case();
     let (params, st) = exact.film();
@@ -134,38 +135,73 @@ pub fn cavitation_series() -> Result<Vec<Series>, SolverError> {
         Criteria::exact(1e-12),
     ));
 
-    // jfo on the sinusoidal squeeze: balance per step, and order 1 in dt.
-    let sine = |dt: f64, t_end: f64| -> Result<(f64, f64), SolverError> {
-        let run = sine_squeeze(CavitationModel::Jfo, dt, t_end);
-        let mut last = 0.0;
-        let summary = squeeze::run(params, FilmSettings::default().elements(100), &run, |r| {
-            last = r.oil_volume;
-            Ok(())
-        })?;
-        Ok((last, summary.max_relative_balance_error))
-    };
-    let (_, balance) = sine(2e-5, 0.02)?;
-    // Measured 1.4e-15.
-    out.push(Series::new(
-        "jfo-balance (2 periods)",
-        "max step error / volume",
-        &[(100, 1.0, balance)],
-        Criteria::exact(1e-10),
-    ));
-    let t_end = 2e-3;
-    let (reference, _) = sine(t_end / 12800.0, t_end)?;
-    let mut dt_rows = Vec::new();
-    for k in [100usize, 200, 400, 800] {
-        let dt = t_end / k as f64;
-        let (v, _) = sine(dt, t_end)?;
-        dt_rows.push((k, dt, ((v - reference) / reference).abs()));
+    // jfo on the sinusoidal squeeze: balance per step under the step's
+    // weights, order 2 (BDF2) and 1 (Euler) in the oil volume, and the
+    // force's first order (it jumps where a node refills).
+    let sine =
+        |scheme: JfoScheme, dt: f64, t_end: f64| -> Result<(f64, Vec<f64>, f64), SolverError> {
+            let mut run = sine_squeeze(CavitationModel::Jfo, dt, t_end);
+            run.scheme = scheme;
+            let mut last = 0.0;
+            // The force at the coarsest run's output times, t_end / 100 apart.
+            let every = (t_end / 100.0 / dt).round() as usize;
+            let mut forces = Vec::new();
+            let mut k = 0usize;
+            let summary = squeeze::run(params, FilmSettings::default().elements(100), &run, |r| {
+                last = r.oil_volume;
+                if k % every.max(1) == 0 {
+                    forces.push(r.f_film);
+                }
+                k += 1;
+                Ok(())
+            })?;
+            Ok((last, forces, summary.max_relative_balance_error))
+        };
+    for (scheme, name) in [(JfoScheme::Bdf2, "bdf2"), (JfoScheme::Euler, "euler")] {
+        let (_, _, balance) = sine(scheme, 2e-5, 0.02)?;
+        // Measured 1.2e-15 (Euler), 2.8e-15 (BDF2).
+        out.push(Series::new(
+            &format!("jfo-balance [{name}] (2 periods)"),
+            "max step error / volume",
+            &[(100, 1.0, balance)],
+            Criteria::exact(1e-10),
+        ));
+        let t_end = 2e-3;
+        let (reference, f_ref, _) = sine(scheme, t_end / 12800.0, t_end)?;
+        let f_scale = f_ref.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+        let (mut volume, mut force) = (Vec::new(), Vec::new());
+        for k in [100usize, 200, 400, 800] {
+            let dt = t_end / k as f64;
+            let (v, f, _) = sine(scheme, dt, t_end)?;
+            volume.push((k, dt, ((v - reference) / reference).abs()));
+            let mean = f
+                .iter()
+                .zip(&f_ref)
+                .map(|(a, b)| (a - b).abs())
+                .sum::<f64>()
+                / f.len() as f64;
+            force.push((k, dt, mean / f_scale));
+        }
+        // Measured orders 2.01, 2.01, 2.01 (BDF2) and 1.01, 1.02, 1.05
+        // (Euler; the last step pair feels the reference's own error).
+        let (p, slack) = match scheme {
+            JfoScheme::Bdf2 => (2.0, 0.1),
+            JfoScheme::Euler => (1.0, 0.1),
+        };
+        out.push(Series::new(
+            &format!("jfo-dt [{name}] (N = steps)"),
+            "oil volume at 2 ms (rel)",
+            &volume,
+            Criteria::order(p, slack, 0.0),
+        ));
+        out.push(Series::new(
+            &format!("jfo-dt-force [{name}] (N = steps)"),
+            "mean |F - F_ref| over 100 times / max |F_ref|",
+            &force,
+            // Measured fits 1.01 (BDF2) and 1.02 (Euler): first order for
+            // both, the jumps at refilling nodes.
+            Criteria::fitted(0.9),
+        ));
     }
-    // Measured orders 1.008, 1.023, 1.047 (the reference's own error).
-    out.push(Series::new(
-        "jfo-dt (N = steps)",
-        "oil volume at 2 ms (rel)",
-        &dt_rows,
-        Criteria::order(1.0, 0.1, 0.0),
-    ));
     Ok(out)
 }

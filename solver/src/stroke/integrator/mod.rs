@@ -57,6 +57,41 @@ pub trait OdeSystem {
     fn jacobian_depends_on_stage_time(&self) -> bool {
         false
     }
+    /// The local error of a part of the model that steps itself over the
+    /// integrator's steps (the `jfo` film's time step), for a step ending
+    /// at `(t, y)`: its size in the units of the stepper's norm (1 = at the
+    /// tolerance) and how it scales with the step, `~ h^p`. The step is
+    /// accepted only if this too is at most 1, and the next step is sized
+    /// on the larger of the two ([`SystemError::as_order`]). Default: none.
+    fn step_error(&mut self, t: f64, y: &[f64]) -> Result<SystemError, SolverError> {
+        let _ = (t, y);
+        Ok(SystemError::NONE)
+    }
+}
+
+/// The error of [`OdeSystem::step_error`]: `norm ~ h^power`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SystemError {
+    pub norm: f64,
+    pub power: f64,
+}
+
+impl SystemError {
+    pub const NONE: SystemError = SystemError {
+        norm: 0.0,
+        power: 1.0,
+    };
+
+    /// The norm as an error `~ h^power` would be (the stepper's own
+    /// estimate's power), so that the stepper's controller, `h_new = h
+    /// err^(-1/power)`, sizes the step for this error as for its own.
+    pub fn as_order(self, power: f64) -> f64 {
+        if self.norm > 0.0 {
+            self.norm.powf(power / self.power)
+        } else {
+            0.0
+        }
+    }
 }
 
 /// Relative and per-component absolute tolerances of the local error, and

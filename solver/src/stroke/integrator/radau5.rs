@@ -80,6 +80,8 @@ pub struct Radau5 {
     f0: Vec<f64>,
     t_prev: f64,
     y_prev: Vec<f64>,
+    /// The end of a trial step (for the system's own error check).
+    y_trial: Vec<f64>,
     h_prev: f64,
     /// Stage increments of the last accepted step (dense output).
     z_acc: [Vec<f64>; 3],
@@ -113,6 +115,7 @@ impl Radau5 {
             f0: v(),
             t_prev: 0.0,
             y_prev: v(),
+            y_trial: v(),
             h_prev: 0.0,
             z_acc: [v(), v(), v()],
             h: 0.0,
@@ -429,7 +432,13 @@ impl Stepper for Radau5 {
             let err = if self.settings.fixed_step.is_some() {
                 0.0
             } else {
-                self.error_estimate(sys, h, &z)?
+                let own = self.error_estimate(sys, h, &z)?;
+                for i in 0..n {
+                    self.y_trial[i] = self.y[i] + z[2][i];
+                }
+                let t_end = if last { t_stop } else { self.t + h };
+                // RADAU5's estimate scales as h^4 (its controller: err^(-1/4)).
+                own.max(sys.step_error(t_end, &self.y_trial)?.as_order(4.0))
             };
             let fac = SAFETY.min(
                 SAFETY * (1.0 + 2.0 * MAX_NEWTON as f64)

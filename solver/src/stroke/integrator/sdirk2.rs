@@ -198,7 +198,10 @@ impl Stepper for Sdirk2 {
             let e = if self.settings.fixed_step.is_some() {
                 0.0
             } else {
-                self.settings.tolerances.norm(&err, &self.y, &y_new)
+                let t_end = if last { t_stop } else { self.t + h };
+                let own = self.settings.tolerances.norm(&err, &self.y, &y_new);
+                // The estimate scales as h^2 (the controller: e^(-1/2)).
+                own.max(sys.step_error(t_end, &y_new)?.as_order(2.0))
             };
             let fac = if e > 0.0 { 0.9 * e.powf(-0.5) } else { 5.0 };
             self.h = (h * fac.clamp(0.2, 5.0)).min(self.settings.h_max);
