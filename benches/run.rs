@@ -124,6 +124,11 @@ fn cavitating_run(c: &mut Criterion) {
     );
     bench_case(
         &mut g,
+        "jfo_euler_active_set",
+        &case(&["film.cavitation=jfo", "film.jfo_scheme=euler"]),
+    );
+    bench_case(
+        &mut g,
         "jfo_clarabel",
         &case(&["film.cavitation=jfo", "film.qp=clarabel"]),
     );

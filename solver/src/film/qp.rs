@@ -147,6 +147,12 @@ pub struct QpSolver {
     lin: TridiagonalSolver,
     mod_diag: Vec<f64>,
     mod_upper: Vec<f64>,
+    /// The matrix `lin` holds the factors of (valid when `have_factors`):
+    /// a solve with the same matrix and active set, as the film's solves
+    /// at one gap with other boundary pressures are, reuses them.
+    factored_diag: Vec<f64>,
+    factored_upper: Vec<f64>,
+    have_factors: bool,
     lambda: Vec<f64>,
     scratch: Vec<f64>,
 }
@@ -172,6 +178,9 @@ impl QpSolver {
             q_scaled: vec![0.0; n],
             active: vec![false; n],
             lin,
+            factored_diag: vec![0.0; n],
+            factored_upper: vec![0.0; n.saturating_sub(1)],
+            have_factors: false,
             mod_diag: vec![0.0; n],
             mod_upper: vec![0.0; n.saturating_sub(1)],
             lambda: vec![0.0; n],
@@ -329,7 +338,16 @@ impl QpSolver {
                 qp.upper[i]
             };
         }
-        self.lin.factorize(&self.mod_diag, &self.mod_upper)?;
+        let same = self.have_factors
+            && self.factored_diag == self.mod_diag
+            && self.factored_upper == self.mod_upper;
+        if !same {
+            self.have_factors = false;
+            self.lin.factorize(&self.mod_diag, &self.mod_upper)?;
+            self.factored_diag.copy_from_slice(&self.mod_diag);
+            self.factored_upper.copy_from_slice(&self.mod_upper);
+            self.have_factors = true;
+        }
         self.lin.solve_in_place(w, 1);
         qp.multiplier(w, &mut self.lambda);
         Ok(())

@@ -121,16 +121,16 @@ pub trait FilmForceModel {
     }
 
     /// The local error of the film's own time step from the committed time
-    /// to `t` at the given state, relative to the full film's contents
-    /// (`jfo`; None without a history, or while it is too short for an
-    /// estimate).
+    /// to `t` at the given state, relative to the full film's contents, and
+    /// the step's order (its local error `~ dt^(order + 1)`) (`jfo`; None
+    /// without a history, or while it is too short for an estimate).
     fn step_error(
         &mut self,
         t: f64,
         gap: f64,
         p_s: f64,
         p_c: f64,
-    ) -> Result<Option<f64>, SolverError> {
+    ) -> Result<Option<(f64, u8)>, SolverError> {
         let _ = (t, gap, p_s, p_c);
         Ok(None)
     }
@@ -239,12 +239,14 @@ pub struct FemFilm {
     /// see the tests), not the closed forms: the force keeps the mesh's
     /// discretisation error.
     flat: Option<FlatScaling>,
-    /// The same scaling for a `reynolds` film on a flat seat with P1
-    /// elements, for a squeezing valve: with `dh/dt <= 0` and both rim
-    /// pressures at or above `p_cav`, the full film's discrete pressure is
-    /// at least the smaller rim pressure (the P1 stiffness is an M-matrix
-    /// and the load is of one sign: a discrete minimum principle), so the
-    /// full film is the complementarity solution and no QP is needed.
+    /// The same scaling for a cavitating film on a flat seat with P1
+    /// elements, for a squeezing `reynolds` valve and for the quasi-static
+    /// solve of either model (a valve at rest on its film): with
+    /// `dh/dt <= 0` and both rim pressures at or above `p_cav`, the full
+    /// film's discrete pressure is at least the smaller rim pressure (the
+    /// P1 stiffness is an M-matrix and the load is of one sign: a discrete
+    /// minimum principle), so the full film is the complementarity solution
+    /// and no QP is needed.
     squeeze: Option<FlatScaling>,
 }
 
@@ -279,7 +281,7 @@ impl FemFilm {
             force: FilmForce::default(),
         });
         let mut full = FilmSolver::new(params, settings)?;
-        let squeeze_shortcut = cavitation == CavitationModel::Reynolds
+        let squeeze_shortcut = cavitation != CavitationModel::None
             && settings.order == crate::ElementOrder::Linear
             && params.seat.is_flat();
         let flat = match (cavitating.is_none() || squeeze_shortcut) && params.seat.is_flat() {
@@ -310,19 +312,27 @@ impl FemFilm {
     }
 
     /// The squeezing valve's full-film scaling when it applies at `pose`:
-    /// a `reynolds` film, `dh/dt <= 0`, both rim pressures at or above `p_cav`.
+    /// a `reynolds` film (a `jfo` film squeezed has a history), `dh/dt <= 0`,
+    /// both rim pressures at or above `p_cav`.
     fn squeeze_scaling(&self, pose: &Pose) -> Option<FlatScaling> {
+        if self.jfo.is_some() {
+            return None;
+        }
+        self.full_film_holds(pose.gap, pose.gap_rate, pose.p_suction, pose.p_cylinder)
+    }
+
+    /// The full-film scaling when the quasi-static complementarity solution
+    /// is the full film: a flat P1 film, `dh/dt <= 0` and both rim
+    /// pressures at or above `p_cav` (the discrete minimum principle).
+    fn full_film_holds(&self, gap: f64, gap_rate: f64, p_s: f64, p_c: f64) -> Option<FlatScaling> {
         let (fl, c) = (self.squeeze?, self.cavitating.as_ref()?);
         let p = self.full.params();
         let inner = match p.inner_meniscus {
-            true => p.meniscus_jump(pose.gap),
+            true => p.meniscus_jump(gap),
             false => 0.0,
         };
-        let rims = [
-            pose.p_suction + inner,
-            pose.p_cylinder + p.meniscus_jump(pose.gap),
-        ];
-        (pose.gap_rate <= 0.0 && rims.iter().all(|r| *r >= c.p_cav())).then_some(fl)
+        let rims = [p_s + inner, p_c + p.meniscus_jump(gap)];
+        (gap_rate <= 0.0 && rims.iter().all(|r| *r >= c.p_cav())).then_some(fl)
     }
 
     /// The full film's force by the flat seat's scaling.
@@ -380,6 +390,10 @@ impl FilmForceModel for FemFilm {
         // Without a time (the valve resting on its film, hdot = 0): the
         // quasi-static complementarity solution, for jfo too (a film at rest
         // is full and its first jfo step is this solution).
+        if let Some(fl) = self.full_film_holds(gap, gap_rate, p_s, p_c) {
+            // Exact, not an approximation: the QP's solution is the full film.
+            return self.flat_force(fl, gap, gap_rate, p_s, p_c);
+        }
         if let Some(c) = self.cavitating.as_mut() {
             return Ok(cavitating_force(&c.solve_reynolds(&state)?));
         }
@@ -479,7 +493,7 @@ impl FilmForceModel for FemFilm {
         gap: f64,
         p_s: f64,
         p_c: f64,
-    ) -> Result<Option<f64>, SolverError> {
+    ) -> Result<Option<(f64, u8)>, SolverError> {
         let (Some(h), Some(c)) = (self.jfo, self.cavitating.as_mut()) else {
             return Ok(None);
         };
@@ -488,8 +502,8 @@ impl FilmForceModel for FemFilm {
             return Ok(None);
         }
         // The step the commit at the same state takes (the film caches it).
-        Ok(c.step_jfo(&FilmState::new(gap, 0.0, p_s, p_c), dt)?
-            .local_error)
+        let s = c.step_jfo(&FilmState::new(gap, 0.0, p_s, p_c), dt)?;
+        Ok(s.local_error.map(|e| (e, s.step_order)))
     }
 
     fn force_at(

@@ -291,7 +291,7 @@ impl Machine<'_> {
             return Ok(SystemError::NONE);
         }
         let (p, _) = self.gas_at(t, y)?;
-        let mut worst = 0.0f64;
+        let (mut worst, mut power) = (0.0f64, f64::INFINITY);
         for k in 0..self.valves.len() {
             if !self.valves[k].film_history() {
                 continue;
@@ -301,17 +301,18 @@ impl Machine<'_> {
             let gap = v.initial_gap + q[0];
             let (port, back) = v.pressures(p);
             if let Some(f) = v.film.as_mut() {
-                if let Some(e) = f.step_error(t, gap, port, back)? {
+                if let Some((e, order)) = f.step_error(t, gap, port, back)? {
                     worst = worst.max(e);
+                    power = power.min(f64::from(order) + 1.0);
                 }
             }
         }
-        // BDF2's local error scales as h^3 (an Euler step's as h^2: the
-        // first step after a reset, or a positivity fallback, sized as if
-        // BDF2's).
+        // A step of order q has a local error ~ h^(q + 1): BDF2's h^3,
+        // Euler's h^2 (of several films, the lowest power: the most
+        // cautious resizing).
         Ok(SystemError {
             norm: worst / self.settings.rtol,
-            power: 3.0,
+            power: if power.is_finite() { power } else { 3.0 },
         })
     }
 
