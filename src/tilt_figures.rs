@@ -138,22 +138,21 @@ pub fn pressure_maps(dir: &Path, base: &Case, quick: bool) -> Result<(), CliErro
     )
 }
 
-/// Fig. 14: the opening delay over the level valve's, and the tilt's
-/// growth from rest to rupture, against the rest tilt `a_0` (log-log), for
-/// the full film (up to where the thin edge reaches the seat) and for
-/// `reynolds`.
+/// Fig. 14: the opening delay, beside the level valve's, and the tilt's
+/// growth from rest to rupture, against the rest tilt `a_0` (log), for
+/// the full film and for `reynolds` (up to where the thin edge reaches the
+/// seat). With the rupture rule's gap cap a tilted plate peels open
+/// earlier than a level one: the delay falls with the tilt.
 pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), CliError> {
     let (n_r, n_phi) = if quick { (8, 32) } else { (16, 64) };
-    let full_tilts: &[f64] = if quick {
-        &[5e-5, 1.5e-4]
+    let tilts: &[f64] = if quick {
+        &[5e-5, 1e-3]
     } else {
-        &[1e-5, 2e-5, 5e-5, 1e-4, 1.5e-4, 2e-4, 2.5e-4, 3e-4]
+        &[
+            1e-5, 2e-5, 5e-5, 1e-4, 2e-4, 5e-4, 1e-3, 1.5e-3, 2e-3, 2.5e-3,
+        ]
     };
-    let reynolds_tilts: &[f64] = if quick {
-        &[5e-4, 1e-3]
-    } else {
-        &[1e-4, 2e-4, 5e-4, 1e-3, 1.5e-3, 2e-3]
-    };
+    let (full_tilts, reynolds_tilts) = (tilts, tilts);
     let mut jobs: Vec<(&str, f64)> = vec![("full film", 0.0), ("reynolds", 0.0)];
     jobs.extend(full_tilts.iter().map(|a| ("full film", *a)));
     jobs.extend(reynolds_tilts.iter().map(|a| ("reynolds", *a)));
@@ -207,7 +206,7 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
             Ok(s) => (s.delay_deg, s.tilt_at_rupture, String::new()),
             Err(e) => (None, None, e.clone()),
         };
-        if m == 0 && error.contains("thin edge") && contact.is_none_or(|c| *a0 < c) {
+        if error.contains("thin edge") && contact.is_none_or(|c| *a0 < c) {
             contact = Some(*a0);
         }
         let extra = delay.map(|d| d - levels[m]);
@@ -221,29 +220,48 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
             error,
         ])
         .map_err(&err)?;
-        if let (Some(extra), Some(tilt)) = (extra, tilt) {
-            if *a0 > 0.0 && extra > 0.0 {
-                curves[0][m].push((a0.log10(), extra.log10()));
+        if let (Some(delay), Some(tilt)) = (delay, tilt) {
+            if *a0 > 0.0 {
+                curves[0][m].push((a0.log10(), delay));
                 curves[1][m].push((a0.log10(), (tilt / a0).log10()));
             }
         }
     }
     flush(&mut w, &path)?;
+    // The level valves' delays across the range, dashed.
+    let span = |m: usize| -> Vec<(f64, f64)> {
+        let xs = curves[0][m].iter().map(|p| p.0);
+        let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+            (l.min(x), h.max(x))
+        });
+        if lo.is_finite() {
+            vec![(lo, levels[m]), (hi, levels[m])]
+        } else {
+            Vec::new()
+        }
+    };
+    let level_lines = [span(0), span(1)];
+    // Each film's curve, then (top panel) its level valve's delay dashed in
+    // its colour (a companion: no legend entry of its own).
     let series = |k: usize| {
-        vec![
-            Series {
-                label: "full film",
-                points: &curves[k][0],
+        let mut s = Vec::new();
+        for (m, label) in [(0, "full film"), (1, "reynolds (p_cav 30 kPa)")] {
+            s.push(Series {
+                label,
+                points: &curves[k][m],
                 dashed: false,
                 marked: true,
-            },
-            Series {
-                label: "reynolds (p_cav 30 kPa)",
-                points: &curves[k][1],
-                dashed: false,
-                marked: true,
-            },
-        ]
+            });
+            if k == 0 {
+                s.push(Series {
+                    label: "",
+                    points: &level_lines[m],
+                    dashed: true,
+                    marked: false,
+                });
+            }
+        }
+        s
     };
     // The contact, a dashed vertical line across both panels.
     // (Short: the legend sits in the lower panel's clear corner.)
@@ -257,22 +275,22 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
     stacked_chart(
         &dir.join("fig14_delay_vs_initial_tilt"),
         &format!(
-            "Fig. 14: opening delay against the rest tilt (level: {:.2} deg full film, {:.2} deg reynolds)",
+            "Fig. 14: delay against the rest tilt (dashed: level valve, {:.2} and {:.2} deg)",
             levels[0], levels[1]
         ),
         "log10 a_0 (rad)",
         &[
             Panel {
                 secondary: None,
-                y_label: "log10 (delay - level delay) (deg)",
+                y_label: "opening delay (crank deg)",
                 series: series(0),
-                legend: SeriesLabelPosition::LowerRight,
+                legend: SeriesLabelPosition::MiddleLeft,
             },
             Panel {
                 secondary: None,
                 y_label: "log10 (tilt at rupture / a_0)",
                 series: series(1),
-                legend: SeriesLabelPosition::LowerLeft,
+                legend: SeriesLabelPosition::UpperRight,
             },
         ],
             &markers,

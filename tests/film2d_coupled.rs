@@ -82,7 +82,7 @@ fn a_level_valve_on_the_2d_film_reproduces_the_axisymmetric_run() {
 }
 
 #[test]
-fn a_tilted_valve_opens_on_its_thick_side_and_ruptures_later() {
+fn a_tilted_valve_opens_on_its_thick_side_and_ruptures_earlier() {
     let a0 = 1e-4;
     let (level, _) = run("level", &["film.model=fem2d"]);
     let (s, rows) = run(
@@ -90,12 +90,13 @@ fn a_tilted_valve_opens_on_its_thick_side_and_ruptures_later() {
         &["film.model=fem2d", &format!("film.initial_tilt_rad={a0}")],
     );
     // The suction of the opening film is strongest where the gap is thin:
-    // it holds the thin side down and the tilt grows (measured: 111 a_0 at
-    // rupture, 0.38 deg more delay).
+    // it holds the thin side down and the tilt grows, until the thick edge
+    // reaches the gap at which a level valve ruptures (the rupture rule's
+    // cap): measured 36 a_0 at rupture, 0.92 deg less delay than level.
     let at_rupture = num(&s, "tilt_at_rupture_rad");
-    assert!(at_rupture > 50.0 * a0, "{at_rupture}");
+    assert!(at_rupture > 20.0 * a0, "{at_rupture}");
     let extra = num(&s, "delay_deg") - num(&level, "delay_deg");
-    assert!(extra > 0.1, "{extra}");
+    assert!(extra < -0.5, "{extra}");
     let r_o = 8.4e-3;
     let h0 = 25.4e-6;
     let intact: Vec<_> = rows
@@ -118,9 +119,9 @@ fn a_tilted_valve_opens_on_its_thick_side_and_ruptures_later() {
     let last = intact.last().unwrap();
     let (h, a) = (col(last, "film_gap_m"), col(last, "tilt_x_rad"));
     let (thick, thin) = (h + r_o * a - h0, h - r_o * a - h0);
-    // Measured at rupture: the thick rim rose 234 um, the thin one 47 um.
+    // Measured at rupture: the thick rim rose 97 um, the thin one 36 um.
     assert!(
-        thick > 4.0 * thin.abs(),
+        thick > 2.0 * thin.abs(),
         "thick side rose {thick}, thin {thin}"
     );
     // After rupture the plate is level.
@@ -136,8 +137,10 @@ fn reynolds_cavitation_works_in_the_coupled_2d_run() {
     // Measured: 9.6e-8 deg apart.
     let dr = (num(&d2, "rupture_deg") - num(&d1, "rupture_deg")).abs();
     assert!(dr < 1e-5, "{dr}");
-    // A tilt the full film would pin to the seat: with the suction bounded
-    // by p_cav the film ruptures, the tilt grown 3.3x (measured).
+    // A large tilt: with the suction bounded by p_cav the tilt grows less
+    // (2.9x, measured at 16 x 64), and the thick edge reaches the level
+    // valve's rupture gap first: the tilted plate ruptures earlier (0.40
+    // deg, measured).
     let (t, rows) = run(
         "rey2d-tilted",
         &[
@@ -149,7 +152,7 @@ fn reynolds_cavitation_works_in_the_coupled_2d_run() {
     let a = num(&t, "tilt_at_rupture_rad");
     assert!(a > 2e-3 && a < 5e-3, "{a}");
     assert!(rows.iter().any(|r| col(r, "cavity_fraction") > 0.0));
-    assert!(num(&t, "rupture_deg") > num(&d2, "rupture_deg"));
+    assert!(num(&t, "rupture_deg") < num(&d2, "rupture_deg") - 0.2);
 }
 
 #[test]
@@ -177,8 +180,10 @@ fn bad_tilting_cases_are_errors_naming_the_key() {
         err(&["film.model=fem2d", "valve.tilt_stiffness_n_m_rad=soft"])
             .contains("expected a number or \"auto\"")
     );
-    // The full film pins the thin edge: a clear error, not a stalled step.
-    let e = err(&["film.model=fem2d", "film.initial_tilt_rad=3e-4"]);
+    // The full film pins the thin edge: a clear error, not a stalled step
+    // (from a rest tilt of about 2.5e-3 rad: below it the gap cap ruptures
+    // the film first).
+    let e = err(&["film.model=fem2d", "film.initial_tilt_rad=2.8e-3"]);
     assert!(e.contains("thin edge reached the seat at crank"), "{e}");
 }
 

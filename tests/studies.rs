@@ -278,7 +278,9 @@ fn figures_are_written_with_their_data() {
     }
     let svg = std::fs::read_to_string(dir.join("fig13_film_pressure_2d.svg")).unwrap();
     assert!(svg.contains("cavity outlined") && svg.contains("p (kPa)"));
-    // The delay against the rest tilt: later with more tilt, in both films.
+    // The delay against the rest tilt: earlier with more tilt, in both
+    // films (the rupture rule's gap cap: the thick edge reaches the level
+    // valve's rupture gap first).
     let rows = read_csv(&dir.join("fig14_delay_vs_initial_tilt.csv"));
     for film in ["full film", "reynolds"] {
         let d: Vec<f64> = rows[1..]
@@ -287,7 +289,7 @@ fn figures_are_written_with_their_data() {
             .map(|r| r[2].parse().unwrap())
             .collect();
         assert_eq!(d.len(), 3, "{film}");
-        assert!(d.windows(2).all(|w| w[1] > w[0]), "{film}: {d:?}");
+        assert!(d.windows(2).all(|w| w[1] < w[0]), "{film}: {d:?}");
     }
     assert!(std::fs::metadata(dir.join("fig14_delay_vs_initial_tilt.png")).is_ok());
     // The oil's temperature with R404A: at 0 C every dilution has a point,

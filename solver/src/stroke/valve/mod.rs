@@ -137,6 +137,9 @@ pub struct Valve<'f> {
     /// integrated state (the state carries it while the valve is free), kg.
     pub(crate) flow: f64,
     pub(crate) last_crossing: Option<f64>,
+    /// A tilting valve's rupture cap: the gap at which the level valve's
+    /// damping ratio falls to `zeta_r` (found at the first check).
+    gap_cap: Option<f64>,
     pub log: ValveLog,
 }
 
@@ -168,6 +171,7 @@ impl<'f> Valve<'f> {
             lifted: false,
             flow: 0.0,
             last_crossing: None,
+            gap_cap: None,
             log: ValveLog::default(),
         }
     }
@@ -231,7 +235,13 @@ impl<'f> Valve<'f> {
     }
 
     /// The rupture criterion's margin at a pose of the film phase: positive
-    /// while the film holds.
+    /// while the film holds. For a tilting valve the damping-ratio rule is
+    /// capped by the gap (docs/model.md, rupture): the film also ruptures
+    /// when the largest gap on the land, `h_v + R_o |a|`, passes the gap
+    /// `h_cap` at which a level valve's damping ratio falls to `zeta_r`.
+    /// The two margins are in the units of `zeta` (the gap's linearised
+    /// through `zeta ~ h^-3`: `3 zeta_r (h_cap - g_max)/h_cap`), and the
+    /// smaller is the margin.
     pub fn zeta_margin(&mut self, pose: &Pose) -> Result<f64, SolverError> {
         match self.rupture {
             RuptureCriterion::DampingRatio(zr) => {
@@ -239,11 +249,43 @@ impl<'f> Valve<'f> {
                     Some(f) => f.lift_damping(pose)?,
                     None => 0.0,
                 };
-                Ok(self.data.damping_ratio(c) - zr)
+                let margin = self.data.damping_ratio(c) - zr;
+                if !self.tilting() {
+                    return Ok(margin);
+                }
+                let cap = self.gap_cap(zr, pose)?;
+                let g_max = pose.gap + self.data.outer_radius() * pose.tilt_x.hypot(pose.tilt_y);
+                Ok(margin.min(3.0 * zr * (cap - g_max) / cap))
             }
             RuptureCriterion::Gap(g) => Ok(g - pose.gap),
             RuptureCriterion::Never => Ok(1.0),
         }
+    }
+
+    /// The gap `h_cap` at which the level valve's damping ratio is `zr`:
+    /// on the flat seat's full film `c(h) = c(h_0) (h_0/h)^3` exactly (the
+    /// stiffness is `h^3` times a fixed matrix), so one solve at `h_0`
+    /// gives it, `h_cap = h_0 (zeta(h_0)/zr)^(1/3)`.
+    pub fn gap_cap(&mut self, zr: f64, pose: &Pose) -> Result<f64, SolverError> {
+        if let Some(cap) = self.gap_cap {
+            return Ok(cap);
+        }
+        let level = Pose {
+            gap: self.initial_gap,
+            gap_rate: 0.0,
+            tilt_x: 0.0,
+            tilt_rate_x: 0.0,
+            tilt_y: 0.0,
+            tilt_rate_y: 0.0,
+            ..*pose
+        };
+        let c0 = match self.film.as_mut() {
+            Some(f) => f.lift_damping(&level)?,
+            None => 0.0,
+        };
+        let cap = self.initial_gap * (self.data.damping_ratio(c0) / zr).cbrt();
+        self.gap_cap = Some(cap);
+        Ok(cap)
     }
 
     /// The net opening force on the sealed valve (resting or seated) with
