@@ -293,6 +293,6 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
                 legend: SeriesLabelPosition::UpperRight,
             },
         ],
-            &markers,
-        )
+        &markers,
+    )
 }

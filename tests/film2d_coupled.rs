@@ -167,9 +167,16 @@ fn bad_tilting_cases_are_errors_naming_the_key() {
         assert_eq!(code, 2, "{sets:?}: {err}");
         err
     };
-    // The rest pose must clear the seat: R_o a_0 < h_0.
+    // The rest pose must clear the seat's roughness at the thin edge:
+    // h_0 - R_o a_0 > h_r (0.5 um by default).
     assert!(err(&["film.model=fem2d", "film.initial_tilt_rad=4e-3"])
-        .contains("touches the seat at rest: film.initial_tilt_rad = 4e-3"));
+        .contains("thin edge touches the seat at rest: film.initial_tilt_rad = 0.004"));
+    let e = err(&["film.model=fem2d", "film.initial_tilt_rad=3e-3"]);
+    assert!(
+        e.contains("leaves film.initial_thickness_m - R_o |a_0| = 2e-7 m at the thin edge")
+            && e.contains("must exceed film.roughness_m = 5e-7 m (|a_0| < 0.00296429 rad)"),
+        "{e}"
+    );
     assert!(err(&["film.initial_tilt_rad=1e-4"]).contains("needs film.model = \"fem2d\""));
     assert!(err(&["film.model=fem2d", "film.cavitation=jfo"]).contains("\"none\" or \"reynolds\""));
     assert!(err(&["film.model=fem2d", "film.seat=cone:0.1"]).contains("needs a flat seat"));

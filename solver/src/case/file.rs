@@ -509,7 +509,11 @@ impl Case {
             self.film()?;
             if self.film_kind()? == FilmForceKind::Fem2d {
                 self.film2d()?;
-                tilt.validate(self.film.initial_thickness_m, self.valve()?.outer_radius())?;
+                tilt.validate(
+                    self.film.initial_thickness_m,
+                    self.valve()?.outer_radius(),
+                    self.film.roughness_m,
+                )?;
             }
         }
         if tilt.initial != 0.0 && self.film_kind()? != FilmForceKind::Fem2d {

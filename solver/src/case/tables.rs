@@ -202,7 +202,8 @@ pub struct FilmCase {
     pub nr: usize,
     pub nphi: usize,
     /// a_0, the slope along x the valve rests at on its film (fem2d), rad;
-    /// the rest pose must clear the seat, h_0 > R_o |a_0|.
+    /// the rest pose must clear the seat's roughness at the thin edge,
+    /// h_0 - R_o |a_0| > film.roughness_m.
     pub initial_tilt_rad: f64,
     /// Grading ratio G >= 1.
     pub grading: f64,

@@ -253,8 +253,10 @@ impl<'a> Simulation<'a> {
             |v| v > 0.0,
         )?;
         if self.tilting() {
+            // The stroke carries no roughness floor: the rest pose must clear
+            // the seat itself (the case checks it against film.roughness_m).
             self.tilt
-                .validate(self.initial_gap, self.valve.outer_radius())?;
+                .validate(self.initial_gap, self.valve.outer_radius(), 0.0)?;
         } else if self.tilt.initial != 0.0 {
             return Err(SolverError::Case(format!(
                 "film.initial_tilt_rad = {:e} needs a film the valve can tilt on (film.model = \"fem2d\")",

@@ -55,7 +55,14 @@ impl Tilt {
 
     /// Checks the values, naming the case keys; the rest pose must clear
     /// the seat: `h_0 > R_o |a_0|`.
-    pub fn validate(&self, initial_gap: f64, r_outer: f64) -> Result<(), SolverError> {
+    /// Checks the tilt's fields and that the rest pose clears the seat's
+    /// roughness: the thin edge's gap `h_0 - R_o |a_0| > h_r`.
+    pub fn validate(
+        &self,
+        initial_gap: f64,
+        r_outer: f64,
+        roughness: f64,
+    ) -> Result<(), SolverError> {
         check("valve.inertia_kg_m2", self.inertia, "finite and > 0", |v| {
             v > 0.0
         })?;
@@ -66,14 +73,16 @@ impl Tilt {
             |v| v >= 0.0,
         )?;
         check("film.initial_tilt_rad", self.initial, "finite", |_| true)?;
-        if initial_gap <= r_outer * self.initial.abs() {
+        let thin_edge = initial_gap - r_outer * self.initial.abs();
+        if thin_edge <= roughness {
             return Err(SolverError::Case(format!(
-                "the valve touches the seat at rest: film.initial_tilt_rad = {:e} needs \
-                 film.initial_thickness_m = {:e} > R_o |a_0| = {:e} m (|a_0| < {:e} rad)",
-                self.initial,
-                initial_gap,
-                r_outer * self.initial.abs(),
-                initial_gap / r_outer
+                "the valve's thin edge touches the seat at rest: film.initial_tilt_rad = {} \
+                 leaves film.initial_thickness_m - R_o |a_0| = {} m at the thin edge, which \
+                 must exceed film.roughness_m = {} m (|a_0| < {} rad)",
+                crate::decimal(self.initial),
+                crate::significant(thin_edge, 6),
+                crate::decimal(roughness),
+                crate::significant((initial_gap - roughness) / r_outer, 6)
             )));
         }
         Ok(())
