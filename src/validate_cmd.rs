@@ -220,9 +220,10 @@ fn write_report(report: &Report, base: &Path) -> Result<(), CliError> {
             let (x_label, y_label) = ("log10 N (elements, 1/(X - 1) or time steps)", "log10 error");
             let chart = &base.join(stem);
             // Errors fall to the right, so the lower left is clear; the
-            // 2-D family's many long labels would cover its curves
-            // anywhere inside, so its legend goes under the chart.
-            if *stem == "film2d" {
+            // 2-D family's many long labels, and the jfo family's curves
+            // down to the lower right, would be covered inside, so their
+            // legends go under the chart.
+            if matches!(*stem, "film2d" | "jfo") {
                 line_chart_legend_below(chart, title, x_label, y_label, &curves)?;
             } else {
                 line_chart_at(
