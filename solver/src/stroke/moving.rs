@@ -6,6 +6,7 @@
 //! committed, and the event's reset ([`super::transitions`]).
 
 use super::events::{self, Samples, Watch};
+use super::film_model::FilmForceModel;
 use super::gas::Gas;
 use super::integrator::{self, StepSettings, Stepper, SystemError, Tolerances};
 use super::layout::{Branches, MAX_DIM, MAX_VALVES};
@@ -290,23 +291,14 @@ impl Machine<'_> {
         if !self.valves.iter().any(|v| v.film_history()) {
             return Ok(SystemError::NONE);
         }
-        let (p, _) = self.gas_at(t, y)?;
         let (mut worst, mut power) = (0.0f64, f64::INFINITY);
-        for k in 0..self.valves.len() {
-            if !self.valves[k].film_history() {
-                continue;
+        self.each_film(t, y, true, |f, gap, port, back| {
+            if let Some((e, order)) = f.step_error(t, gap, port, back)? {
+                worst = worst.max(e);
+                power = power.min(f64::from(order) + 1.0);
             }
-            let q = self.coords_at(k, y);
-            let v = &mut self.valves[k];
-            let gap = v.initial_gap + q[0];
-            let (port, back) = v.pressures(p);
-            if let Some(f) = v.film.as_mut() {
-                if let Some((e, order)) = f.step_error(t, gap, port, back)? {
-                    worst = worst.max(e);
-                    power = power.min(f64::from(order) + 1.0);
-                }
-            }
-        }
+            Ok(())
+        })?;
         // A step of order q has a local error ~ h^(q + 1): BDF2's h^3,
         // Euler's h^2 (of several films, the lowest power: the most
         // cautious resizing).
@@ -319,9 +311,25 @@ impl Machine<'_> {
     /// Commits the films with a history (jfo) of the valves on their films
     /// at an accepted state.
     fn commit_films(&mut self, t: f64, y: &[f64]) -> Result<(), SolverError> {
+        self.each_film(t, y, false, |f, gap, port, back| {
+            f.commit(t, gap, port, back)
+        })
+    }
+
+    /// `each(film, gap, P_port, P_back)` for the film of every valve in
+    /// its film phase (with `history_only`, of those whose film has a
+    /// history) at the state `(t, y)`.
+    fn each_film(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        history_only: bool,
+        mut each: impl FnMut(&mut dyn FilmForceModel, f64, f64, f64) -> Result<(), SolverError>,
+    ) -> Result<(), SolverError> {
         let (p, _) = self.gas_at(t, y)?;
         for k in 0..self.valves.len() {
-            if self.valves[k].phase != Phase::Film {
+            let v = &self.valves[k];
+            if v.phase != Phase::Film || (history_only && !v.film_history()) {
                 continue;
             }
             let q = self.coords_at(k, y);
@@ -329,7 +337,7 @@ impl Machine<'_> {
             let gap = v.initial_gap + q[0];
             let (port, back) = v.pressures(p);
             if let Some(f) = v.film.as_mut() {
-                f.commit(t, gap, port, back)?;
+                each(&mut **f, gap, port, back)?;
             }
         }
         Ok(())
