@@ -64,7 +64,7 @@ impl std::str::FromStr for JfoScheme {
 }
 
 /// The largest step ratio at which BDF2 is zero-stable, `1 + sqrt 2`.
-const MAX_RATIO: f64 = 1.0 + std::f64::consts::SQRT_2;
+pub const MAX_RATIO: f64 = 1.0 + std::f64::consts::SQRT_2;
 
 /// The weights of one step: `dm/dt ~ a[0] m^{n+1} + a[1] m^n + a[2] m^{n-1}`.
 #[derive(Debug, Clone, Copy, PartialEq)]

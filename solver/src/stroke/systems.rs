@@ -114,6 +114,16 @@ impl OdeSystem for Moving<'_, '_> {
         self.m.valves.iter().any(|v| v.film_history())
     }
 
+    fn max_step_growth(&self) -> Option<f64> {
+        // The jfo film's BDF2 is zero-stable below a step ratio of
+        // 1 + sqrt 2; a longer step falls back to Euler.
+        self.m
+            .valves
+            .iter()
+            .any(|v| v.film_history())
+            .then_some(crate::film::jfo::MAX_RATIO * 0.99)
+    }
+
     fn step_error(&mut self, t: f64, y: &[f64]) -> Result<SystemError, SolverError> {
         self.m.film_step_error(t, y)
     }

@@ -57,6 +57,12 @@ pub trait OdeSystem {
     fn jacobian_depends_on_stage_time(&self) -> bool {
         false
     }
+    /// The largest ratio of a step to the last accepted one that a part of
+    /// the model stepping itself allows (BDF2's zero stability, the `jfo`
+    /// film); None: the stepper's own limit.
+    fn max_step_growth(&self) -> Option<f64> {
+        None
+    }
     /// The local error of a part of the model that steps itself over the
     /// integrator's steps (the `jfo` film's time step), for a step ending
     /// at `(t, y)`: its size in the units of the stepper's norm (1 = at the

@@ -470,6 +470,9 @@ impl Stepper for Radau5 {
                 self.have_history = true;
                 self.first = false;
                 h_new = h_new.min(self.settings.h_max);
+                if let Some(r) = sys.max_step_growth() {
+                    h_new = h_new.min(r * h);
+                }
                 if self.rejected_last {
                     h_new = h_new.min(h);
                 }
