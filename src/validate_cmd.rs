@@ -76,7 +76,7 @@ const FAMILIES: [(&str, &str, &str); 8] = [
     (
         "Cavitation, jfo",
         "jfo",
-        "The mass-conserving film on a squeeze with reformation: oil balance per step under the step's weights, the oil volume at second order in time (BDF2) and first (Euler), the force at first order for both (it jumps where a node refills).",
+        "The mass-conserving film on a squeeze with reformation: oil balance per step under the step's weights, the oil volume at second order in time (BDF2: at 2 ms, and its largest error over a ramp and over a whole period of the sine) and first (Euler), the force at first order for both (it jumps where a node refills).",
     ),
     (
         "The compressor cycle",

@@ -203,5 +203,59 @@ pub fn cavitation_series() -> Result<Vec<Series>, SolverError> {
             Criteria::fitted(0.9),
         ));
     }
+    // BDF2's order on the oil-volume history: the largest error over the
+    // run, at 100 instants, the step halved twice, on a ramp (5 mm/s: the
+    // cavity is there from the start and closes again at 2.7 ms as the gap
+    // grows and the suction weakens) and on a whole period of the sine
+    // (the cavity opens and re-forms).
+    let history = |mut run: squeeze::SqueezeRun| -> Result<Vec<f64>, SolverError> {
+        run.scheme = JfoScheme::Bdf2;
+        let every = (run.t_end / 100.0 / run.dt).round().max(1.0) as usize;
+        let (mut volumes, mut k) = (Vec::new(), 0usize);
+        squeeze::run(params, FilmSettings::default().elements(100), &run, |r| {
+            if k % every == 0 {
+                volumes.push(r.oil_volume);
+            }
+            k += 1;
+            Ok(())
+        })?;
+        Ok(volumes)
+    };
+    let ramp = |dt: f64, t_end: f64| {
+        let mut r = sine_squeeze(CavitationModel::Jfo, dt, t_end);
+        r.motion = squeeze::GapMotion::Ramp {
+            h0: H0,
+            velocity: 5e-3,
+        };
+        r
+    };
+    let sine_period = |dt: f64, t_end: f64| sine_squeeze(CavitationModel::Jfo, dt, t_end);
+    for (name, t_end, make) in [
+        (
+            "ramp, 4 ms",
+            4e-3,
+            &ramp as &dyn Fn(f64, f64) -> squeeze::SqueezeRun,
+        ),
+        ("sine, one period", 1e-2, &sine_period),
+    ] {
+        let reference = history(make(t_end / 12800.0, t_end))?;
+        let scale = reference.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let mut rows = Vec::new();
+        for k in [200usize, 400, 800] {
+            let v = history(make(t_end / k as f64, t_end))?;
+            let worst = v
+                .iter()
+                .zip(&reference)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            rows.push((k, t_end / k as f64, worst / scale));
+        }
+        out.push(Series::new(
+            &format!("jfo-dt-history [bdf2] ({name}; N = steps)"),
+            "max over the run |V - V_ref| / max V_ref",
+            &rows,
+            // Measured orders 2.00, 2.00 on both runs.
+            Criteria::order(2.0, 0.2, 0.0),
+        ));
+    }
     Ok(out)
 }
