@@ -30,6 +30,7 @@
 
 use std::f64::consts::PI;
 
+use stiction_mesh::assembly::Tridiagonal;
 use stiction_mesh::ElementOrder;
 
 use crate::error::check;
@@ -140,6 +141,15 @@ pub struct CavitatingFilm {
     /// at the same state, as the integrator's error check and its commit
     /// do, costs no second QP).
     last_step: Option<(f64, FilmState, CavitationSolution)>,
+    /// A flat seat's stiffness at a reference gap, `(h_ref, K(h_ref))`:
+    /// there `K(h) = s K(h_ref)` with `s = (h/h_ref)^3` exactly, and the
+    /// QP `min 1/2 w' K w + q' w` has the minimiser of `min 1/2 w' K_ref w
+    /// + (q/s)' w`, so the `jfo` steps solve with one matrix: no assembly,
+    /// and the QP's factors serve every step whose active set repeats.
+    flat_k: Option<(f64, Tridiagonal)>,
+    /// The matrix of the current solve: `flat_k`'s, scaled by this (its
+    /// `s`), or the assembled one (None).
+    k_scale: Option<f64>,
 }
 
 impl CavitatingFilm {
@@ -176,6 +186,8 @@ impl CavitatingFilm {
             history: JfoHistory::new(JfoScheme::default(), m),
             mass_pending: vec![0.0; m],
             last_step: None,
+            flat_k: None,
+            k_scale: None,
             film,
         })
     }
@@ -234,19 +246,32 @@ impl CavitatingFilm {
     }
 
     /// Adds the Dirichlet terms to `q` (interior, length N-1).
+    /// The stiffness of the current solve (see `flat_k`): the reference
+    /// one when `k_scale` is set, else the assembled one.
+    fn k(&self) -> &Tridiagonal {
+        match (&self.flat_k, self.k_scale) {
+            (Some((_, k)), Some(_)) => k,
+            _ => &self.film.assembled().vertex,
+        }
+    }
+
     fn add_boundary_terms(&mut self, p0: f64, pn: f64) {
-        let k = &self.film.assembled().vertex;
+        let k = self.k();
         let n = k.order() - 1;
-        self.q[0] += k.upper[0] * (p0 - self.p_cav);
-        self.q[n - 2] += k.upper[n - 1] * (pn - self.p_cav);
+        let (first, last) = (k.upper[0], k.upper[n - 1]);
+        self.q[0] += first * (p0 - self.p_cav);
+        self.q[n - 2] += last * (pn - self.p_cav);
     }
 
     fn solve_qp(&mut self) -> Result<u32, SolverError> {
-        let asm = self.film.assembled();
-        let n = asm.vertex.order() - 1;
+        let k = match (&self.flat_k, self.k_scale) {
+            (Some((_, k)), Some(_)) => k,
+            _ => &self.film.assembled().vertex,
+        };
+        let n = k.order() - 1;
         let qp = BoundQp {
-            diag: &asm.vertex.diag[1..n],
-            upper: &asm.vertex.upper[1..n - 1],
+            diag: &k.diag[1..n],
+            upper: &k.upper[1..n - 1],
             q: &self.q,
         };
         let info = self.qp.solve(&qp, &mut self.w)?;
@@ -259,6 +284,7 @@ impl CavitatingFilm {
         state.validate()?;
         let (p0, pn, raised) = self.boundary_values(state)?;
         self.film.assemble(state.gap)?;
+        self.k_scale = None;
         let n = self.q.len() + 1;
         for (q, w) in self
             .q
@@ -315,7 +341,17 @@ impl CavitatingFilm {
             }
         }
         let (p0, pn, raised) = self.boundary_values(state)?;
-        self.film.assemble(state.gap)?;
+        if self.film.params().seat.is_flat() && self.flat_k.is_none() {
+            let h_ref = state.gap;
+            self.flat_k = Some((h_ref, self.film.assemble(h_ref)?.vertex.clone()));
+        }
+        self.k_scale = match &self.flat_k {
+            Some((h_ref, _)) => Some((state.gap / h_ref).powi(3)),
+            None => {
+                self.film.assemble(state.gap)?;
+                None
+            }
+        };
         self.film
             .operator()
             .nodal_volume(state.gap, &mut self.volume);
@@ -337,11 +373,17 @@ impl CavitatingFilm {
         (p0, pn, raised): (f64, f64, bool),
     ) -> Result<CavitationSolution, SolverError> {
         let n = self.q.len() + 1;
+        // With the reference stiffness the QP's load is divided by s, its
+        // multiplier comes out divided by s.
+        let s = self.k_scale.unwrap_or(1.0);
         for (i, q) in self.q.iter_mut().enumerate() {
-            *q = w.a[0] * self.volume[i + 1] + self.history.known_rate(&w, i);
+            *q = (w.a[0] * self.volume[i + 1] + self.history.known_rate(&w, i)) / s;
         }
         self.add_boundary_terms(p0, pn);
         let iterations = self.solve_qp()?;
+        if s != 1.0 {
+            self.lambda.iter_mut().for_each(|l| *l *= s);
+        }
         let mut sol = self.finish(state, p0, pn, raised, iterations);
         let (mut oil, mut theta_min) = (0.0, 1.0f64);
         for i in 1..n {
@@ -387,8 +429,8 @@ impl CavitatingFilm {
         raised: bool,
         iterations: u32,
     ) -> CavitationSolution {
-        let asm = self.film.assembled();
-        let n = asm.vertex.order() - 1;
+        let k = self.k();
+        let n = k.order() - 1;
         let mut pressure = vec![0.0; n + 1];
         pressure[0] = p0;
         pressure[n] = pn;
@@ -400,8 +442,10 @@ impl CavitatingFilm {
         let f_film = params.port_area() * (state.p_suction - state.p_cylinder)
             + 2.0 * PI * op.integrate_r_shifted(&pressure, state.p_cylinder);
         let (p_min, p_min_radius) = op.minimum(&pressure);
-        let inflow =
-            2.0 * PI * (asm.vertex.row_times(0, &pressure) + asm.vertex.row_times(n, &pressure));
+        let inflow = 2.0
+            * PI
+            * self.k_scale.unwrap_or(1.0)
+            * (k.row_times(0, &pressure) + k.row_times(n, &pressure));
         CavitationSolution {
             theta: vec![1.0; n + 1],
             pressure,
