@@ -143,8 +143,8 @@ pub struct CavitatingFilm {
     last_step: Option<(f64, FilmState, CavitationSolution)>,
     /// A flat seat's stiffness at a reference gap, `(h_ref, K(h_ref))`:
     /// there `K(h) = s K(h_ref)` with `s = (h/h_ref)^3` exactly, and the
-    /// QP `min 1/2 w' K w + q' w` has the minimiser of `min 1/2 w' K_ref w
-    /// + (q/s)' w`, so the `jfo` steps solve with one matrix: no assembly,
+    /// QP `min 1/2 w' K w + q' w` has the minimiser of
+    /// `min 1/2 w' K_ref w + (q/s)' w`, so the `jfo` steps solve with one matrix: no assembly,
     /// and the QP's factors serve every step whose active set repeats.
     flat_k: Option<(f64, Tridiagonal)>,
     /// The matrix of the current solve: `flat_k`'s, scaled by this (its
