@@ -42,6 +42,19 @@ use crate::{FilmParams, FilmSettings, FilmSolver, FilmState, SolverError};
 /// round-off of the QP's residual.
 const THETA_ROUND_OFF: f64 = 1e-12;
 
+/// The stiffness of a solve: the flat seat's reference one when a scale
+/// is set (`CavitatingFilm::flat_k`), else the film's assembled one.
+fn stiffness<'a>(
+    flat_k: &'a Option<(f64, Tridiagonal)>,
+    scale: Option<f64>,
+    film: &'a FilmSolver,
+) -> &'a Tridiagonal {
+    match (flat_k, scale) {
+        (Some((_, k)), Some(_)) => k,
+        _ => &film.assembled().vertex,
+    }
+}
+
 /// Cavitation model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum CavitationModel {
@@ -249,10 +262,7 @@ impl CavitatingFilm {
     /// The stiffness of the current solve (see `flat_k`): the reference
     /// one when `k_scale` is set, else the assembled one.
     fn k(&self) -> &Tridiagonal {
-        match (&self.flat_k, self.k_scale) {
-            (Some((_, k)), Some(_)) => k,
-            _ => &self.film.assembled().vertex,
-        }
+        stiffness(&self.flat_k, self.k_scale, &self.film)
     }
 
     fn add_boundary_terms(&mut self, p0: f64, pn: f64) {
@@ -264,10 +274,8 @@ impl CavitatingFilm {
     }
 
     fn solve_qp(&mut self) -> Result<u32, SolverError> {
-        let k = match (&self.flat_k, self.k_scale) {
-            (Some((_, k)), Some(_)) => k,
-            _ => &self.film.assembled().vertex,
-        };
+        // Field by field: the QP solver and `w` are borrowed mutably below.
+        let k = stiffness(&self.flat_k, self.k_scale, &self.film);
         let n = k.order() - 1;
         let qp = BoundQp {
             diag: &k.diag[1..n],
