@@ -19,7 +19,7 @@ use stiction::film_cmd::{self, FilmArgs};
 use stiction::run_cmd::{load_case, simulate, summary_json};
 use stiction::study::montecarlo::sample_cases;
 use stiction::study::runner::{header, in_pool, rows_in_memory, StudyCase, StudyCommand};
-use stiction::study::sweep::{axis, product, Axis};
+use stiction::study::sweep::{axis, in_shard, product, Axis};
 use stiction::timeseries::{
     cycle_columns, CYCLE_PROFILE_COLUMNS, PROFILE_COLUMNS, TIMESERIES_COLUMNS,
 };
@@ -505,7 +505,7 @@ fn sweep(
             let shard = checked_shard(shard)?;
             let cases: Vec<StudyCase> = cases
                 .into_iter()
-                .filter(|c| shard.is_none_or(|(k, n)| c.index % n == k))
+                .filter(|c| in_shard(c.index, shard))
                 .collect();
             let params: Vec<String> = axes.iter().map(|a| a.key.clone()).collect();
             Ok(study_table("case", &params, &cases, command, plan))

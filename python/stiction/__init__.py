@@ -407,6 +407,9 @@ def _study(
     """A study's rows: here, or split into shards on ``executor``'s workers
     and merged in case order."""
     native = getattr(_native, kind)
+    if executor is not None and args.get("threads") is None:
+        # The executor's slots are the parallelism: one thread a task.
+        args = {**args, "threads": 1}
     if executor is None:
         if shards is not None:
             raise ValueError("shards is the number of tasks sent to an executor; give executor= too")
@@ -479,7 +482,7 @@ def sweep(
 
     args = dict(
         vary_json=json.dumps({k: values(v) for k, v in vary.items()}),
-        threads=threads if threads is not None or executor is None else 1,
+        threads=threads,
         command_name=command,
         **_case_args(case, set),
     )
@@ -512,7 +515,7 @@ def montecarlo(
         dist_json=json.dumps(dict(dist)),
         samples=samples,
         seed=seed,
-        threads=threads if threads is not None or executor is None else 1,
+        threads=threads,
         command_name=command,
         **_case_args(case, set),
     )

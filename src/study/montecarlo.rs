@@ -169,7 +169,7 @@ pub fn sample_cases(
     command.validate(base)?;
     mc.check_support(base)?;
     let selected: Vec<usize> = (0..mc.samples())
-        .filter(|i| shard.is_none_or(|(k, n)| i % n == k))
+        .filter(|&i| super::sweep::in_shard(i, shard))
         .collect();
     Ok(selected
         .into_par_iter()

@@ -124,6 +124,12 @@ pub fn axis(key: &str, list: &str, what: &str) -> Result<Axis, CliError> {
     })
 }
 
+/// Whether case `i` belongs to `shard` (`(k, n)`: `i mod n = k`; every
+/// case without one).
+pub fn in_shard(i: usize, shard: Option<(usize, usize)>) -> bool {
+    shard.is_none_or(|(k, n)| i % n == k)
+}
+
 /// Parses `K/N`.
 pub fn parse_shard(s: &str) -> Result<(usize, usize), CliError> {
     let bad = || CliError::Input(format!("--shard must be K/N with 0 <= K < N, got {s:?}"));
@@ -198,7 +204,7 @@ fn sweep(args: &SweepArgs) -> Result<ExitCode, CliError> {
         cases: cases
             .into_iter()
             .enumerate()
-            .filter(|(i, _)| shard.is_none_or(|(k, n)| i % n == k))
+            .filter(|(i, _)| in_shard(*i, shard))
             .map(|(index, (params, case))| StudyCase {
                 index,
                 params,

@@ -212,11 +212,6 @@ impl CavitatingFilm {
         self
     }
 
-    /// The `jfo` film's time scheme.
-    pub fn scheme(&self) -> JfoScheme {
-        self.history.scheme()
-    }
-
     /// The underlying full-film solver (mesh, operator, parameters).
     pub fn film(&self) -> &FilmSolver {
         &self.film
@@ -258,13 +253,13 @@ impl CavitatingFilm {
         ))
     }
 
-    /// Adds the Dirichlet terms to `q` (interior, length N-1).
     /// The stiffness of the current solve (see `flat_k`): the reference
     /// one when `k_scale` is set, else the assembled one.
     fn k(&self) -> &Tridiagonal {
         stiffness(&self.flat_k, self.k_scale, &self.film)
     }
 
+    /// Adds the Dirichlet terms to `q` (interior, length N-1).
     fn add_boundary_terms(&mut self, p0: f64, pn: f64) {
         let k = self.k();
         let n = k.order() - 1;

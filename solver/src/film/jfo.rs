@@ -95,10 +95,6 @@ impl JfoHistory {
         }
     }
 
-    pub fn scheme(&self) -> JfoScheme {
-        self.scheme
-    }
-
     /// A full film of volumes `volume` at rest, no step before it.
     pub fn reset(&mut self, volume: &[f64]) {
         self.mass[0].copy_from_slice(volume);

@@ -207,9 +207,10 @@ pub trait FilmForceModel {
     }
 }
 
-/// The `jfo` film's history: the committed time and the force there.
+/// The `jfo` film's last commit: its time and the force there (the film's
+/// contents are in its [`CavitatingFilm`]).
 #[derive(Debug, Clone, Copy)]
-struct JfoHistory {
+struct JfoCommit {
     t_commit: f64,
     force: FilmForce,
 }
@@ -224,7 +225,7 @@ pub struct FemFilm {
     full: FilmSolver,
     cavitating: Option<CavitatingFilm>,
     /// Some for `jfo`: the film state advances with the accepted steps.
-    jfo: Option<JfoHistory>,
+    jfo: Option<JfoCommit>,
     /// The full film is affine in `hdot` at a given gap and pressures:
     /// `(gap, P_s, P_c) -> (F_g, F_s, c)` of the last solve, so that the
     /// integrator's Jacobian column in the velocity and the output at an
@@ -276,7 +277,7 @@ impl FemFilm {
                 Some(CavitatingFilm::new(params, settings, p_cav, qp)?)
             }
         };
-        let jfo = (cavitation == CavitationModel::Jfo).then_some(JfoHistory {
+        let jfo = (cavitation == CavitationModel::Jfo).then_some(JfoCommit {
             t_commit: 0.0,
             force: FilmForce::default(),
         });
