@@ -85,6 +85,10 @@ impl SummaryJson {
             ("viscosity_cst", o(self.viscosity_cst)),
             ("rupture_deg", o(self.rupture_deg)),
             ("tilt_at_rupture_rad", o(self.tilt_at_rupture_rad)),
+            ("edge_contact_deg", o(self.edge_contact_deg)),
+            ("edge_contacts", self.edge_contacts.to_string()),
+            ("pivot_time_s", f(self.pivot_time_s)),
+            ("pivot_release_deg", o(self.pivot_release_deg)),
             ("ideal_opening_deg", f(self.ideal_opening_deg)),
             ("lift_off_deg", o(self.lift_off_deg)),
             ("delay_deg", o(self.delay_deg)),
@@ -155,6 +159,14 @@ pub struct SummaryJson {
     gas_fluid: Option<String>,
     rupture_deg: Option<f64>,
     tilt_at_rupture_rad: Option<f64>,
+    /// A tilting plate's edge contact: the first arrival of its thin edge
+    /// at the seat (null without contact), the arrivals, the time pivoting
+    /// on the edge, s, and the first release by the contact force falling
+    /// through zero (null if none).
+    edge_contact_deg: Option<f64>,
+    edge_contacts: usize,
+    pivot_time_s: f64,
+    pivot_release_deg: Option<f64>,
     ideal_opening_deg: f64,
     lift_off_deg: Option<f64>,
     delay_deg: Option<f64>,
@@ -205,6 +217,10 @@ pub fn summary_json(
         gas_fluid: (case.gas.model == "coolprop").then(|| case.gas.fluid.clone()),
         rupture_deg: s.rupture_deg,
         tilt_at_rupture_rad: s.tilt_at_rupture,
+        edge_contact_deg: s.edge_contact_deg,
+        edge_contacts: s.edge_contacts,
+        pivot_time_s: s.pivot_time,
+        pivot_release_deg: s.pivot_release_deg,
         ideal_opening_deg: s.ideal_opening_deg,
         lift_off_deg: s.lift_off_deg,
         delay_deg: s.delay_deg,

@@ -15,7 +15,7 @@ use stiction_solver::stroke::valve::ValveRow;
 use crate::CliError;
 
 /// The columns of `timeseries.csv`, in order.
-pub const TIMESERIES_COLUMNS: [&str; 17] = [
+pub const TIMESERIES_COLUMNS: [&str; 18] = [
     "t_s",
     "crank_deg",
     "lift_m",
@@ -32,6 +32,7 @@ pub const TIMESERIES_COLUMNS: [&str; 17] = [
     "cavity_fraction",
     "tilt_x_rad",
     "tilt_y_rad",
+    "contact_force_n",
     "t_cyl_k",
 ];
 
@@ -52,7 +53,7 @@ pub const CYLINDER_COLUMNS: [&str; 6] = [
 ];
 
 /// A valve's columns of the cycle's `timeseries.csv`.
-pub const VALVE_COLUMNS: [&str; 12] = [
+pub const VALVE_COLUMNS: [&str; 13] = [
     "lift_m",
     "velocity_m_s",
     "film_gap_m",
@@ -65,6 +66,7 @@ pub const VALVE_COLUMNS: [&str; 12] = [
     "cavity_fraction",
     "tilt_x_rad",
     "tilt_y_rad",
+    "contact_force_n",
 ];
 
 /// The columns of the cycle's `timeseries.csv`.
@@ -158,6 +160,7 @@ impl Rows {
         self.number(rec.cavity_fraction);
         self.number(rec.tilt_x);
         self.number(rec.tilt_y);
+        self.number(rec.contact_force);
         self.number(rec.t_cyl);
         self.end_row();
     }
@@ -171,6 +174,7 @@ impl Rows {
         self.number(v.cavity_fraction);
         self.number(v.tilt_x);
         self.number(v.tilt_y);
+        self.number(v.contact_force);
     }
 
     /// One row of the cycle's `timeseries.csv`, its time and crank angle

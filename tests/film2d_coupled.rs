@@ -187,11 +187,6 @@ fn bad_tilting_cases_are_errors_naming_the_key() {
         err(&["film.model=fem2d", "valve.tilt_stiffness_n_m_rad=soft"])
             .contains("expected a number or \"auto\"")
     );
-    // The full film pins the thin edge: a clear error, not a stalled step
-    // (from a rest tilt of about 2.5e-3 rad: below it the gap cap ruptures
-    // the film first).
-    let e = err(&["film.model=fem2d", "film.initial_tilt_rad=2.8e-3"]);
-    assert!(e.contains("thin edge reached the seat at crank"), "{e}");
 }
 
 #[test]
@@ -219,4 +214,107 @@ fn tilt_inertia_and_stiffness_default_to_the_thin_disc_and_can_be_set() {
         ],
     );
     assert!(num(&stiff, "tilt_at_rupture_rad") < num(&auto, "tilt_at_rupture_rad"));
+}
+
+/// The thin edge's gap above the contact gap `h_r = 0.5 um` in a row, m.
+fn clearance(r: &[(String, f64)]) -> f64 {
+    let r_o = 8.4e-3;
+    col(r, "film_gap_m") - r_o * col(r, "tilt_x_rad").hypot(col(r, "tilt_y_rad")) - 5e-7
+}
+
+/// Crank degrees per second of the default case, from a run's rows.
+fn deg_per_s(rows: &[Vec<(String, f64)>]) -> f64 {
+    let (a, b) = (&rows[1], &rows[rows.len() - 1]);
+    (col(b, "crank_deg") - col(a, "crank_deg")) / (col(b, "t_s") - col(a, "t_s"))
+}
+
+#[test]
+fn a_full_film_pins_the_thin_edge_and_the_plate_pivots_until_rupture() {
+    let (s, rows) = run(
+        "pivot",
+        &["film.model=fem2d", "film.initial_tilt_rad=2.8e-3"],
+    );
+    // Measured at 16 x 64: the thin edge lands at 43.94 deg, the plate
+    // pivots on it until its thick edge reaches the rupture cap, 52.50 deg.
+    let (contact, rupture) = (num(&s, "edge_contact_deg"), num(&s, "rupture_deg"));
+    assert!(contact > 40.0 && contact < rupture, "{contact} {rupture}");
+    assert_eq!(s["edge_contacts"].as_u64(), Some(1));
+    assert!(s["pivot_release_deg"].is_null());
+    let pivot = num(&s, "pivot_time_s") * deg_per_s(&rows);
+    assert!((pivot - (rupture - contact)).abs() < 1e-6, "{pivot}");
+    // Pivoting, the centre gap is h_r + R_o |a|, so the cap (the largest
+    // gap 122.45 um, the level valve's rupture gap at 16 x 64) is reached
+    // at |a| = (h_cap - h_r)/(2 R_o).
+    let cap = 2.0 * 8.4e-3 * num(&s, "tilt_at_rupture_rad") + 5e-7;
+    assert!((cap - 122.45e-6).abs() < 0.05e-6, "{cap}");
+    let intact: Vec<_> = rows
+        .iter()
+        .filter(|r| col(r, "film_intact") == 1.0)
+        .collect();
+    let pinned: Vec<_> = intact
+        .iter()
+        .filter(|r| col(r, "contact_force_n") != 0.0)
+        .collect();
+    assert!(pinned.len() > 20);
+    for r in &pinned {
+        // The constraint holds to round-off, the seat only pushes.
+        assert!(clearance(r).abs() < 1e-18, "{}", clearance(r));
+        assert!(col(r, "contact_force_n") > 0.0);
+    }
+    for r in &intact {
+        assert!(clearance(r) > -1e-13, "{}", clearance(r));
+    }
+    // The plate that still turns when it comes back to its rest lift is
+    // held there until the film lets it go (it had hopped off and back
+    // 388 times, measured, 809 events in all).
+    assert!(num(&s, "events") < 100.0, "{}", num(&s, "events"));
+}
+
+#[test]
+fn a_pivot_ends_when_the_contact_force_falls_through_zero() {
+    // A thinner oil (50 cSt) under a stiffer tilt spring (20 N m/rad),
+    // rupture at zeta_r = 0.5: measured, the thin edge lands at 37.95 deg,
+    // the tilt spring lifts it off again at 44.25, rupture at 45.02.
+    let (s, rows) = run(
+        "release",
+        &[
+            "film.model=fem2d",
+            "film.initial_tilt_rad=2.9e-3",
+            "film.viscosity_cst=50",
+            "rupture.damping_ratio=0.5",
+            "valve.tilt_stiffness_n_m_rad=20",
+        ],
+    );
+    let (contact, release) = (num(&s, "edge_contact_deg"), num(&s, "pivot_release_deg"));
+    assert!(contact < release && release < num(&s, "rupture_deg"));
+    assert_eq!(s["edge_contacts"].as_u64(), Some(1));
+    let pivot = num(&s, "pivot_time_s") * deg_per_s(&rows);
+    assert!((pivot - (release - contact)).abs() < 1e-6, "{pivot}");
+    let force: Vec<f64> = rows.iter().map(|r| col(r, "contact_force_n")).collect();
+    let peak = force.iter().cloned().fold(0.0, f64::max);
+    // Measured: 36.1 N at the landing; -6.9e-14 N at the release (zero to
+    // the event tolerance).
+    assert!(peak > 10.0, "{peak}");
+    let low = force.iter().cloned().fold(0.0, f64::min);
+    assert!(low > -1e-9 * peak, "{low}");
+    let at_release = rows
+        .iter()
+        .filter(|r| (col(r, "crank_deg") - release).abs() < 1e-6)
+        .map(|r| col(r, "contact_force_n").abs())
+        .fold(0.0, f64::max);
+    assert!(at_release < 1e-9 * peak, "{at_release}");
+}
+
+#[test]
+fn a_plate_clear_of_the_seat_reports_no_contact() {
+    let (s, rows) = run(
+        "no-contact",
+        &["film.model=fem2d", "film.initial_tilt_rad=5e-4"],
+    );
+    assert!(s["edge_contact_deg"].is_null() && s["pivot_release_deg"].is_null());
+    assert_eq!(s["edge_contacts"].as_u64(), Some(0));
+    assert_eq!(num(&s, "pivot_time_s"), 0.0);
+    assert!(rows.iter().all(|r| col(r, "contact_force_n") == 0.0));
+    // Measured at 16 x 64: 48.71 deg (the level plate 51.86).
+    assert!((num(&s, "rupture_deg") - 48.71).abs() < 0.01);
 }

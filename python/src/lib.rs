@@ -104,7 +104,7 @@ type Columns<'py> = Vec<(&'static str, Bound<'py, PyAny>)>;
 /// buffer beside them); the vectors become the numpy arrays' buffers.
 struct TimeSeries {
     /// The numeric columns of timeseries.csv but film_intact, in order.
-    cols: [Vec<f64>; 16],
+    cols: [Vec<f64>; 17],
     intact: Vec<bool>,
 }
 
@@ -133,6 +133,7 @@ impl TimeSeries {
             r.cavity_fraction,
             r.tilt_x,
             r.tilt_y,
+            r.contact_force,
             r.t_cyl,
         ];
         for (c, x) in self.cols.iter_mut().zip(row) {
@@ -143,7 +144,7 @@ impl TimeSeries {
 
     /// One numpy array per column of timeseries.csv (film_intact as bool).
     fn into_arrays(self, py: Python<'_>) -> Columns<'_> {
-        let [t, crank, lift, vel, gap, p_cyl, m_cyl, f_gas, f_surf, f_visc, f_spring, mdot, cav, tilt_x, tilt_y, t_cyl] =
+        let [t, crank, lift, vel, gap, p_cyl, m_cyl, f_gas, f_surf, f_visc, f_spring, mdot, cav, tilt_x, tilt_y, contact, t_cyl] =
             self.cols.map(|c| c.into_pyarray(py).into_any());
         let arrays = [
             t,
@@ -162,6 +163,7 @@ impl TimeSeries {
             cav,
             tilt_x,
             tilt_y,
+            contact,
             t_cyl,
         ];
         TIMESERIES_COLUMNS.iter().copied().zip(arrays).collect()
@@ -260,7 +262,13 @@ fn cycle_series<'py>(
         for (k, v) in r.valves.iter().enumerate() {
             row.extend(v.motion_and_forces());
             // film_intact's column holds a placeholder: it goes out as bool.
-            row.extend([f64::NAN, v.cavity_fraction, v.tilt_x, v.tilt_y]);
+            row.extend([
+                f64::NAN,
+                v.cavity_fraction,
+                v.tilt_x,
+                v.tilt_y,
+                v.contact_force,
+            ]);
             intact[k].push(v.film_intact);
         }
         for (c, x) in cols.iter_mut().zip(row) {

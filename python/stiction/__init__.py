@@ -75,7 +75,8 @@ class Run:
             ``velocity_m_s``, ``film_gap_m``, ``p_cyl_pa``, ``m_cyl_kg``,
             ``f_gas_n``, ``f_surface_n``, ``f_viscous_n``, ``f_spring_n``,
             ``mdot_kg_s``, ``film_intact`` (bool), ``cavity_fraction``,
-            ``tilt_x_rad``, ``tilt_y_rad``, ``t_cyl_k``) at
+            ``tilt_x_rad``, ``tilt_y_rad``, ``contact_force_n``,
+            ``t_cyl_k``) at
             full double precision (the CSV rounds ``crank_deg`` to 1e-6).
         profiles: column name -> numpy array, the columns of
             ``profiles.csv`` (``crank_deg``, ``r_m``, ``xi`` = r/R_i,

@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[2]
 TIMESERIES_COLUMNS = [
     "t_s", "crank_deg", "lift_m", "velocity_m_s", "film_gap_m", "p_cyl_pa", "m_cyl_kg",
     "f_gas_n", "f_surface_n", "f_viscous_n", "f_spring_n", "mdot_kg_s", "film_intact",
-    "cavity_fraction", "tilt_x_rad", "tilt_y_rad", "t_cyl_k",
+    "cavity_fraction", "tilt_x_rad", "tilt_y_rad", "contact_force_n", "t_cyl_k",
 ]
 PROFILE_COLUMNS = ["crank_deg", "r_m", "xi", "p_pa", "theta_f", "phi_rad"]
 

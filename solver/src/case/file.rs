@@ -326,11 +326,12 @@ impl Case {
     /// The tilt of the valve on a 2-D film, with "auto" resolved.
     pub fn tilt(&self) -> Result<Tilt, SolverError> {
         let v = self.valve()?;
-        let disc = Tilt::thin_disc(&v);
+        let disc = Tilt::thin_disc(&v, self.film.roughness_m);
         Ok(Tilt {
             inertia: self.valve.inertia_kg_m2.or(disc.inertia),
             stiffness: self.valve.tilt_stiffness_n_m_rad.or(disc.stiffness),
             initial: self.film.initial_tilt_rad,
+            ..disc
         })
     }
 
@@ -509,11 +510,7 @@ impl Case {
             self.film()?;
             if self.film_kind()? == FilmForceKind::Fem2d {
                 self.film2d()?;
-                tilt.validate(
-                    self.film.initial_thickness_m,
-                    self.valve()?.outer_radius(),
-                    self.film.roughness_m,
-                )?;
+                tilt.validate(self.film.initial_thickness_m, self.valve()?.outer_radius())?;
             }
         }
         if tilt.initial != 0.0 && self.film_kind()? != FilmForceKind::Fem2d {

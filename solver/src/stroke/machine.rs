@@ -301,6 +301,7 @@ impl<'f> Machine<'f> {
         let mut q = self.valves[k].q;
         let s = self.layout.slice(k, y);
         q[..s.len()].copy_from_slice(s);
+        self.valves[k].settle(&mut q);
         q
     }
 
@@ -323,7 +324,11 @@ impl<'f> Machine<'f> {
         for k in 0..self.valves.len() {
             let (o, d) = lay.valve[k];
             let y = &self.y[o..o + d];
-            self.valves[k].q[..d].copy_from_slice(y);
+            let v = &mut self.valves[k];
+            v.q[..d].copy_from_slice(y);
+            let mut q = v.q;
+            v.settle(&mut q);
+            v.q = q;
             if let Some(f) = lay.flow[k] {
                 self.valves[k].flow = self.y[f];
             }

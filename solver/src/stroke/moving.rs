@@ -72,8 +72,9 @@ impl Machine<'_> {
                     }
                     // The rupture margin (a film solve on a non-flat seat)
                     // is monotone in the lift; the opening force of a
-                    // sealed valve is a film solve (a QP with cavitation).
-                    (_, Rupture | Opens) => w(false, false),
+                    // sealed valve and the contact force are film solves
+                    // (a QP with cavitation).
+                    (_, Rupture | Opens | Release) => w(false, false),
                     (Phase::Film, Floor) | (Phase::Free, Seat) | (_, LiftOff) => w(false, true),
                     _ => w(true, true),
                 };
@@ -89,15 +90,15 @@ impl Machine<'_> {
     /// Event function `id` at `(t, y)`.
     fn event(&mut self, id: EventId, t: f64, y: &[f64]) -> Result<f64, SolverError> {
         let (p, _) = self.gas_at(t, y)?;
-        self.event_with(id, y, p)
+        self.event_with(id, t, y, p)
     }
 
-    /// Event function `id` at the state `y` with the cylinder at `p`.
-    fn event_with(&mut self, id: EventId, y: &[f64], p: f64) -> Result<f64, SolverError> {
+    /// Event function `id` at `(t, y)` with the cylinder at `p`.
+    fn event_with(&mut self, id: EventId, t: f64, y: &[f64], p: f64) -> Result<f64, SolverError> {
         match id {
             EventId::Valve(k, e) => {
                 let q = self.coords_at(k, y);
-                self.valves[k].event(e, &q, p)
+                self.valves[k].event(e, t, &q, p)
             }
             EventId::DeliveryStarts => Ok(self.compressor.p_discharge - p),
         }
@@ -113,7 +114,7 @@ impl Machine<'_> {
         let (p, _) = self.gas_at(t, y)?;
         let mut g = [f64::NAN; MAX_EVENTS];
         for (gk, id) in g.iter_mut().zip(&list.ids[..list.n]) {
-            *gk = self.event_with(*id, y, p)?;
+            *gk = self.event_with(*id, t, y, p)?;
         }
         Ok(g)
     }
@@ -209,7 +210,7 @@ impl Machine<'_> {
                 for (list, s) in [(&act, &mut samples), (&mark, &mut msamples)] {
                     for (id, w) in list.ids[..list.n].iter().zip(&list.watch) {
                         s.g.push(match w.sampled {
-                            true => self.event_with(*id, &y[..dim], p)?,
+                            true => self.event_with(*id, *t, &y[..dim], p)?,
                             false => f64::NAN,
                         });
                     }

@@ -8,7 +8,8 @@ use super::film_model::{FilmForceModel, Profile};
 use super::machine::{Machine, Settings};
 use super::output::{Row, Sink};
 use super::real_cylinder::GasModel;
-use super::valve::{FilmReform, RuptureCriterion, Side, Tilt, Valve, ValveData};
+use super::valve::contact::Contact;
+use super::valve::{FilmReform, Phase, RuptureCriterion, Side, Tilt, Valve, ValveData};
 
 pub use super::machine::StrokeMethod;
 pub use super::output::OutputMode;
@@ -62,6 +63,8 @@ pub struct Record {
     pub tilt_y: f64,
     pub tilt_rate_x: f64,
     pub tilt_rate_y: f64,
+    /// The seat's force on the plate pivoting on its thin edge, N.
+    pub contact_force: f64,
 }
 
 impl From<&Row> for Record {
@@ -87,6 +90,7 @@ impl From<&Row> for Record {
             tilt_y: v.tilt_y,
             tilt_rate_x: v.tilt_rate_x,
             tilt_rate_y: v.tilt_rate_y,
+            contact_force: v.contact_force,
         }
     }
 }
@@ -97,6 +101,15 @@ pub struct Summary {
     pub rupture_deg: Option<f64>,
     /// `sqrt(a_x^2 + a_y^2)` at rupture, rad (0 on a film that does not tilt).
     pub tilt_at_rupture: Option<f64>,
+    /// A tilting plate's edge contact before rupture: the crank angle of
+    /// the thin edge's first arrival at the seat (None without contact),
+    /// the arrivals, the time spent pivoting on the edge, s, and the crank
+    /// angle of the first release by the contact force falling through
+    /// zero (None if none: a contact ended by rupture is not a release).
+    pub edge_contact_deg: Option<f64>,
+    pub edge_contacts: usize,
+    pub pivot_time: f64,
+    pub pivot_release_deg: Option<f64>,
     pub ideal_opening_deg: f64,
     /// Crank angle where the valve first leaves its seat, degrees.
     pub lift_off_deg: Option<f64>,
@@ -253,10 +266,9 @@ impl<'a> Simulation<'a> {
             |v| v > 0.0,
         )?;
         if self.tilting() {
-            // The stroke carries no roughness floor: the rest pose must clear
-            // the seat itself (the case checks it against film.roughness_m).
+            // The rest pose must clear the contact gap (film.roughness_m).
             self.tilt
-                .validate(self.initial_gap, self.valve.outer_radius(), 0.0)?;
+                .validate(self.initial_gap, self.valve.outer_radius())?;
         } else if self.tilt.initial != 0.0 {
             return Err(SolverError::Case(format!(
                 "film.initial_tilt_rad = {:e} needs a film the valve can tilt on (film.model = \"fem2d\")",
@@ -294,6 +306,15 @@ fn fill_summary(s: &mut Summary, m: &Machine) -> Result<(), SolverError> {
         false => first.and_then(|o| o.rupture).map(deg),
     };
     s.tilt_at_rupture = first.and_then(|o| o.tilt_at_rupture);
+    s.edge_contact_deg = first.and_then(|o| o.edge_contact).map(deg);
+    s.edge_contacts = first.map_or(0, |o| o.edge_contacts);
+    // A run that ends while the plate pivots counts the pivot so far.
+    let pivoting = match (v.contact, log.openings.len()) {
+        (Some(Contact::Edge { since }), 1) if v.phase() == Phase::Film => m.t - since,
+        _ => 0.0,
+    };
+    s.pivot_time = first.map_or(0.0, |o| o.pivot_time) + pivoting;
+    s.pivot_release_deg = first.and_then(|o| o.pivot_release).map(deg);
     s.delay_deg = match (s.lift_off_deg, s.rupture_deg) {
         (Some(l), Some(r)) => Some(l.max(r) - s.ideal_opening_deg),
         _ => None,

@@ -7,6 +7,7 @@
 use super::gas::{Delivery, Gas, Sealed};
 use super::machine::{EventId, Machine};
 use super::output::{OutputMode, Sink};
+use super::valve::contact::Contact;
 use super::valve::{FilmReform, Phase, ValveEvent, RESEAT_SPEED};
 use crate::SolverError;
 
@@ -70,18 +71,14 @@ impl Machine<'_> {
         let v = &mut self.valves[k];
         match e {
             ValveEvent::Rupture => self.rupture(k, t, p_c)?,
-            ValveEvent::Floor => {
-                // Back on its rest with the film intact: it stops there,
-                // tilted as it came down.
-                v.log.returned(t);
-                v.phase = Phase::Resting;
-                v.q = [v.floor, 0.0, v.q[2], 0.0, v.q[4], 0.0];
-            }
+            ValveEvent::Floor => self.floor(k, t, p_c)?,
             ValveEvent::LiftOff => {
                 v.lifted = true;
                 let gap = v.initial_gap + v.q[0];
                 v.log.lift_off(t, cycle, Some(gap), v.last_crossing);
             }
+            ValveEvent::Edge => self.edge_impact(k, t, p_c)?,
+            ValveEvent::Release => v.end_contact(t, true),
             ValveEvent::Seat => self.impact(k, t, p_c)?,
             ValveEvent::Opens => self.open(k, t, p_c)?,
             // The stop, P_c = P_plenum, the full throat: restart only.
@@ -115,6 +112,8 @@ impl Machine<'_> {
         let c = self.compressor;
         let v = &mut self.valves[k];
         let pose = v.pose(&v.q, p_c);
+        // A rupture while pivoting ends the contact (not a release).
+        v.end_contact(t, false);
         v.log
             .rupture(t, pose.tilt_x.hypot(pose.tilt_y), v.last_crossing);
         v.q = [v.q[0].max(0.0), v.q[1], 0.0, 0.0, 0.0, 0.0];
@@ -129,6 +128,72 @@ impl Machine<'_> {
             self.pm = (p, m);
             self.gas = Gas::Open;
         }
+        Ok(())
+    }
+
+    /// The thin edge of tilting valve `k` reaches the seat: an impact
+    /// without rebound at the contact point, then the plate pivots on it
+    /// if the contact force that holds it there is not negative (else it
+    /// moves on free of the seat).
+    ///
+    /// A touch at a normal speed below `GRAZING` of the plate's velocities
+    /// that the contact force would not hold is not an arrival (it is not
+    /// counted): right after a release the edge leaves the seat as `t^3`,
+    /// below the integration's noise, which can graze the seat once more.
+    fn edge_impact(&mut self, k: usize, t: f64, p_c: f64) -> Result<(), SolverError> {
+        const GRAZING: f64 = 1e-6;
+        let v = &mut self.valves[k];
+        let rim = v.rim();
+        let mut q = v.q;
+        let (approach, scale) = rim.normal_velocity(&q);
+        rim.impact(&mut q);
+        rim.constrain(&mut q);
+        v.q = q;
+        let above = q[0] > v.data.stop_height;
+        v.contact = Some(Contact::Edge { since: t });
+        let force = v.held(t, &q, p_c, above)?.force;
+        if force < 0.0 {
+            v.contact = None;
+        }
+        if force >= 0.0 || -approach > GRAZING * scale {
+            v.log.edge_contact(t);
+        }
+        Ok(())
+    }
+
+    /// Valve `k` comes back down to its rest lift with the film intact:
+    /// the film absorbs the impact (`z' = 0`) and the valve rests there,
+    /// tilted as it came down. A tilting plate whose film at rest would
+    /// push it open at once is held at the rest lift while it still turns
+    /// ([`Contact::Floor`]) and leaves it when the seat's reaction turns
+    /// negative, or, if it already is, goes on at once.
+    fn floor(&mut self, k: usize, t: f64, p_c: f64) -> Result<(), SolverError> {
+        let v = &mut self.valves[k];
+        v.end_contact(t, false);
+        v.q[0] = v.floor;
+        v.q[1] = 0.0;
+        if v.tilting() {
+            let mut rest = v.q;
+            (rest[3], rest[5]) = (0.0, 0.0);
+            let pose = v.pose(&rest, p_c);
+            let w = match v.film.as_mut() {
+                Some(m) => m.loads(&pose)?.force.f_film,
+                None => 0.0,
+            } - v.data.spring_force(v.floor)
+                - v.data.preload;
+            if w > 0.0 {
+                let q = v.q;
+                let above = q[0] > v.data.stop_height;
+                v.contact = Some(Contact::Floor { floor: v.floor });
+                if v.held(t, &q, p_c, above)?.force < 0.0 {
+                    v.contact = None;
+                }
+                return Ok(());
+            }
+        }
+        v.log.returned(t);
+        v.phase = Phase::Resting;
+        v.q = [v.floor, 0.0, v.q[2], 0.0, v.q[4], 0.0];
         Ok(())
     }
 

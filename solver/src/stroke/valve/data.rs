@@ -39,30 +39,32 @@ pub struct Tilt {
     pub stiffness: f64,
     /// Rest slope a_0 along x, rad.
     pub initial: f64,
+    /// The thin edge's gap at contact with the seat, `film.roughness_m`, m.
+    pub contact_gap: f64,
 }
 
 impl Tilt {
     /// The thin disc `J = m R_o^2 / 4` and springs spread evenly on a ring
-    /// of radius `R_o`, `k_t = k_1 R_o^2 / 2`, level at rest.
-    pub fn thin_disc(valve: &ValveData) -> Self {
+    /// of radius `R_o`, `k_t = k_1 R_o^2 / 2`, level at rest, touching the
+    /// seat at `contact_gap`.
+    pub fn thin_disc(valve: &ValveData, contact_gap: f64) -> Self {
         let r2 = valve.outer_radius().powi(2);
         Self {
             inertia: valve.mass * r2 / 4.0,
             stiffness: valve.k1 * r2 / 2.0,
             initial: 0.0,
+            contact_gap,
         }
     }
 
-    /// Checks the values, naming the case keys; the rest pose must clear
-    /// the seat: `h_0 > R_o |a_0|`.
-    /// Checks the tilt's fields and that the rest pose clears the seat's
-    /// roughness: the thin edge's gap `h_0 - R_o |a_0| > h_r`.
-    pub fn validate(
-        &self,
-        initial_gap: f64,
-        r_outer: f64,
-        roughness: f64,
-    ) -> Result<(), SolverError> {
+    /// Checks the tilt's fields, naming the case keys, and that the rest
+    /// pose clears the seat's roughness: the thin edge's gap
+    /// `h_0 - R_o |a_0| > h_r`.
+    pub fn validate(&self, initial_gap: f64, r_outer: f64) -> Result<(), SolverError> {
+        let roughness = self.contact_gap;
+        check("film.roughness_m", roughness, "finite and >= 0", |v| {
+            v >= 0.0
+        })?;
         check("valve.inertia_kg_m2", self.inertia, "finite and > 0", |v| {
             v > 0.0
         })?;

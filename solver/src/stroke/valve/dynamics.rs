@@ -5,11 +5,13 @@
 //!   (docs/model.md, valve dynamics); on a tilting film also
 //!   `J a'' = M - k_t a` for each slope, with the loads at the pose
 //!   `h = h_0 + z + a_x x + a_y y` (docs/model.md, the 2-D film, coupled).
+//! * Pivoting on the thin edge: the same loads with the contact force
+//!   that holds `h_v - R_o |a| = h_r` ([`super::contact`]).
 //! * Free: `m z'' = C_F A_p (P_port - P_back) - F_k(z) - F_0`.
 //!
 //! The spring law is the branch the step started on (the stop is an event).
 
-use super::{Phase, Valve};
+use super::{coords, Phase, Valve};
 use crate::stroke::cylinder::{plenum_flow, throat_area, CylinderGas};
 use crate::SolverError;
 
@@ -35,6 +37,9 @@ pub struct ValveRow {
     pub tilt_y: f64,
     pub tilt_rate_x: f64,
     pub tilt_rate_y: f64,
+    /// The seat's force on a plate pivoting on its thin edge, N (0 off
+    /// the edge).
+    pub contact_force: f64,
 }
 
 impl ValveRow {
@@ -73,6 +78,13 @@ impl Valve<'_> {
         let f_k = d.spring_force_branch(y[0], above_stop);
         out[0] = y[1];
         match self.phase {
+            Phase::Film if self.contact.is_some() => {
+                let mut q = coords(y);
+                self.settle(&mut q);
+                self.gap(q[0])?;
+                let p = self.held(t, &q, p_c, above_stop)?;
+                out.copy_from_slice(&[q[1], p.lift, q[3], p.tilt[0], q[5], p.tilt[1]]);
+            }
             Phase::Film => {
                 self.gap(y[0])?;
                 let pose = self.pose(y, p_c);
@@ -97,18 +109,17 @@ impl Valve<'_> {
         Ok(())
     }
 
-    /// A tilted plate's thin edge must clear the seat.
+    /// A trial state of a tilted plate must keep its thin edge off the
+    /// seat (the edge event stops an accepted step at the contact gap; a
+    /// trial step that overshoots it is retaken shorter).
     fn check_edge(&self, crank_deg: f64, pose: &crate::film2d::Pose) -> Result<(), SolverError> {
         let drop = self.data.outer_radius() * pose.tilt_x.hypot(pose.tilt_y);
         if pose.gap > drop {
             return Ok(());
         }
         Err(SolverError::Case(format!(
-            "the valve's thin edge reached the seat at crank {crank_deg:.4} deg (centre gap {:e} m, \
-             R_o |a| = {:e} m): the film holds the thin side down while the thick side opens, \
-             and the plate pivoting on its edge is not modelled; try film.cavitation = \"reynolds\" \
-             (the suction is bounded there), a smaller film.initial_tilt_rad or a larger \
-             valve.tilt_stiffness_n_m_rad",
+            "a trial state puts the valve's thin edge through the seat at crank {crank_deg:.4} deg \
+             (centre gap {:e} m, R_o |a| = {:e} m); tighten run.rtol or lower run.max_step_deg",
             pose.gap, drop
         )))
     }
@@ -127,7 +138,9 @@ impl Valve<'_> {
         jac: &mut [f64],
         known: &mut [bool],
     ) -> Result<(), SolverError> {
-        if self.phase != Phase::Film {
+        // A held plate's rates go through its constraint: its columns are
+        // left to differences.
+        if self.phase != Phase::Film || self.contact.is_some() {
             return Ok(());
         }
         self.gap(y[0])?;
@@ -186,6 +199,10 @@ impl Valve<'_> {
             let pose = self.pose(q, p_c);
             (r.tilt_x, r.tilt_y) = (pose.tilt_x, pose.tilt_y);
             (r.tilt_rate_x, r.tilt_rate_y) = (pose.tilt_rate_x, pose.tilt_rate_y);
+            if self.pivoting() {
+                let above = z > d.stop_height;
+                r.contact_force = self.held(t, &super::coords(q), p_c, above)?.force;
+            }
             if self.film.is_some() {
                 let ff = self.film_loads(t, &pose)?.force;
                 r.f_gas = ff.f_gas;

@@ -8,7 +8,9 @@
 //!   of a squeezed film) while the net force holds it closed;
 //! * *film*: moving on the intact film, `(z, v)` (and both tilts on a 2-D
 //!   film); rupture, a return to the rest (the film absorbs the impact)
-//!   and the spring stop are its events;
+//!   and the spring stop are its events; a tilted plate whose thin edge
+//!   reaches the seat pivots on it until the contact force would turn
+//!   negative ([`contact`]);
 //! * *free*: ruptured and off its seat, `(z, v)` under the gas force;
 //!   impacts with restitution, the stop, the plenum-pressure crossing and
 //!   the throat's full opening are its events;
@@ -17,6 +19,7 @@
 //! After rupture a valve that comes to rest on its seat gets its film back
 //! ([`FilmReform`]), or stays ruptured (the stroke of `stiction run`).
 
+pub mod contact;
 pub mod data;
 mod dynamics;
 mod opening;
@@ -35,6 +38,13 @@ pub const RESEAT_SPEED: f64 = 1e-3;
 /// The coordinates of a valve: lift z (m), velocity (m/s), the slopes
 /// `a_x`, `a_y` (rad) and their rates (rad/s), as `(z, v, a_x, w_x, a_y, w_y)`.
 pub type Coords = [f64; 6];
+
+/// Full coordinates from a valve's slice of the state (the missing tilts 0).
+pub(crate) fn coords(q: &[f64]) -> Coords {
+    let mut c = [0.0; 6];
+    c[..q.len()].copy_from_slice(q);
+    c
+}
 
 /// The phase of a valve.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -98,6 +108,11 @@ pub enum ValveEvent {
     /// Sealed: `P_back - P_port`, the plenum pressure crossed in the
     /// opening direction (marker: the reference of the delay).
     Crossing,
+    /// Film, tilting: the thin edge's gap above the contact gap (an
+    /// impact on the edge).
+    Edge,
+    /// Film, pivoting on the edge: the contact force (a release).
+    Release,
     /// Free: the lift `z` (a seat impact).
     Seat,
     /// Free: `P_plenum - P_c` either way (the orifice flux has an infinite
@@ -133,6 +148,9 @@ pub struct Valve<'f> {
     /// In the film phase: whether it has lifted off (a squeezed valve moves
     /// down before it does).
     pub(crate) lifted: bool,
+    /// In the film phase: what holds a tilting plate (its thin edge on
+    /// the seat, or its rest lift), if anything.
+    pub(crate) contact: Option<contact::Contact>,
     /// `integral mdot dt` through the valve up to its last leaving the
     /// integrated state (the state carries it while the valve is free), kg.
     pub(crate) flow: f64,
@@ -169,6 +187,7 @@ impl<'f> Valve<'f> {
             q: [0.0, 0.0, tilt.initial, 0.0, 0.0, 0.0],
             floor: 0.0,
             lifted: false,
+            contact: None,
             flow: 0.0,
             last_crossing: None,
             gap_cap: None,
@@ -319,26 +338,59 @@ impl<'f> Valve<'f> {
         }
     }
 
-    /// The events watched in the current phase, in order.
+    /// The events watched in the current phase, in order (of two at the
+    /// same instant the first wins: a level plate squeezed down to the
+    /// roughness meets its floor, not an edge).
     pub fn events(&self) -> &'static [ValveEvent] {
+        use contact::Contact as C;
         use ValveEvent::*;
-        match (self.phase, self.lifted) {
-            (Phase::Film, true) => &[Rupture, Floor, Stop, Crossing],
-            (Phase::Film, false) => &[Rupture, Floor, Stop, Crossing, LiftOff],
-            (Phase::Free, _) => &[Seat, Stop, Plenum, FullThroat],
-            (Phase::Resting | Phase::Seated, _) => &[Opens, Crossing],
+        let edge = self.tilting();
+        match (self.phase, self.lifted, edge, self.contact) {
+            (Phase::Film, _, _, Some(C::Floor { .. })) => &[Rupture, Release, Edge, Crossing],
+            (Phase::Film, true, _, Some(C::Edge { .. })) => {
+                &[Rupture, Release, Floor, Stop, Crossing]
+            }
+            (Phase::Film, false, _, Some(C::Edge { .. })) => {
+                &[Rupture, Release, Floor, Stop, Crossing, LiftOff]
+            }
+            (Phase::Film, true, true, None) => &[Rupture, Floor, Edge, Stop, Crossing],
+            (Phase::Film, false, true, None) => &[Rupture, Floor, Edge, Stop, Crossing, LiftOff],
+            (Phase::Film, true, false, _) => &[Rupture, Floor, Stop, Crossing],
+            (Phase::Film, false, false, _) => &[Rupture, Floor, Stop, Crossing, LiftOff],
+            (Phase::Free, ..) => &[Seat, Stop, Plenum, FullThroat],
+            (Phase::Resting | Phase::Seated, ..) => &[Opens, Crossing],
         }
     }
 
-    /// Event function `e` at coordinates `q` (the valve's slice of the
-    /// state, or its rest coordinates) with the cylinder at `p_c`.
-    pub fn event(&mut self, e: ValveEvent, q: &[f64], p_c: f64) -> Result<f64, SolverError> {
+    /// Event function `e` at time `t` and coordinates `q` (the valve's
+    /// slice of the state, or its rest coordinates) with the cylinder at
+    /// `p_c`.
+    pub fn event(
+        &mut self,
+        e: ValveEvent,
+        t: f64,
+        q: &[f64],
+        p_c: f64,
+    ) -> Result<f64, SolverError> {
         use ValveEvent::*;
         let (port, back) = self.pressures(p_c);
         Ok(match e {
             Rupture => {
                 let pose = self.pose(q, p_c);
                 self.zeta_margin(&pose)?
+            }
+            Edge => {
+                let g = self.rim().clearance(&coords(q));
+                // On the contact to round-off (a restart there): exactly
+                // zero, so that the event is watched by its slope.
+                match g.abs() <= 8.0 * f64::EPSILON * self.initial_gap {
+                    true => 0.0,
+                    false => g,
+                }
+            }
+            Release => {
+                let above = q[0] > self.data.stop_height;
+                self.held(t, &coords(q), p_c, above)?.force
             }
             Floor => q[0] - self.floor,
             Stop => self.data.stop_height - q[0],
@@ -348,6 +400,71 @@ impl<'f> Valve<'f> {
             Plenum => self.plenum.pressure - p_c,
             FullThroat => super::cylinder::full_throat_lift(self.data.port_radius) - q[0],
             Opens => -self.opening_force(p_c)?,
+        })
+    }
+
+    /// The plate's rim and inertia, for its edge contact.
+    pub fn rim(&self) -> contact::Rim {
+        contact::Rim {
+            mass: self.data.mass,
+            inertia: self.tilt.inertia,
+            radius: self.data.outer_radius(),
+            initial_gap: self.initial_gap,
+            contact_gap: self.tilt.contact_gap,
+        }
+    }
+
+    /// Whether the plate pivots on its thin edge.
+    pub fn pivoting(&self) -> bool {
+        self.phase == Phase::Film && matches!(self.contact, Some(contact::Contact::Edge { .. }))
+    }
+
+    /// Ends the contact at `t`: a pivot on the edge by a release (the
+    /// contact force through zero) or otherwise (logged), or the hold at
+    /// the rest lift.
+    pub(crate) fn end_contact(&mut self, t: f64, released: bool) {
+        if let Some(contact::Contact::Edge { since }) = self.contact {
+            self.log.pivot_ended(since, t, released);
+        }
+        self.contact = None;
+    }
+
+    /// The coordinates a held plate has at the state's `q`: the lift and
+    /// its rate on the contact's constraint (else `q` as it is).
+    pub(crate) fn settle(&self, q: &mut Coords) {
+        match self.contact {
+            _ if self.phase != Phase::Film => {}
+            Some(contact::Contact::Edge { .. }) => self.rim().constrain(q),
+            Some(contact::Contact::Floor { floor }) => {
+                q[0] = floor;
+                q[1] = 0.0;
+            }
+            None => {}
+        }
+    }
+
+    /// The accelerations and the contact force of a held plate at time
+    /// `t` and coordinates `q` on its constraint, the cylinder at `p_c`,
+    /// the spring on the branch `above_stop` (a free plate is taken as
+    /// pivoting: the force its edge would need).
+    pub(crate) fn held(
+        &mut self,
+        t: f64,
+        q: &Coords,
+        p_c: f64,
+        above_stop: bool,
+    ) -> Result<contact::Pivoting, SolverError> {
+        let d = self.data;
+        let pose = self.pose(q, p_c);
+        let l = self.film_loads(t, &pose)?;
+        let k_t = self.tilt.stiffness;
+        let loads = contact::Loads {
+            lift: l.force.f_film - d.spring_force_branch(q[0], above_stop) - d.preload,
+            tilt: [l.moment_x - k_t * q[2], l.moment_y - k_t * q[4]],
+        };
+        Ok(match self.contact {
+            Some(contact::Contact::Floor { .. }) => self.rim().turn(loads),
+            _ => self.rim().pivot(q, loads),
         })
     }
 

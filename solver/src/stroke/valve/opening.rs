@@ -23,6 +23,13 @@ pub struct Opening {
     pub rupture: Option<f64>,
     /// `sqrt(a_x^2 + a_y^2)` at rupture, rad.
     pub tilt_at_rupture: Option<f64>,
+    /// A tilting plate's edge contact: the first arrival of its thin edge
+    /// at the seat, the arrivals, the time spent pivoting on the edge, s,
+    /// and the first release by the contact force falling through zero.
+    pub edge_contact: Option<f64>,
+    pub edge_contacts: usize,
+    pub pivot_time: f64,
+    pub pivot_release: Option<f64>,
     pub first_impact: Option<f64>,
     pub impacts: usize,
     pub closing: Option<f64>,
@@ -98,6 +105,25 @@ impl ValveLog {
             o.rupture = Some(t);
             o.tilt_at_rupture = Some(tilt);
             o.crossing = crossing;
+        }
+    }
+
+    /// The thin edge of a tilted plate reached the seat at `t`.
+    pub fn edge_contact(&mut self, t: f64) {
+        if let Some(o) = self.current() {
+            o.edge_contacts += 1;
+            o.edge_contact.get_or_insert(t);
+        }
+    }
+
+    /// A pivot on the edge from `since` ended at `t`, by the contact force
+    /// falling through zero (`released`) or otherwise (rupture, the rest).
+    pub fn pivot_ended(&mut self, since: f64, t: f64, released: bool) {
+        if let Some(o) = self.current() {
+            o.pivot_time += t - since;
+            if released {
+                o.pivot_release.get_or_insert(t);
+            }
         }
     }
 
