@@ -12,7 +12,9 @@ use stiction_solver::case::Case;
 use stiction_solver::stroke::simulation::Summary;
 
 use crate::figures_cmd::{trace, with};
-use crate::plot::{heat_map, stacked_chart, HeatPanel, Marker, Panel, Series, SeriesLabelPosition};
+use crate::plot::{
+    heat_map, stacked_chart, HeatPanel, Marker, Panel, Series, SeriesLabelPosition, NO_LEGEND,
+};
 use crate::run_cmd::simulate;
 use crate::CliError;
 
@@ -138,30 +140,83 @@ pub fn pressure_maps(dir: &Path, base: &Case, quick: bool) -> Result<(), CliErro
     )
 }
 
+/// One curve of Fig. 14: a film and a rest film thickness, its rest tilts.
+struct Family {
+    label: &'static str,
+    /// The marker of its first edge contact.
+    contact_label: &'static str,
+    reynolds: bool,
+    /// `film.initial_thickness_m`, m (None: the case's).
+    rest_film: Option<f64>,
+    tilts: Vec<f64>,
+}
+
+/// The curves of Fig. 14: the full film and `reynolds` at the case's rest
+/// film, up to the largest rest tilt the seat allows
+/// (`(h_0 - h_r)/R_o`, 2.964e-3 rad here), and the full film on a rest
+/// film half as thick, where the thin edge reaches the seat sooner.
+fn families(quick: bool) -> Vec<Family> {
+    let (tilts, thin): (Vec<f64>, Vec<f64>) = if quick {
+        (vec![5e-5, 1e-3, 2.8e-3], vec![5e-5, 1e-3])
+    } else {
+        let decades = [1e-5, 2e-5, 5e-5, 1e-4, 2e-4, 5e-4, 1e-3];
+        let mut t = decades.to_vec();
+        t.extend([1.5e-3, 2e-3, 2.5e-3, 2.6e-3, 2.8e-3, 2.9e-3, 2.95e-3]);
+        let mut h = decades.to_vec();
+        h.extend([1.2e-3, 1.3e-3, 1.4e-3, 1.44e-3]);
+        (t, h)
+    };
+    vec![
+        Family {
+            label: "full film",
+            contact_label: "edge lands: full film",
+            reynolds: false,
+            rest_film: None,
+            tilts: tilts.clone(),
+        },
+        Family {
+            label: "reynolds (p_cav 30 kPa)",
+            contact_label: "edge lands: reynolds",
+            reynolds: true,
+            rest_film: None,
+            tilts,
+        },
+        Family {
+            label: "full film, h_0 12.7 um",
+            contact_label: "edge lands: h_0 12.7 um",
+            reynolds: false,
+            rest_film: Some(12.7e-6),
+            tilts: thin,
+        },
+    ]
+}
+
 /// Fig. 14: the opening delay, beside the level valve's, and the tilt's
 /// growth from rest to rupture, against the rest tilt `a_0` (log), for
-/// the full film and for `reynolds` (up to where the thin edge reaches the
-/// seat). With the rupture rule's gap cap a tilted plate peels open
-/// earlier than a level one: the delay falls with the tilt.
+/// the full film and `reynolds`, and the full film on a thinner rest
+/// film, up to the largest rest tilt the seat allows. With the rupture
+/// rule's gap cap a tilted plate peels open earlier than a level one; a
+/// plate whose thin edge lands on the seat pivots on it until rupture
+/// (the first rest tilt with a contact marked).
 pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), CliError> {
     let (n_r, n_phi) = if quick { (8, 32) } else { (16, 64) };
-    let tilts: &[f64] = if quick {
-        &[5e-5, 1e-3]
-    } else {
-        &[
-            1e-5, 2e-5, 5e-5, 1e-4, 2e-4, 5e-4, 1e-3, 1.5e-3, 2e-3, 2.5e-3,
-        ]
-    };
-    let (full_tilts, reynolds_tilts) = (tilts, tilts);
-    let mut jobs: Vec<(&str, f64)> = vec![("full film", 0.0), ("reynolds", 0.0)];
-    jobs.extend(full_tilts.iter().map(|a| ("full film", *a)));
-    jobs.extend(reynolds_tilts.iter().map(|a| ("reynolds", *a)));
+    let fams = families(quick);
+    // (family, rest tilt): the level run of each family first.
+    let mut jobs: Vec<(usize, f64)> = (0..fams.len()).map(|f| (f, 0.0)).collect();
+    for (f, fam) in fams.iter().enumerate() {
+        jobs.extend(fam.tilts.iter().map(|a| (f, *a)));
+    }
     let cases = jobs
         .iter()
-        .map(|(m, a)| with(base, &fem2d(n_r, n_phi, *m == "reynolds", *a)))
+        .map(|&(f, a)| {
+            let mut sets = fem2d(n_r, n_phi, fams[f].reynolds, a);
+            if let Some(h) = fams[f].rest_film {
+                sets.push(format!("film.initial_thickness_m={h:e}"));
+            }
+            with(base, &sets)
+        })
         .collect::<Result<Vec<_>, _>>()?;
-    // A run whose thin edge reaches the seat ends in an error: kept as
-    // such in the table, left out of the curves.
+    // A run that fails is kept as such in the table, left out of the curves.
     let outcomes: Vec<Result<Summary, String>> = cases
         .par_iter()
         .map(|c| {
@@ -175,55 +230,69 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
             }
         })
         .collect();
-    let level = |model: &str| -> Result<f64, CliError> {
-        jobs.iter()
-            .zip(&outcomes)
-            .find(|((m, a), _)| *m == model && *a == 0.0)
-            .and_then(|(_, o)| o.as_ref().ok())
-            .and_then(|s| s.delay_deg)
-            .ok_or_else(|| CliError::Input(format!("the level {model} run of fig14 failed")))
-    };
-    let levels = [level("full film")?, level("reynolds")?];
+    let levels = (0..fams.len())
+        .map(|f| {
+            jobs.iter()
+                .zip(&outcomes)
+                .find(|((g, a), _)| *g == f && *a == 0.0)
+                .and_then(|(_, o)| o.as_ref().ok())
+                .and_then(|s| s.delay_deg)
+                .ok_or_else(|| {
+                    CliError::Input(format!("the level {} run of fig14 failed", fams[f].label))
+                })
+        })
+        .collect::<Result<Vec<f64>, _>>()?;
     let path = dir.join("fig14_delay_vs_initial_tilt.csv");
     let err = csv_error(&path);
     let mut w = csv::Writer::from_path(&path).map_err(&err)?;
     w.write_record([
         "film",
+        "initial_thickness_m",
         "initial_tilt_rad",
         "delay_deg",
         "delay_over_level_deg",
         "tilt_at_rupture_rad",
+        "edge_contact_deg",
+        "pivot_time_s",
+        "pivot_release_deg",
         "error",
     ])
     .map_err(&err)?;
-    let mut curves: [[Vec<(f64, f64)>; 2]; 2] = Default::default();
-    // The first rest tilt whose full-film run ended with the thin edge on
-    // the seat.
-    let mut contact: Option<f64> = None;
-    for ((model, a0), o) in jobs.iter().zip(&outcomes) {
-        let m = usize::from(*model == "reynolds");
-        let (delay, tilt, error) = match o {
-            Ok(s) => (s.delay_deg, s.tilt_at_rupture, String::new()),
-            Err(e) => (None, None, e.clone()),
-        };
-        if error.contains("thin edge") && contact.is_none_or(|c| *a0 < c) {
-            contact = Some(*a0);
-        }
-        let extra = delay.map(|d| d - levels[m]);
+    let mut curves: [Vec<Vec<(f64, f64)>>; 2] =
+        [vec![Vec::new(); fams.len()], vec![Vec::new(); fams.len()]];
+    // Per family, the first rest tilt whose thin edge landed on the seat.
+    let mut contact: Vec<Option<f64>> = vec![None; fams.len()];
+    let rest = base.film.initial_thickness_m;
+    for ((f, a0), outcome) in jobs.iter().zip(&outcomes) {
+        let fam = &fams[*f];
         let o = |v: Option<f64>| v.map(|x| format!("{x:e}")).unwrap_or_default();
+        let (s, error) = match outcome {
+            Ok(s) => (Some(s), String::new()),
+            Err(e) => (None, e.clone()),
+        };
+        let delay = s.and_then(|s| s.delay_deg);
+        let tilt = s.and_then(|s| s.tilt_at_rupture);
+        let touched = s.and_then(|s| s.edge_contact_deg);
+        if touched.is_some() && *a0 > 0.0 && contact[*f].is_none_or(|c| *a0 < c) {
+            contact[*f] = Some(*a0);
+        }
         w.write_record([
-            model.to_string(),
+            fam.label.to_string(),
+            format!("{:e}", fam.rest_film.unwrap_or(rest)),
             format!("{a0:e}"),
             o(delay),
-            o(extra),
+            o(delay.map(|d| d - levels[*f])),
             o(tilt),
+            o(touched),
+            s.map(|s| format!("{:e}", s.pivot_time)).unwrap_or_default(),
+            o(s.and_then(|s| s.pivot_release_deg)),
             error,
         ])
         .map_err(&err)?;
         if let (Some(delay), Some(tilt)) = (delay, tilt) {
             if *a0 > 0.0 {
-                curves[0][m].push((a0.log10(), delay));
-                curves[1][m].push((a0.log10(), (tilt / a0).log10()));
+                curves[0][*f].push((a0.log10(), delay));
+                curves[1][*f].push((a0.log10(), (tilt / a0).log10()));
             }
         }
     }
@@ -240,14 +309,14 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
             Vec::new()
         }
     };
-    let level_lines = [span(0), span(1)];
-    // Each film's curve, then (top panel) its level valve's delay dashed in
-    // its colour (a companion: no legend entry of its own).
+    let level_lines: Vec<_> = (0..fams.len()).map(span).collect();
+    // Each family's curve, then (top panel) its level valve's delay dashed
+    // in its colour (a companion: no legend entry of its own).
     let series = |k: usize| {
         let mut s = Vec::new();
-        for (m, label) in [(0, "full film"), (1, "reynolds (p_cav 30 kPa)")] {
+        for (m, fam) in fams.iter().enumerate() {
             s.push(Series {
-                label,
+                label: fam.label,
                 points: &curves[k][m],
                 dashed: false,
                 marked: true,
@@ -263,20 +332,28 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
         }
         s
     };
-    // The contact, a dashed vertical line across both panels.
-    // (Short: the legend sits in the lower panel's clear corner.)
+    // The first contact of each family, a dashed vertical line across
+    // both panels.
     let markers: Vec<Marker> = contact
         .iter()
-        .map(|a| Marker {
-            x: a.log10(),
-            label: "thin edge on the seat (full film)",
+        .zip(&fams)
+        .filter_map(|(a, f)| {
+            a.map(|a| Marker {
+                x: a.log10(),
+                label: f.contact_label,
+            })
         })
         .collect();
     stacked_chart(
         &dir.join("fig14_delay_vs_initial_tilt"),
         &format!(
-            "Fig. 14: delay against the rest tilt (dashed: level valve, {:.2} and {:.2} deg)",
-            levels[0], levels[1]
+            "Fig. 14: delay against the rest tilt (dashed: level valves, {})",
+            levels
+                .iter()
+                .map(|l| format!("{l:.2}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+                + " deg"
         ),
         "log10 a_0 (rad)",
         &[
@@ -284,7 +361,7 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
                 secondary: None,
                 y_label: "opening delay (crank deg)",
                 series: series(0),
-                legend: SeriesLabelPosition::MiddleLeft,
+                legend: NO_LEGEND,
             },
             Panel {
                 secondary: None,

@@ -8,6 +8,8 @@
 //!   and the `jfo` oil balance and time order.
 //! * [`film2d`]: the film under a tilting valve against the closed forms,
 //!   a finer mesh, and the 1-D solver.
+//! * [`contact`]: the edge contact of a tilting plate, the pivot's
+//!   kinematics.
 //! * [`cycle`]: the compressor cycle's balances, settling, ideal limits,
 //!   cycle 0 against the stroke and the squeeze closed form.
 //!
@@ -17,6 +19,7 @@
 //! round-off floor take no part in the order check.
 
 mod cavitation;
+mod contact;
 mod cycle;
 mod film2d;
 mod film_cases;
@@ -70,6 +73,7 @@ pub fn run() -> Result<Report, SolverError> {
     series.push(stefan_limit_series());
     series.extend(cavitation_series()?);
     series.extend(film2d_series()?);
+    series.extend(contact::contact_series()?);
     series.extend(cycle_series()?);
     series.extend(real_gas_series()?);
     let passed = series.iter().all(|s| s.passed);
