@@ -50,7 +50,7 @@ const POLISH_SWEEPS: usize = 4;
 
 impl Film2dSolver {
     /// `y = K x` with `K` stored as its upper triangle.
-    fn k_times(&self, x: &[f64], y: &mut [f64]) {
+    pub(super) fn k_times(&self, x: &[f64], y: &mut [f64]) {
         y.iter_mut().for_each(|v| *v = 0.0);
         for c in 0..self.n {
             for k in self.col_ptr[c]..self.col_ptr[c + 1] {
@@ -90,7 +90,7 @@ impl Film2dSolver {
     }
 
     /// Active-set sweeps from `active` until the set settles.
-    fn active_set(
+    pub(super) fn active_set(
         &mut self,
         q: &[f64],
         active: &mut [bool],
@@ -114,7 +114,7 @@ impl Film2dSolver {
     }
 
     /// clarabel on the scaled problem, polished by active-set sweeps.
-    fn clarabel(
+    pub(super) fn clarabel(
         &mut self,
         q: &[f64],
         active: &mut [bool],

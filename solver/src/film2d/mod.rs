@@ -14,6 +14,8 @@
 //! * [`Film2dParams`], [`Pose`]: the land, the oil and the valve's pose;
 //! * [`Film2dSolver::solve_reynolds`]: the `reynolds` cavitating film as a
 //!   bound-constrained QP (clarabel or the active set);
+//! * [`Jfo2dFilm`]: the mass-conserving film, on an M-matrix operator (P1
+//!   radially, two-point fluxes across the angular faces);
 //! * [`Film2dSolver`]: the mesh, the sparsity pattern and the symbolic
 //!   factorisation (geometric nested dissection) made once; every pose
 //!   reuses them and the solver's workspaces;
@@ -22,11 +24,13 @@
 //!   complement of their two interface lines.
 
 mod cavitation;
+mod jfo;
 mod ordering;
 mod solver;
 mod split;
 
 pub use cavitation::Cavitating2dSolution;
+pub use jfo::{Jfo2dFilm, Jfo2dSolution};
 pub use ordering::{nested_dissection, Ordering2d};
 pub use solver::{Film2dSettings, Film2dSolution, Film2dSolver};
 

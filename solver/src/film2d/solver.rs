@@ -341,7 +341,7 @@ impl Film2dSolver {
 
     /// The Dirichlet pressures of the port-edge ring and the rim ring at
     /// `pose`, `2 n_phi` values (ring 0, then ring n_r).
-    fn boundary_pressures(&mut self, pose: &Pose) {
+    pub(super) fn boundary_pressures(&mut self, pose: &Pose) {
         let n_phi = self.mesh.n_phi();
         let (ri, ro) = (self.params.r_inner, self.params.r_outer);
         let m = self.params.meniscus();

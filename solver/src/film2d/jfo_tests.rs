@@ -1,0 +1,142 @@
+use super::*;
+use crate::{CavitatingFilm, FilmParams, FilmSettings, FilmState, QpSettings};
+
+const H0: f64 = 25.4e-6;
+const P: f64 = 1e5;
+const P_CAV: f64 = 3e4;
+
+fn film(n_r: usize, n_phi: usize, scheme: JfoScheme) -> Jfo2dFilm {
+    Jfo2dFilm::new(
+        Film2dParams::default(),
+        Film2dSettings {
+            n_r,
+            n_phi,
+            ..Default::default()
+        },
+        P_CAV,
+        QpMethod::ActiveSet,
+        scheme,
+    )
+    .unwrap()
+}
+
+/// The 100 Hz squeeze `h = h_0 (1 + 0.5 sin 2 pi f t)`: it opens (the film
+/// cavitates) and closes again (it re-forms).
+fn gap(t: f64) -> f64 {
+    H0 * (1.0 + 0.5 * (2.0 * PI * 100.0 * t).sin())
+}
+
+fn pose(t: f64, tilt: f64) -> Pose {
+    Pose {
+        gap: gap(t),
+        tilt_x: tilt * (2.0 * PI * 100.0 * t).cos(),
+        tilt_y: 0.5 * tilt * (2.0 * PI * 100.0 * t).sin(),
+        p_suction: P,
+        p_cylinder: P,
+        ..Default::default()
+    }
+}
+
+/// A level valve: the 2-D film is the 1-D `jfo` film on every ray, step
+/// for step, through the cavity's opening and its re-forming.
+#[test]
+fn a_level_valve_is_the_one_dimensional_film_on_every_ray() {
+    let (n_r, n_phi) = (12, 16);
+    let mut f2 = film(n_r, n_phi, JfoScheme::Bdf2);
+    let mut f1 = CavitatingFilm::new(
+        FilmParams::new(7e-3, 8.4e-3, 0.38),
+        FilmSettings::default().elements(n_r),
+        P_CAV,
+        QpSettings {
+            method: QpMethod::ActiveSet,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    f2.reset_full_film(&pose(0.0, 0.0)).unwrap();
+    f1.reset_full_film(H0).unwrap();
+    let dt = 1e-2 / 200.0;
+    let mut cavitated = false;
+    for k in 1..=200 {
+        let t = k as f64 * dt;
+        let s2 = f2.step(&pose(t, 0.0), dt).unwrap();
+        let s1 = f1.step_jfo(&FilmState::new(gap(t), 0.0, P, P), dt).unwrap();
+        f2.commit();
+        f1.commit();
+        cavitated |= s1.cavitated_nodes > 0;
+        for i in 0..=n_r {
+            for j in 0..n_phi {
+                let m = i * n_phi + j;
+                assert!(
+                    (s2.pressure[m] - s1.pressure[i]).abs() < 1e-9 * P,
+                    "step {k} ring {i}: {} vs {}",
+                    s2.pressure[m],
+                    s1.pressure[i]
+                );
+                assert!(
+                    (s2.theta[m] - s1.theta[i]).abs() < 1e-9,
+                    "step {k} ring {i}"
+                );
+            }
+        }
+        assert!((s2.force / s1.f_film - 1.0).abs() < 1e-9, "step {k}");
+        assert!(
+            (s2.oil_volume / s1.oil_volume - 1.0).abs() < 1e-12,
+            "step {k}"
+        );
+        assert_eq!(s2.step_order, s1.step_order);
+    }
+    assert!(cavitated, "the squeeze must cavitate");
+}
+
+/// The operator is an M-matrix at a cell aspect ratio far above sqrt 2
+/// (off the diagonal only negative couplings, each row's diagonal the sum
+/// of its conductances), and a tilting squeeze keeps `theta_f` in [0, 1]
+/// with the oil balance to round-off every step.
+#[test]
+fn a_tilting_squeeze_keeps_the_film_fraction_in_range_and_balances_the_oil() {
+    // dr = 0.35 mm, R_o dphi = 0.1 mm: aspect 3.4 (Q1 fails at 1.41).
+    let mut f = film(4, 512, JfoScheme::Bdf2);
+    let tilt = 0.5 * H0 / 8.4e-3;
+    f.reset_full_film(&pose(0.0, tilt)).unwrap();
+    f.assemble(&pose(2.5e-3, tilt)).unwrap();
+    let s = &f.solver;
+    for c in 0..s.n {
+        let mut row = f.rim[c][0] + f.rim[c][1];
+        for k in s.col_ptr[c]..s.col_ptr[c + 1] {
+            let r = s.row_idx[k];
+            if r != c {
+                assert!(s.values[k] <= 0.0, "K[{r}, {c}] = {}", s.values[k]);
+                row -= s.values[k];
+            }
+        }
+        // Lower-triangle entries of column c are the upper ones of rows > c.
+        for c2 in c + 1..s.n {
+            for k in s.col_ptr[c2]..s.col_ptr[c2 + 1] {
+                if s.row_idx[k] == c {
+                    row -= s.values[k];
+                }
+            }
+        }
+        let diag = s.values[s.col_ptr[c + 1] - 1];
+        assert!(
+            (diag - row).abs() <= 1e-12 * diag,
+            "row {c}: {diag} vs {row}"
+        );
+        if c > 64 {
+            break;
+        }
+    }
+    let dt = 1e-2 / 400.0;
+    let (mut worst, mut cavity) = (0.0f64, 0.0f64);
+    for k in 1..=400 {
+        let s = f.step(&pose(k as f64 * dt, tilt), dt).unwrap();
+        f.commit();
+        assert!(s.theta_min >= -1e-12, "step {k}: theta {}", s.theta_min);
+        assert!(s.theta.iter().all(|t| *t <= 1.0 + 1e-12));
+        worst = worst.max(s.balance_error.abs() / s.oil_volume);
+        cavity = cavity.max(s.cavitated_area_fraction);
+    }
+    assert!(cavity > 0.05, "{cavity}");
+    assert!(worst < 1e-13, "balance {worst:e}");
+}
