@@ -3,7 +3,7 @@
 
 use stiction_solver::case::{Case, FilmForceKind};
 use stiction_solver::stroke::film_model::{FemFilm, FilmForce, FilmForceModel, Profile};
-use stiction_solver::stroke::tilting_film::Fem2dFilm;
+use stiction_solver::stroke::tilting_film::{Cavitation2dModel, Fem2dFilm};
 use stiction_solver::CavitationModel;
 use stiction_solver::{FilmParams, SolverError};
 
@@ -29,7 +29,16 @@ pub fn film_for_case(case: &Case) -> Result<Option<Box<dyn FilmForceModel>>, Sol
         FilmForceKind::Fem2d => {
             let (params2d, settings2d) = case.film2d()?;
             let (cav, p_cav, qp) = case.cavitation()?;
-            let cavitation = (cav == CavitationModel::Reynolds).then_some((p_cav, qp.method));
+            let method = qp.method;
+            let cavitation = match cav {
+                CavitationModel::None => Cavitation2dModel::None,
+                CavitationModel::Reynolds => Cavitation2dModel::Reynolds { p_cav, method },
+                CavitationModel::Jfo => Cavitation2dModel::Jfo {
+                    p_cav,
+                    method,
+                    scheme: case.jfo_scheme()?,
+                },
+            };
             Box::new(Fem2dFilm::new(params2d, settings2d, cavitation)?)
         }
     }))

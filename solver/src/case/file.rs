@@ -260,7 +260,7 @@ impl Case {
     }
 
     /// The 2-D film of `film.model = "fem2d"`: its parameters and mesh,
-    /// checked (a flat seat; `reynolds` or no cavitation).
+    /// checked (a flat seat).
     pub fn film2d(&self) -> Result<(Film2dParams, Film2dSettings), SolverError> {
         let (p, _) = self.film()?;
         let f = &self.film;
@@ -269,12 +269,6 @@ impl Case {
                 "film.model = \"fem2d\" needs a flat seat (film.seat = \"flat\"), got {}",
                 p.seat
             )));
-        }
-        if f.cavitation == "jfo" {
-            return Err(SolverError::Case(
-                "film.model = \"fem2d\" takes film.cavitation = \"none\" or \"reynolds\", got \"jfo\""
-                    .into(),
-            ));
         }
         check("film.nr", f.nr as f64, "a whole number >= 2", |v| v >= 2.0)?;
         check("film.nphi", f.nphi as f64, "a whole number >= 8", |v| {

@@ -95,10 +95,10 @@ pub trait FilmForceModel {
         self.force(gap, gap_rate, p_s, p_c)
     }
 
-    /// Commits the film state at an accepted time and state (no-op for
+    /// Commits the film state at an accepted time and pose (no-op for
     /// models without history).
-    fn commit(&mut self, t: f64, gap: f64, p_s: f64, p_c: f64) -> Result<(), SolverError> {
-        let _ = (t, gap, p_s, p_c);
+    fn commit(&mut self, t: f64, pose: &Pose) -> Result<(), SolverError> {
+        let _ = (t, pose);
         Ok(())
     }
 
@@ -124,20 +124,14 @@ pub trait FilmForceModel {
     /// to `t` at the given state, relative to the full film's contents, and
     /// the step's order (its local error `~ dt^(order + 1)`) (`jfo`; None
     /// without a history, or while it is too short for an estimate).
-    fn step_error(
-        &mut self,
-        t: f64,
-        gap: f64,
-        p_s: f64,
-        p_c: f64,
-    ) -> Result<Option<(f64, u8)>, SolverError> {
-        let _ = (t, gap, p_s, p_c);
+    fn step_error(&mut self, t: f64, pose: &Pose) -> Result<Option<(f64, u8)>, SolverError> {
+        let _ = (t, pose);
         Ok(None)
     }
 
-    /// Restarts the history: a full film at rest at `gap` at time `t`.
-    fn reset(&mut self, t: f64, gap: f64, p_s: f64, p_c: f64) -> Result<(), SolverError> {
-        let _ = (t, gap, p_s, p_c);
+    /// Restarts the history: a full film at rest at `pose` at time `t`.
+    fn reset(&mut self, t: f64, pose: &Pose) -> Result<(), SolverError> {
+        let _ = (t, pose);
         Ok(())
     }
 
@@ -488,13 +482,8 @@ impl FilmForceModel for FemFilm {
         self.jfo.is_some()
     }
 
-    fn step_error(
-        &mut self,
-        t: f64,
-        gap: f64,
-        p_s: f64,
-        p_c: f64,
-    ) -> Result<Option<(f64, u8)>, SolverError> {
+    fn step_error(&mut self, t: f64, pose: &Pose) -> Result<Option<(f64, u8)>, SolverError> {
+        let (gap, p_s, p_c) = (pose.gap, pose.p_suction, pose.p_cylinder);
         let (Some(h), Some(c)) = (self.jfo, self.cavitating.as_mut()) else {
             return Ok(None);
         };
@@ -526,7 +515,8 @@ impl FilmForceModel for FemFilm {
         Ok(cavitating_force(&s))
     }
 
-    fn commit(&mut self, t: f64, gap: f64, p_s: f64, p_c: f64) -> Result<(), SolverError> {
+    fn commit(&mut self, t: f64, pose: &Pose) -> Result<(), SolverError> {
+        let (gap, p_s, p_c) = (pose.gap, pose.p_suction, pose.p_cylinder);
         let (Some(h), Some(c)) = (self.jfo.as_mut(), self.cavitating.as_mut()) else {
             return Ok(());
         };
@@ -540,7 +530,8 @@ impl FilmForceModel for FemFilm {
         Ok(())
     }
 
-    fn reset(&mut self, t: f64, gap: f64, p_s: f64, p_c: f64) -> Result<(), SolverError> {
+    fn reset(&mut self, t: f64, pose: &Pose) -> Result<(), SolverError> {
+        let (gap, p_s, p_c) = (pose.gap, pose.p_suction, pose.p_cylinder);
         let (Some(h), Some(c)) = (self.jfo.as_mut(), self.cavitating.as_mut()) else {
             return Ok(());
         };

@@ -6,7 +6,7 @@
 //! committed, and the event's reset ([`super::transitions`]).
 
 use super::events::{self, Samples, Watch};
-use super::film_model::FilmForceModel;
+use super::film_model::{FilmForceModel, Pose};
 use super::gas::Gas;
 use super::integrator::{self, StepSettings, Stepper, SystemError, Tolerances};
 use super::layout::{Branches, MAX_DIM, MAX_VALVES};
@@ -293,8 +293,8 @@ impl Machine<'_> {
             return Ok(SystemError::NONE);
         }
         let (mut worst, mut power) = (0.0f64, f64::INFINITY);
-        self.each_film(t, y, true, |f, gap, port, back| {
-            if let Some((e, order)) = f.step_error(t, gap, port, back)? {
+        self.each_film(t, y, true, |f, pose| {
+            if let Some((e, order)) = f.step_error(t, pose)? {
                 worst = worst.max(e);
                 power = power.min(f64::from(order) + 1.0);
             }
@@ -312,20 +312,18 @@ impl Machine<'_> {
     /// Commits the films with a history (jfo) of the valves on their films
     /// at an accepted state.
     fn commit_films(&mut self, t: f64, y: &[f64]) -> Result<(), SolverError> {
-        self.each_film(t, y, false, |f, gap, port, back| {
-            f.commit(t, gap, port, back)
-        })
+        self.each_film(t, y, false, |f, pose| f.commit(t, pose))
     }
 
-    /// `each(film, gap, P_port, P_back)` for the film of every valve in
-    /// its film phase (with `history_only`, of those whose film has a
-    /// history) at the state `(t, y)`.
+    /// `each(film, pose)` for the film of every valve in its film phase
+    /// (with `history_only`, of those whose film has a history) at the
+    /// state `(t, y)`.
     fn each_film(
         &mut self,
         t: f64,
         y: &[f64],
         history_only: bool,
-        mut each: impl FnMut(&mut dyn FilmForceModel, f64, f64, f64) -> Result<(), SolverError>,
+        mut each: impl FnMut(&mut dyn FilmForceModel, &Pose) -> Result<(), SolverError>,
     ) -> Result<(), SolverError> {
         let (p, _) = self.gas_at(t, y)?;
         for k in 0..self.valves.len() {
@@ -335,10 +333,9 @@ impl Machine<'_> {
             }
             let q = self.coords_at(k, y);
             let v = &mut self.valves[k];
-            let gap = v.initial_gap + q[0];
-            let (port, back) = v.pressures(p);
+            let pose = v.pose(&q, p);
             if let Some(f) = v.film.as_mut() {
-                each(&mut **f, gap, port, back)?;
+                each(&mut **f, &pose)?;
             }
         }
         Ok(())

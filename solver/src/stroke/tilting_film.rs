@@ -8,11 +8,16 @@
 //! are kept for the last pose, so the integrator's Jacobian columns in the
 //! rates and the output rows at an accepted state cost no new solve. The
 //! `reynolds` film is not affine in the rates: every load is a QP solve,
-//! warm-started from the last active set.
+//! warm-started from the last active set. The mass-conserving `jfo` film
+//! ([`Jfo2dFilm`]) has a history: the loads of a trial state are a step
+//! from the last committed time, and its step error joins the
+//! integrator's; the rupture criterion still reads the full film's lift
+//! damping.
 
 use super::film_model::{FilmForce, FilmForceModel, FilmLoads, Pose, Profile};
+use crate::film::jfo::JfoScheme;
 use crate::film::qp::QpMethod;
-use crate::film2d::{Film2dParams, Film2dSettings, Film2dSolver};
+use crate::film2d::{Film2dParams, Film2dSettings, Film2dSolver, Jfo2dFilm, Jfo2dSolution};
 use crate::SolverError;
 
 /// The full film at the last pose: `Q_0` and `C`.
@@ -33,12 +38,51 @@ struct Cavitation2d {
     active: Vec<bool>,
 }
 
-/// The 2-D finite-element film: full or `reynolds`.
+/// The cavitation of a 2-D film.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Cavitation2dModel {
+    /// The full film.
+    None,
+    /// `reynolds` at `p_cav` (Pa), the QP by `method`.
+    Reynolds { p_cav: f64, method: QpMethod },
+    /// The mass-conserving `jfo` film at `p_cav` (Pa), advanced by `scheme`.
+    Jfo {
+        p_cav: f64,
+        method: QpMethod,
+        scheme: JfoScheme,
+    },
+}
+
+/// The `jfo` film of the 2-D film and its last commit.
+#[derive(Debug)]
+struct Jfo2d {
+    film: Jfo2dFilm,
+    t_commit: f64,
+    /// The solution at the last commit (or at the reset).
+    committed: Jfo2dSolution,
+}
+
+/// The 2-D finite-element film: full, `reynolds` or `jfo`.
 #[derive(Debug)]
 pub struct Fem2dFilm {
     solver: Film2dSolver,
     cavitation: Option<Cavitation2d>,
+    jfo: Option<Jfo2d>,
     cache: Option<PoseCache>,
+}
+
+/// The loads of a `jfo` solution (all in `f_gas`, as `reynolds`').
+fn jfo_loads(s: &Jfo2dSolution) -> FilmLoads {
+    FilmLoads {
+        force: FilmForce {
+            f_gas: s.force,
+            f_film: s.force,
+            cavity_fraction: s.cavitated_area_fraction,
+            ..Default::default()
+        },
+        moment_x: s.moment_x,
+        moment_y: s.moment_y,
+    }
 }
 
 fn key(pose: &Pose) -> [f64; 5] {
@@ -52,22 +96,39 @@ fn key(pose: &Pose) -> [f64; 5] {
 }
 
 impl Fem2dFilm {
-    /// The full film (`cavitation = None`) or the `reynolds` film with
-    /// cavitation pressure `p_cav` (Pa) solved by `method`.
+    /// The film with `cavitation` on `settings`' mesh.
     pub fn new(
         params: Film2dParams,
         settings: Film2dSettings,
-        cavitation: Option<(f64, QpMethod)>,
+        cavitation: Cavitation2dModel,
     ) -> Result<Self, SolverError> {
         let solver = Film2dSolver::new(params, settings)?;
-        let cavitation = cavitation.map(|(p_cav, method)| Cavitation2d {
-            p_cav,
-            method,
-            active: vec![false; solver.unknowns()],
-        });
+        let (mut reynolds, mut jfo) = (None, None);
+        match cavitation {
+            Cavitation2dModel::None => {}
+            Cavitation2dModel::Reynolds { p_cav, method } => {
+                reynolds = Some(Cavitation2d {
+                    p_cav,
+                    method,
+                    active: vec![false; solver.unknowns()],
+                })
+            }
+            Cavitation2dModel::Jfo {
+                p_cav,
+                method,
+                scheme,
+            } => {
+                jfo = Some(Jfo2d {
+                    film: Jfo2dFilm::new(params, settings, p_cav, method, scheme)?,
+                    t_commit: 0.0,
+                    committed: Jfo2dSolution::default(),
+                })
+            }
+        }
         Ok(Self {
             solver,
-            cavitation,
+            cavitation: reynolds,
+            jfo,
             cache: None,
         })
     }
@@ -153,15 +214,67 @@ impl FilmForceModel for Fem2dFilm {
         true
     }
 
-    /// The film has no history: the loads do not depend on the time.
-    fn loads_at(&mut self, _t: f64, pose: &Pose) -> Result<FilmLoads, SolverError> {
-        self.loads(pose)
+    /// Without a history the loads do not depend on the time; `jfo`: a
+    /// step from the last commit to `t` (the committed loads at it).
+    fn loads_at(&mut self, t: f64, pose: &Pose) -> Result<FilmLoads, SolverError> {
+        let Some(j) = self.jfo.as_mut() else {
+            return self.loads(pose);
+        };
+        let dt = t - j.t_commit;
+        if dt <= 0.0 {
+            return Ok(jfo_loads(&j.committed));
+        }
+        Ok(jfo_loads(&j.film.step(pose, dt)?))
+    }
+
+    fn has_history(&self) -> bool {
+        self.jfo.is_some()
+    }
+
+    fn step_error(&mut self, t: f64, pose: &Pose) -> Result<Option<(f64, u8)>, SolverError> {
+        let Some(j) = self.jfo.as_mut() else {
+            return Ok(None);
+        };
+        let dt = t - j.t_commit;
+        if dt <= 0.0 {
+            return Ok(None);
+        }
+        // The step the commit at the same pose takes (the film caches it).
+        let s = j.film.step(pose, dt)?;
+        Ok(s.local_error.map(|e| (e, s.step_order)))
+    }
+
+    fn commit(&mut self, t: f64, pose: &Pose) -> Result<(), SolverError> {
+        let Some(j) = self.jfo.as_mut() else {
+            return Ok(());
+        };
+        let dt = t - j.t_commit;
+        if dt > 0.0 {
+            j.committed = j.film.step(pose, dt)?;
+            j.film.commit();
+            j.t_commit = t;
+        }
+        Ok(())
+    }
+
+    fn reset(&mut self, t: f64, pose: &Pose) -> Result<(), SolverError> {
+        let Some(j) = self.jfo.as_mut() else {
+            return Ok(());
+        };
+        j.film.reset_full_film(pose)?;
+        j.committed = j.film.solve_quasi_static(pose)?;
+        j.t_commit = t;
+        Ok(())
     }
 
     /// Full film: `Q_0 - C qdot`, with `f_gas` the static force `F_0` (gas
     /// and meniscus together) and `f_viscous = -(C qdot)_F`. `reynolds`:
-    /// the QP's loads, all in `f_gas`, and the cavitated area fraction.
+    /// the QP's loads, all in `f_gas`, and the cavitated area fraction;
+    /// `jfo` without a time: the quasi-static film at the pose.
     fn loads(&mut self, pose: &Pose) -> Result<FilmLoads, SolverError> {
+        if let Some(j) = self.jfo.as_mut() {
+            return Ok(jfo_loads(&j.film.solve_quasi_static(pose)?));
+        }
         if let Some(cav) = self.cavitation.as_mut() {
             let s = self
                 .solver
@@ -203,14 +316,30 @@ impl FilmForceModel for Fem2dFilm {
         if self.cavitation.is_some() {
             return Ok(None);
         }
+        if self.jfo.is_some() {
+            // A step sees the volumes at the pose, not the rates.
+            return Ok(Some([[0.0; 3]; 3]));
+        }
         let c = self.full_film(pose)?;
         Ok(Some(c.damping.map(|row| row.map(|v| -v))))
     }
 
-    /// Every node of the mesh, ring by ring: `radii`, `phi` and the pressure.
+    /// Every node of the mesh, ring by ring: `radii`, `phi` and the
+    /// pressure (`jfo`: the last committed step's, with its film fraction).
     fn profile_at(&mut self, pose: &Pose) -> Result<Option<Profile>, SolverError> {
-        let (pressure, theta) = match self.cavitation.as_mut() {
-            Some(cav) => {
+        let jfo = self
+            .jfo
+            .as_ref()
+            .filter(|j| !j.committed.pressure.is_empty())
+            .map(|j| (j.committed.pressure.clone(), j.committed.theta.clone()));
+        let (pressure, theta) = match (jfo, self.cavitation.as_mut()) {
+            (Some(pt), _) => pt,
+            (None, None) => {
+                let p = self.solver.solve(pose)?.pressure;
+                let n = p.len();
+                (p, vec![1.0; n])
+            }
+            (None, Some(cav)) => {
                 let s = self
                     .solver
                     .solve_reynolds(pose, cav.p_cav, cav.method, &mut cav.active)?;
@@ -224,11 +353,6 @@ impl FilmForceModel for Fem2dFilm {
                     .map(|p| if *p <= floor { 0.0 } else { 1.0 })
                     .collect();
                 (s.pressure, theta)
-            }
-            None => {
-                let p = self.solver.solve(pose)?.pressure;
-                let n = p.len();
-                (p, vec![1.0; n])
             }
         };
         let mesh = self.solver.mesh();

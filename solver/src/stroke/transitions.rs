@@ -246,10 +246,10 @@ impl Machine<'_> {
             }
             (true, FilmReform::Squeeze { roughness }) => {
                 v.floor = roughness - v.initial_gap;
-                let (port, back) = v.pressures(p_c);
                 let gap = v.initial_gap;
+                let pose = v.pose(&v.q, p_c);
                 if let Some(f) = v.film.as_mut() {
-                    f.reset(t, gap, port, back)?;
+                    f.reset(t, &pose)?;
                 }
                 // Held shut (W > 0) it squeezes the film before it lifts;
                 // pushed open at once it lifts off on landing.
@@ -273,9 +273,10 @@ impl Machine<'_> {
         match v.phase {
             Phase::Resting => {
                 let gap = v.initial_gap + v.q[0];
-                let (port, back) = v.pressures(p_c);
+                // At rest: the rates are zero.
+                let pose = v.pose(&v.q, p_c);
                 if let Some(f) = v.film.as_mut() {
-                    f.reset(t, gap, port, back)?;
+                    f.reset(t, &pose)?;
                 }
                 v.phase = Phase::Film;
                 v.lifted = true;
