@@ -198,12 +198,16 @@ impl Jfo2dFilm {
             "finite and >= 0",
             |v| v >= 0.0,
         )?;
-        let solver = Film2dSolver::new(
+        let solver = Film2dSolver::with_stencil(
             params,
             Film2dSettings {
                 split: false,
+                // Measured on the stroke at 16 x 64: simplicial 15 % faster;
+                // supernodal wins on the large meshes.
+                supernodal: Some((settings.n_r.saturating_sub(1)) * settings.n_phi >= 4096),
                 ..settings
             },
+            true,
         )?;
         let mesh = solver.mesh();
         let (n_r, n_phi, n) = (mesh.n_r(), mesh.n_phi(), solver.unknowns());
@@ -267,6 +271,9 @@ impl Jfo2dFilm {
         let values = &mut self.solver.values;
         for j in 0..n_phi {
             let gk = g.strip_powers(j, pose);
+            for (ring, hat) in g.hat.iter().enumerate() {
+                self.volume[ring * n_phi + j] = h * g.dphi * hat[2] + gk[1] * hat[3];
+            }
             // Radial cells: e joins ring e and e + 1.
             for (e, rk) in g.radial.iter().enumerate() {
                 let t = c12 * cube(h, std::array::from_fn(|k| gk[k] * rk[k]));
@@ -302,11 +309,7 @@ impl Jfo2dFilm {
                 values[self.slots[m][2]] -= t;
             }
         }
-        for m in 0..self.volume.len() {
-            let (ring, j) = (m / n_phi, m % n_phi);
-            let hat = g.hat[ring];
-            self.volume[m] = h * g.dphi * hat[2] + g.strip_powers(j, pose)[1] * hat[3];
-        }
+
         self.solver.bc_floor = self.p_cav;
         self.solver.boundary_pressures(pose);
         self.solver.bc_floor = f64::NEG_INFINITY;

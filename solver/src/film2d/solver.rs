@@ -156,6 +156,18 @@ impl Film2dSolver {
     /// The mesh, the pattern of `K_II`, the ordering and the symbolic
     /// factorisation, and every workspace.
     pub fn new(params: Film2dParams, settings: Film2dSettings) -> Result<Self, SolverError> {
+        Self::with_stencil(params, settings, false)
+    }
+
+    /// As [`Self::new`]; with `five_point` the pattern holds only the
+    /// couplings along a ray and along a ring (the two-point fluxes of
+    /// [`super::Jfo2dFilm`]: a third of Q1's fill), and the Q1 assembly is
+    /// not to be used.
+    pub(super) fn with_stencil(
+        params: Film2dParams,
+        settings: Film2dSettings,
+        five_point: bool,
+    ) -> Result<Self, SolverError> {
         params.validate()?;
         let mesh = AnnulusMesh::new(
             params.r_inner,
@@ -175,8 +187,12 @@ impl Film2dSolver {
         for i in 0..n_r {
             for j in 0..n_phi {
                 let nodes = mesh.cell_nodes(i, j);
-                for &a in &nodes {
-                    for &b in &nodes {
+                for (la, &a) in nodes.iter().enumerate() {
+                    for (lb, &b) in nodes.iter().enumerate() {
+                        // Corners 0-2 and 1-3 are the cell's diagonals.
+                        if five_point && (la + lb == 2 || la + lb == 4) && la != lb {
+                            continue;
+                        }
                         if let (Some(ia), Some(ib)) = (unknown(a), unknown(b)) {
                             if ia <= ib {
                                 columns[ib].push(ia);
