@@ -3,7 +3,11 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::Args;
+use std::f64::consts::PI;
+
 use stiction_solver::film::squeeze::{self, GapMotion, SqueezeRun};
+use stiction_solver::film2d::squeeze::{self as squeeze2d, TiltMotion};
+use stiction_solver::film2d::{Film2dParams, Film2dSettings};
 use stiction_solver::{CavitationModel, JfoScheme, QpMethod, QpSettings, SolverError};
 
 use crate::land::LandArgs;
@@ -58,12 +62,106 @@ pub struct SqueezeArgs {
     #[arg(long, default_value = "bdf2")]
     jfo_scheme: String,
     /// Output CSV (t_s,h_m,f_film_n,cavity_inner_m,cavity_outer_m,oil_volume_m3,
-    /// volume_balance_error_m3,p_min_pa,qp_iterations).
+    /// volume_balance_error_m3,p_min_pa,qp_iterations,moment_x_n_m,
+    /// cavitated_area_fraction).
     #[arg(long, default_value = "out/squeeze.csv")]
     out: String,
+    /// The 2-D film on the whole annulus (flat seat) on --nr x --nphi
+    /// cells instead of the 1-D film on --nodes elements; the valve may
+    /// tilt (--tilt-amplitude).
+    #[arg(long)]
+    film2d: bool,
+    /// Radial cells n_r of the 2-D film (>= 2).
+    #[arg(long, default_value_t = 16)]
+    nr: usize,
+    /// Angular cells n_phi of the 2-D film (>= 8).
+    #[arg(long, default_value_t = 64)]
+    nphi: usize,
+    /// Tilt amplitude A, rad: a_x = A sin(2 pi F t + phase) (needs --film2d).
+    #[arg(long, allow_hyphen_values = true)]
+    tilt_amplitude: Option<f64>,
+    /// Tilt frequency F, Hz (default: the sine's --frequency; needs --film2d).
+    #[arg(long, allow_hyphen_values = true)]
+    tilt_frequency: Option<f64>,
+    /// Tilt phase, degrees (default 0; needs --film2d).
+    #[arg(long, allow_hyphen_values = true)]
+    tilt_phase: Option<f64>,
+}
+
+/// The CSV's columns.
+const COLUMNS: [&str; 11] = [
+    "t_s",
+    "h_m",
+    "f_film_n",
+    "cavity_inner_m",
+    "cavity_outer_m",
+    "oil_volume_m3",
+    "volume_balance_error_m3",
+    "p_min_pa",
+    "qp_iterations",
+    "moment_x_n_m",
+    "cavitated_area_fraction",
+];
+
+/// A row of either film, as text.
+type Fields = [String; 11];
+
+/// The flags of the 2-D film, checked: its land, mesh and tilt.
+fn film2d_setup(
+    args: &SqueezeArgs,
+) -> Result<Option<(Film2dParams, Film2dSettings, TiltMotion)>, CliError> {
+    if !args.film2d {
+        for (flag, set) in [
+            ("--tilt-amplitude", args.tilt_amplitude.is_some()),
+            ("--tilt-frequency", args.tilt_frequency.is_some()),
+            ("--tilt-phase", args.tilt_phase.is_some()),
+        ] {
+            if set {
+                return Err(CliError::Input(format!(
+                    "{flag} needs --film2d (the 1-D film keeps the valve level)"
+                )));
+            }
+        }
+        return Ok(None);
+    }
+    for (flag, value, least) in [("--nr", args.nr, 2), ("--nphi", args.nphi, 8)] {
+        if value < least {
+            return Err(CliError::Input(format!(
+                "{flag} must be a whole number >= {least}, got {value}"
+            )));
+        }
+    }
+    let (p, settings) = args.land.film()?;
+    if !p.seat.is_flat() {
+        return Err(CliError::Input(format!(
+            "--film2d needs a flat seat (--seat flat), got {}",
+            p.seat
+        )));
+    }
+    let params = Film2dParams {
+        r_inner: p.r_inner,
+        r_outer: p.r_outer,
+        viscosity: p.viscosity,
+        surface_tension: p.surface_tension,
+        contact_angle_deg: p.contact_angle_deg,
+        inner_meniscus: p.inner_meniscus,
+    };
+    let mesh = Film2dSettings {
+        n_r: args.nr,
+        n_phi: args.nphi,
+        grading: settings.grading,
+        ..Default::default()
+    };
+    let tilt = TiltMotion {
+        amplitude: args.tilt_amplitude.unwrap_or(0.0),
+        frequency: args.tilt_frequency.unwrap_or(args.frequency),
+        phase_deg: args.tilt_phase.unwrap_or(0.0),
+    };
+    Ok(Some((params, mesh, tilt)))
 }
 
 pub fn run(args: &SqueezeArgs) -> Result<ExitCode, CliError> {
+    let two_d = film2d_setup(args)?;
     let (params, settings) = args.land.film()?;
     let model: CavitationModel = args.cavitation.parse().map_err(CliError::Input)?;
     let method: QpMethod = args.qp.parse().map_err(CliError::Input)?;
@@ -118,18 +216,7 @@ pub fn run(args: &SqueezeArgs) -> Result<ExitCode, CliError> {
             })?;
         }
         let mut w = csv::Writer::from_path(&args.out).map_err(csv_err)?;
-        w.write_record([
-            "t_s",
-            "h_m",
-            "f_film_n",
-            "cavity_inner_m",
-            "cavity_outer_m",
-            "oil_volume_m3",
-            "volume_balance_error_m3",
-            "p_min_pa",
-            "qp_iterations",
-        ])
-        .map_err(csv_err)?;
+        w.write_record(COLUMNS).map_err(csv_err)?;
         Ok(w)
     };
     let mut writer: Option<csv::Writer<std::fs::File>> = None;
@@ -137,18 +224,8 @@ pub fn run(args: &SqueezeArgs) -> Result<ExitCode, CliError> {
     let mut last_report = start;
     let opt = |v: Option<f64>| v.map(|x| format!("{x:e}")).unwrap_or_default();
     let mut write_error: Option<CliError> = None;
-    let result = squeeze::run(params, settings, &run, |r| {
-        let rec = [
-            format!("{:e}", r.t),
-            format!("{:e}", r.gap),
-            format!("{:e}", r.f_film),
-            opt(r.cavity_inner),
-            opt(r.cavity_outer),
-            format!("{:e}", r.oil_volume),
-            format!("{:e}", r.balance_error),
-            format!("{:e}", r.p_min),
-            r.qp_iterations.to_string(),
-        ];
+    let annulus = PI * (params.r_outer.powi(2) - params.r_inner.powi(2));
+    let mut emit = |t: f64, rec: Fields| -> Result<(), SolverError> {
         let written = match writer.as_mut() {
             Some(w) => Ok(w),
             None => open().map(|w| writer.insert(w)),
@@ -165,14 +242,53 @@ pub fn run(args: &SqueezeArgs) -> Result<ExitCode, CliError> {
         }
         if last_report.elapsed().as_secs_f64() > 1.0 {
             last_report = Instant::now();
-            eprintln!(
-                "squeeze: t = {:.4e} s ({:.0} %)",
-                r.t,
-                100.0 * r.t / args.t_end
-            );
+            eprintln!("squeeze: t = {t:.4e} s ({:.0} %)", 100.0 * t / args.t_end);
         }
         Ok(())
-    });
+    };
+    let result = match &two_d {
+        None => squeeze::run(params, settings, &run, |r| {
+            // The cavity's share of the land, the annulus between its edges.
+            let area = match (r.cavity_inner, r.cavity_outer) {
+                (Some(a), Some(b)) => PI * (b * b - a * a) / annulus,
+                _ => 0.0,
+            };
+            emit(
+                r.t,
+                [
+                    format!("{:e}", r.t),
+                    format!("{:e}", r.gap),
+                    format!("{:e}", r.f_film),
+                    opt(r.cavity_inner),
+                    opt(r.cavity_outer),
+                    format!("{:e}", r.oil_volume),
+                    format!("{:e}", r.balance_error),
+                    format!("{:e}", r.p_min),
+                    r.qp_iterations.to_string(),
+                    "0e0".into(),
+                    format!("{area:e}"),
+                ],
+            )
+        }),
+        Some((p2, s2, tilt)) => squeeze2d::run(*p2, *s2, &run, *tilt, |r| {
+            emit(
+                r.t,
+                [
+                    format!("{:e}", r.t),
+                    format!("{:e}", r.gap),
+                    format!("{:e}", r.force),
+                    String::new(),
+                    String::new(),
+                    format!("{:e}", r.oil_volume),
+                    opt(r.balance_error),
+                    format!("{:e}", r.p_min),
+                    r.qp_iterations.to_string(),
+                    format!("{:e}", r.moment_x),
+                    format!("{:e}", r.cavitated_area_fraction),
+                ],
+            )
+        }),
+    };
     if let Some(w) = writer.as_mut() {
         w.flush().map_err(|source| CliError::Write {
             path: args.out.clone(),
@@ -184,13 +300,16 @@ pub fn run(args: &SqueezeArgs) -> Result<ExitCode, CliError> {
     }
     let summary = result?;
     let mut out = std::io::stdout().lock();
+    let mesh = match &two_d {
+        Some((_, s2, _)) => format!("2-D film, {} x {} cells", s2.n_r, s2.n_phi),
+        None => format!("{} elements", settings.elements),
+    };
     let _ = writeln!(
         out,
-        "squeeze: {} steps of {:e} s ({} model, {} elements) in {:.2} s -> {}",
+        "squeeze: {} steps of {:e} s ({} model, {mesh}) in {:.2} s -> {}",
         summary.steps,
         args.dt,
         model.name(),
-        settings.elements,
         start.elapsed().as_secs_f64(),
         args.out
     );
@@ -199,6 +318,9 @@ pub fn run(args: &SqueezeArgs) -> Result<ExitCode, CliError> {
         "  largest oil-volume balance error per step: {:.3e} of the volume{}",
         summary.max_relative_balance_error,
         match model {
+            _ if two_d.is_some() && model != CavitationModel::Jfo => {
+                " (quasi-static 2-D film: not reported)"
+            }
             CavitationModel::Jfo => " (mass-conserving: round-off)",
             CavitationModel::Reynolds => " (Swift-Stieber does not conserve oil in a cavity)",
             CavitationModel::None => " (full film; O(dt^2) from the rate at the step end)",

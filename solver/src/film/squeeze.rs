@@ -61,7 +61,16 @@ impl GapMotion {
         }
     }
 
-    fn validate(&self, t_end: f64) -> Result<(), SolverError> {
+    /// The lowest gap over `[0, t_end]` (the sine's trough `h0 (1 - a)`
+    /// whether or not the run reaches it), m.
+    pub fn lowest_gap(&self, t_end: f64) -> f64 {
+        match *self {
+            GapMotion::Ramp { h0, velocity } => h0.min(h0 + velocity * t_end),
+            GapMotion::Sine { h0, amplitude, .. } => h0 * (1.0 - amplitude),
+        }
+    }
+
+    pub(crate) fn validate(&self, t_end: f64) -> Result<(), SolverError> {
         match *self {
             GapMotion::Ramp { h0, velocity } => {
                 check("initial gap h0 (m)", h0, "finite and > 0", |v| v > 0.0)?;

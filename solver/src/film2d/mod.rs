@@ -28,6 +28,7 @@ mod jfo;
 mod ordering;
 mod solver;
 mod split;
+pub mod squeeze;
 
 pub use cavitation::Cavitating2dSolution;
 pub use jfo::{Jfo2dFilm, Jfo2dSolution};
