@@ -8,6 +8,9 @@
 //!   and the `jfo` oil balance and time order.
 //! * [`film2d`]: the film under a tilting valve against the closed forms,
 //!   a finer mesh, and the 1-D solver.
+//! * [`jfo2d`]: the 2-D mass-conserving film: its time order, oil
+//!   balance, the level valve against the 1-D film, the dilating film
+//!   against `reynolds`.
 //! * [`contact`]: the edge contact of a tilting plate, the pivot's
 //!   kinematics.
 //! * [`cycle`]: the compressor cycle's balances, settling, ideal limits,
@@ -23,6 +26,7 @@ mod contact;
 mod cycle;
 mod film2d;
 mod film_cases;
+mod jfo2d;
 mod limits;
 mod real_gas;
 
@@ -74,6 +78,7 @@ pub fn run() -> Result<Report, SolverError> {
     series.extend(cavitation_series()?);
     series.extend(film2d_series()?);
     series.extend(contact::contact_series()?);
+    series.extend(jfo2d::jfo2d_series()?);
     series.extend(cycle_series()?);
     series.extend(real_gas_series()?);
     let passed = series.iter().all(|s| s.passed);
