@@ -160,6 +160,18 @@ impl JfoHistory {
     /// a predictor of the step's order (the first step after a reset, and
     /// the first BDF2 step).
     pub fn error(&self, w: &StepWeights, mass: &[f64], volume: &[f64]) -> Option<f64> {
+        self.error_over(w, mass, volume, |_| true)
+    }
+
+    /// [`Self::error`] over the nodes where `counted` holds (the norm of
+    /// the volumes still over every node).
+    pub fn error_over(
+        &self,
+        w: &StepWeights,
+        mass: &[f64],
+        volume: &[f64],
+        counted: impl Fn(usize) -> bool,
+    ) -> Option<f64> {
         let dt = w.dt;
         let (m0, m1, m2) = (&self.mass[0], &self.mass[1], &self.mass[2]);
         let (e2, v2) = match w.order {
@@ -167,7 +179,13 @@ impl JfoHistory {
                 let h1 = self.steps[0]?;
                 let scale = dt / (2.0 * dt + h1);
                 let r = dt / h1;
-                sums(mass, volume, |i| m0[i] + r * (m0[i] - m1[i]), scale)
+                sums(
+                    mass,
+                    volume,
+                    |i| m0[i] + r * (m0[i] - m1[i]),
+                    scale,
+                    &counted,
+                )
             }
             _ => {
                 let (h1, h2) = (self.steps[0]?, self.steps[1]?);
@@ -181,6 +199,7 @@ impl JfoHistory {
                     volume,
                     |i| l0 * m0[i] + l1 * m1[i] + l2 * m2[i],
                     c / (c + p),
+                    &counted,
                 )
             }
         };
@@ -195,13 +214,23 @@ impl JfoHistory {
     }
 }
 
-/// `(sum e_i^2, sum V_i^2)` with `e_i = scale (m_i - pred(i))`.
-fn sums(mass: &[f64], volume: &[f64], pred: impl Fn(usize) -> f64, scale: f64) -> (f64, f64) {
+/// `(sum e_i^2, sum V_i^2)` with `e_i = scale (m_i - pred(i))` over the
+/// `counted` nodes (the volumes over all).
+fn sums(
+    mass: &[f64],
+    volume: &[f64],
+    pred: impl Fn(usize) -> f64,
+    scale: f64,
+    counted: &impl Fn(usize) -> bool,
+) -> (f64, f64) {
     mass.iter()
         .zip(volume)
         .enumerate()
         .fold((0.0, 0.0), |(e, v), (i, (m, vol))| {
-            let d = scale * (m - pred(i));
+            let d = match counted(i) {
+                true => scale * (m - pred(i)),
+                false => 0.0,
+            };
             (e + d * d, v + vol * vol)
         })
 }

@@ -175,6 +175,8 @@ pub struct Jfo2dFilm {
     q: Vec<f64>,
     w: Vec<f64>,
     active: Vec<bool>,
+    /// The active set of the last committed step (of the reset: none).
+    committed_active: Vec<bool>,
     mass_pending: Vec<f64>,
     last_step: Option<(f64, [f64; 5], Jfo2dSolution)>,
 }
@@ -241,6 +243,7 @@ impl Jfo2dFilm {
             q: vec![0.0; n],
             w: vec![0.0; n],
             active: vec![false; n],
+            committed_active: vec![false; n],
             mass_pending: vec![0.0; n],
             last_step: None,
             solver,
@@ -445,6 +448,7 @@ impl Jfo2dFilm {
         self.history.reset(&self.volume);
         self.last_step = None;
         self.active.iter_mut().for_each(|a| *a = false);
+        self.committed_active.iter_mut().for_each(|a| *a = false);
         self.w.iter_mut().for_each(|w| *w = 0.0);
         Ok(())
     }
@@ -499,7 +503,15 @@ impl Jfo2dFilm {
         sol.step_order = w.order;
         sol.balance_error =
             w.dt * (w.a[0] * oil + self.history.known_total(&w) - sol.boundary_inflow);
-        sol.local_error = self.history.error(&w, &self.mass_pending, &self.volume);
+        // A node that cavitates or refills within the step has a kink in
+        // its contents that no predictor follows: its error is first order
+        // at any step, and left out of the estimate.
+        let (now, before) = (&self.active, &self.committed_active);
+        sol.local_error = self
+            .history
+            .error_over(&w, &self.mass_pending, &self.volume, |i| {
+                now[i] == before[i]
+            });
         Ok(sol)
     }
 
@@ -507,6 +519,7 @@ impl Jfo2dFilm {
     pub fn commit(&mut self) {
         if let Some((dt, _, _)) = self.last_step.take() {
             self.history.commit(&self.mass_pending, dt);
+            self.committed_active.copy_from_slice(&self.active);
         }
     }
 

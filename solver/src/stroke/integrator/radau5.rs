@@ -420,7 +420,9 @@ impl Stepper for Radau5 {
                         ));
                     }
                     self.h = h * factor;
-                    if !self.jac_fresh {
+                    // Stage-time Jacobians belong to the step they were
+                    // taken for: a fresh one is stale at the new h.
+                    if !self.jac_fresh || sys.jacobian_depends_on_stage_time() {
                         self.need_jacobian = true;
                     }
                     if self.h < self.settings.h_min {
@@ -501,7 +503,7 @@ impl Stepper for Radau5 {
             self.stats.rejected += 1;
             self.rejected_last = true;
             self.h = if self.first { 0.1 * h } else { h_new };
-            if !self.jac_fresh {
+            if !self.jac_fresh || sys.jacobian_depends_on_stage_time() {
                 self.need_jacobian = true;
             }
             if self.h < self.settings.h_min {
