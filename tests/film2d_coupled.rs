@@ -178,7 +178,6 @@ fn bad_tilting_cases_are_errors_naming_the_key() {
         "{e}"
     );
     assert!(err(&["film.initial_tilt_rad=1e-4"]).contains("needs film.model = \"fem2d\""));
-    assert!(err(&["film.model=fem2d", "film.cavitation=jfo"]).contains("\"none\" or \"reynolds\""));
     assert!(err(&["film.model=fem2d", "film.seat=cone:0.1"]).contains("needs a flat seat"));
     assert!(err(&["film.model=fem2d", "film.nphi=4"]).contains("film.nphi must be"));
     assert!(err(&["film.model=fem2d", "valve.inertia_kg_m2=-1"])
@@ -317,4 +316,93 @@ fn a_plate_clear_of_the_seat_reports_no_contact() {
     assert!(rows.iter().all(|r| col(r, "contact_force_n") == 0.0));
     // Measured at 16 x 64: 48.71 deg (the level plate 51.86).
     assert!((num(&s, "rupture_deg") - 48.71).abs() < 0.01);
+}
+
+#[test]
+fn the_mass_conserving_film_runs_in_the_coupled_2d_stroke() {
+    // Level: the 2-D jfo film is the 1-D one on every ray, so the strokes
+    // differ by the integrator's steps on six components (measured 5.0e-6
+    // deg at 16 x 64 against 16 elements).
+    let (d2, rows) = run("jfo2d", &["film.model=fem2d", "film.cavitation=jfo"]);
+    let (d1, _) = run("jfo1d", &["film.cavitation=jfo", "film.elements=16"]);
+    let dr = (num(&d2, "rupture_deg") - num(&d1, "rupture_deg")).abs();
+    assert!(dr < 1e-4, "{dr}");
+    assert!(rows.iter().any(|r| col(r, "cavity_fraction") > 0.0));
+    assert!(rows.iter().all(|r| col(r, "tilt_x_rad").abs() < 1e-12));
+}
+
+/// Columns of a squeeze CSV: name -> values.
+fn squeeze_csv(path: &std::path::Path) -> Vec<Vec<(String, String)>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    lines
+        .map(|l| {
+            header
+                .iter()
+                .cloned()
+                .zip(l.split(',').map(str::to_string))
+                .collect()
+        })
+        .collect()
+}
+
+fn field(row: &[(String, String)], k: &str) -> f64 {
+    row.iter().find(|(c, _)| c == k).unwrap().1.parse().unwrap()
+}
+
+#[test]
+fn the_2d_squeeze_opens_moves_and_reforms_its_cavity() {
+    let dir = out_dir("squeeze2d");
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("sq.csv");
+    let (code, stdout, err) = common::stiction(&[
+        "squeeze",
+        "--film2d",
+        "--tilt-amplitude",
+        "1e-3",
+        "--tilt-phase",
+        "90",
+        "--dt",
+        "1e-4",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("2-D film, 16 x 64 cells"), "{stdout}");
+    let rows = squeeze_csv(&out);
+    assert_eq!(rows.len(), 201);
+    // Row 0 is the full film; the oil balances to round-off every step.
+    assert_eq!(field(&rows[0], "cavitated_area_fraction"), 0.0);
+    let worst = rows[1..]
+        .iter()
+        .map(|r| (field(r, "volume_balance_error_m3") / field(r, "oil_volume_m3")).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-12, "{worst:e}");
+    // The cavity opens, and is gone again once the film has closed.
+    let area: Vec<f64> = rows
+        .iter()
+        .map(|r| field(r, "cavitated_area_fraction"))
+        .collect();
+    let peak = area.iter().cloned().fold(0.0, f64::max);
+    assert!(peak > 0.3, "{peak}");
+    assert!(area.iter().any(|a| *a == 0.0) && area[1..].iter().any(|a| *a > 0.0));
+    // The tilt turns the film's moment: both signs over a period.
+    let m: Vec<f64> = rows.iter().map(|r| field(r, "moment_x_n_m")).collect();
+    assert!(m.iter().any(|v| *v > 0.0) && m.iter().any(|v| *v < 0.0));
+    // Tilt flags need the 2-D film.
+    let (code, _, err) = common::stiction(&[
+        "squeeze",
+        "--tilt-phase",
+        "10",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--tilt-phase needs --film2d"), "{err}");
 }
