@@ -382,8 +382,9 @@ pub fn run(args: &FiguresArgs) -> Result<ExitCode, CliError> {
     crate::cycle_figures::delay_against_speed(dir, &base, args.quick)?;
     crate::gas_figures::oil_temperature_and_dilution(dir, &base, args.quick)?;
     crate::gas_figures::real_against_perfect_stroke(dir, &base)?;
+    crate::cavity_figures::cavity_maps(dir, args.quick)?;
     println!(
-        "figures: 19 figures (PNG, SVG, CSV) in {:.1} s -> {}",
+        "figures: 21 figures (PNG, SVG, CSV) in {:.1} s -> {}",
         start.elapsed().as_secs_f64(),
         dir.display()
     );

@@ -13,10 +13,12 @@
 //!   figures, the validation suite, prescribed squeezes, the helical blade
 //!   chamber;
 //! * [`tilt_figures`]: the figures of the film under a tilting valve;
+//!   [`cavity_figures`]: the 2-D mass-conserving film's cavity;
 //!   [`cycle_figures`]: those of the cycle at periodic steady state;
 //! * [`plot`], [`timeseries`]: charts and CSV output;
 //! * [`error`]: the program's one error type.
 
+pub mod cavity_figures;
 pub mod cycle_cmd;
 pub mod cycle_figures;
 pub mod cycle_plots;

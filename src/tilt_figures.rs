@@ -142,6 +142,8 @@ pub fn pressure_maps(dir: &Path, base: &Case, quick: bool) -> Result<(), CliErro
 
 /// One curve of Fig. 14: a film and a rest film thickness, its rest tilts.
 struct Family {
+    /// The CSV's name of the film.
+    name: &'static str,
     label: &'static str,
     /// The marker of its first edge contact.
     contact_label: &'static str,
@@ -168,6 +170,7 @@ fn families(quick: bool) -> Vec<Family> {
     };
     vec![
         Family {
+            name: "full film",
             label: "full film",
             contact_label: "edge lands: full film",
             reynolds: false,
@@ -175,6 +178,7 @@ fn families(quick: bool) -> Vec<Family> {
             tilts: tilts.clone(),
         },
         Family {
+            name: "reynolds",
             label: "reynolds (p_cav 30 kPa)",
             contact_label: "edge lands: reynolds",
             reynolds: true,
@@ -182,6 +186,7 @@ fn families(quick: bool) -> Vec<Family> {
             tilts,
         },
         Family {
+            name: "full film",
             label: "full film, h_0 12.7 um",
             contact_label: "edge lands: h_0 12.7 um",
             reynolds: false,
@@ -277,7 +282,7 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
             contact[*f] = Some(*a0);
         }
         w.write_record([
-            fam.label.to_string(),
+            fam.name.to_string(),
             format!("{:e}", fam.rest_film.unwrap_or(rest)),
             format!("{a0:e}"),
             o(delay),

@@ -183,7 +183,7 @@ fn figures_are_written_with_their_data() {
     let (code, out, err) =
         common::stiction(&["figures", "--quick", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("19 figures"), "{out}");
+    assert!(out.contains("21 figures"), "{out}");
     let names = [
         "fig2_lift_vs_viscosity",
         "fig3_lift_velocity",
@@ -282,16 +282,62 @@ fn figures_are_written_with_their_data() {
     // films (the rupture rule's gap cap: the thick edge reaches the level
     // valve's rupture gap first).
     let rows = read_csv(&dir.join("fig14_delay_vs_initial_tilt.csv"));
-    for film in ["full film", "reynolds"] {
-        let d: Vec<f64> = rows[1..]
+    assert_eq!(rows[0][2], "initial_tilt_rad");
+    for (film, rest) in [
+        ("full film", "2.54e-5"),
+        ("reynolds", "2.54e-5"),
+        ("full film", "1.27e-5"),
+    ] {
+        let family: Vec<&Vec<String>> = rows[1..]
             .iter()
-            .filter(|r| r[0] == film)
-            .map(|r| r[2].parse().unwrap())
+            .filter(|r| r[0] == film && r[1] == rest)
             .collect();
-        assert_eq!(d.len(), 3, "{film}");
-        assert!(d.windows(2).all(|w| w[1] < w[0]), "{film}: {d:?}");
+        // Before the thin edge lands the delay falls with the tilt; a
+        // landing plate pivots (and is held down) until rupture.
+        let free: Vec<f64> = family
+            .iter()
+            .filter(|r| r[6].is_empty())
+            .map(|r| r[3].parse().unwrap())
+            .collect();
+        assert!(free.len() >= 2, "{film} {rest}");
+        assert!(
+            free.windows(2).all(|w| w[1] < w[0]),
+            "{film} {rest}: {free:?}"
+        );
+        for r in family.iter().filter(|r| !r[6].is_empty()) {
+            assert!(r[7].parse::<f64>().unwrap() > 0.0, "{r:?}");
+        }
     }
+    // The full film's thin edge lands from the largest quick tilt.
+    assert!(rows[1..]
+        .iter()
+        .any(|r| r[0] == "full film" && r[1] == "2.54e-5" && !r[6].is_empty()));
     assert!(std::fs::metadata(dir.join("fig14_delay_vs_initial_tilt.png")).is_ok());
+    // The 2-D jfo cavity: four instants of every node, the film fraction in
+    // [0, 1] and below 1 somewhere at each.
+    let rows = read_csv(&dir.join("fig19_jfo_cavity_2d.csv"));
+    assert_eq!(rows[0], ["t_s", "r_m", "phi_rad", "p_pa", "theta_f"]);
+    let instants: std::collections::BTreeSet<&str> =
+        rows[1..].iter().map(|r| r[0].as_str()).collect();
+    assert_eq!(instants.len(), 4);
+    for t in instants {
+        let theta: Vec<f64> = rows[1..]
+            .iter()
+            .filter(|r| r[0] == t)
+            .map(|r| r[4].parse().unwrap())
+            .collect();
+        assert!(
+            theta.iter().all(|v| (-1e-12..=1.0 + 1e-12).contains(v)),
+            "{t}"
+        );
+        assert!(theta.iter().any(|v| *v < 0.99), "{t}: no cavity");
+    }
+    for n in ["fig19_jfo_cavity_pressure", "fig19_jfo_cavity_fraction"] {
+        assert!(
+            std::fs::metadata(dir.join(format!("{n}.png"))).is_ok(),
+            "{n}"
+        );
+    }
     // The oil's temperature with R404A: at 0 C every dilution has a point,
     // the delay falling with the dilution; at -40 C the undiluted and 10 %
     // oils hold the valve until the gas reaches its dome, said on the
