@@ -6,7 +6,10 @@
 //! outside the timing.
 //!
 //! `film2d_cavitating_solve`: the warm active-set `reynolds` solve at
-//! 64 x 256, and clarabel's (from the full film, polished) at the same size.
+//! 64 x 256, and clarabel's (from the full film, polished) at the same size;
+//! one step of the mass-conserving `jfo` film at the same size along its
+//! trajectory (the tilted plate opening, the active set warm from the last
+//! step; its operator assembled, factorised whole, the QP's sweeps).
 //!
 //! `nd_split` is the default: the ring split in two halves factorised in
 //! parallel (two threads) and joined through their interface.
@@ -14,8 +17,10 @@
 //! Run: `cargo bench --bench film2d`.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use stiction_solver::film2d::{Film2dParams, Film2dSettings, Film2dSolver, Ordering2d, Pose};
-use stiction_solver::QpMethod;
+use stiction_solver::film2d::{
+    Film2dParams, Film2dSettings, Film2dSolver, Jfo2dFilm, Ordering2d, Pose,
+};
+use stiction_solver::{JfoScheme, QpMethod};
 
 fn params() -> Film2dParams {
     Film2dParams {
@@ -137,6 +142,48 @@ fn cavitating_solve(c: &mut Criterion) {
             black_box((sol.force, sol.qp_iterations))
         })
     });
+    // The jfo film along its trajectory: the tilted plate (1 mrad) opening
+    // at 5 mm/s from a full film, a step of 1 us per call (committed, the
+    // active set warm from the last step), after 20 steps (the cavity open).
+    let mut jfo = Jfo2dFilm::new(
+        params(),
+        Film2dSettings {
+            n_r: 64,
+            n_phi: 256,
+            ..Default::default()
+        },
+        30e3,
+        QpMethod::ActiveSet,
+        JfoScheme::Bdf2,
+    )
+    .unwrap();
+    let dt = 1e-6;
+    let at = |step: u32| Pose {
+        gap: 25.4e-6 + 5e-3 * dt * f64::from(step),
+        ..pose(0)
+    };
+    jfo.reset_full_film(&at(0)).unwrap();
+    let mut step = 0u32;
+    for _ in 0..20 {
+        step += 1;
+        jfo.step(&at(step), dt).unwrap();
+        jfo.commit();
+    }
+    g.sample_size(20);
+    g.bench_function("64x256_jfo_step", |b| {
+        b.iter(|| {
+            step += 1;
+            let sol = jfo.step(&at(step), dt).unwrap();
+            jfo.commit();
+            black_box((sol.force, sol.qp_iterations))
+        })
+    });
+    step += 1;
+    let s = jfo.step(&at(step), dt).unwrap();
+    eprintln!(
+        "64x256 jfo step: {} sweeps, cavitated area {:.3} after {step} steps",
+        s.qp_iterations, s.cavitated_area_fraction
+    );
     g.finish();
 }
 

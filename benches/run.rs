@@ -9,8 +9,9 @@
 //! * `cavitating_run`: `reynolds` and `jfo` with the active-set QP, `jfo`
 //!   with clarabel.
 //! * `tilting_run`: the 2-D film (`film.model = "fem2d"`, 16 x 64): the
-//!   level valve, a rest tilt of 1e-4 rad, and `reynolds` (active set) with
-//!   a rest tilt of 1e-3 rad.
+//!   level valve, a rest tilt of 1e-4 rad, `reynolds` (active set) with
+//!   a rest tilt of 1e-3 rad, and the mass-conserving `jfo` film level
+//!   and at 1e-3 rad.
 //!
 //! * `real_gas_run`: the default stroke, perfect gas against R404A
 //!   (CoolProp, `HEOS` interpolated, the default, and exact, and
@@ -154,6 +155,16 @@ fn tilting_run(c: &mut Criterion) {
             "film.cavitation=reynolds",
             "film.qp=active-set",
         ]),
+    );
+    bench_case(
+        &mut g,
+        "fem2d_16x64_jfo_level",
+        &with(&["film.cavitation=jfo"]),
+    );
+    bench_case(
+        &mut g,
+        "fem2d_16x64_jfo_tilt_1e-3",
+        &with(&["film.cavitation=jfo", "film.initial_tilt_rad=1e-3"]),
     );
     g.finish();
 }
