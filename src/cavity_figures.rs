@@ -88,7 +88,9 @@ pub fn cavity_maps(dir: &Path, quick: bool) -> Result<(), CliError> {
         source,
     })?;
     let rings: Vec<f64> = mesh.radii().iter().map(|r| r * 1e3).collect();
-    let fields: Vec<(String, Vec<f64>, Vec<f64>, Vec<bool>)> = shots
+    // Per instant: caption, pressure (kPa), film fraction, the cavity.
+    type Maps = (String, Vec<f64>, Vec<f64>, Vec<bool>);
+    let fields: Vec<Maps> = shots
         .iter()
         .map(|(t, s)| {
             let p = pose(*t);

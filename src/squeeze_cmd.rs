@@ -138,14 +138,7 @@ fn film2d_setup(
             p.seat
         )));
     }
-    let params = Film2dParams {
-        r_inner: p.r_inner,
-        r_outer: p.r_outer,
-        viscosity: p.viscosity,
-        surface_tension: p.surface_tension,
-        contact_angle_deg: p.contact_angle_deg,
-        inner_meniscus: p.inner_meniscus,
-    };
+    let params = Film2dParams::from(&p);
     let mesh = Film2dSettings {
         n_r: args.nr,
         n_phi: args.nphi,

@@ -391,7 +391,7 @@ fn the_2d_squeeze_opens_moves_and_reforms_its_cavity() {
         .collect();
     let peak = area.iter().cloned().fold(0.0, f64::max);
     assert!(peak > 0.3, "{peak}");
-    assert!(area.iter().any(|a| *a == 0.0) && area[1..].iter().any(|a| *a > 0.0));
+    assert!(area.contains(&0.0) && area[1..].iter().any(|a| *a > 0.0));
     // The tilt turns the film's moment: both signs over a period.
     let m: Vec<f64> = rows.iter().map(|r| field(r, "moment_x_n_m")).collect();
     assert!(m.iter().any(|v| *v > 0.0) && m.iter().any(|v| *v < 0.0));

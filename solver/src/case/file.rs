@@ -274,14 +274,7 @@ impl Case {
         check("film.nphi", f.nphi as f64, "a whole number >= 8", |v| {
             v >= 8.0
         })?;
-        let params = Film2dParams {
-            r_inner: p.r_inner,
-            r_outer: p.r_outer,
-            viscosity: p.viscosity,
-            surface_tension: f.surface_tension_n_m,
-            contact_angle_deg: f.contact_angle_deg,
-            inner_meniscus: f.inner_meniscus,
-        };
+        let params = Film2dParams::from(&p);
         let settings = Film2dSettings {
             n_r: f.nr,
             n_phi: f.nphi,

@@ -138,6 +138,25 @@ pub fn step_count(t_end: f64, dt: f64) -> f64 {
     }
 }
 
+/// The run's step, end time and motion checked, and its number of steps
+/// ([`step_count`], at most [`MAX_STEPS`]).
+pub fn checked_steps(run: &SqueezeRun) -> Result<usize, SolverError> {
+    check("time step dt (s)", run.dt, "finite and > 0", |v| v > 0.0)?;
+    check("end time t_end (s)", run.t_end, "finite and > 0", |v| {
+        v > 0.0
+    })?;
+    run.motion.validate(run.t_end)?;
+    let steps = step_count(run.t_end, run.dt);
+    if steps > MAX_STEPS as f64 {
+        return Err(SolverError::Parameter {
+            name: "number of steps t_end/dt",
+            requirement: "at most 1e7",
+            value: steps,
+        });
+    }
+    Ok(steps as usize)
+}
+
 /// One output row.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SqueezeRecord {
@@ -175,20 +194,7 @@ pub fn run(
     run: &SqueezeRun,
     mut on_record: impl FnMut(&SqueezeRecord) -> Result<(), SolverError>,
 ) -> Result<SqueezeSummary, SolverError> {
-    check("time step dt (s)", run.dt, "finite and > 0", |v| v > 0.0)?;
-    check("end time t_end (s)", run.t_end, "finite and > 0", |v| {
-        v > 0.0
-    })?;
-    run.motion.validate(run.t_end)?;
-    let steps_f = step_count(run.t_end, run.dt);
-    if steps_f > MAX_STEPS as f64 {
-        return Err(SolverError::Parameter {
-            name: "number of steps t_end/dt",
-            requirement: "at most 1e7",
-            value: steps_f,
-        });
-    }
-    let steps = steps_f as usize;
+    let steps = checked_steps(run)?;
     let mut film = match run.model {
         CavitationModel::None => Film::Full(Box::new(FilmSolver::new(params, settings)?)),
         _ => Film::Cavitating(Box::new(

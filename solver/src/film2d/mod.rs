@@ -70,6 +70,21 @@ impl Default for Film2dParams {
     }
 }
 
+impl From<&crate::FilmParams> for Film2dParams {
+    /// The land, oil and meniscus of a 1-D film's parameters (its seat
+    /// aside: the 2-D film's is flat).
+    fn from(p: &crate::FilmParams) -> Self {
+        Self {
+            r_inner: p.r_inner,
+            r_outer: p.r_outer,
+            viscosity: p.viscosity,
+            surface_tension: p.surface_tension,
+            contact_angle_deg: p.contact_angle_deg,
+            inner_meniscus: p.inner_meniscus,
+        }
+    }
+}
+
 impl Film2dParams {
     /// Checks the values, naming the parameter.
     pub fn validate(&self) -> Result<(), SolverError> {

@@ -11,7 +11,7 @@ use std::f64::consts::PI;
 use super::{Film2dParams, Film2dSettings, Film2dSolver, Jfo2dFilm, Pose};
 use crate::error::check;
 use crate::film::cavitation::CavitationModel;
-use crate::film::squeeze::{step_count, SqueezeRun, SqueezeSummary, MAX_STEPS};
+use crate::film::squeeze::{checked_steps, SqueezeRun, SqueezeSummary};
 use crate::SolverError;
 
 /// The tilt of the 2-D squeeze: `a_x = A sin(2 pi F t + phase)`, `a_y = 0`.
@@ -84,11 +84,7 @@ pub fn run(
     tilt: TiltMotion,
     mut on_record: impl FnMut(&Squeeze2dRecord) -> Result<(), SolverError>,
 ) -> Result<SqueezeSummary, SolverError> {
-    check("time step dt (s)", run.dt, "finite and > 0", |v| v > 0.0)?;
-    check("end time t_end (s)", run.t_end, "finite and > 0", |v| {
-        v > 0.0
-    })?;
-    run.motion.validate(run.t_end)?;
+    let steps = checked_steps(run)?;
     tilt.validate()?;
     let lowest = run.motion.lowest_gap(run.t_end);
     let drop = params.r_outer * tilt.amplitude.abs();
@@ -101,15 +97,6 @@ pub fn run(
             tilt.amplitude
         )));
     }
-    let steps_f = step_count(run.t_end, run.dt);
-    if steps_f > MAX_STEPS as f64 {
-        return Err(SolverError::Parameter {
-            name: "number of steps t_end/dt",
-            requirement: "at most 1e7",
-            value: steps_f,
-        });
-    }
-    let steps = steps_f as usize;
     let mut film = match run.model {
         CavitationModel::Jfo => Film::Jfo(Box::new(Jfo2dFilm::new(
             params,

@@ -71,18 +71,24 @@ pub struct Fem2dFilm {
     cache: Option<PoseCache>,
 }
 
-/// The loads of a `jfo` solution (all in `f_gas`, as `reynolds`').
-fn jfo_loads(s: &Jfo2dSolution) -> FilmLoads {
+/// The loads of a cavitating solution: the force all in `f_gas` (not
+/// separable once the film cavitates), the moments and the cavitated area.
+fn cavitating_loads(force: f64, moment_x: f64, moment_y: f64, area: f64) -> FilmLoads {
     FilmLoads {
         force: FilmForce {
-            f_gas: s.force,
-            f_film: s.force,
-            cavity_fraction: s.cavitated_area_fraction,
+            f_gas: force,
+            f_film: force,
+            cavity_fraction: area,
             ..Default::default()
         },
-        moment_x: s.moment_x,
-        moment_y: s.moment_y,
+        moment_x,
+        moment_y,
     }
+}
+
+/// The loads of a `jfo` solution.
+fn jfo_loads(s: &Jfo2dSolution) -> FilmLoads {
+    cavitating_loads(s.force, s.moment_x, s.moment_y, s.cavitated_area_fraction)
 }
 
 fn key(pose: &Pose) -> [f64; 5] {
@@ -279,16 +285,12 @@ impl FilmForceModel for Fem2dFilm {
             let s = self
                 .solver
                 .solve_reynolds(pose, cav.p_cav, cav.method, &mut cav.active)?;
-            return Ok(FilmLoads {
-                force: FilmForce {
-                    f_gas: s.force,
-                    f_film: s.force,
-                    cavity_fraction: s.cavitated_area_fraction,
-                    ..Default::default()
-                },
-                moment_x: s.moment_x,
-                moment_y: s.moment_y,
-            });
+            return Ok(cavitating_loads(
+                s.force,
+                s.moment_x,
+                s.moment_y,
+                s.cavitated_area_fraction,
+            ));
         }
         let c = self.full_film(pose)?;
         let rates = [pose.gap_rate, pose.tilt_rate_x, pose.tilt_rate_y];
