@@ -26,7 +26,6 @@ use clarabel::solver::{
 };
 
 use super::{Film2dSolver, Pose};
-use crate::error::check;
 use crate::film::qp::{kkt_holds, update_active_set, QpMethod};
 use crate::SolverError;
 
@@ -201,12 +200,7 @@ impl Film2dSolver {
         method: QpMethod,
         active: &mut Vec<bool>,
     ) -> Result<Cavitating2dSolution, SolverError> {
-        check(
-            "cavitation pressure p_cav (Pa)",
-            p_cav,
-            "finite and >= 0",
-            |v| v >= 0.0,
-        )?;
+        super::check_p_cav(p_cav)?;
         pose.validate(self.params.r_outer)?;
         self.bc_floor = p_cav;
         self.assemble(pose);

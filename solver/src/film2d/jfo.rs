@@ -194,12 +194,7 @@ impl Jfo2dFilm {
         method: QpMethod,
         scheme: JfoScheme,
     ) -> Result<Self, SolverError> {
-        check(
-            "cavitation pressure p_cav (Pa)",
-            p_cav,
-            "finite and >= 0",
-            |v| v >= 0.0,
-        )?;
+        super::check_p_cav(p_cav)?;
         let solver = Film2dSolver::with_stencil(
             params,
             Film2dSettings {

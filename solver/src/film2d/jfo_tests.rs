@@ -1,11 +1,11 @@
 use super::*;
-use crate::{CavitatingFilm, FilmParams, FilmSettings, FilmState, QpSettings};
+use crate::{CavitatingFilm, FilmParams, FilmSettings, FilmState, QpSettings, SolverError};
 
 const H0: f64 = 25.4e-6;
 const P: f64 = 1e5;
 const P_CAV: f64 = 3e4;
 
-fn film(n_r: usize, n_phi: usize, scheme: JfoScheme) -> Jfo2dFilm {
+fn film(n_r: usize, n_phi: usize, scheme: JfoScheme) -> Result<Jfo2dFilm, SolverError> {
     Jfo2dFilm::new(
         Film2dParams::default(),
         Film2dSettings {
@@ -17,7 +17,6 @@ fn film(n_r: usize, n_phi: usize, scheme: JfoScheme) -> Jfo2dFilm {
         QpMethod::ActiveSet,
         scheme,
     )
-    .unwrap()
 }
 
 /// The 100 Hz squeeze `h = h_0 (1 + 0.5 sin 2 pi f t)`: it opens (the film
@@ -40,9 +39,9 @@ fn pose(t: f64, tilt: f64) -> Pose {
 /// A level valve: the 2-D film is the 1-D `jfo` film on every ray, step
 /// for step, through the cavity's opening and its re-forming.
 #[test]
-fn a_level_valve_is_the_one_dimensional_film_on_every_ray() {
+fn a_level_valve_is_the_one_dimensional_film_on_every_ray() -> Result<(), SolverError> {
     let (n_r, n_phi) = (12, 16);
-    let mut f2 = film(n_r, n_phi, JfoScheme::Bdf2);
+    let mut f2 = film(n_r, n_phi, JfoScheme::Bdf2)?;
     let mut f1 = CavitatingFilm::new(
         FilmParams::new(7e-3, 8.4e-3, 0.38),
         FilmSettings::default().elements(n_r),
@@ -51,16 +50,15 @@ fn a_level_valve_is_the_one_dimensional_film_on_every_ray() {
             method: QpMethod::ActiveSet,
             ..Default::default()
         },
-    )
-    .unwrap();
-    f2.reset_full_film(&pose(0.0, 0.0)).unwrap();
-    f1.reset_full_film(H0).unwrap();
+    )?;
+    f2.reset_full_film(&pose(0.0, 0.0))?;
+    f1.reset_full_film(H0)?;
     let dt = 1e-2 / 200.0;
     let mut cavitated = false;
     for k in 1..=200 {
         let t = k as f64 * dt;
-        let s2 = f2.step(&pose(t, 0.0), dt).unwrap();
-        let s1 = f1.step_jfo(&FilmState::new(gap(t), 0.0, P, P), dt).unwrap();
+        let s2 = f2.step(&pose(t, 0.0), dt)?;
+        let s1 = f1.step_jfo(&FilmState::new(gap(t), 0.0, P, P), dt)?;
         f2.commit();
         f1.commit();
         cavitated |= s1.cavitated_nodes > 0;
@@ -87,6 +85,7 @@ fn a_level_valve_is_the_one_dimensional_film_on_every_ray() {
         assert_eq!(s2.step_order, s1.step_order);
     }
     assert!(cavitated, "the squeeze must cavitate");
+    Ok(())
 }
 
 /// The operator is an M-matrix at a cell aspect ratio far above sqrt 2
@@ -94,12 +93,13 @@ fn a_level_valve_is_the_one_dimensional_film_on_every_ray() {
 /// of its conductances), and a tilting squeeze keeps `theta_f` in [0, 1]
 /// with the oil balance to round-off every step.
 #[test]
-fn a_tilting_squeeze_keeps_the_film_fraction_in_range_and_balances_the_oil() {
+fn a_tilting_squeeze_keeps_the_film_fraction_in_range_and_balances_the_oil(
+) -> Result<(), SolverError> {
     // dr = 0.35 mm, R_o dphi = 0.1 mm: aspect 3.4 (Q1 fails at 1.41).
-    let mut f = film(4, 512, JfoScheme::Bdf2);
+    let mut f = film(4, 512, JfoScheme::Bdf2)?;
     let tilt = 0.5 * H0 / 8.4e-3;
-    f.reset_full_film(&pose(0.0, tilt)).unwrap();
-    f.assemble(&pose(2.5e-3, tilt)).unwrap();
+    f.reset_full_film(&pose(0.0, tilt))?;
+    f.assemble(&pose(2.5e-3, tilt))?;
     let s = &f.solver;
     for c in 0..s.n {
         let mut row = f.rim[c][0] + f.rim[c][1];
@@ -130,7 +130,7 @@ fn a_tilting_squeeze_keeps_the_film_fraction_in_range_and_balances_the_oil() {
     let dt = 1e-2 / 400.0;
     let (mut worst, mut cavity) = (0.0f64, 0.0f64);
     for k in 1..=400 {
-        let s = f.step(&pose(k as f64 * dt, tilt), dt).unwrap();
+        let s = f.step(&pose(k as f64 * dt, tilt), dt)?;
         f.commit();
         assert!(s.theta_min >= -1e-12, "step {k}: theta {}", s.theta_min);
         assert!(s.theta.iter().all(|t| *t <= 1.0 + 1e-12));
@@ -139,4 +139,5 @@ fn a_tilting_squeeze_keeps_the_film_fraction_in_range_and_balances_the_oil() {
     }
     assert!(cavity > 0.05, "{cavity}");
     assert!(worst < 1e-13, "balance {worst:e}");
+    Ok(())
 }

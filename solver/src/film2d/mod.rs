@@ -70,6 +70,17 @@ impl Default for Film2dParams {
     }
 }
 
+/// The cavitation pressure of a cavitating 2-D film, Pa absolute.
+fn check_p_cav(p_cav: f64) -> Result<(), SolverError> {
+    check(
+        "cavitation pressure p_cav (Pa)",
+        p_cav,
+        "finite and >= 0",
+        |v| v >= 0.0,
+    )
+    .map(|_| ())
+}
+
 impl From<&crate::FilmParams> for Film2dParams {
     /// The land, oil and meniscus of a 1-D film's parameters (its seat
     /// aside: the 2-D film's is flat).
