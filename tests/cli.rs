@@ -206,7 +206,7 @@ fn squeeze_writes_the_time_series_and_conserves_oil_with_jfo() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("t_s,h_m,f_film_n,cavity_inner_m,cavity_outer_m,oil_volume_m3,volume_balance_error_m3,p_min_pa,qp_iterations")
+        Some("t_s,h_m,f_film_n,cavity_inner_m,cavity_outer_m,oil_volume_m3,volume_balance_error_m3,p_min_pa,qp_iterations,moment_x_n_m,cavitated_area_fraction")
     );
     let rows: Vec<Vec<String>> = lines
         .map(|l| l.split(',').map(String::from).collect())
@@ -221,6 +221,12 @@ fn squeeze_writes_the_time_series_and_conserves_oil_with_jfo() {
         let (v, e): (f64, f64) = (r[5].parse().unwrap(), r[6].parse().unwrap());
         assert!((e / v).abs() <= 1e-10, "balance {e} of {v}");
         assert!(r[7].parse::<f64>().unwrap() >= 3e4 - 1e-6);
+        // The 1-D film: no moment; its cavitated area is the annulus
+        // between the cavity's edges (0 without one).
+        assert_eq!(r[9], "0e0");
+        let area: f64 = r[10].parse().unwrap();
+        assert_eq!(area > 0.0, !r[3].is_empty());
+        assert!((0.0..1.0).contains(&area));
     }
     std::fs::remove_dir_all(&dir).ok();
     for (args, expect) in [
