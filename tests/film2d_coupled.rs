@@ -23,24 +23,36 @@ fn run(name: &str, sets: &[&str]) -> (serde_json::Value, Vec<Vec<(String, f64)>>
     assert_eq!(code, 0, "{err}");
     let summary =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
-    let ts = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
-    let mut lines = ts.lines();
+    let rows = read_table(&dir.join("timeseries.csv"))
+        .into_iter()
+        .map(|r| {
+            r.into_iter()
+                .map(|(k, v)| (k, v.parse::<f64>().unwrap()))
+                .collect()
+        })
+        .collect();
+    (summary, rows)
+}
+
+/// The rows of a CSV file as (column, text) pairs.
+fn read_table(path: &std::path::Path) -> Vec<Vec<(String, String)>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
     let header: Vec<String> = lines
         .next()
         .unwrap()
         .split(',')
         .map(str::to_string)
         .collect();
-    let rows = lines
+    lines
         .map(|l| {
             header
                 .iter()
                 .cloned()
-                .zip(l.split(',').map(|v| v.parse::<f64>().unwrap()))
+                .zip(l.split(',').map(str::to_string))
                 .collect()
         })
-        .collect();
-    (summary, rows)
+        .collect()
 }
 
 fn num(v: &serde_json::Value, k: &str) -> f64 {
@@ -331,27 +343,6 @@ fn the_mass_conserving_film_runs_in_the_coupled_2d_stroke() {
     assert!(rows.iter().all(|r| col(r, "tilt_x_rad").abs() < 1e-12));
 }
 
-/// Columns of a squeeze CSV: name -> values.
-fn squeeze_csv(path: &std::path::Path) -> Vec<Vec<(String, String)>> {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<String> = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    lines
-        .map(|l| {
-            header
-                .iter()
-                .cloned()
-                .zip(l.split(',').map(str::to_string))
-                .collect()
-        })
-        .collect()
-}
-
 fn field(row: &[(String, String)], k: &str) -> f64 {
     row.iter().find(|(c, _)| c == k).unwrap().1.parse().unwrap()
 }
@@ -375,7 +366,7 @@ fn the_2d_squeeze_opens_moves_and_reforms_its_cavity() {
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(stdout.contains("2-D film, 16 x 64 cells"), "{stdout}");
-    let rows = squeeze_csv(&out);
+    let rows = read_table(&out);
     assert_eq!(rows.len(), 201);
     // Row 0 is the full film; the oil balances to round-off every step.
     assert_eq!(field(&rows[0], "cavitated_area_fraction"), 0.0);

@@ -174,6 +174,7 @@ pub struct Jfo2dFilm {
     volume: Vec<f64>,
     q: Vec<f64>,
     w: Vec<f64>,
+    lambda: Vec<f64>,
     active: Vec<bool>,
     /// The active set of the last committed step (of the reset: none).
     committed_active: Vec<bool>,
@@ -237,6 +238,7 @@ impl Jfo2dFilm {
             volume: vec![0.0; n],
             q: vec![0.0; n],
             w: vec![0.0; n],
+            lambda: vec![0.0; n],
             active: vec![false; n],
             committed_active: vec![false; n],
             mass_pending: vec![0.0; n],
@@ -348,13 +350,12 @@ impl Jfo2dFilm {
         r
     }
 
-    /// `lambda = K w + q`, the multiplier (the flux defect of the
-    /// cavitated nodes), from the exact residual.
-    fn multiplier(&self) -> Vec<f64> {
-        let mut lambda = vec![0.0; self.q.len()];
-        self.solver.k_times(&self.w, &mut lambda);
-        lambda.iter_mut().zip(&self.q).for_each(|(l, q)| *l += q);
-        lambda
+    /// `lambda = K w + q` into `self.lambda`, the multiplier (the flux
+    /// defect of the cavitated nodes), from the exact residual.
+    fn multiplier(&mut self) {
+        self.solver.k_times(&self.w, &mut self.lambda);
+        let q = &self.q;
+        self.lambda.iter_mut().zip(q).for_each(|(l, q)| *l += q);
     }
 
     /// Pressures, loads and inflow from the QP's `w`, the film fraction
@@ -483,7 +484,8 @@ impl Jfo2dFilm {
         }
         self.add_boundary_terms();
         let iterations = self.solve_qp()?;
-        let lambda = self.multiplier();
+        self.multiplier();
+        let lambda = &self.lambda;
         let mut theta = vec![1.0; self.q.len()];
         let mut oil = 0.0;
         for (i, t) in theta.iter_mut().enumerate() {

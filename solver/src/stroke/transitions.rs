@@ -149,7 +149,7 @@ impl Machine<'_> {
         rim.impact(&mut q);
         rim.constrain(&mut q);
         v.q = q;
-        let above = q[0] > v.data.stop_height;
+        let above = v.above_stop(&q);
         v.contact = Some(Contact::Edge { since: t });
         let force = v.held(t, &q, p_c, above)?.force;
         if force < 0.0 {
@@ -172,24 +172,14 @@ impl Machine<'_> {
         v.end_contact(t, false);
         v.q[0] = v.floor;
         v.q[1] = 0.0;
-        if v.tilting() {
-            let mut rest = v.q;
-            (rest[3], rest[5]) = (0.0, 0.0);
-            let pose = v.pose(&rest, p_c);
-            let w = match v.film.as_mut() {
-                Some(m) => m.loads(&pose)?.force.f_film,
-                None => 0.0,
-            } - v.data.spring_force(v.floor)
-                - v.data.preload;
-            if w > 0.0 {
-                let q = v.q;
-                let above = q[0] > v.data.stop_height;
-                v.contact = Some(Contact::Floor { floor: v.floor });
-                if v.held(t, &q, p_c, above)?.force < 0.0 {
-                    v.contact = None;
-                }
-                return Ok(());
+        let q = v.q;
+        if v.tilting() && v.opening_force_at(&q, true, p_c)? > 0.0 {
+            let above = v.above_stop(&q);
+            v.contact = Some(Contact::Floor { floor: v.floor });
+            if v.held(t, &q, p_c, above)?.force < 0.0 {
+                v.contact = None;
             }
+            return Ok(());
         }
         v.log.returned(t);
         v.phase = Phase::Resting;

@@ -200,8 +200,9 @@ impl Valve<'_> {
             (r.tilt_x, r.tilt_y) = (pose.tilt_x, pose.tilt_y);
             (r.tilt_rate_x, r.tilt_rate_y) = (pose.tilt_rate_x, pose.tilt_rate_y);
             if self.pivoting() {
-                let above = z > d.stop_height;
-                r.contact_force = self.held(t, &super::coords(q), p_c, above)?.force;
+                let q = super::coords(q);
+                let above = self.above_stop(&q);
+                r.contact_force = self.held(t, &q, p_c, above)?.force;
             }
             if self.film.is_some() {
                 let ff = self.film_loads(t, &pose)?.force;

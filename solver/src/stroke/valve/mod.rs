@@ -30,6 +30,7 @@ pub use opening::{Opening, ValveLog};
 
 use super::cylinder::Plenum;
 use super::film_model::{FilmForceModel, FilmLoads, Pose};
+use super::layout::Branches;
 use crate::SolverError;
 
 /// Re-seating threshold of docs/model.md, valve dynamics: rebounds slower than this stop.
@@ -312,14 +313,32 @@ impl<'f> Valve<'f> {
     /// `C_F A_p (P_port - P_back)` without a film or once ruptured), minus
     /// the spring at the rest lift and the preload, N.
     pub fn opening_force(&mut self, p_c: f64) -> Result<f64, SolverError> {
+        let q = self.q;
+        self.opening_force_at(&q, self.phase == Phase::Resting, p_c)
+    }
+
+    /// The net opening force at rest at the lift and tilts of `q` (the
+    /// rates zero): the film's force at rest when `on_film` (and the valve
+    /// has a film), else the gas force, minus the spring and the preload, N.
+    pub(crate) fn opening_force_at(
+        &mut self,
+        q: &Coords,
+        on_film: bool,
+        p_c: f64,
+    ) -> Result<f64, SolverError> {
         let d = self.data;
-        // At rest: the rates are zero, the tilts where the valve settled.
-        let pose = self.pose(&self.q, p_c);
-        let f = match (self.phase, self.film.as_mut()) {
-            (Phase::Resting, Some(m)) => m.loads(&pose)?.force.f_film,
+        let pose = self.pose(&[q[0], 0.0, q[2], 0.0, q[4], 0.0], p_c);
+        let f = match (on_film, self.film.as_mut()) {
+            (true, Some(m)) => m.loads(&pose)?.force.f_film,
             _ => d.ruptured_gas_force(pose.p_suction, pose.p_cylinder),
         };
-        Ok(f - d.spring_force(self.q[0]) - d.preload)
+        Ok(f - d.spring_force(q[0]) - d.preload)
+    }
+
+    /// The spring's branch at `q`, as the integrator picks it
+    /// ([`Branches::at`]).
+    pub(crate) fn above_stop(&self, q: &Coords) -> bool {
+        Branches::at(&self.data, q[0], q[1]).above_stop
     }
 
     /// Whether the valve squeezes the film it landed on (film phase, not
@@ -389,8 +408,9 @@ impl<'f> Valve<'f> {
                 }
             }
             Release => {
-                let above = q[0] > self.data.stop_height;
-                self.held(t, &coords(q), p_c, above)?.force
+                let q = coords(q);
+                let above = self.above_stop(&q);
+                self.held(t, &q, p_c, above)?.force
             }
             Floor => q[0] - self.floor,
             Stop => self.data.stop_height - q[0],
