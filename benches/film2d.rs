@@ -174,8 +174,9 @@ fn cavitating_solve(c: &mut Criterion) {
         b.iter(|| {
             step += 1;
             let sol = jfo.step(&at(step), dt).unwrap();
+            let out = (sol.force, sol.qp_iterations);
             jfo.commit();
-            black_box((sol.force, sol.qp_iterations))
+            black_box(out)
         })
     });
     step += 1;

@@ -52,7 +52,7 @@ pub fn cavity_maps(dir: &Path, quick: bool) -> Result<(), CliError> {
     let mut shots = Vec::new();
     for k in 1..=steps {
         let t = k as f64 * dt;
-        let s = film.step(&pose(t), dt)?;
+        let s = film.step(&pose(t), dt)?.clone();
         film.commit();
         let near = INSTANTS_MS
             .iter()

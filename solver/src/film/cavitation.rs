@@ -34,8 +34,9 @@ use stiction_mesh::assembly::Tridiagonal;
 use stiction_mesh::ElementOrder;
 
 use crate::error::check;
-use crate::film::jfo::{JfoHistory, JfoScheme, StepWeights};
+use crate::film::jfo::{JfoHistory, JfoScheme, StepWeights, NO_NEIGHBOUR};
 use crate::film::qp::{BoundQp, QpSettings, QpSolver};
+use crate::film::step_cache::StepCache;
 use crate::{FilmParams, FilmSettings, FilmSolver, FilmState, SolverError};
 
 /// A film fraction below zero by more than this is a lost positivity, not
@@ -127,9 +128,6 @@ pub struct CavitationSolution {
     /// again by Euler.
     pub step_order: u8,
     pub positivity_fallback: bool,
-    /// `jfo`: the step's local error estimate relative to the full film
-    /// (None while the history is short; [`crate::film::jfo`]).
-    pub local_error: Option<f64>,
     /// Smallest film fraction of the interior nodes (1 for a full film).
     pub theta_min: f64,
 }
@@ -148,12 +146,12 @@ pub struct CavitatingFilm {
     volume: Vec<f64>,
     /// The committed JFO contents and steps.
     history: JfoHistory,
-    /// Pending JFO contents of the last step, committed by [`Self::commit`].
+    /// Workspaces of a step: its JFO contents and cavitated nodes.
     mass_pending: Vec<f64>,
-    /// The last step: its length, state and solution (a step asked again
-    /// at the same state, as the integrator's error check and its commit
-    /// do, costs no second QP).
-    last_step: Option<(f64, FilmState, CavitationSolution)>,
+    cavitated_pending: Vec<bool>,
+    /// The two latest steps by length and state `(gap, p_s, p_c)`: a step
+    /// asked again costs no second QP; the front one is committed.
+    steps: StepCache<(f64, [f64; 3]), CavitationSolution>,
     /// A flat seat's stiffness at a reference gap, `(h_ref, K(h_ref))`:
     /// there `K(h) = s K(h_ref)` with `s = (h/h_ref)^3` exactly, and the
     /// QP `min 1/2 w' K w + q' w` has the minimiser of
@@ -198,7 +196,8 @@ impl CavitatingFilm {
             volume: vec![0.0; n + 1],
             history: JfoHistory::new(JfoScheme::default(), m),
             mass_pending: vec![0.0; m],
-            last_step: None,
+            cavitated_pending: vec![false; m],
+            steps: StepCache::default(),
             flat_k: None,
             k_scale: None,
             film,
@@ -208,7 +207,7 @@ impl CavitatingFilm {
     /// The `jfo` film's time scheme (default BDF2); resets its history.
     pub fn with_scheme(mut self, scheme: JfoScheme) -> Self {
         self.history = JfoHistory::new(scheme, self.mass_pending.len());
-        self.last_step = None;
+        self.steps.clear();
         self
     }
 
@@ -318,7 +317,7 @@ impl CavitatingFilm {
         self.film.operator().nodal_volume(gap, &mut self.volume);
         let n = self.volume.len() - 1;
         self.history.reset(&self.volume[1..n]);
-        self.last_step = None;
+        self.steps.clear();
         self.qp.reset();
         Ok(())
     }
@@ -333,16 +332,57 @@ impl CavitatingFilm {
         &mut self,
         state: &FilmState,
         dt: f64,
-    ) -> Result<CavitationSolution, SolverError> {
+    ) -> Result<&CavitationSolution, SolverError> {
         check("time step dt (s)", dt, "finite and > 0", |v| v > 0.0)?;
         state.validate()?;
-        if let Some((t, s, sol)) = &self.last_step {
-            let same = (s.gap, s.p_suction, s.p_cylinder)
-                == (state.gap, state.p_suction, state.p_cylinder);
-            if *t == dt && same {
-                return Ok(sol.clone());
-            }
+        let key = (dt, [state.gap, state.p_suction, state.p_cylinder]);
+        if self.steps.touch(&key) {
+            return self.steps.front_solution().ok_or_else(|| {
+                SolverError::Qp("the jfo film's step cache lost a step it holds".into())
+            });
         }
+        let sol = self.new_step(state, dt)?;
+        Ok(self
+            .steps
+            .insert(key, sol, &self.mass_pending, &self.cavitated_pending))
+    }
+
+    /// The local error of the step [`Self::step_jfo`] takes to `state`
+    /// in `dt` (Milne's estimate relative to the full film,
+    /// [`crate::film::jfo`]) and the step's order; None while the history
+    /// is too short for a predictor of the step's order. Computed here, not
+    /// with every step: only the integrator's error check needs it, not its
+    /// Newton iterations and Jacobian columns.
+    pub fn step_error(
+        &mut self,
+        state: &FilmState,
+        dt: f64,
+    ) -> Result<Option<(f64, u8)>, SolverError> {
+        let euler = self.step_jfo(state, dt)?.positivity_fallback;
+        let w = self.history.weights(dt, euler);
+        self.film
+            .operator()
+            .nodal_volume(state.gap, &mut self.volume);
+        let Some((_, mass, cavitated)) = self.steps.front() else {
+            return Ok(None);
+        };
+        let n = self.volume.len() - 1;
+        let last = n - 2;
+        let e = self
+            .history
+            .error(&w, mass, &self.volume[1..n], cavitated, |i| {
+                [
+                    i.checked_sub(1).unwrap_or(NO_NEIGHBOUR),
+                    if i < last { i + 1 } else { NO_NEIGHBOUR },
+                    NO_NEIGHBOUR,
+                    NO_NEIGHBOUR,
+                ]
+            });
+        Ok(e.map(|e| (e, w.order)))
+    }
+
+    /// The step of [`Self::step_jfo`], not kept.
+    fn new_step(&mut self, state: &FilmState, dt: f64) -> Result<CavitationSolution, SolverError> {
         let (p0, pn, raised) = self.boundary_values(state)?;
         if self.film.params().seat.is_flat() && self.flat_k.is_none() {
             let h_ref = state.gap;
@@ -364,7 +404,6 @@ impl CavitatingFilm {
             sol = self.step_with(state, self.history.weights(dt, true), (p0, pn, raised))?;
             sol.positivity_fallback = true;
         }
-        self.last_step = Some((dt, *state, sol.clone()));
         Ok(sol)
     }
 
@@ -401,21 +440,21 @@ impl CavitatingFilm {
         sol.step_order = w.order;
         sol.balance_error =
             w.dt * (2.0 * PI * (w.a[0] * oil + self.history.known_total(&w)) - sol.boundary_inflow);
-        sol.local_error = self
-            .history
-            .error(&w, &self.mass_pending, &self.volume[1..n]);
         // Cavitated: film fraction below one by more than the solver noise.
-        let cav: Vec<bool> = sol.theta[1..n].iter().map(|&t| t < 1.0 - 1e-9).collect();
-        self.set_cavity(&mut sol, &cav, None);
+        for (c, t) in self.cavitated_pending.iter_mut().zip(&sol.theta[1..n]) {
+            *c = *t < 1.0 - 1e-9;
+        }
+        self.set_cavity(&mut sol, &self.cavitated_pending, None);
         Ok(sol)
     }
 
     /// Accepts the last [`Self::step_jfo`]: its film state becomes the
     /// committed one.
     pub fn commit(&mut self) {
-        if let Some((dt, _, _)) = self.last_step.take() {
-            self.history.commit(&self.mass_pending, dt);
+        if let Some(((dt, _), mass, cavitated)) = self.steps.front() {
+            self.history.commit(mass, *dt, cavitated);
         }
+        self.steps.clear();
     }
 
     /// Oil volume of the committed JFO state, m^3.
@@ -465,7 +504,6 @@ impl CavitatingFilm {
             balance_error: 0.0,
             step_order: 0,
             positivity_fallback: false,
-            local_error: None,
             theta_min: 1.0,
         }
     }

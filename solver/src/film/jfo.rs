@@ -28,9 +28,15 @@
 //! `m - m_pred`, where `C = dt^2 (dt + h1)^2 / (6 (2 dt + h1))` and
 //! `P = dt (dt + h1)(dt + h1 + h2)/6` for BDF2, `C = dt^2/2` and
 //! `P = dt (dt + h1)/2` for Euler. Its size is `|e| / |V^{n+1}|` (2-norms
-//! over the nodes): relative to the full film's contents, so that a node
-//! that refills within the step (a kink of `m_i(t)`) weighs as one node of
-//! many.
+//! over the nodes): relative to the full film's contents.
+//!
+//! A node that cavitates or refills has a kink in `m_i(t)` (full, `m = V`;
+//! cavitated, `m` moved by the fluxes): no polynomial follows it, and its
+//! error is first order at any step, so no step size would make it
+//! small. It is left out of the estimate while the kink lies in the
+//! estimate's window (the step and the committed steps its predictor
+//! spans). This is the error a discrete JFO film makes anyway: its force
+//! jumps when a node changes state and converges at first order.
 
 /// How the `jfo` film's contents advance in time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -83,7 +89,17 @@ pub struct JfoHistory {
     mass: [Vec<f64>; 3],
     /// `t_n - t_{n-1}` and `t_{n-1} - t_{n-2}`, once there were such steps.
     steps: [Option<f64>; 2],
+    /// Whether each node was cavitated at `t_n`, and for how many
+    /// committed steps it has been in that state (saturating).
+    cavitated: Vec<bool>,
+    age: Vec<u8>,
+    /// Workspace of [`Self::error`]: the nodes whose state changed within
+    /// the estimate's window.
+    kinked: Vec<bool>,
 }
+
+/// An absent neighbour in [`JfoHistory::error`]'s lists.
+pub const NO_NEIGHBOUR: usize = usize::MAX;
 
 impl JfoHistory {
     /// A history of `nodes` interior nodes, empty until [`Self::reset`].
@@ -92,6 +108,9 @@ impl JfoHistory {
             scheme,
             mass: [vec![0.0; nodes], vec![0.0; nodes], vec![0.0; nodes]],
             steps: [None, None],
+            cavitated: vec![false; nodes],
+            age: vec![u8::MAX; nodes],
+            kinked: vec![false; nodes],
         }
     }
 
@@ -99,6 +118,8 @@ impl JfoHistory {
     pub fn reset(&mut self, volume: &[f64]) {
         self.mass[0].copy_from_slice(volume);
         self.steps = [None, None];
+        self.cavitated.iter_mut().for_each(|c| *c = false);
+        self.age.iter_mut().for_each(|a| *a = u8::MAX);
     }
 
     /// The committed contents `m^n`.
@@ -155,24 +176,34 @@ impl JfoHistory {
     }
 
     /// Milne's estimate of the local error of a step with weights `w` to
-    /// the contents `mass` at the volumes `volume` (see the module docs),
-    /// relative to the full film; None while the history is too short for
-    /// a predictor of the step's order (the first step after a reset, and
-    /// the first BDF2 step).
-    pub fn error(&self, w: &StepWeights, mass: &[f64], volume: &[f64]) -> Option<f64> {
-        self.error_over(w, mass, volume, |_| true)
-    }
-
-    /// [`Self::error`] over the nodes where `counted` holds (the norm of
-    /// the volumes still over every node).
-    pub fn error_over(
-        &self,
+    /// the contents `mass` at the volumes `volume`, the nodes `cavitated`
+    /// at its end (see the module docs), relative to the full film; None
+    /// while the history is too short for a predictor of the step's order
+    /// (the first step after a reset, and the first BDF2 step). A node
+    /// whose state changed within the estimate's window is not counted
+    /// (the norm of the volumes is still over every node).
+    pub fn error(
+        &mut self,
         w: &StepWeights,
         mass: &[f64],
         volume: &[f64],
-        counted: impl Fn(usize) -> bool,
+        cavitated: &[bool],
+        neighbours: impl Fn(usize) -> [usize; 4],
     ) -> Option<f64> {
         let dt = w.dt;
+        // The committed steps the predictor spans: one (linear), two
+        // (quadratic).
+        let window = w.order.max(1);
+        for (i, k) in self.kinked.iter_mut().enumerate() {
+            *k = cavitated[i] != self.cavitated[i] || self.age[i] < window;
+        }
+        let kinked = &self.kinked;
+        let counted = |i: usize| {
+            !kinked[i]
+                && neighbours(i)
+                    .iter()
+                    .all(|&j| j == NO_NEIGHBOUR || !kinked[j])
+        };
         let (m0, m1, m2) = (&self.mass[0], &self.mass[1], &self.mass[2]);
         let (e2, v2) = match w.order {
             1 => {
@@ -206,11 +237,16 @@ impl JfoHistory {
         Some(if v2 > 0.0 { (e2 / v2).sqrt() } else { 0.0 })
     }
 
-    /// Accepts a step of `dt` to the contents `mass`.
-    pub fn commit(&mut self, mass: &[f64], dt: f64) {
+    /// Accepts a step of `dt` to the contents `mass`, the nodes
+    /// `cavitated` at its end.
+    pub fn commit(&mut self, mass: &[f64], dt: f64, cavitated: &[bool]) {
         self.mass.rotate_right(1);
         self.mass[0].copy_from_slice(mass);
         self.steps = [Some(dt), self.steps[0]];
+        for ((now, was), age) in cavitated.iter().zip(&mut self.cavitated).zip(&mut self.age) {
+            *age = if now == was { age.saturating_add(1) } else { 0 };
+            *was = *now;
+        }
     }
 }
 
@@ -248,8 +284,8 @@ mod tests {
         let (t2, t1, t0) = (0.0, 0.3, 0.5);
         let mut h = JfoHistory::new(JfoScheme::Bdf2, 1);
         h.reset(&[f(t2)]);
-        h.commit(&[f(t1)], t1 - t2);
-        h.commit(&[f(t0)], t0 - t1);
+        h.commit(&[f(t1)], t1 - t2, &[false]);
+        h.commit(&[f(t0)], t0 - t1, &[false]);
         for dt in [0.05, 0.2, 0.4] {
             let w = h.weights(dt, false);
             assert_eq!(w.order, 2);
@@ -276,16 +312,64 @@ mod tests {
             let t0 = 1.0;
             let mut h = JfoHistory::new(JfoScheme::Bdf2, 1);
             h.reset(&[exact(t0 - h1 - h2)]);
-            h.commit(&[exact(t0 - h1)], h2);
-            h.commit(&[exact(t0)], h1);
+            h.commit(&[exact(t0 - h1)], h2, &[false]);
+            h.commit(&[exact(t0)], h1, &[false]);
             let w = h.weights(dt, false);
             // The step from the exact history: a0 m + known = m.
             let m = -h.known_rate(&w, 0) / (w.a[0] - 1.0);
             let true_error = exact(t0 + dt) - m;
-            let est = h.error(&w, &[m], &[1.0]).unwrap();
+            let est = h
+                .error(&w, &[m], &[1.0], &[false], |_| [NO_NEIGHBOUR; 4])
+                .unwrap();
             let ratio = est / true_error.abs();
             assert!((ratio - 1.0).abs() < tol, "dt {dt}: ratio {ratio}");
         }
+    }
+
+    /// A node that changed state, and its neighbours, are left out of the
+    /// estimate while the change lies in the predictor's window (two
+    /// committed steps for BDF2), and counted again after it.
+    #[test]
+    fn nodes_next_to_a_change_of_state_are_left_out_while_it_is_in_the_window() {
+        // Three nodes on a line; node 2's contents follow a cubic (an error
+        // BDF2's predictor sees), the others are constant.
+        let m = |t: f64| [1.0, 1.0, 1.0 + t * t * t];
+        let line = |i: usize| {
+            [
+                i.checked_sub(1).unwrap_or(NO_NEIGHBOUR),
+                if i < 2 { i + 1 } else { NO_NEIGHBOUR },
+                NO_NEIGHBOUR,
+                NO_NEIGHBOUR,
+            ]
+        };
+        let dt = 0.1;
+        let mut h = JfoHistory::new(JfoScheme::Bdf2, 3);
+        h.reset(&m(0.0));
+        let full = [false; 3];
+        h.commit(&m(dt), dt, &full);
+        h.commit(&m(2.0 * dt), dt, &full);
+        let w = h.weights(dt, false);
+        let error = |h: &mut JfoHistory, cavitated: &[bool]| {
+            h.error(&w, &m(3.0 * dt), &[1.0; 3], cavitated, line)
+                .unwrap()
+        };
+        let all = error(&mut h, &full);
+        assert!(all > 1e-6, "{all}");
+        // Node 1 cavitates within the step: its neighbour 2 is left out.
+        assert_eq!(error(&mut h, &[false, true, false]), 0.0);
+        // Node 0 does: node 2 is not its neighbour.
+        assert_eq!(error(&mut h, &[true, false, false]), all);
+        // Committed, the change stays in the window for two more steps.
+        let cav = [false, true, false];
+        h.commit(&m(3.0 * dt), dt, &cav);
+        let w = h.weights(dt, false);
+        let later =
+            |h: &mut JfoHistory, k: f64| h.error(&w, &m(k * dt), &[1.0; 3], &cav, line).unwrap();
+        assert_eq!(later(&mut h, 4.0), 0.0);
+        h.commit(&m(4.0 * dt), dt, &cav);
+        assert_eq!(later(&mut h, 5.0), 0.0);
+        h.commit(&m(5.0 * dt), dt, &cav);
+        assert!(later(&mut h, 6.0) > 1e-6);
     }
 
     #[test]

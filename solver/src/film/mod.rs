@@ -15,6 +15,7 @@
 //! * [`qp`]: the bound-constrained QP of cavitation, solved by clarabel
 //!   (reference) or a warm-started active-set method (exact, fast).
 //! * [`squeeze`]: prescribed gap motion with fixed pressures, any model.
+//! * `step_cache`: the two latest steps of a film with a history.
 
 pub mod cavitation;
 pub mod full;
@@ -25,5 +26,6 @@ pub mod qp;
 pub mod reynolds;
 pub mod seat;
 pub mod squeeze;
+pub(crate) mod step_cache;
 
 pub use full::{FilmParams, FilmSettings, FilmSolution, FilmSolver, FilmState};

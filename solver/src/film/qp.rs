@@ -109,15 +109,19 @@ impl BoundQp<'_> {
     /// `lambda = K w + q` into `out`.
     pub fn multiplier(&self, w: &[f64], out: &mut [f64]) {
         let n = self.diag.len();
-        for i in 0..n {
-            let mut s = self.diag[i] * w[i] + self.q[i];
-            if i > 0 {
-                s += self.upper[i - 1] * w[i - 1];
-            }
-            if i + 1 < n {
-                s += self.upper[i] * w[i + 1];
-            }
-            out[i] = s;
+        let (w, out, q, upper) = (
+            &w[..n],
+            &mut out[..n],
+            &self.q[..n],
+            &self.upper[..n.saturating_sub(1)],
+        );
+        for (((o, d), wi), qi) in out.iter_mut().zip(self.diag).zip(w).zip(q) {
+            *o = d * wi + qi;
+        }
+        // The off-diagonal couplings, below and above.
+        for (i, u) in upper.iter().enumerate() {
+            out[i] += u * w[i + 1];
+            out[i + 1] += u * w[i];
         }
     }
 }

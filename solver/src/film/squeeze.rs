@@ -263,7 +263,7 @@ pub fn run(
                         on_record(&rec)?;
                         continue;
                     }
-                    let s = c.step_jfo(&st, dt)?;
+                    let s = c.step_jfo(&st, dt)?.clone();
                     c.commit();
                     s
                 } else {

@@ -35,8 +35,9 @@ use stiction_mesh::quadrature::GaussLegendre;
 
 use super::{Film2dParams, Film2dSettings, Film2dSolver, Pose};
 use crate::error::check;
-use crate::film::jfo::{JfoHistory, JfoScheme, StepWeights};
+use crate::film::jfo::{JfoHistory, JfoScheme, StepWeights, NO_NEIGHBOUR};
 use crate::film::qp::QpMethod;
+use crate::film::step_cache::StepCache;
 use crate::SolverError;
 
 /// A film fraction below zero by more than this is a lost positivity.
@@ -176,10 +177,10 @@ pub struct Jfo2dFilm {
     w: Vec<f64>,
     lambda: Vec<f64>,
     active: Vec<bool>,
-    /// The active set of the last committed step (of the reset: none).
-    committed_active: Vec<bool>,
     mass_pending: Vec<f64>,
-    last_step: Option<(f64, [f64; 5], Jfo2dSolution)>,
+    /// The two latest steps by length and pose `(gap, a_x, a_y, p_s,
+    /// p_c)`; the front one is committed.
+    steps: StepCache<(f64, [f64; 5]), Jfo2dSolution>,
 }
 
 const NONE: usize = usize::MAX;
@@ -240,9 +241,8 @@ impl Jfo2dFilm {
             w: vec![0.0; n],
             lambda: vec![0.0; n],
             active: vec![false; n],
-            committed_active: vec![false; n],
             mass_pending: vec![0.0; n],
-            last_step: None,
+            steps: StepCache::default(),
             solver,
         })
     }
@@ -442,9 +442,8 @@ impl Jfo2dFilm {
     pub fn reset_full_film(&mut self, pose: &Pose) -> Result<(), SolverError> {
         self.assemble(pose)?;
         self.history.reset(&self.volume);
-        self.last_step = None;
+        self.steps.clear();
         self.active.iter_mut().for_each(|a| *a = false);
-        self.committed_active.iter_mut().for_each(|a| *a = false);
         self.w.iter_mut().for_each(|w| *w = 0.0);
         Ok(())
     }
@@ -453,19 +452,22 @@ impl Jfo2dFilm {
     /// rates are not used: the step sees the change of the volumes): BDF2
     /// once a step has been committed, Euler for the first and for a BDF2
     /// step that would leave `theta_f < 0`. [`Self::commit`] accepts it.
-    pub fn step(&mut self, pose: &Pose, dt: f64) -> Result<Jfo2dSolution, SolverError> {
+    pub fn step(&mut self, pose: &Pose, dt: f64) -> Result<&Jfo2dSolution, SolverError> {
         check("time step dt (s)", dt, "finite and > 0", |v| v > 0.0)?;
-        let key = [
-            pose.gap,
-            pose.tilt_x,
-            pose.tilt_y,
-            pose.p_suction,
-            pose.p_cylinder,
-        ];
-        if let Some((t, k, sol)) = &self.last_step {
-            if *t == dt && *k == key {
-                return Ok(sol.clone());
-            }
+        let key = (
+            dt,
+            [
+                pose.gap,
+                pose.tilt_x,
+                pose.tilt_y,
+                pose.p_suction,
+                pose.p_cylinder,
+            ],
+        );
+        if self.steps.touch(&key) {
+            return self.steps.front_solution().ok_or_else(|| {
+                SolverError::Qp("the 2-D jfo film's step cache lost a step it holds".into())
+            });
         }
         self.assemble(pose)?;
         let mut sol = self.step_with(pose, self.history.weights(dt, false))?;
@@ -473,8 +475,19 @@ impl Jfo2dFilm {
             sol = self.step_with(pose, self.history.weights(dt, true))?;
             sol.positivity_fallback = true;
         }
-        self.last_step = Some((dt, key, sol.clone()));
-        Ok(sol)
+        Ok(self
+            .steps
+            .insert(key, sol, &self.mass_pending, &self.active))
+    }
+
+    /// The local error of the step [`Self::step`] takes to `pose` in `dt`
+    /// and its order (None while the history is short), as the 1-D film's
+    /// [`crate::film::cavitation::CavitatingFilm::step_error`]; here the
+    /// estimate comes with the step (its cost is small beside the
+    /// factorisation's).
+    pub fn step_error(&mut self, pose: &Pose, dt: f64) -> Result<Option<(f64, u8)>, SolverError> {
+        let s = self.step(pose, dt)?;
+        Ok(s.local_error.map(|e| (e, s.step_order)))
     }
 
     /// The step with weights `w` on the assembled operator.
@@ -500,24 +513,31 @@ impl Jfo2dFilm {
         sol.step_order = w.order;
         sol.balance_error =
             w.dt * (w.a[0] * oil + self.history.known_total(&w) - sol.boundary_inflow);
-        // A node that cavitates or refills within the step has a kink in
-        // its contents that no predictor follows: its error is first order
-        // at any step, and left out of the estimate.
-        let (now, before) = (&self.active, &self.committed_active);
-        sol.local_error = self
-            .history
-            .error_over(&w, &self.mass_pending, &self.volume, |i| {
-                now[i] == before[i]
-            });
+        let (n_phi, n) = (self.solver.mesh().n_phi(), self.volume.len());
+        sol.local_error =
+            self.history
+                .error(&w, &self.mass_pending, &self.volume, &self.active, |m| {
+                    let (ring, j) = (m / n_phi, m % n_phi);
+                    [
+                        m.checked_sub(n_phi).unwrap_or(NO_NEIGHBOUR),
+                        if m + n_phi < n {
+                            m + n_phi
+                        } else {
+                            NO_NEIGHBOUR
+                        },
+                        ring * n_phi + (j + 1) % n_phi,
+                        ring * n_phi + (j + n_phi - 1) % n_phi,
+                    ]
+                });
         Ok(sol)
     }
 
     /// Accepts the last [`Self::step`].
     pub fn commit(&mut self) {
-        if let Some((dt, _, _)) = self.last_step.take() {
-            self.history.commit(&self.mass_pending, dt);
-            self.committed_active.copy_from_slice(&self.active);
+        if let Some(((dt, _), mass, active)) = self.steps.front() {
+            self.history.commit(mass, *dt, active);
         }
+        self.steps.clear();
     }
 
     /// The committed oil volume, m^3.

@@ -57,8 +57,8 @@ fn a_level_valve_is_the_one_dimensional_film_on_every_ray() -> Result<(), Solver
     let mut cavitated = false;
     for k in 1..=200 {
         let t = k as f64 * dt;
-        let s2 = f2.step(&pose(t, 0.0), dt)?;
-        let s1 = f1.step_jfo(&FilmState::new(gap(t), 0.0, P, P), dt)?;
+        let s2 = f2.step(&pose(t, 0.0), dt)?.clone();
+        let s1 = f1.step_jfo(&FilmState::new(gap(t), 0.0, P, P), dt)?.clone();
         f2.commit();
         f1.commit();
         cavitated |= s1.cavitated_nodes > 0;
@@ -130,7 +130,7 @@ fn a_tilting_squeeze_keeps_the_film_fraction_in_range_and_balances_the_oil(
     let dt = 1e-2 / 400.0;
     let (mut worst, mut cavity) = (0.0f64, 0.0f64);
     for k in 1..=400 {
-        let s = f.step(&pose(k as f64 * dt, tilt), dt)?;
+        let s = f.step(&pose(k as f64 * dt, tilt), dt)?.clone();
         f.commit();
         assert!(s.theta_min >= -1e-12, "step {k}: theta {}", s.theta_min);
         assert!(s.theta.iter().all(|t| *t <= 1.0 + 1e-12));

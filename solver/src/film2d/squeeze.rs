@@ -166,7 +166,7 @@ pub fn run(
                         f.solve_quasi_static(&p)?
                     }
                     _ => {
-                        let s = f.step(&p, dt)?;
+                        let s = f.step(&p, dt)?.clone();
                         f.commit();
                         rec.balance_error = Some(s.balance_error);
                         let rel = (s.balance_error / s.oil_volume).abs();

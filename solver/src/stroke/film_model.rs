@@ -492,8 +492,7 @@ impl FilmForceModel for FemFilm {
             return Ok(None);
         }
         // The step the commit at the same state takes (the film caches it).
-        let s = c.step_jfo(&FilmState::new(gap, 0.0, p_s, p_c), dt)?;
-        Ok(s.local_error.map(|e| (e, s.step_order)))
+        c.step_error(&FilmState::new(gap, 0.0, p_s, p_c), dt)
     }
 
     fn force_at(
@@ -512,7 +511,7 @@ impl FilmForceModel for FemFilm {
             return Ok(h.force);
         }
         let s = c.step_jfo(&FilmState::new(gap, gap_rate, p_s, p_c), dt)?;
-        Ok(cavitating_force(&s))
+        Ok(cavitating_force(s))
     }
 
     fn commit(&mut self, t: f64, pose: &Pose) -> Result<(), SolverError> {
@@ -522,9 +521,8 @@ impl FilmForceModel for FemFilm {
         };
         let dt = t - h.t_commit;
         if dt > 0.0 {
-            let s = c.step_jfo(&FilmState::new(gap, 0.0, p_s, p_c), dt)?;
+            h.force = cavitating_force(c.step_jfo(&FilmState::new(gap, 0.0, p_s, p_c), dt)?);
             c.commit();
-            h.force = cavitating_force(&s);
             h.t_commit = t;
         }
         Ok(())

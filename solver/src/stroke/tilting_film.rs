@@ -230,7 +230,7 @@ impl FilmForceModel for Fem2dFilm {
         if dt <= 0.0 {
             return Ok(jfo_loads(&j.committed));
         }
-        Ok(jfo_loads(&j.film.step(pose, dt)?))
+        Ok(jfo_loads(j.film.step(pose, dt)?))
     }
 
     fn has_history(&self) -> bool {
@@ -246,8 +246,7 @@ impl FilmForceModel for Fem2dFilm {
             return Ok(None);
         }
         // The step the commit at the same pose takes (the film caches it).
-        let s = j.film.step(pose, dt)?;
-        Ok(s.local_error.map(|e| (e, s.step_order)))
+        j.film.step_error(pose, dt)
     }
 
     fn commit(&mut self, t: f64, pose: &Pose) -> Result<(), SolverError> {
@@ -256,7 +255,7 @@ impl FilmForceModel for Fem2dFilm {
         };
         let dt = t - j.t_commit;
         if dt > 0.0 {
-            j.committed = j.film.step(pose, dt)?;
+            j.committed = j.film.step(pose, dt)?.clone();
             j.film.commit();
             j.t_commit = t;
         }

@@ -145,9 +145,9 @@ fn level_series() -> Result<Series, SolverError> {
     let mut worst = 0.0f64;
     for k in 1..=200 {
         let t = k as f64 * run.dt;
-        let s2 = f2.step(&pose(t), run.dt)?;
+        let s2 = f2.step(&pose(t), run.dt)?.clone();
         let st = FilmState::new(run.motion.gap(t), 0.0, run.p_suction, run.p_cylinder);
-        let s1 = f1.step_jfo(&st, run.dt)?;
+        let s1 = f1.step_jfo(&st, run.dt)?.clone();
         f2.commit();
         f1.commit();
         for (m, p2) in s2.pressure.iter().enumerate() {
@@ -196,10 +196,10 @@ fn dilating_series() -> Result<Series, SolverError> {
         let dt = t_end / steps as f64;
         let mut last = None;
         for k in 1..=steps {
-            last = Some(f.step(&pose(k as f64 * dt), dt)?);
+            last = Some(f.step(&pose(k as f64 * dt), dt)?.force);
             f.commit();
         }
-        let jfo = last.map_or(0.0, |s| s.force);
+        let jfo = last.unwrap_or(0.0);
         let reynolds = f.solve_quasi_static(&pose(t_end))?;
         if reynolds.p_min > 3e4 {
             return Err(SolverError::Case(
