@@ -6,7 +6,7 @@
 
 use stiction_solver::stroke::events::{self, Samples, Watch};
 use stiction_solver::stroke::integrator::problems::{
-    solve_to, Exact, Oscillator, ProtheroRobinson, StiffPair,
+    solve_to, Exact, Oscillator, ProtheroRobinson, Staircase, StiffPair,
 };
 use stiction_solver::stroke::integrator::{
     self, IntegratorStats, Method, StepSettings, Tolerances,
@@ -170,6 +170,20 @@ fn the_error_follows_the_tolerance_and_the_jacobian_is_reused() {
     // A linear problem: one Jacobian for the whole run (measured 1 for 88 steps).
     let (_, st) = adaptive(Method::Radau5, &StiffPair { lambda: 1e6 }, 1e-6, 10.0);
     assert!(st.jacobians <= 2 && st.steps > 50, "{st:?}");
+}
+
+#[test]
+fn radau_crosses_jumps_of_the_rhs_sizing_the_step_by_the_order_its_errors_show() {
+    // After a second rejection in a row the step is sized by the order
+    // the two errors show (1 across a jump), not by RADAU5's h^4: fewer
+    // rejections, which matter where a rejection renews stage-time
+    // Jacobians (a film with a history; the problem declares itself one).
+    // Measured over 20 jumps at rtol 1e-6: 222 rejected of 570 attempts,
+    // 3740 evaluations, error 1.1e-6; by h^4 alone 273 of 549, 3965, 1.3e-6.
+    let (err, st) = adaptive(Method::Radau5, &Staircase { n: 20 }, 1e-6, 1.0);
+    println!("error {err:e}, {st:?}");
+    assert!(err < 2e-6, "error {err}");
+    assert!(st.rejected <= 235, "{st:?}");
 }
 
 #[test]

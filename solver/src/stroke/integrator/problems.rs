@@ -96,6 +96,46 @@ impl Exact for StiffPair {
     }
 }
 
+/// Jumps of the right-hand side: `y' = k` on `[k/n, (k+1)/n)`, `y(0) = 0`,
+/// so `y` is piecewise linear with a kink at every `k/n`. A stepper
+/// crossing a jump sees an error that falls as `h`, not as its order (what
+/// film nodes that cavitate or refill one after another do to the valve's
+/// force). Its Jacobian is declared stage-time dependent, as a film's with
+/// a history is, so that the stepper treats it as it treats such a film.
+#[derive(Debug, Clone, Copy)]
+pub struct Staircase {
+    pub n: usize,
+}
+
+impl Staircase {
+    fn level(&self, t: f64) -> f64 {
+        (t * self.n as f64).floor().max(0.0)
+    }
+}
+
+impl OdeSystem for Staircase {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&mut self, t: f64, _y: &[f64], out: &mut [f64]) -> Result<(), SolverError> {
+        out[0] = 1.0 + self.level(t);
+        Ok(())
+    }
+    /// As a film with a history's: the stepper's policy for such systems.
+    fn jacobian_depends_on_stage_time(&self) -> bool {
+        true
+    }
+}
+
+impl Exact for Staircase {
+    fn exact(&self, t: f64) -> Vec<f64> {
+        // integral_0^t (1 + floor(n s)) ds, with k = floor(n t) steps done.
+        let n = self.n as f64;
+        let k = self.level(t);
+        vec![t + (k * (k - 1.0) / 2.0) / n + k * (t - k / n)]
+    }
+}
+
 /// Integrates from `(t0, y0)` to `t_end` with `stepper`, calling `each`
 /// after every accepted step.
 pub fn solve_to(

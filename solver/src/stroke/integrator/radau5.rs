@@ -59,6 +59,9 @@ const D: [f64; 3] = [
 /// Maximum Newton iterations per step.
 const MAX_NEWTON: usize = 7;
 const SAFETY: f64 = 0.9;
+/// The largest reduction of a step after a second rejection in a row
+/// (RADAU5's own after one: 8).
+const MAX_REDUCTION: f64 = 20.0;
 
 type DynLu = LU<f64, nalgebra::Dyn, nalgebra::Dyn>;
 
@@ -100,6 +103,9 @@ pub struct Radau5 {
     have_history: bool,
     h_acc: f64,
     err_acc: f64,
+    /// The step and error of the last rejection by the error test, while
+    /// the step has not yet been taken.
+    rejected_at: Option<(f64, f64)>,
 }
 
 impl Radau5 {
@@ -130,6 +136,7 @@ impl Radau5 {
             have_history: false,
             h_acc: 0.0,
             err_acc: 0.0,
+            rejected_at: None,
         }
     }
 
@@ -371,6 +378,7 @@ impl Stepper for Radau5 {
         self.faccon = 1.0;
         self.first = true;
         self.rejected_last = false;
+        self.rejected_at = None;
         self.have_history = false;
         Ok(())
     }
@@ -457,6 +465,7 @@ impl Stepper for Radau5 {
                 }
                 self.h_acc = h;
                 self.err_acc = err.max(1e-2);
+                self.rejected_at = None;
                 // Accept.
                 self.t_prev = self.t;
                 self.h_prev = h;
@@ -481,10 +490,13 @@ impl Stepper for Radau5 {
                 self.rejected_last = false;
                 self.jac_fresh = false;
                 // Stage-time Jacobians cost a film solve per stage and
-                // column: kept while Newton contracts below 0.1 (RADAU5's
-                // advice for expensive Jacobians) and h is held.
-                let stage_time = sys.jacobian_depends_on_stage_time();
-                let refresh = if stage_time {
+                // column: kept after an accepted step while Newton
+                // contracts below 0.1 (RADAU5's advice for expensive
+                // Jacobians), whatever the new step; a rejection renews
+                // them. Measured on the 2-D jfo stroke at a rest tilt of
+                // 2.5e-4 rad: 12.0 s -> 8.0 s against renewing them at
+                // every change of h, the rupture angle 2e-8 deg apart.
+                let refresh = if sys.jacobian_depends_on_stage_time() {
                     self.jacobian_refresh_rate.max(0.1)
                 } else {
                     self.jacobian_refresh_rate
@@ -493,8 +505,6 @@ impl Stepper for Radau5 {
                     self.need_jacobian = true;
                 } else if (1.0..=1.2).contains(&(h_new / h)) {
                     h_new = h; // keep the LU (and the stage offsets)
-                } else if stage_time {
-                    self.need_jacobian = true;
                 }
                 self.h = h_new;
                 return Ok(());
@@ -502,7 +512,28 @@ impl Stepper for Radau5 {
             // Reject.
             self.stats.rejected += 1;
             self.rejected_last = true;
-            self.h = if self.first { 0.1 * h } else { h_new };
+            self.h = match self.rejected_at {
+                // A second rejection in a row of a system with stage-time
+                // Jacobians (a film with a history, whose rejections renew
+                // them): size the step by the order the two errors show,
+                // not by RADAU5's h^4. A kink or jump of the right-hand
+                // side inside the step (a film node that cavitates or
+                // refills) gives err ~ h, and h^4 would take several
+                // rejections to get below it. (Elsewhere h^4 stays: the
+                // cycle's periodic residual at rtol 1e-11 stalled at 1.6e-9
+                // with the rule.)
+                Some((h1, e1)) if h < h1 && sys.jacobian_depends_on_stage_time() => {
+                    let p = if err < e1 {
+                        ((e1 / err).ln() / (h1 / h).ln()).clamp(1.0, 4.0)
+                    } else {
+                        1.0
+                    };
+                    h / (err.powf(1.0 / p) / fac).clamp(1.0, MAX_REDUCTION)
+                }
+                _ if self.first => 0.1 * h,
+                _ => h_new,
+            };
+            self.rejected_at = Some((h, err));
             if !self.jac_fresh || sys.jacobian_depends_on_stage_time() {
                 self.need_jacobian = true;
             }
