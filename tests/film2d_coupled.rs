@@ -283,19 +283,10 @@ fn a_full_film_pins_the_thin_edge_and_the_plate_pivots_until_rupture() {
 
 #[test]
 fn a_pivot_ends_when_the_contact_force_falls_through_zero() {
-    // A thinner oil (50 cSt) under a stiffer tilt spring (20 N m/rad),
-    // rupture at zeta_r = 0.5: measured, the thin edge lands at 37.95 deg,
-    // the tilt spring lifts it off again at 44.25, rupture at 45.02.
-    let (s, rows) = run(
-        "release",
-        &[
-            "film.model=fem2d",
-            "film.initial_tilt_rad=2.9e-3",
-            "film.viscosity_cst=50",
-            "rupture.damping_ratio=0.5",
-            "valve.tilt_stiffness_n_m_rad=20",
-        ],
-    );
+    // The validation's releasing case: measured, the thin edge lands at
+    // 37.95 deg, the tilt spring lifts it off again at 44.25, rupture at
+    // 45.02.
+    let (s, rows) = run("release", stiction_validation::suite::RELEASE_CASE);
     let (contact, release) = (num(&s, "edge_contact_deg"), num(&s, "pivot_release_deg"));
     assert!(contact < release && release < num(&s, "rupture_deg"));
     assert_eq!(s["edge_contacts"].as_u64(), Some(1));

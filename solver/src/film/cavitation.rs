@@ -451,10 +451,7 @@ impl CavitatingFilm {
     /// Accepts the last [`Self::step_jfo`]: its film state becomes the
     /// committed one.
     pub fn commit(&mut self) {
-        if let Some(((dt, _), mass, cavitated)) = self.steps.front() {
-            self.history.commit(mass, *dt, cavitated);
-        }
-        self.steps.clear();
+        self.steps.commit_front(&mut self.history);
     }
 
     /// Oil volume of the committed JFO state, m^3.

@@ -10,6 +10,8 @@
 //! A step asked again moves to the front; [`StepCache::front`] is the step
 //! that [`crate::film::cavitation::CavitatingFilm::commit`] accepts.
 
+use crate::film::jfo::JfoHistory;
+
 /// One step: its key, solution, and the contents and cavitated nodes it
 /// would commit.
 #[derive(Debug, Clone)]
@@ -84,6 +86,17 @@ impl<K: PartialEq, S> StepCache<K, S> {
                 cavitated: c,
             })
             .solution
+    }
+}
+
+impl<P: PartialEq, S> StepCache<(f64, P), S> {
+    /// Commits the front step (key `(dt, state)`) to `history` and forgets
+    /// both: the history they stepped from is gone.
+    pub fn commit_front(&mut self, history: &mut JfoHistory) {
+        if let Some(((dt, _), mass, cavitated)) = self.front() {
+            history.commit(mass, *dt, cavitated);
+        }
+        self.clear();
     }
 }
 

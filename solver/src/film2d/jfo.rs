@@ -534,10 +534,7 @@ impl Jfo2dFilm {
 
     /// Accepts the last [`Self::step`].
     pub fn commit(&mut self) {
-        if let Some(((dt, _), mass, active)) = self.steps.front() {
-            self.history.commit(mass, *dt, active);
-        }
-        self.steps.clear();
+        self.steps.commit_front(&mut self.history);
     }
 
     /// The committed oil volume, m^3.

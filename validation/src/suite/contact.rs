@@ -37,6 +37,18 @@ fn stroke(sets: &[&str]) -> Result<(Summary, Vec<Record>), SolverError> {
     Ok((summary, rows))
 }
 
+/// A case whose pivot ends by the contact force falling through zero: a
+/// thinner oil (50 cSt) under a stiffer tilt spring (20 N m/rad), rupture
+/// at `zeta_r = 0.5`, rest tilt 2.9e-3 rad (measured: the thin edge lands
+/// at 37.95 deg, the tilt spring lifts it off at 44.25, rupture at 45.02).
+pub const RELEASE_CASE: &[&str] = &[
+    "film.model=fem2d",
+    "film.initial_tilt_rad=2.9e-3",
+    "film.viscosity_cst=50",
+    "rupture.damping_ratio=0.5",
+    "valve.tilt_stiffness_n_m_rad=20",
+];
+
 /// The thin edge's gap above `h_r` in a row, m.
 fn clearance(r: &Record, r_o: f64, h_r: f64) -> f64 {
     r.film_gap - r_o * r.tilt_x.hypot(r.tilt_y) - h_r
@@ -52,16 +64,7 @@ pub fn contact_series() -> Result<Vec<Series>, SolverError> {
             "pinned",
             &["film.model=fem2d", "film.initial_tilt_rad=2.8e-3"],
         ),
-        (
-            "release",
-            &[
-                "film.model=fem2d",
-                "film.initial_tilt_rad=2.9e-3",
-                "film.viscosity_cst=50",
-                "rupture.damping_ratio=0.5",
-                "valve.tilt_stiffness_n_m_rad=20",
-            ],
-        ),
+        ("release", RELEASE_CASE),
     ];
     let size = (X - 1.0) * R_I / 16.0;
     let mut out = Vec::new();

@@ -36,6 +36,7 @@ use stiction_solver::{ElementOrder, SolverError};
 use crate::convergence::Series;
 
 pub use cavitation::{cavitation_series, sine_squeeze, CAVITY_ELEMENTS};
+pub use contact::RELEASE_CASE;
 pub use cycle::cycle_series;
 pub use film2d::{film2d_series, FILM2D_REFERENCE_RINGS, FILM2D_RINGS};
 pub use film_cases::{cases, run_case, Case, Quantity, Reference};
