@@ -3,7 +3,7 @@
 //! * Fig. 13: the 2-D film pressure at four crank angles of a tilted
 //!   coupled run with `reynolds` cavitation, the cavity outlined;
 //! * Fig. 14: the opening delay and the growth of the tilt until rupture
-//!   against the rest tilt `a_0`, full film and `reynolds`.
+//!   against the rest tilt `a_0`, full film, `reynolds` and `jfo`.
 
 use std::path::Path;
 
@@ -41,16 +41,16 @@ fn flush(w: &mut csv::Writer<std::fs::File>, path: &Path) -> Result<(), CliError
 }
 
 /// The sets of a coupled 2-D run on an `n_r x n_phi` mesh.
-fn fem2d(n_r: usize, n_phi: usize, reynolds: bool, tilt: f64) -> Vec<String> {
+fn fem2d(n_r: usize, n_phi: usize, cavitation: &str, tilt: f64) -> Vec<String> {
     let mut s = vec![
         "film.model=fem2d".to_string(),
         format!("film.nr={n_r}"),
         format!("film.nphi={n_phi}"),
         format!("film.initial_tilt_rad={tilt:e}"),
     ];
-    if reynolds {
+    if cavitation != "none" {
         s.extend([
-            "film.cavitation=reynolds".into(),
+            format!("film.cavitation={cavitation}"),
             "film.qp=active-set".into(),
         ]);
     }
@@ -62,7 +62,7 @@ fn fem2d(n_r: usize, n_phi: usize, reynolds: bool, tilt: f64) -> Vec<String> {
 /// at `p_cav`, over their lumped areas) outlined.
 pub fn pressure_maps(dir: &Path, base: &Case, quick: bool) -> Result<(), CliError> {
     let (n_r, n_phi) = if quick { (8, 32) } else { (20, 120) };
-    let mut case = with(base, &fem2d(n_r, n_phi, true, MAP_TILT))?;
+    let mut case = with(base, &fem2d(n_r, n_phi, "reynolds", MAP_TILT))?;
     case.run.profile_angles_deg = MAP_ANGLES.to_vec();
     let t = trace(&case)?;
     let path = dir.join("fig13_film_pressure_2d.csv");
@@ -147,7 +147,8 @@ struct Family {
     label: &'static str,
     /// The marker of its first edge contact.
     contact_label: &'static str,
-    reynolds: bool,
+    /// `film.cavitation`.
+    cavitation: &'static str,
     /// `film.initial_thickness_m`, m (None: the case's).
     rest_film: Option<f64>,
     tilts: Vec<f64>,
@@ -155,25 +156,29 @@ struct Family {
 
 /// The curves of Fig. 14: the full film and `reynolds` at the case's rest
 /// film, up to the largest rest tilt the seat allows
-/// (`(h_0 - h_r)/R_o`, 2.964e-3 rad here), and the full film on a rest
-/// film half as thick, where the thin edge reaches the seat sooner.
+/// (`(h_0 - h_r)/R_o`, 2.964e-3 rad here), `jfo` to 2.5e-3 rad (near the
+/// limit a `jfo` stroke takes minutes: 247 s at 2.9e-3, where it ruptures
+/// without contact), and the full film on a rest film half as thick,
+/// where the thin edge reaches the seat sooner.
 fn families(quick: bool) -> Vec<Family> {
-    let (tilts, thin): (Vec<f64>, Vec<f64>) = if quick {
-        (vec![5e-5, 1e-3, 2.8e-3], vec![5e-5, 1e-3])
+    let decades = [1e-5, 2e-5, 5e-5, 1e-4, 2e-4, 5e-4, 1e-3];
+    let (tilts, jfo, thin): (Vec<f64>, Vec<f64>, Vec<f64>) = if quick {
+        (vec![5e-5, 1e-3, 2.8e-3], vec![5e-5, 1e-3], vec![5e-5, 1e-3])
     } else {
-        let decades = [1e-5, 2e-5, 5e-5, 1e-4, 2e-4, 5e-4, 1e-3];
         let mut t = decades.to_vec();
         t.extend([1.5e-3, 2e-3, 2.5e-3, 2.6e-3, 2.8e-3, 2.9e-3, 2.95e-3]);
+        let mut j = decades.to_vec();
+        j.extend([1.5e-3, 2e-3, 2.5e-3]);
         let mut h = decades.to_vec();
         h.extend([1.2e-3, 1.3e-3, 1.4e-3, 1.44e-3]);
-        (t, h)
+        (t, j, h)
     };
     vec![
         Family {
             name: "full film",
             label: "full film",
             contact_label: "edge lands: full film",
-            reynolds: false,
+            cavitation: "none",
             rest_film: None,
             tilts: tilts.clone(),
         },
@@ -181,15 +186,23 @@ fn families(quick: bool) -> Vec<Family> {
             name: "reynolds",
             label: "reynolds (p_cav 30 kPa)",
             contact_label: "edge lands: reynolds",
-            reynolds: true,
+            cavitation: "reynolds",
             rest_film: None,
             tilts,
+        },
+        Family {
+            name: "jfo",
+            label: "jfo (p_cav 30 kPa)",
+            contact_label: "edge lands: jfo",
+            cavitation: "jfo",
+            rest_film: None,
+            tilts: jfo,
         },
         Family {
             name: "full film",
             label: "full film, h_0 12.7 um",
             contact_label: "edge lands: h_0 12.7 um",
-            reynolds: false,
+            cavitation: "none",
             rest_film: Some(12.7e-6),
             tilts: thin,
         },
@@ -214,7 +227,7 @@ pub fn delay_against_tilt(dir: &Path, base: &Case, quick: bool) -> Result<(), Cl
     let cases = jobs
         .iter()
         .map(|&(f, a)| {
-            let mut sets = fem2d(n_r, n_phi, fams[f].reynolds, a);
+            let mut sets = fem2d(n_r, n_phi, fams[f].cavitation, a);
             if let Some(h) = fams[f].rest_film {
                 sets.push(format!("film.initial_thickness_m={h:e}"));
             }
