@@ -22,7 +22,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-# SPEC section 7.
+# The representative case of docs/model.md.
 D, S, LAM, ALPHA = 0.04, 0.032, 2.0, 0.05
 OMEGA = 2 * math.pi * 1750 / 60
 PS, PD, N, TS, RG = 2e5, 5e5, 1.16, 253.0, 85.2
