@@ -3,10 +3,11 @@
 //! balance, the level valve against the 1-D `jfo` film, and the film that
 //! only dilates against its own quasi-static `reynolds` solve (a growing
 //! cavity has rupture fronts alone, where JFO's boundary condition is
-//! Reynolds').
+//! Reynolds') and against the Q1 `reynolds` solver of the 2-D film, to the
+//! discretisation error.
 
 use stiction_solver::film2d::squeeze::{self as squeeze2d, Squeeze2dRecord, TiltMotion};
-use stiction_solver::film2d::{Film2dParams, Film2dSettings, Jfo2dFilm, Pose};
+use stiction_solver::film2d::{Film2dParams, Film2dSettings, Film2dSolver, Jfo2dFilm, Pose};
 use stiction_solver::{CavitationModel, JfoScheme, QpMethod, SolverError};
 
 use super::cavitation::sine_squeeze;
@@ -53,6 +54,7 @@ pub fn jfo2d_series() -> Result<Vec<Series>, SolverError> {
     let mut out = vec![order_series()?, balance_series()?];
     out.push(level_series()?);
     out.push(dilating_series()?);
+    out.extend(q1_reynolds_series()?);
     Ok(out)
 }
 
@@ -162,6 +164,52 @@ fn level_series() -> Result<Series, SolverError> {
     ))
 }
 
+/// The dilating opening of [`dilating_series`] and
+/// [`q1_reynolds_series`]: a plate tilted by 0.3 of the rest film over the
+/// land's width, lifting at 5 m/s^2 from rest for 1.2 ms.
+fn dilating_pose(t: f64) -> Pose {
+    let acc = 5.0;
+    Pose {
+        gap: H0 + 0.5 * acc * t * t,
+        gap_rate: acc * t,
+        tilt_x: 0.3 * H0 / (X * R_I),
+        p_suction: 2e5,
+        p_cylinder: 2e5,
+        ..Default::default()
+    }
+}
+
+const DILATING_END: f64 = 1.2e-3;
+
+/// The 2-D `jfo` film through the dilating opening on `n_r x 4 n_r` cells
+/// in `steps` BDF2 steps, and its quasi-static `reynolds` solve on the
+/// same operator at the end: the forces, N, and the `jfo` film's
+/// cavitated area fraction.
+fn dilating_jfo(n_r: usize, steps: usize) -> Result<(f64, f64, f64), SolverError> {
+    let mut f = Jfo2dFilm::new(
+        Film2dParams::default(),
+        mesh(n_r, 4 * n_r),
+        3e4,
+        QpMethod::ActiveSet,
+        JfoScheme::Bdf2,
+    )?;
+    f.reset_full_film(&dilating_pose(0.0))?;
+    let dt = DILATING_END / steps as f64;
+    let mut last = (0.0, 0.0);
+    for k in 1..=steps {
+        let s = f.step(&dilating_pose(k as f64 * dt), dt)?;
+        last = (s.force, s.cavitated_area_fraction);
+        f.commit();
+    }
+    let reynolds = f.solve_quasi_static(&dilating_pose(DILATING_END))?;
+    if reynolds.p_min > 3e4 {
+        return Err(SolverError::Case(
+            "jfo2d-dilating: the opening did not cavitate".into(),
+        ));
+    }
+    Ok((last.0, reynolds.force, last.1))
+}
+
 /// A tilted plate opening from rest at 5 m/s^2 from a full film at 25.4 um
 /// for 1.2 ms (the suction `~ hdot/h^3` grows until 1.4 ms, and the cavity
 /// with it; a ramp's cavity shrinks from the start, and JFO remembers what
@@ -173,40 +221,14 @@ fn level_series() -> Result<Series, SolverError> {
 /// squeeze `V'`, the cavity's nodes at `p_cav` in both (measured 1e-14,
 /// 8e-15, 5e-14).
 fn dilating_series() -> Result<Series, SolverError> {
-    let (t_end, acc) = (1.2e-3, 5.0);
-    let a = 0.3 * H0 / (X * R_I);
-    let pose = |t: f64| Pose {
-        gap: H0 + 0.5 * acc * t * t,
-        gap_rate: acc * t,
-        tilt_x: a,
-        p_suction: 2e5,
-        p_cylinder: 2e5,
-        ..Default::default()
-    };
     let mut rows = Vec::new();
     for (n_r, steps) in [(8usize, 50usize), (16, 100), (32, 200)] {
-        let mut f = Jfo2dFilm::new(
-            Film2dParams::default(),
-            mesh(n_r, 4 * n_r),
-            3e4,
-            QpMethod::ActiveSet,
-            JfoScheme::Bdf2,
-        )?;
-        f.reset_full_film(&pose(0.0))?;
-        let dt = t_end / steps as f64;
-        let mut last = None;
-        for k in 1..=steps {
-            last = Some(f.step(&pose(k as f64 * dt), dt)?.force);
-            f.commit();
-        }
-        let jfo = last.unwrap_or(0.0);
-        let reynolds = f.solve_quasi_static(&pose(t_end))?;
-        if reynolds.p_min > 3e4 {
-            return Err(SolverError::Case(
-                "jfo2d-dilating: the opening did not cavitate".into(),
-            ));
-        }
-        rows.push((n_r, dt, (jfo / reynolds.force - 1.0).abs()));
+        let (jfo, reynolds, _) = dilating_jfo(n_r, steps)?;
+        rows.push((
+            n_r,
+            DILATING_END / steps as f64,
+            (jfo / reynolds - 1.0).abs(),
+        ));
     }
     Ok(Series::new(
         "jfo2d-dilating (tilted opening; N = n_r, n_phi = 4 n_r, 50 n_r / 8 steps)",
@@ -214,4 +236,44 @@ fn dilating_series() -> Result<Series, SolverError> {
         &rows,
         Criteria::exact(1e-12),
     ))
+}
+
+/// The same opening: the 2-D `jfo` film against the Q1 `reynolds` solver
+/// (the 2-D film's own cavitating solve, another spatial operator), force
+/// and cavitated area, on 8 to 64 rings. They agree to the discretisation
+/// error, so their difference falls with the mesh (a free boundary: the
+/// fitted order is checked). Measured: the force 2.7e-4, 7.0e-5, 5.4e-6,
+/// 6.0e-7 (fitted order 3.0); the cavitated area the same node set on 8
+/// and 16 rings, then 1.5e-3 and 7.3e-4 (order 1.0: the cavity's edge to
+/// a cell).
+fn q1_reynolds_series() -> Result<Vec<Series>, SolverError> {
+    let (mut force, mut area) = (Vec::new(), Vec::new());
+    for n_r in [8usize, 16, 32, 64] {
+        let (jfo, _, jfo_area) = dilating_jfo(n_r, 50)?;
+        let mut q1 = Film2dSolver::new(Film2dParams::default(), mesh(n_r, 4 * n_r))?;
+        let mut active = Vec::new();
+        let r = q1.solve_reynolds(
+            &dilating_pose(DILATING_END),
+            3e4,
+            QpMethod::ActiveSet,
+            &mut active,
+        )?;
+        let size = (X - 1.0) * R_I / n_r as f64;
+        force.push((n_r, size, (jfo / r.force - 1.0).abs()));
+        area.push((n_r, size, (jfo_area - r.cavitated_area_fraction).abs()));
+    }
+    Ok(vec![
+        Series::new(
+            "jfo2d-q1-reynolds (tilted opening; N = n_r, n_phi = 4 n_r)",
+            "|F_jfo / F_Q1 - 1|",
+            &force,
+            Criteria::fitted(2.5),
+        ),
+        Series::new(
+            "jfo2d-q1-reynolds (tilted opening; N = n_r, n_phi = 4 n_r)",
+            "|cavitated area jfo - Q1|",
+            &area,
+            Criteria::fitted(0.8).with_tolerance_at(64, 2e-3),
+        ),
+    ])
 }

@@ -10,7 +10,7 @@
 //!   a finer mesh, and the 1-D solver.
 //! * [`jfo2d`]: the 2-D mass-conserving film: its time order, oil
 //!   balance, the level valve against the 1-D film, the dilating film
-//!   against `reynolds`.
+//!   against `reynolds` on its own operator and against the Q1 solver.
 //! * [`contact`]: the edge contact of a tilting plate, the pivot's
 //!   kinematics.
 //! * [`cycle`]: the compressor cycle's balances, settling, ideal limits,
