@@ -34,7 +34,7 @@ use stiction_mesh::assembly::Tridiagonal;
 use stiction_mesh::ElementOrder;
 
 use crate::error::check;
-use crate::film::jfo::{JfoHistory, JfoScheme, StepWeights, NO_NEIGHBOUR};
+use crate::film::jfo::{line_neighbours, JfoHistory, JfoScheme, StepWeights};
 use crate::film::qp::{BoundQp, QpSettings, QpSolver};
 use crate::film::step_cache::StepCache;
 use crate::{FilmParams, FilmSettings, FilmSolver, FilmState, SolverError};
@@ -367,17 +367,13 @@ impl CavitatingFilm {
             return Ok(None);
         };
         let n = self.volume.len() - 1;
-        let last = n - 2;
-        let e = self
-            .history
-            .error(&w, mass, &self.volume[1..n], cavitated, |i| {
-                [
-                    i.checked_sub(1).unwrap_or(NO_NEIGHBOUR),
-                    if i < last { i + 1 } else { NO_NEIGHBOUR },
-                    NO_NEIGHBOUR,
-                    NO_NEIGHBOUR,
-                ]
-            });
+        let e = self.history.error(
+            &w,
+            mass,
+            &self.volume[1..n],
+            cavitated,
+            line_neighbours(n - 1),
+        );
         Ok(e.map(|e| (e, w.order)))
     }
 

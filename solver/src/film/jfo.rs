@@ -33,9 +33,9 @@
 //! A node that cavitates or refills has a kink in `m_i(t)` (full, `m = V`;
 //! cavitated, `m` moved by the fluxes): no polynomial follows it, and its
 //! error is first order at any step, so no step size would make it
-//! small. It is left out of the estimate while the kink lies in the
-//! estimate's window (the step and the committed steps its predictor
-//! spans). This is the error a discrete JFO film makes anyway: its force
+//! small; so do its neighbours', whose fluxes from it start or stop. They
+//! are left out of the estimate while the kink lies in the estimate's
+//! window (the step and the committed steps its predictor spans). This is the error a discrete JFO film makes anyway: its force
 //! jumps when a node changes state and converges at first order.
 
 /// How the `jfo` film's contents advance in time.
@@ -100,6 +100,19 @@ pub struct JfoHistory {
 
 /// An absent neighbour in [`JfoHistory::error`]'s lists.
 pub const NO_NEIGHBOUR: usize = usize::MAX;
+
+/// The neighbours of [`JfoHistory::error`] for `nodes` nodes on a line
+/// (the 1-D film's interior nodes).
+pub fn line_neighbours(nodes: usize) -> impl Fn(usize) -> [usize; 4] {
+    move |i| {
+        [
+            i.checked_sub(1).unwrap_or(NO_NEIGHBOUR),
+            if i + 1 < nodes { i + 1 } else { NO_NEIGHBOUR },
+            NO_NEIGHBOUR,
+            NO_NEIGHBOUR,
+        ]
+    }
+}
 
 impl JfoHistory {
     /// A history of `nodes` interior nodes, empty until [`Self::reset`].
@@ -180,8 +193,9 @@ impl JfoHistory {
     /// at its end (see the module docs), relative to the full film; None
     /// while the history is too short for a predictor of the step's order
     /// (the first step after a reset, and the first BDF2 step). A node
-    /// whose state changed within the estimate's window is not counted
-    /// (the norm of the volumes is still over every node).
+    /// whose state changed within the estimate's window is not counted,
+    /// nor are its `neighbours` (the norm of the volumes is still over
+    /// every node).
     pub fn error(
         &mut self,
         w: &StepWeights,
@@ -334,14 +348,7 @@ mod tests {
         // Three nodes on a line; node 2's contents follow a cubic (an error
         // BDF2's predictor sees), the others are constant.
         let m = |t: f64| [1.0, 1.0, 1.0 + t * t * t];
-        let line = |i: usize| {
-            [
-                i.checked_sub(1).unwrap_or(NO_NEIGHBOUR),
-                if i < 2 { i + 1 } else { NO_NEIGHBOUR },
-                NO_NEIGHBOUR,
-                NO_NEIGHBOUR,
-            ]
-        };
+        let line = line_neighbours(3);
         let dt = 0.1;
         let mut h = JfoHistory::new(JfoScheme::Bdf2, 3);
         h.reset(&m(0.0));
@@ -350,7 +357,7 @@ mod tests {
         h.commit(&m(2.0 * dt), dt, &full);
         let w = h.weights(dt, false);
         let error = |h: &mut JfoHistory, cavitated: &[bool]| {
-            h.error(&w, &m(3.0 * dt), &[1.0; 3], cavitated, line)
+            h.error(&w, &m(3.0 * dt), &[1.0; 3], cavitated, &line)
                 .unwrap()
         };
         let all = error(&mut h, &full);
@@ -364,7 +371,7 @@ mod tests {
         h.commit(&m(3.0 * dt), dt, &cav);
         let w = h.weights(dt, false);
         let later =
-            |h: &mut JfoHistory, k: f64| h.error(&w, &m(k * dt), &[1.0; 3], &cav, line).unwrap();
+            |h: &mut JfoHistory, k: f64| h.error(&w, &m(k * dt), &[1.0; 3], &cav, &line).unwrap();
         assert_eq!(later(&mut h, 4.0), 0.0);
         h.commit(&m(4.0 * dt), dt, &cav);
         assert_eq!(later(&mut h, 5.0), 0.0);
