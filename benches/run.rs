@@ -22,7 +22,7 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use stiction_solver::case::Case;
-use stiction_solver::stroke::simulation::{Simulation, Summary};
+use stiction_solver::stroke::{Simulation, Summary};
 
 use stiction_validation::closed_form_film::film_for_case;
 

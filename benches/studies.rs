@@ -10,7 +10,7 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use rayon::prelude::*;
 use stiction_solver::case::Case;
-use stiction_solver::stroke::simulation::{Simulation, Summary};
+use stiction_solver::stroke::{Simulation, Summary};
 use stiction_solver::study::montecarlo::MonteCarlo;
 use stiction_validation::closed_form_film::film_for_case;
 

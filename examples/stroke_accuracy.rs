@@ -10,7 +10,7 @@
 use std::time::Instant;
 
 use stiction_solver::case::Case;
-use stiction_solver::stroke::simulation::{Simulation, Summary};
+use stiction_solver::stroke::{Simulation, Summary};
 use stiction_validation::closed_form_film::film_for_case;
 
 fn run(base: &Case, sets: &[String]) -> (Summary, f64) {

@@ -70,7 +70,7 @@ pub fn draw(out: &Path, case: &Case, run: &CycleRun) -> Result<(), CliError> {
         ],
         SeriesLabelPosition::UpperRight,
     )?;
-    let pick = |f: &dyn Fn(&stiction_solver::stroke::output::Row) -> f64| -> Vec<(f64, f64)> {
+    let pick = |f: &dyn Fn(&stiction_solver::machine::output::Row) -> f64| -> Vec<(f64, f64)> {
         run.rows
             .iter()
             .map(|r| (r.crank_deg - deg0, f(r)))

@@ -9,24 +9,19 @@
 //! * [`film_cmd`]: one quasi-static film solve (`stiction film`);
 //! * [`film2d_cmd`]: the film under a tilting valve (`stiction film2d`);
 //! * [`study`]: sweeps, Monte Carlo, merge and stats, run durably;
-//! * [`figures_cmd`], [`validate_cmd`], [`squeeze_cmd`], [`hbc_cmd`]: the
-//!   figures, the validation suite, prescribed squeezes, the helical blade
-//!   chamber;
-//! * [`tilt_figures`]: the figures of the film under a tilting valve;
-//!   [`cavity_figures`]: the 2-D mass-conserving film's cavity;
-//!   [`cycle_figures`]: those of the cycle at periodic steady state;
+//! * [`figures`], [`validate_cmd`], [`squeeze_cmd`], [`hbc_cmd`]: the
+//!   figures (by subject: the stroke's, the tilting valve's, the cavity's,
+//!   the cycle's, the real gas's), the validation suite, prescribed
+//!   squeezes, the helical blade chamber;
 //! * [`plot`], [`timeseries`]: charts and CSV output;
 //! * [`error`]: the program's one error type.
 
-pub mod cavity_figures;
 pub mod cycle_cmd;
-pub mod cycle_figures;
 pub mod cycle_plots;
 pub mod error;
-pub mod figures_cmd;
+pub mod figures;
 pub mod film2d_cmd;
 pub mod film_cmd;
-pub mod gas_figures;
 pub mod hbc_cmd;
 pub mod land;
 pub mod plot;
@@ -34,7 +29,6 @@ pub mod run_cmd;
 pub mod run_plot;
 pub mod squeeze_cmd;
 pub mod study;
-pub mod tilt_figures;
 pub mod timeseries;
 pub mod validate_cmd;
 

@@ -5,8 +5,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use stiction::{
-    cycle_cmd, figures_cmd, film2d_cmd, film_cmd, hbc_cmd, run_cmd, squeeze_cmd, study,
-    validate_cmd,
+    cycle_cmd, figures, film2d_cmd, film_cmd, hbc_cmd, run_cmd, squeeze_cmd, study, validate_cmd,
 };
 
 /// Suction-valve stiction with the oil film resolved as a radial
@@ -36,7 +35,7 @@ enum Command {
     Montecarlo(study::montecarlo::MonteCarloArgs),
     /// Regenerates the paper's figures (PNG, SVG and the CSV behind each)
     /// from the embedded default case.
-    Figures(figures_cmd::FiguresArgs),
+    Figures(figures::FiguresArgs),
     /// Merges shard tables of a sweep or a Monte Carlo back together in case order.
     Merge(study::merge::MergeArgs),
     /// Statistics of every numeric column of a study table over the rows that
@@ -79,7 +78,7 @@ fn main() -> ExitCode {
         Command::Montecarlo(args) => study::montecarlo::run(&args),
         Command::Merge(args) => study::merge::merge(&args),
         Command::Stats(args) => study::stats::run(&args),
-        Command::Figures(args) => figures_cmd::run(&args),
+        Command::Figures(args) => figures::run(&args),
         Command::Film(args) => film_cmd::run(&args),
         Command::Film2d(args) => film2d_cmd::run(&args),
         Command::Squeeze(args) => squeeze_cmd::run(&args),

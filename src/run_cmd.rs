@@ -6,8 +6,8 @@ use clap::Args;
 use serde::Serialize;
 use stiction_solver::case::Case;
 use stiction_solver::decimal;
-use stiction_solver::stroke::film_model::FilmForceModel;
-use stiction_solver::stroke::simulation::{Record, Simulation, Summary};
+use stiction_solver::stroke::{Record, Simulation, Summary};
+use stiction_solver::valve::coupling::FilmForceModel;
 use stiction_solver::SolverError;
 use stiction_validation::closed_form_film::film_for_case;
 
@@ -268,10 +268,7 @@ pub struct Outcome {
 pub fn simulate(
     case: &Case,
     on_record: impl FnMut(&Record) -> Result<(), SolverError>,
-    on_profile: impl FnMut(
-        f64,
-        &stiction_solver::stroke::film_model::Profile,
-    ) -> Result<(), SolverError>,
+    on_profile: impl FnMut(f64, &stiction_solver::valve::coupling::Profile) -> Result<(), SolverError>,
 ) -> Result<Outcome, SolverError> {
     let mut model = film_for_case(case)?;
     let name = model

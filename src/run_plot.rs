@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use stiction_solver::stroke::simulation::Record;
+use stiction_solver::stroke::Record;
 
 use crate::plot::{stacked_chart, Marker, Panel, Secondary, Series, SeriesLabelPosition};
 use crate::CliError;

@@ -7,10 +7,10 @@ use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use stiction_solver::stroke::film_model::Profile;
-use stiction_solver::stroke::output::Row;
-use stiction_solver::stroke::simulation::Record;
-use stiction_solver::stroke::valve::ValveRow;
+use stiction_solver::machine::output::Row;
+use stiction_solver::stroke::Record;
+use stiction_solver::valve::coupling::Profile;
+use stiction_solver::valve::ValveRow;
 
 use crate::CliError;
 

@@ -5,8 +5,8 @@ mod common;
 use std::path::PathBuf;
 
 use stiction_solver::film::cavitation::CavitationModel;
-use stiction_solver::stroke::film_model::{FemFilm, FilmForce, FilmForceModel, Profile};
-use stiction_solver::stroke::integrator::{self, Method, OdeSystem, StepSettings, Tolerances};
+use stiction_solver::integrator::{self, Method, OdeSystem, StepSettings, Tolerances};
+use stiction_solver::valve::coupling::{FemFilm, FilmForce, FilmForceModel, Profile};
 use stiction_solver::{ElementOrder, FilmParams, FilmSettings, QpSettings, SolverError};
 use stiction_validation::closed_form::phi_v;
 
@@ -386,8 +386,7 @@ impl FilmForceModel for FailingFilm {
 fn a_failing_run_stops_with_the_error_and_keeps_its_records() {
     let case = stiction_solver::case::Case::default();
     let mut film = FailingFilm { calls: 0 };
-    let mut sim =
-        stiction_solver::stroke::simulation::Simulation::from_case(&case, Some(&mut film)).unwrap();
+    let mut sim = stiction_solver::stroke::Simulation::from_case(&case, Some(&mut film)).unwrap();
     let mut rows = 0;
     let err = sim
         .run(
@@ -489,7 +488,7 @@ fn grid_and_step_outputs_hold_the_same_stroke() {
 
 #[test]
 fn the_default_settings_meet_the_accuracy_targets_against_the_converged_run() {
-    use stiction_solver::stroke::simulation::{Simulation, Summary};
+    use stiction_solver::stroke::{Simulation, Summary};
     let summary = |sets: &[&str]| -> Summary {
         let mut case = stiction_solver::case::Case::default();
         case.run.output = "none".into();
@@ -529,14 +528,14 @@ fn the_default_settings_meet_the_accuracy_targets_against_the_converged_run() {
 }
 
 /// The default case's summary with overrides, by the library.
-fn library_summary(sets: &[&str]) -> stiction_solver::stroke::simulation::Summary {
+fn library_summary(sets: &[&str]) -> stiction_solver::stroke::Summary {
     let mut case = stiction_solver::case::Case::default();
     case.run.output = "none".into();
     for s in sets {
         case.set(s).unwrap();
     }
     let mut film = stiction_validation::closed_form_film::film_for_case(&case).unwrap();
-    stiction_solver::stroke::simulation::Simulation::from_case(
+    stiction_solver::stroke::Simulation::from_case(
         &case,
         film.as_deref_mut().map(|f| f as &mut dyn FilmForceModel),
     )

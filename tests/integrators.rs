@@ -4,13 +4,11 @@
 //! location on the interpolant. Bounds follow the measured values quoted
 //! beside them.
 
-use stiction_solver::stroke::events::{self, Samples, Watch};
-use stiction_solver::stroke::integrator::problems::{
+use stiction_solver::integrator::events::{self, Samples, Watch};
+use stiction_solver::integrator::problems::{
     solve_to, Exact, Oscillator, ProtheroRobinson, Staircase, StiffPair,
 };
-use stiction_solver::stroke::integrator::{
-    self, IntegratorStats, Method, StepSettings, Tolerances,
-};
+use stiction_solver::integrator::{self, IntegratorStats, Method, StepSettings, Tolerances};
 
 fn settings(rtol: f64, dim: usize, fixed: Option<f64>) -> StepSettings {
     StepSettings {

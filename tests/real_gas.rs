@@ -7,8 +7,8 @@
 mod common;
 
 use stiction_solver::case::Case;
-use stiction_solver::stroke::real_gas::RealGas;
-use stiction_solver::stroke::simulation::{Record, Simulation, Summary};
+use stiction_solver::gas::real::RealGas;
+use stiction_solver::stroke::{Record, Simulation, Summary};
 use stiction_validation::closed_form_film::film_for_case;
 use stiction_validation::cycle_run::{quiet_case, run_cycle};
 

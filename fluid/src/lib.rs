@@ -1,6 +1,7 @@
 //! Real-fluid properties for stiction: CoolProp's `AbstractState` through
-//! the coolprop-sys binding (the library, its lock and its indices in
-//! [`library`], a fluid's state in [`state`], one error type in [`error`]).
+//! the coolprop-sys binding (the names it is asked in, `keys`; the library,
+//! its lock and its indices, `library`; a fluid's state, `state`; one
+//! error type, `error`).
 //!
 //! A [`State`] is one CoolProp state of one fluid and backend: `update`
 //! it from an input pair, then read what it holds. States of the Helmholtz
@@ -9,9 +10,11 @@
 //! tables and take the library's lock for each call.
 
 mod error;
+mod keys;
 mod library;
 mod state;
 
 pub use error::FluidError;
+pub use keys::{is_single_phase, Input, Output};
 pub use library::library_path;
-pub use state::{call_counts, is_single_phase, Input, Output, State};
+pub use state::{call_counts, State};

@@ -8,7 +8,7 @@ use std::sync::{OnceLock, RwLock, RwLockReadGuard, RwLockWriteGuard};
 use coolprop_sys::bindings::CoolProp;
 
 use crate::error::FluidError;
-use crate::state::{Input, Output};
+use crate::keys::{Input, Output};
 
 /// The library and the indices CoolProp gives its names.
 pub(crate) struct Library {

@@ -25,8 +25,8 @@ use stiction::timeseries::{
 };
 use stiction::CliError;
 use stiction_solver::case::Case;
-use stiction_solver::stroke::film_model::Profile;
-use stiction_solver::stroke::simulation::Record;
+use stiction_solver::valve::coupling::Profile;
+use stiction_solver::stroke::Record;
 use stiction_solver::study::dist::Distribution;
 use stiction_solver::study::montecarlo::MonteCarlo;
 

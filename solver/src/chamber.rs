@@ -5,15 +5,15 @@
 //! Conventions: the rotation angle `theta` (rad) is measured from the
 //! suction closure, like the crank angle of the reciprocating cylinder from
 //! TDC; the pressure follows the same polytropic law
-//! ([`crate::stroke::cylinder::polytropic_pressure`]).
+//! ([`crate::cylinder::polytropic_pressure`]).
 
 use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 use stiction_mesh::quadrature::GaussLegendre;
 
+use crate::cylinder::polytropic_pressure;
 use crate::error::check;
-use crate::stroke::cylinder::polytropic_pressure;
 use crate::SolverError;
 
 /// `[hbc]`: the chamber geometry and gas (SI).

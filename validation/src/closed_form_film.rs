@@ -2,8 +2,8 @@
 //! run (`film.model = "closed-form"`): flat seat, full film.
 
 use stiction_solver::case::{Case, FilmForceKind};
-use stiction_solver::stroke::film_model::{FemFilm, FilmForce, FilmForceModel, Profile};
-use stiction_solver::stroke::tilting_film::{Cavitation2dModel, Fem2dFilm};
+use stiction_solver::valve::coupling::fem2d::{Cavitation2dModel, Fem2dFilm};
+use stiction_solver::valve::coupling::{FemFilm, FilmForce, FilmForceModel, Profile};
 use stiction_solver::CavitationModel;
 use stiction_solver::{FilmParams, SolverError};
 

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use stiction_solver::case::{Case, DischargeKind};
 use stiction_solver::cycle::{Cycle, CycleRun};
-use stiction_solver::stroke::film_model::FilmForceModel;
+use stiction_solver::valve::coupling::FilmForceModel;
 use stiction_solver::SolverError;
 
 use crate::closed_form_film::film_for_case;

@@ -5,7 +5,7 @@
 use super::file::Case;
 use super::tables::{Auto, ValveCase};
 use crate::error::check;
-use crate::stroke::valve::{FilmReform, Side, ValveData};
+use crate::valve::{FilmReform, Side, ValveData};
 use crate::SolverError;
 
 /// `discharge_valve.kind`.

@@ -6,25 +6,25 @@ use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
+use crate::cylinder::real::GasModel;
+use crate::cylinder::Compressor;
 use crate::error::check;
 use crate::film::cavitation::CavitationModel;
 use crate::film::jfo::JfoScheme;
 use crate::film::oil::{yokozeki, Walther};
 use crate::film::qp::{QpMethod, QpSettings};
 use crate::film2d::{Film2dParams, Film2dSettings};
-use crate::stroke::cylinder::Compressor;
-use crate::stroke::machine::Settings;
-use crate::stroke::real_cylinder::GasModel;
-use crate::stroke::real_gas::RealGas;
-use crate::stroke::simulation::{check_run_settings, OutputMode, RunSettings, StrokeMethod};
-use crate::stroke::valve::{RuptureCriterion, Side, Tilt, ValveData};
+use crate::gas::real::RealGas;
+use crate::machine::output::OutputMode;
+use crate::machine::{check_run_settings, RunSettings, Settings, StrokeMethod};
 use crate::study::dist::Distribution;
 use crate::study::montecarlo::MAX_SEED;
+use crate::valve::{RuptureCriterion, Side, Tilt, ValveData};
 use crate::{ElementOrder, FilmParams, FilmSettings, Seat, SolverError};
 
 pub use super::tables::*;
 
-pub use crate::stroke::real_gas::UNIVERSAL_GAS_CONSTANT;
+pub use crate::gas::real::UNIVERSAL_GAS_CONSTANT;
 
 /// A whole case file.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -41,21 +41,6 @@ pub struct Case {
     pub gas: GasCase,
 }
 
-/// Keys that were removed, and what replaced them: a case that still sets
-/// one is refused with this, not with "unknown key".
-pub(crate) const REMOVED_KEYS: &[(&str, &str, &str)] = &[(
-    "run",
-    "jfo_rtol",
-    "the jfo film's time error is now under the integrator's control at run.rtol \
-     (its BDF2 step's error estimate joins the integrator's); delete the key, and set \
-     run.rtol for the accuracy you want",
-)];
-
-/// The refusal of a removed key.
-pub(crate) fn removed(table: &str, key: &str, why: &str) -> SolverError {
-    SolverError::Case(format!("{table}.{key} was removed: {why}"))
-}
-
 /// How the film force is computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FilmForceKind {
@@ -69,11 +54,7 @@ impl Case {
     /// (a key that was removed says what replaced it).
     pub fn from_toml(text: &str) -> Result<Self, SolverError> {
         if let Ok(tree) = toml::from_str::<toml::Table>(text) {
-            for (table, key, why) in REMOVED_KEYS {
-                if tree.get(*table).and_then(|t| t.get(*key)).is_some() {
-                    return Err(removed(table, key, why));
-                }
-            }
+            super::removed::refuse_any(&tree)?;
         }
         toml::from_str(text).map_err(|e| SolverError::Case(e.to_string()))
     }

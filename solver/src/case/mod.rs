@@ -6,11 +6,14 @@
 //!   they build.
 //! * `tables`: the tables and their defaults; `cycle`: the checked data of
 //!   the cycle's discharge valve and settings.
-//! * [`overrides`]: `--set table.key=value` for any case structure.
+//! * [`overrides`]: `--set table.key=value` for any case structure;
+//!   `removed`: the keys that were removed, refused with what replaced
+//!   them.
 
 mod cycle;
 mod file;
 pub mod overrides;
+mod removed;
 mod tables;
 
 pub use cycle::DischargeKind;

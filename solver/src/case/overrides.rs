@@ -31,12 +31,7 @@ pub fn set<T: Serialize + DeserializeOwned>(
                 suggestion(table, tables.iter(), "")
             ))
         })?;
-    if let Some((t, k, why)) = crate::case::file::REMOVED_KEYS
-        .iter()
-        .find(|(t, k, _)| *t == table && *k == key)
-    {
-        return Err(crate::case::file::removed(t, k, why));
-    }
+    super::removed::refuse(table, key)?;
     if !section.contains_key(key) {
         return Err(SolverError::Case(format!(
             "unknown key {table}.{key} in --set {assignment:?}{}",

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::stroke::valve::ValveData;
+use crate::valve::ValveData;
 
 /// `[compressor]`: geometry, speed and gas (SI).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -3,11 +3,11 @@
 //! energy balance, isentropic efficiency, the valve losses and each
 //! valve's angles, impacts and first-opening peaks.
 
-use crate::stroke::capacity::Capacity;
-use crate::stroke::gas;
-use crate::stroke::machine::Machine;
-use crate::stroke::output::Tally;
-use crate::stroke::valve::ValveLog;
+use crate::cylinder::capacity::Capacity;
+use crate::cylinder::gas;
+use crate::machine::output::Tally;
+use crate::machine::Machine;
+use crate::valve::ValveLog;
 use crate::SolverError;
 
 /// The machine's books at a TDC: time, internal energy, mass and the flow

@@ -4,7 +4,7 @@
 //! the state at TDC repeats.
 //!
 //! * this module: the cycle's setup ([`Cycle`]) and the driver, the
-//!   machine of [`crate::stroke::machine`] with both valves, whose films
+//!   machine of [`crate::machine`] with both valves, whose films
 //!   re-form when they come to rest ([`FilmReform`]);
 //! * [`periodic`]: the state at TDC and the residual between two of them;
 //! * [`metrics`]: what a cycle costs: capacity, indicated work and power,
@@ -19,16 +19,16 @@
 pub mod metrics;
 pub mod periodic;
 
-use crate::stroke::real_cylinder::GasModel;
+use crate::cylinder::real::GasModel;
 use std::cell::RefCell;
 
 use crate::case::{Case, DischargeKind};
-use crate::stroke::cylinder::{Compressor, Plenum};
-use crate::stroke::film_model::{FilmForceModel, Profile};
-use crate::stroke::integrator::IntegratorStats;
-use crate::stroke::machine::{Machine, Settings};
-use crate::stroke::output::{OutputMode, Row, Sink, Span};
-use crate::stroke::valve::{FilmReform, RuptureCriterion, Side, Tilt, Valve, ValveData};
+use crate::cylinder::{Compressor, Plenum};
+use crate::integrator::IntegratorStats;
+use crate::machine::output::{OutputMode, Row, Sink, Span};
+use crate::machine::{Machine, Settings};
+use crate::valve::coupling::{FilmForceModel, Profile};
+use crate::valve::{FilmReform, RuptureCriterion, Side, Tilt, Valve, ValveData};
 use crate::SolverError;
 
 pub use metrics::{CycleMetrics, ValveMetrics};

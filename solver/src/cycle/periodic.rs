@@ -3,9 +3,9 @@
 //! lift over its stop height, its velocity over its peak speed in the
 //! cycle, its film gap over `h_0` while it is on its film, and its phase.
 
-use crate::stroke::layout::MAX_VALVES;
-use crate::stroke::machine::Machine;
-use crate::stroke::valve::Phase;
+use crate::machine::layout::MAX_VALVES;
+use crate::machine::Machine;
+use crate::valve::Phase;
 use crate::SolverError;
 
 /// One valve at TDC.

@@ -24,6 +24,7 @@
 //!   complement of their two interface lines.
 
 mod cavitation;
+mod cells;
 mod jfo;
 mod ordering;
 mod solver;

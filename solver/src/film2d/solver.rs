@@ -16,8 +16,9 @@ use stiction_mesh::annulus::{CellPoint, RULE_POINTS};
 use stiction_mesh::quadrature::GaussLegendre;
 use stiction_mesh::AnnulusMesh;
 
+use super::cells::{Cells, UPPER_PAIRS};
 use super::ordering::{compress_columns, nested_dissection, Ordering2d};
-use super::split::{Cells, Split};
+use super::split::Split;
 use super::{Film2dParams, Pose};
 use crate::SolverError;
 
@@ -73,20 +74,6 @@ pub struct Film2dSolution {
 }
 
 const NONE: usize = usize::MAX;
-
-/// The local pairs `(a, b)`, `a <= b`, of a cell's symmetric 4 x 4 matrix.
-pub(super) const UPPER_PAIRS: [(usize, usize); 10] = [
-    (0, 0),
-    (0, 1),
-    (0, 2),
-    (0, 3),
-    (1, 1),
-    (1, 2),
-    (1, 3),
-    (2, 2),
-    (2, 3),
-    (3, 3),
-];
 
 /// The 2-D Reynolds solver on one mesh.
 pub struct Film2dSolver {

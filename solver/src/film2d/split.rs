@@ -37,10 +37,9 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Accum, Conj, MatMut, MatRef, Par, Side};
-use stiction_mesh::annulus::{CellPoint, RULE_POINTS};
 
+use super::cells::Cells;
 use super::ordering::{compress_columns, nd_rect};
-use super::solver::UPPER_PAIRS;
 use super::Pose;
 use crate::SolverError;
 
@@ -54,37 +53,6 @@ fn supernodal<'a>(
     match symbolic.raw() {
         SymbolicCholeskyRaw::Supernodal(s) => SupernodalLltRef::new(s, l_values),
         SymbolicCholeskyRaw::Simplicial(_) => unreachable!("the split factors are supernodal"),
-    }
-}
-
-/// The read-only data of the cell matrices: per ring the quadrature points
-/// and the pose-independent products of shape derivatives and weights, per
-/// angular cell `cos, sin` at the angular Gauss points.
-pub(super) struct Cells<'a> {
-    pub rules: &'a [Vec<CellPoint>],
-    pub stiffness: &'a [Vec<[f64; 10]>],
-    pub trig: &'a [[(f64, f64); RULE_POINTS]],
-    /// Dirichlet pressures: ring 0, then ring n_r.
-    pub bc: &'a [f64],
-}
-
-impl Cells<'_> {
-    /// The 4 x 4 matrix of cell `(i, j)`: `sum_q h_q^3 S_q` with the gap
-    /// `h = h_v + r (a_x cos(phi) + a_y sin(phi))` at each point.
-    pub fn matrix(&self, i: usize, j: usize, pose: &Pose) -> [f64; 16] {
-        let mut ke = [0.0; 16];
-        for (q, (p, s)) in self.rules[i].iter().zip(&self.stiffness[i]).enumerate() {
-            let (c, sn) = self.trig[j][q % RULE_POINTS];
-            let h = pose.gap + p.r * (pose.tilt_x * c + pose.tilt_y * sn);
-            let h3 = h * h * h;
-            for (k, &(a, b)) in UPPER_PAIRS.iter().enumerate() {
-                ke[4 * a + b] += h3 * s[k];
-            }
-        }
-        for &(a, b) in &UPPER_PAIRS {
-            ke[4 * b + a] = ke[4 * a + b];
-        }
-        ke
     }
 }
 
@@ -595,101 +563,5 @@ impl Split {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::super::{Film2dParams, Film2dSettings, Film2dSolver, Pose};
-
-    fn pair(n_r: usize, n_phi: usize) -> (Film2dSolver, Film2dSolver) {
-        let params = Film2dParams {
-            surface_tension: 0.03,
-            contact_angle_deg: 20.0,
-            inner_meniscus: true,
-            ..Default::default()
-        };
-        let mk = |split| {
-            Film2dSolver::new(
-                params,
-                Film2dSettings {
-                    n_r,
-                    n_phi,
-                    split,
-                    ..Default::default()
-                },
-            )
-            .unwrap()
-        };
-        (mk(false), mk(true))
-    }
-
-    const POSE: Pose = Pose {
-        gap: 25.4e-6,
-        tilt_x: 1e-3,
-        tilt_y: 0.5e-3,
-        gap_rate: 1e-3,
-        tilt_rate_x: 0.1,
-        tilt_rate_y: -0.05,
-        p_suction: 2.2e5,
-        p_cylinder: 2e5,
-    };
-
-    #[test]
-    fn the_halves_add_up_to_the_whole_system() {
-        let (mut w, mut s) = pair(5, 16);
-        w.assemble(&POSE);
-        s.assemble(&POSE);
-        let scale = w.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        for (a, b) in w.values.iter().zip(&s.values) {
-            assert!((a - b).abs() <= 1e-13 * scale, "{a} vs {b}");
-        }
-        let scale = w.rhs.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        for (a, b) in w.rhs.iter().zip(&s.rhs) {
-            assert!((a - b).abs() <= 1e-13 * scale, "{a} vs {b}");
-        }
-    }
-
-    #[test]
-    fn the_split_solve_equals_the_whole_one() {
-        for (n_r, n_phi) in [(2, 8), (5, 16), (16, 64), (9, 35)] {
-            let (mut w, mut s) = pair(n_r, n_phi);
-            let (a, b) = (w.solve(&POSE).unwrap(), s.solve(&POSE).unwrap());
-            let scale = a.pressure.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            for (x, y) in a.pressure.iter().zip(&b.pressure) {
-                assert!((x - y).abs() <= 1e-11 * scale, "{n_r}x{n_phi}: {x} vs {y}");
-            }
-            assert!((a.force - b.force).abs() <= 1e-10 * a.damping[0][0] * 1e-3);
-            for i in 0..3 {
-                for k in 0..3 {
-                    let d = (a.damping[i][k] - b.damping[i][k]).abs();
-                    assert!(d <= 1e-11 * a.damping[i][i].abs().max(a.damping[k][k].abs()));
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn pinned_rows_on_both_sides_and_the_interface_are_the_identity() {
-        let (mut w, mut s) = pair(6, 16);
-        w.assemble(&POSE);
-        s.assemble(&POSE);
-        let n = w.unknowns();
-        // Pins in strip A, strip B and on both interface lines.
-        let active: Vec<bool> = (0..n).map(|u| u % 7 == 0 || u % 16 == 8).collect();
-        let rhs0: Vec<f64> = (0..n).map(|u| 1.0 + (u as f64 * 0.37).sin()).collect();
-        let (mut x, mut y) = (rhs0.clone(), rhs0.clone());
-        w.factorize(Some(&active)).unwrap();
-        w.solve_factored(&mut x, 1);
-        s.factorize(Some(&active)).unwrap();
-        s.solve_factored(&mut y, 1);
-        let scale = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        for u in 0..n {
-            assert!(
-                (x[u] - y[u]).abs() <= 1e-11 * scale,
-                "{u}: {} vs {}",
-                x[u],
-                y[u]
-            );
-            if active[u] {
-                assert!((y[u] - rhs0[u]).abs() <= 1e-12 * scale);
-            }
-        }
-    }
-}
+#[path = "split_tests.rs"]
+mod tests;

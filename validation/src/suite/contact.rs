@@ -9,7 +9,7 @@
 //! event tolerance (measured `-6.9e-14 N` of a 36.1 N peak).
 
 use stiction_solver::case::Case;
-use stiction_solver::stroke::simulation::{Record, Simulation, Summary};
+use stiction_solver::stroke::{Record, Simulation, Summary};
 use stiction_solver::SolverError;
 
 use super::{R_I, X};

@@ -10,7 +10,7 @@
 use stiction_solver::case::Case;
 use stiction_solver::cycle::CycleRun;
 use stiction_solver::film::{FilmSolver, FilmState};
-use stiction_solver::stroke::simulation::Simulation;
+use stiction_solver::stroke::Simulation;
 use stiction_solver::SolverError;
 
 use crate::closed_form_film::film_for_case;

@@ -325,7 +325,7 @@ fn split_series() -> Result<Series, SolverError> {
 /// of two differ (measured 1.5e-7 deg at 16 x 64).
 fn coupled_series() -> Result<Series, SolverError> {
     use stiction_solver::case::Case;
-    use stiction_solver::stroke::simulation::Simulation;
+    use stiction_solver::stroke::Simulation;
     let rupture = |sets: &[String]| -> Result<f64, SolverError> {
         let mut case = Case::default();
         case.run.output = "none".into();

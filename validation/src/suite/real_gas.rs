@@ -5,8 +5,8 @@
 //! the R404A cycle.
 
 use stiction_solver::film::oil::{yokozeki, Walther, CELSIUS_ZERO_K};
-use stiction_solver::stroke::real_gas::RealGas;
-use stiction_solver::stroke::simulation::{Record, Simulation, Summary};
+use stiction_solver::gas::real::RealGas;
+use stiction_solver::stroke::{Record, Simulation, Summary};
 use stiction_solver::SolverError;
 
 use crate::closed_form_film::film_for_case;

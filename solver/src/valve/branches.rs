@@ -1,0 +1,29 @@
+//! Which branch of each kinked law of a valve a step uses: the spring stop
+//! and the throat's full opening are kinks of the right-hand side; each
+//! step keeps the branch it started on and the kinks are events, so no
+//! step integrates across one.
+
+use super::ValveData;
+use crate::cylinder;
+
+/// Which branch of each kinked law a step uses (fixed from the step's
+/// start; the kinks are events).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) struct Branches {
+    /// Above the spring stop `h_s`.
+    pub above_stop: bool,
+    /// Throat at the full port area (lift above `R_i/2`).
+    pub full_throat: bool,
+}
+
+impl Branches {
+    /// The branches at a state `(z, v, ...)` on or beside the kinks: at a
+    /// kink itself the direction of motion decides.
+    pub fn at(valve: &ValveData, lift: f64, velocity: f64) -> Self {
+        let side = |kink: f64| lift > kink || (lift == kink && velocity > 0.0);
+        Self {
+            above_stop: side(valve.stop_height),
+            full_throat: side(cylinder::full_throat_lift(valve.port_radius)),
+        }
+    }
+}

@@ -1,0 +1,236 @@
+//! The valve's equations of motion in its moving phases, its known
+//! Jacobian columns, and its columns of an output row.
+//!
+//! * Film: `m z'' = F_film(h_0 + z, z', P_port, P_back) - F_k(z) - F_0`
+//!   (docs/model.md, valve dynamics); on a tilting film also
+//!   `J a'' = M - k_t a` for each slope, with the loads at the pose
+//!   `h = h_0 + z + a_x x + a_y y` (docs/model.md, the 2-D film, coupled).
+//! * Pivoting on the thin edge: the same loads with the contact force
+//!   that holds `h_v - R_o |a| = h_r` ([`super::contact`]).
+//! * Free: `m z'' = C_F A_p (P_port - P_back) - F_k(z) - F_0`.
+//!
+//! The spring law is the branch the step started on (the stop is an event).
+
+use super::{coords, Phase, Valve};
+use crate::cylinder::{plenum_flow, throat_area, CylinderGas};
+use crate::SolverError;
+
+/// A valve's columns of an output row.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ValveRow {
+    pub lift: f64,
+    pub velocity: f64,
+    pub film_gap: f64,
+    /// The film's split while it is intact (with cavitation the whole
+    /// film force is in `f_gas`); after rupture `f_gas` is the gas force
+    /// `C_F A_p (P_port - P_back)`, N.
+    pub f_gas: f64,
+    pub f_surface: f64,
+    pub f_viscous: f64,
+    pub f_spring: f64,
+    /// Flow into the cylinder through the valve, kg/s.
+    pub mdot: f64,
+    pub film_intact: bool,
+    pub cavity_fraction: f64,
+    /// Tilt slopes a_x, a_y, rad (0 unless the film tilts), and their rates, rad/s.
+    pub tilt_x: f64,
+    pub tilt_y: f64,
+    pub tilt_rate_x: f64,
+    pub tilt_rate_y: f64,
+    /// The seat's force on a plate pivoting on its thin edge, N (0 off
+    /// the edge).
+    pub contact_force: f64,
+}
+
+impl ValveRow {
+    /// The numeric columns before `film_intact`, in the order of the
+    /// output tables: lift, velocity, film gap, the three film forces, the
+    /// spring force, the flow.
+    pub fn motion_and_forces(&self) -> [f64; 8] {
+        [
+            self.lift,
+            self.velocity,
+            self.film_gap,
+            self.f_gas,
+            self.f_surface,
+            self.f_viscous,
+            self.f_spring,
+            self.mdot,
+        ]
+    }
+}
+
+impl Valve<'_> {
+    /// The rates of the valve's slice `y` of the state at time `t` with
+    /// the cylinder at `p_c`, into `out` (the same length); `above_stop`
+    /// picks the spring's branch.
+    #[allow(clippy::too_many_arguments)] // the state, the cylinder and the branch
+    pub(crate) fn rates(
+        &mut self,
+        t: f64,
+        crank_deg: f64,
+        y: &[f64],
+        p_c: f64,
+        above_stop: bool,
+        out: &mut [f64],
+    ) -> Result<(), SolverError> {
+        let d = self.data;
+        let f_k = d.spring_force_branch(y[0], above_stop);
+        out[0] = y[1];
+        match self.phase {
+            Phase::Film if self.contact.is_some() => {
+                let mut q = coords(y);
+                self.settle(&mut q);
+                self.gap(q[0])?;
+                let p = self.held(t, &q, p_c, above_stop)?;
+                out.copy_from_slice(&[q[1], p.lift, q[3], p.tilt[0], q[5], p.tilt[1]]);
+            }
+            Phase::Film => {
+                self.gap(y[0])?;
+                let pose = self.pose(y, p_c);
+                if y.len() == 6 {
+                    self.check_edge(crank_deg, &pose)?;
+                }
+                let l = self.film_loads(t, &pose)?;
+                out[1] = (l.force.f_film - f_k - d.preload) / d.mass;
+                if y.len() == 6 {
+                    let (j, k_t) = (self.tilt.inertia, self.tilt.stiffness);
+                    out[2] = y[3];
+                    out[3] = (l.moment_x - k_t * y[2]) / j;
+                    out[4] = y[5];
+                    out[5] = (l.moment_y - k_t * y[4]) / j;
+                }
+            }
+            _ => {
+                let (port, back) = self.pressures(p_c);
+                out[1] = (d.ruptured_gas_force(port, back) - f_k - d.preload) / d.mass;
+            }
+        }
+        Ok(())
+    }
+
+    /// A trial state of a tilted plate must keep its thin edge off the
+    /// seat (the edge event stops an accepted step at the contact gap; a
+    /// trial step that overshoots it is retaken shorter).
+    fn check_edge(&self, crank_deg: f64, pose: &crate::film2d::Pose) -> Result<(), SolverError> {
+        let drop = self.data.outer_radius() * pose.tilt_x.hypot(pose.tilt_y);
+        if pose.gap > drop {
+            return Ok(());
+        }
+        Err(SolverError::Case(format!(
+            "a trial state puts the valve's thin edge through the seat at crank {crank_deg:.4} deg \
+             (centre gap {:e} m, R_o |a| = {:e} m); tighten run.rtol or lower run.max_step_deg",
+            pose.gap, drop
+        )))
+    }
+
+    /// The Jacobian columns of the valve's rates (the velocity, and the
+    /// tilt rates on a tilting film) in the film phase, from the film's
+    /// `dQ/dqdot` when it knows it; `jac` is the `n x n` row-major
+    /// Jacobian of the whole state, the valve's slice starts at `off`.
+    #[allow(clippy::too_many_arguments)] // the slice, its place and the matrix
+    pub(crate) fn rate_columns(
+        &mut self,
+        y: &[f64],
+        p_c: f64,
+        off: usize,
+        n: usize,
+        jac: &mut [f64],
+        known: &mut [bool],
+    ) -> Result<(), SolverError> {
+        // A held plate's rates go through its constraint: its columns are
+        // left to differences.
+        if self.phase != Phase::Film || self.contact.is_some() {
+            return Ok(());
+        }
+        self.gap(y[0])?;
+        let pose = self.pose(y, p_c);
+        let squeezing = self.squeezing();
+        let Some(dq) = (match self.film.as_mut() {
+            Some(m) if squeezing => m.squeeze_rate_jacobian(&pose)?,
+            Some(m) => m.rate_jacobian(&pose)?,
+            None => Some([[0.0; 3]; 3]),
+        }) else {
+            return Ok(());
+        };
+        let dim = y.len();
+        let scale = [self.data.mass, self.tilt.inertia, self.tilt.inertia];
+        for (k, col) in [1, 3, 5].into_iter().take(dim / 2).enumerate() {
+            let c = off + col;
+            for row in 0..n {
+                jac[row * n + c] = 0.0;
+            }
+            for row in 0..dim {
+                jac[(off + row) * n + c] = match row {
+                    0 | 2 | 4 => f64::from(row + 1 == col),
+                    _ => dq[row / 2][k] / scale[row / 2],
+                };
+            }
+            known[c] = true;
+        }
+        Ok(())
+    }
+
+    /// Whether the film carries a history (jfo) while the valve moves on it.
+    pub(crate) fn film_history(&self) -> bool {
+        self.phase == Phase::Film && self.film.as_ref().is_some_and(|f| f.has_history())
+    }
+
+    /// The valve's row at time `t`, coordinates `q`, with the cylinder's
+    /// gas `g`.
+    pub(crate) fn row(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        g: &CylinderGas,
+    ) -> Result<ValveRow, SolverError> {
+        let p_c = g.p;
+        let d = self.data;
+        let z = q[0];
+        let mut r = ValveRow {
+            lift: z,
+            velocity: q[1],
+            film_gap: self.initial_gap + z,
+            f_spring: d.spring_force(z),
+            film_intact: self.phase.film_intact(),
+            ..Default::default()
+        };
+        if self.phase.film_intact() {
+            let pose = self.pose(q, p_c);
+            (r.tilt_x, r.tilt_y) = (pose.tilt_x, pose.tilt_y);
+            (r.tilt_rate_x, r.tilt_rate_y) = (pose.tilt_rate_x, pose.tilt_rate_y);
+            if self.pivoting() {
+                let q = super::coords(q);
+                let above = self.above_stop(&q);
+                r.contact_force = self.held(t, &q, p_c, above)?.force;
+            }
+            if self.film.is_some() {
+                let ff = self.film_loads(t, &pose)?.force;
+                r.f_gas = ff.f_gas;
+                r.f_surface = ff.f_surface;
+                r.f_viscous = ff.f_viscous;
+                r.cavity_fraction = ff.cavity_fraction;
+            }
+        } else {
+            let (port, back) = self.pressures(p_c);
+            r.f_gas = d.ruptured_gas_force(port, back);
+            r.mdot = self.flow_at(z, g);
+        }
+        Ok(r)
+    }
+
+    /// The flow into the cylinder through the valve at lift `z` (0 while
+    /// sealed), kg/s.
+    pub(crate) fn flow_at(&self, z: f64, g: &CylinderGas) -> f64 {
+        if self.phase != Phase::Free {
+            return 0.0;
+        }
+        let d = self.data;
+        plenum_flow(
+            &self.plenum,
+            d.discharge_coefficient,
+            throat_area(d.port_radius, z),
+            g,
+        )
+    }
+}
