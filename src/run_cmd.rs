@@ -7,7 +7,7 @@ use serde::Serialize;
 use stiction_solver::case::Case;
 use stiction_solver::decimal;
 use stiction_solver::stroke::{Record, Simulation, Summary};
-use stiction_solver::valve::coupling::FilmForceModel;
+use stiction_solver::valve::coupling::{FilmForceModel, Profile};
 use stiction_solver::SolverError;
 use stiction_validation::closed_form_film::film_for_case;
 
@@ -268,7 +268,7 @@ pub struct Outcome {
 pub fn simulate(
     case: &Case,
     on_record: impl FnMut(&Record) -> Result<(), SolverError>,
-    on_profile: impl FnMut(f64, &stiction_solver::valve::coupling::Profile) -> Result<(), SolverError>,
+    on_profile: impl FnMut(f64, &Profile) -> Result<(), SolverError>,
 ) -> Result<Outcome, SolverError> {
     let mut model = film_for_case(case)?;
     let name = model
@@ -298,59 +298,90 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let mut trace = Trace::default();
     let mut pr_err: Option<std::io::Error> = None;
     let mut rows = 0u64;
-    // Rows are formatted and written on a second thread while the stroke
-    // is integrated (formatting 70k floats costs more than the stroke).
-    let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<Record>>(64);
-    let (outcome, written) = std::thread::scope(|scope| {
-        let writer = scope.spawn(move || -> Result<(), CliError> {
-            let mut ts = ts;
-            for batch in rx {
-                for rec in &batch {
-                    ts.record(rec).map_err(|e| ts.error(e))?;
-                }
-            }
-            ts.finish()
-        });
-        let mut batch = Vec::with_capacity(ROW_BATCH);
+    // What every row does besides being written: the plot's trace and the
+    // progress line.
+    let mut on_row = |rec: &Record| {
+        if args.plot {
+            trace.push(rec);
+        }
+        rows += 1;
+        if rows % 1024 == 0 && last.elapsed().as_secs_f64() > 1.0 {
+            last = Instant::now();
+            eprintln!(
+                "run: crank {:.1} deg of {}",
+                rec.crank_deg, case.run.end_deg
+            );
+        }
+    };
+    let on_profile = |deg: f64, p: &Profile| {
+        if let Err(e) = pr.profile(deg, p, r_i) {
+            pr_err = Some(e);
+            return Err(SolverError::Case("output stopped".into()));
+        }
+        Ok(())
+    };
+    let (outcome, written) = if case.run.output == "none" {
+        // No rows: a writer thread would cost only its start and its join
+        // (0.3-0.4 ms on this 2-core machine against a 1 ms stroke).
+        let mut ts = ts;
+        let mut ts_err = None;
         let outcome = simulate(
             &case,
             |rec| {
-                batch.push(*rec);
-                if batch.len() == ROW_BATCH {
-                    let full = std::mem::replace(&mut batch, Vec::with_capacity(ROW_BATCH));
-                    if tx.send(full).is_err() {
-                        // The writer stopped on an error: it is reported below.
-                        return Err(SolverError::Case("output stopped".into()));
-                    }
-                }
-                if args.plot {
-                    trace.push(rec);
-                }
-                rows += 1;
-                if rows % 1024 == 0 && last.elapsed().as_secs_f64() > 1.0 {
-                    last = Instant::now();
-                    eprintln!(
-                        "run: crank {:.1} deg of {}",
-                        rec.crank_deg, case.run.end_deg
-                    );
-                }
-                Ok(())
-            },
-            |deg, p| {
-                if let Err(e) = pr.profile(deg, p, r_i) {
-                    pr_err = Some(e);
+                on_row(rec);
+                if let Err(e) = ts.record(rec) {
+                    ts_err = Some(e);
                     return Err(SolverError::Case("output stopped".into()));
                 }
                 Ok(())
             },
+            on_profile,
         );
-        let _ = tx.send(batch);
-        drop(tx);
-        let written = writer
-            .join()
-            .unwrap_or_else(|_| Err(CliError::Input("the timeseries writer panicked".into())));
+        let written = match ts_err {
+            Some(e) => Err(ts.error(e)),
+            None => ts.finish(),
+        };
         (outcome, written)
-    });
+    } else {
+        // Rows are formatted and written on a second thread while the
+        // stroke is integrated (formatting 70k floats costs more than the
+        // stroke).
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<Record>>(64);
+        std::thread::scope(|scope| {
+            let writer = scope.spawn(move || -> Result<(), CliError> {
+                let mut ts = ts;
+                for batch in rx {
+                    for rec in &batch {
+                        ts.record(rec).map_err(|e| ts.error(e))?;
+                    }
+                }
+                ts.finish()
+            });
+            let mut batch = Vec::with_capacity(ROW_BATCH);
+            let outcome = simulate(
+                &case,
+                |rec| {
+                    batch.push(*rec);
+                    if batch.len() == ROW_BATCH {
+                        let full = std::mem::replace(&mut batch, Vec::with_capacity(ROW_BATCH));
+                        if tx.send(full).is_err() {
+                            // The writer stopped on an error: it is reported below.
+                            return Err(SolverError::Case("output stopped".into()));
+                        }
+                    }
+                    on_row(rec);
+                    Ok(())
+                },
+                on_profile,
+            );
+            let _ = tx.send(batch);
+            drop(tx);
+            let written = writer
+                .join()
+                .unwrap_or_else(|_| Err(CliError::Input("the timeseries writer panicked".into())));
+            (outcome, written)
+        })
+    };
     written?;
     if let Some(e) = pr_err {
         return Err(pr.error(e));

@@ -98,6 +98,12 @@ const CHUNK: usize = 1 << 16;
 pub struct Rows {
     num: ryu::Buffer,
     bytes: Vec<u8>,
+    /// The `r_m,xi,` text of each node of the last profile's radii (every
+    /// profile of a run has the same nodes: formatted once, copied after).
+    radii: Vec<f64>,
+    radii_inner: f64,
+    radii_text: Vec<u8>,
+    radii_ends: Vec<usize>,
 }
 
 impl Rows {
@@ -193,33 +199,63 @@ impl Rows {
 
     /// The rows of one film profile in the cycle's `profiles.csv`.
     pub fn cycle_profile(&mut self, valve: &str, crank_deg: f64, p: &Profile, r_inner: f64) {
-        for k in 0..p.radii.len() {
-            self.bytes.extend_from_slice(valve.as_bytes());
-            self.bytes.push(b',');
-            self.profile_row(crank_deg, p, r_inner, k);
-        }
+        let mut prefix = valve.as_bytes().to_vec();
+        prefix.push(b',');
+        self.profile_rows(&prefix, crank_deg, p, r_inner);
     }
 
     /// The rows of one film profile in `profiles.csv`.
     pub fn profile(&mut self, crank_deg: f64, p: &Profile, r_inner: f64) {
+        self.profile_rows(&[], crank_deg, p, r_inner);
+    }
+
+    /// `prefix`, then `crank_deg,r_m,xi,p_pa,theta_f,phi_rad` for each node:
+    /// the crank angle is formatted once per profile and the radii once per
+    /// run (the profile's own columns, pressure and film fraction, are the
+    /// numbers that change), and the exact values 0 and 1 (a full film's
+    /// fraction, a 1-D profile's angle) are copied as ryu writes them.
+    fn profile_rows(&mut self, prefix: &[u8], crank_deg: f64, p: &Profile, r_inner: f64) {
+        if self.radii != p.radii || self.radii_inner != r_inner {
+            self.radii.clone_from(&p.radii);
+            self.radii_inner = r_inner;
+            self.radii_text.clear();
+            self.radii_ends.clear();
+            for &r in &p.radii {
+                for x in [r, r / r_inner] {
+                    self.radii_text
+                        .extend_from_slice(self.num.format(x).as_bytes());
+                    self.radii_text.push(b',');
+                }
+                self.radii_ends.push(self.radii_text.len());
+            }
+        }
+        let at = self.bytes.len();
+        self.bytes.extend_from_slice(prefix);
+        self.degrees(crank_deg);
+        let head = self.bytes[at..].to_vec();
+        self.bytes.truncate(at);
+        let mut from = 0;
         for k in 0..p.radii.len() {
-            self.profile_row(crank_deg, p, r_inner, k);
+            self.bytes.extend_from_slice(&head);
+            let to = self.radii_ends[k];
+            self.bytes.extend_from_slice(&self.radii_text[from..to]);
+            from = to;
+            self.number(p.pressure[k]);
+            self.exact_or_number(p.theta[k]);
+            self.exact_or_number(p.phi.get(k).copied().unwrap_or(0.0));
+            self.end_row();
         }
     }
 
-    fn profile_row(&mut self, crank_deg: f64, p: &Profile, r_inner: f64, k: usize) {
-        self.degrees(crank_deg);
-        let phi = p.phi.get(k).copied().unwrap_or(0.0);
-        for x in [
-            p.radii[k],
-            p.radii[k] / r_inner,
-            p.pressure[k],
-            p.theta[k],
-            phi,
-        ] {
+    /// As [`Self::number`], with 0 and 1 copied ("0.0", "1.0", ryu's text).
+    fn exact_or_number(&mut self, x: f64) {
+        if x == 1.0 {
+            self.bytes.extend_from_slice(b"1.0,");
+        } else if x.to_bits() == 0 {
+            self.bytes.extend_from_slice(b"0.0,");
+        } else {
             self.number(x);
         }
-        self.end_row();
     }
 }
 
@@ -300,6 +336,63 @@ impl NumericCsv {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A profile's rows as each field formatted alone would give them.
+    fn naive(prefix: &str, crank_deg: f64, p: &Profile, r_inner: f64) -> String {
+        let mut w = Rows::default();
+        let mut out = String::new();
+        for k in 0..p.radii.len() {
+            w.bytes.clear();
+            w.degrees(crank_deg);
+            let mut row = format!("{prefix}{}", String::from_utf8(w.bytes.clone()).unwrap());
+            for x in [
+                p.radii[k],
+                p.radii[k] / r_inner,
+                p.pressure[k],
+                p.theta[k],
+                p.phi.get(k).copied().unwrap_or(0.0),
+            ] {
+                row.push_str(ryu::Buffer::new().format(x));
+                row.push(',');
+            }
+            row.pop();
+            out.push_str(&row);
+            out.push('\n');
+        }
+        out
+    }
+
+    #[test]
+    fn profile_rows_with_cached_radii_equal_each_field_formatted_alone() {
+        let profile = |radii: Vec<f64>, phi: Vec<f64>| Profile {
+            pressure: radii.iter().map(|r| 2e5 - 1e7 * r).collect(),
+            theta: (0..radii.len())
+                .map(|k| [1.0, 0.0, -0.0, 0.37][k % 4])
+                .collect(),
+            radii,
+            phi,
+        };
+        let a = profile(vec![7e-3, 7.7e-3, 8.4e-3, 8.05e-3], vec![]);
+        let b = profile(vec![7e-3, 7.35e-3, 8.4e-3], vec![0.0, -0.0, 1.5]);
+        let mut w = Rows::default();
+        let mut expect = String::new();
+        // The same radii twice (the cache reused), then other radii and
+        // another inner radius (the cache rebuilt).
+        for (deg, p, r_i, prefix) in [
+            (30.0, &a, 7e-3, ""),
+            (40.5, &a, 7e-3, "suction,"),
+            (45.0, &b, 7e-3, ""),
+            (50.0, &b, 6e-3, "discharge,"),
+        ] {
+            if prefix.is_empty() {
+                w.profile(deg, p, r_i);
+            } else {
+                w.cycle_profile(&prefix[..prefix.len() - 1], deg, p, r_i);
+            }
+            expect.push_str(&naive(prefix, deg, p, r_i));
+        }
+        assert_eq!(String::from_utf8(w.bytes).unwrap(), expect);
+    }
 
     #[test]
     fn crank_angles_have_six_decimals() {
