@@ -56,15 +56,6 @@ impl Trace {
     }
 }
 
-fn curve<'a>(label: &'a str, points: &'a [(f64, f64)]) -> Series<'a> {
-    Series {
-        label,
-        points,
-        dashed: false,
-        marked: false,
-    }
-}
-
 /// Writes `base.png` and `base.svg`. `p_suction` in Pa; `rupture_deg` the
 /// film's rupture (marked if the film ruptured); `tilting` adds the tilt
 /// panel.
@@ -95,23 +86,26 @@ pub fn plot_run(
     let mut panels = vec![
         Panel {
             y_label: "lift (mm)",
-            series: vec![curve("lift", &lift)],
+            series: vec![Series::solid("lift", &lift)],
             legend: SeriesLabelPosition::UpperRight,
             secondary: lifts_on_film.then(|| Secondary {
                 y_label: "lift on the film (um)",
-                series: vec![curve("lift on the film (right axis, um)", &film_lift)],
+                series: vec![Series::solid(
+                    "lift on the film (right axis, um)",
+                    &film_lift,
+                )],
             }),
         },
         Panel {
             y_label: "velocity (m/s)",
-            series: vec![curve("velocity", &velocity)],
+            series: vec![Series::solid("velocity", &velocity)],
             legend: SeriesLabelPosition::UpperRight,
             secondary: None,
         },
         Panel {
             y_label: "pressure (bar)",
             series: vec![
-                curve("cylinder", &p_cyl),
+                Series::solid("cylinder", &p_cyl),
                 Series {
                     label: "suction",
                     points: &p_s,
@@ -124,7 +118,7 @@ pub fn plot_run(
         },
         Panel {
             y_label: "force on the valve (N)",
-            series: vec![curve("film (intact), then gas (ruptured)", &force)],
+            series: vec![Series::solid("film (intact), then gas (ruptured)", &force)],
             legend: SeriesLabelPosition::UpperRight,
             secondary: None,
         },
@@ -132,7 +126,10 @@ pub fn plot_run(
     if tilting {
         panels.push(Panel {
             y_label: "tilt (mrad)",
-            series: vec![curve("tilt a_x", &tilt_x), curve("tilt a_y", &tilt_y)],
+            series: vec![
+                Series::solid("tilt a_x", &tilt_x),
+                Series::solid("tilt a_y", &tilt_y),
+            ],
             legend: SeriesLabelPosition::UpperRight,
             secondary: None,
         });

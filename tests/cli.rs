@@ -336,3 +336,24 @@ fn hbc_writes_the_table_the_plots_and_the_summary() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn case_prints_the_step_budget_as_a_whole_number_and_reads_it_back_from_a_float() {
+    let (code, out, err) = run(&["case"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("max_steps = 1000000\n"), "{out}");
+    let dir = std::env::temp_dir().join(format!("stiction-case-steps-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("c.toml");
+    // The form earlier versions printed, and an exponent.
+    for (text, expect) in [("1000000.0", "1000000"), ("2e5", "200000")] {
+        std::fs::write(&file, format!("[run]\nmax_steps = {text}\n")).unwrap();
+        let (code, out, err) = run(&["case", file.to_str().unwrap()]);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains(&format!("max_steps = {expect}\n")), "{out}");
+    }
+    let (code, out, _) = run(&["case", "--set", "run.max_steps=3e4"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("max_steps = 30000\n"), "{out}");
+    std::fs::remove_dir_all(&dir).ok();
+}

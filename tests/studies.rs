@@ -488,6 +488,26 @@ fn stats_of_a_study_table_skip_failed_rows_and_text_columns() {
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(stdout.contains("5 rows, 1 failed"), "{stdout}");
+    // The table in plain decimals, seven significant digits, as the study
+    // tables write numbers (no exponent form such as 4.962358e0).
+    let delay = stdout
+        .lines()
+        .find(|l| l.starts_with("delay_deg"))
+        .unwrap_or_default();
+    assert!(
+        delay.split_whitespace().collect::<Vec<_>>()
+            == [
+                "delay_deg",
+                "4",
+                "5",
+                "4.962358",
+                "2.481179",
+                "-0.5375",
+                "5.625",
+                "9.6625"
+            ],
+        "{stdout}"
+    );
     // One row that succeeded has no closing: the count is explained.
     assert!(
         stdout.contains("of the 4 rows that succeeded, these have none")

@@ -27,8 +27,9 @@ use rayon::prelude::*;
 use stiction_solver::case::Case;
 use stiction_validation::suite;
 
+use crate::plot::{stacked_chart, Marker, Panel, Secondary, Series, SeriesLabelPosition};
 use crate::CliError;
-use common::{figure, trace, with, Trace};
+use common::{figure, trace, with, write_series_csv, Trace};
 
 /// Regenerates the paper's figures (and two it could not draw) from the
 /// embedded default case.
@@ -118,25 +119,69 @@ pub fn run(args: &FiguresArgs) -> Result<ExitCode, CliError> {
         &series,
     )?;
 
-    // Fig. 3: lift and velocity, 400 cSt.
+    // Fig. 3: lift and velocity, 400 cSt, stacked on one crank axis with
+    // the rupture marked; the micron lift on the film on the right axis
+    // (on the millimetre axis it is a flat line).
     let t400 = &traces[get("nu400").unwrap_or(1)];
     let lift: Vec<(f64, f64)> = t400
         .records
         .iter()
         .map(|r| (r.crank_deg, r.lift * 1e3))
         .collect();
+    let film_lift: Vec<(f64, f64)> = t400
+        .records
+        .iter()
+        .filter(|r| r.film_intact)
+        .map(|r| (r.crank_deg, r.lift * 1e6))
+        .collect();
     let vel: Vec<(f64, f64)> = t400
         .records
         .iter()
         .map(|r| (r.crank_deg, r.velocity))
         .collect();
-    figure(
+    write_series_csv(
         dir,
         "fig3_lift_velocity",
+        "crank_deg",
+        "y",
+        &[
+            ("lift (mm)".into(), lift.clone()),
+            ("lift on the film (um)".into(), film_lift.clone()),
+            ("velocity (m/s)".into(), vel.clone()),
+        ],
+    )?;
+    let rupture = t400.summary.rupture_deg;
+    let rupture_label = rupture.map(|d| format!("rupture {d:.2} deg"));
+    let markers: Vec<Marker> = rupture
+        .iter()
+        .zip(&rupture_label)
+        .map(|(&x, label)| Marker { x, label })
+        .collect();
+    stacked_chart(
+        &dir.join("fig3_lift_velocity"),
         "Fig. 3: lift and velocity, 400 cSt",
         "crank angle (deg)",
-        "lift (mm) and velocity (m/s)",
-        &[("lift (mm)".into(), lift), ("velocity (m/s)".into(), vel)],
+        &[
+            Panel {
+                y_label: "lift (mm)",
+                series: vec![Series::solid("lift", &lift)],
+                legend: SeriesLabelPosition::UpperRight,
+                secondary: Some(Secondary {
+                    y_label: "lift on the film (um)",
+                    series: vec![Series::solid(
+                        "lift on the film (right axis, um)",
+                        &film_lift,
+                    )],
+                }),
+            },
+            Panel {
+                y_label: "velocity (m/s)",
+                series: vec![Series::solid("velocity", &vel)],
+                legend: SeriesLabelPosition::UpperRight,
+                secondary: None,
+            },
+        ],
+        &markers,
     )?;
 
     // Fig. 4: film pressure across the land while it dilates.

@@ -120,6 +120,18 @@ impl<'a> Frame<'a> {
     }
 }
 
+impl<'a> Series<'a> {
+    /// A solid curve without point markers.
+    pub fn solid(label: &'a str, points: &'a [(f64, f64)]) -> Self {
+        Series {
+            label,
+            points,
+            dashed: false,
+            marked: false,
+        }
+    }
+}
+
 /// A vertical line across a chart at `x` (an event: the film's rupture),
 /// dashed grey, named in the legend.
 pub struct Marker<'a> {

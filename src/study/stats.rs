@@ -8,6 +8,7 @@ use std::process::ExitCode;
 
 use clap::Args;
 use serde::Serialize;
+use stiction_solver::significant;
 use stiction_solver::study::stats::Stats;
 
 use crate::CliError;
@@ -121,7 +122,9 @@ pub fn print_stats(stats: &StatsJson) {
         "{:<36} {:>6} {:>13} {:>11} {:>11} {:>13} {:>13} {:>13}",
         "metric", "n", "mean", "sd", "se", "q05", "q50", "q95"
     );
-    let f = |v: Option<f64>| v.map_or("-".into(), |x| format!("{x:.6e}"));
+    // Seven significant digits in plain decimals, as the study tables
+    // write numbers (an exponent only below 1e-5 or from 1e16).
+    let f = |v: Option<f64>| v.map_or("-".into(), |x| significant(x, 7));
     for (name, s) in &stats.metrics {
         println!(
             "{name:<36} {:>6} {:>13} {:>11} {:>11} {:>13} {:>13} {:>13}",

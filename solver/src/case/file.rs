@@ -430,9 +430,9 @@ impl Case {
     pub fn max_steps(&self) -> Result<usize, SolverError> {
         let v = check(
             "run.max_steps",
-            self.run.max_steps,
+            self.run.max_steps as f64,
             "a whole number in [1, 1e12]",
-            |v| (1.0..=1e12).contains(&v) && v.fract() == 0.0,
+            |v| (1.0..=1e12).contains(&v),
         )?;
         Ok(v as usize)
     }

@@ -323,8 +323,11 @@ pub struct RunCase {
     pub output: String,
     /// Crank-angle spacing of the grid output, degrees.
     pub output_step_deg: f64,
-    /// Step attempts (accepted and rejected) before a run fails.
-    pub max_steps: f64,
+    /// Step attempts (accepted and rejected) before a run fails: a whole
+    /// number, written as one (a case file's `1e6` or `1000000.0` is read
+    /// as the whole number it is).
+    #[serde(deserialize_with = "step_budget")]
+    pub max_steps: u64,
 }
 
 impl Default for RunCase {
@@ -340,7 +343,7 @@ impl Default for RunCase {
             method: "radau5-dopri5".into(),
             output: "grid".into(),
             output_step_deg: 0.05,
-            max_steps: 1e6,
+            max_steps: 1_000_000,
         }
     }
 }
@@ -500,5 +503,24 @@ impl From<&DischargeValveCase> for ValveCase {
             restitution: d.restitution,
             ..Default::default()
         }
+    }
+}
+
+/// `run.max_steps` from a TOML integer or a float without a fraction
+/// (`1e6`), refused by name otherwise.
+fn step_budget<'de, D: serde::Deserializer<'de>>(d: D) -> Result<u64, D::Error> {
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Number {
+        Integer(u64),
+        Float(f64),
+    }
+    match Number::deserialize(d)? {
+        Number::Integer(n) => Ok(n),
+        Number::Float(f) if f >= 0.0 && f.fract() == 0.0 && f < 2f64.powi(53) => Ok(f as u64),
+        Number::Float(f) => Err(serde::de::Error::custom(format!(
+            "run.max_steps must be a whole number in [1, 1e12], got {}",
+            crate::decimal(f)
+        ))),
     }
 }
