@@ -83,25 +83,8 @@ pub fn plot_run(
     // On the millimetre axis the lift on the film (microns) is a flat
     // line: it gets the right-hand axis, over the film phase only.
     let lifts_on_film = film_lift.iter().any(|p| p.1.is_finite() && p.1 > 0.0);
-    let mut panels = vec![
-        Panel {
-            y_label: "lift (mm)",
-            series: vec![Series::solid("lift", &lift)],
-            legend: SeriesLabelPosition::UpperRight,
-            secondary: lifts_on_film.then(|| Secondary {
-                y_label: "lift on the film (um)",
-                series: vec![Series::solid(
-                    "lift on the film (right axis, um)",
-                    &film_lift,
-                )],
-            }),
-        },
-        Panel {
-            y_label: "velocity (m/s)",
-            series: vec![Series::solid("velocity", &velocity)],
-            legend: SeriesLabelPosition::UpperRight,
-            secondary: None,
-        },
+    let mut panels = lift_and_velocity(&lift, lifts_on_film.then_some(&film_lift[..]), &velocity);
+    panels.extend([
         Panel {
             y_label: "pressure (bar)",
             series: vec![
@@ -122,7 +105,7 @@ pub fn plot_run(
             legend: SeriesLabelPosition::UpperRight,
             secondary: None,
         },
-    ];
+    ]);
     if tilting {
         panels.push(Panel {
             y_label: "tilt (mrad)",
@@ -134,12 +117,8 @@ pub fn plot_run(
             secondary: None,
         });
     }
-    let label = rupture_deg.map(|d| format!("rupture {d:.2} deg"));
-    let markers: Vec<Marker> = rupture_deg
-        .iter()
-        .zip(&label)
-        .map(|(&x, label)| Marker { x, label })
-        .collect();
+    let label = rupture_label(rupture_deg);
+    let markers = rupture_marker(rupture_deg, &label);
     stacked_chart(
         base,
         "Suction stroke",
@@ -147,4 +126,48 @@ pub fn plot_run(
         &panels,
         &markers,
     )
+}
+
+/// The stroke's lift (mm; with the micron lift on the film, when given, on
+/// a right-hand axis: on the millimetre axis it is a flat line) and
+/// velocity panels, for `run --plot` and Fig. 3.
+pub(crate) fn lift_and_velocity<'a>(
+    lift: &'a [(f64, f64)],
+    film_lift_um: Option<&'a [(f64, f64)]>,
+    velocity: &'a [(f64, f64)],
+) -> Vec<Panel<'a>> {
+    vec![
+        Panel {
+            y_label: "lift (mm)",
+            series: vec![Series::solid("lift", lift)],
+            legend: SeriesLabelPosition::UpperRight,
+            secondary: film_lift_um.map(|points| Secondary {
+                y_label: "lift on the film (um)",
+                series: vec![Series::solid("lift on the film (right axis, um)", points)],
+            }),
+        },
+        Panel {
+            y_label: "velocity (m/s)",
+            series: vec![Series::solid("velocity", velocity)],
+            legend: SeriesLabelPosition::UpperRight,
+            secondary: None,
+        },
+    ]
+}
+
+/// The legend text of the rupture marker.
+pub(crate) fn rupture_label(rupture_deg: Option<f64>) -> Option<String> {
+    rupture_deg.map(|d| format!("rupture {d:.2} deg"))
+}
+
+/// The rupture marked across a stack (none if the film did not rupture).
+pub(crate) fn rupture_marker<'a>(
+    rupture_deg: Option<f64>,
+    label: &'a Option<String>,
+) -> Vec<Marker<'a>> {
+    rupture_deg
+        .iter()
+        .zip(label)
+        .map(|(&x, label)| Marker { x, label })
+        .collect()
 }

@@ -27,7 +27,8 @@ use rayon::prelude::*;
 use stiction_solver::case::Case;
 use stiction_validation::suite;
 
-use crate::plot::{stacked_chart, Marker, Panel, Secondary, Series, SeriesLabelPosition};
+use crate::plot::stacked_chart;
+use crate::run_plot::{lift_and_velocity, rupture_label, rupture_marker};
 use crate::CliError;
 use common::{figure, trace, with, write_series_csv, Trace};
 
@@ -151,37 +152,13 @@ pub fn run(args: &FiguresArgs) -> Result<ExitCode, CliError> {
         ],
     )?;
     let rupture = t400.summary.rupture_deg;
-    let rupture_label = rupture.map(|d| format!("rupture {d:.2} deg"));
-    let markers: Vec<Marker> = rupture
-        .iter()
-        .zip(&rupture_label)
-        .map(|(&x, label)| Marker { x, label })
-        .collect();
+    let label = rupture_label(rupture);
     stacked_chart(
         &dir.join("fig3_lift_velocity"),
         "Fig. 3: lift and velocity, 400 cSt",
         "crank angle (deg)",
-        &[
-            Panel {
-                y_label: "lift (mm)",
-                series: vec![Series::solid("lift", &lift)],
-                legend: SeriesLabelPosition::UpperRight,
-                secondary: Some(Secondary {
-                    y_label: "lift on the film (um)",
-                    series: vec![Series::solid(
-                        "lift on the film (right axis, um)",
-                        &film_lift,
-                    )],
-                }),
-            },
-            Panel {
-                y_label: "velocity (m/s)",
-                series: vec![Series::solid("velocity", &vel)],
-                legend: SeriesLabelPosition::UpperRight,
-                secondary: None,
-            },
-        ],
-        &markers,
+        &lift_and_velocity(&lift, Some(&film_lift), &vel),
+        &rupture_marker(rupture, &label),
     )?;
 
     // Fig. 4: film pressure across the land while it dilates.
