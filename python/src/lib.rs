@@ -25,10 +25,10 @@ use stiction::timeseries::{
 };
 use stiction::CliError;
 use stiction_solver::case::Case;
-use stiction_solver::valve::coupling::Profile;
 use stiction_solver::stroke::Record;
 use stiction_solver::study::dist::Distribution;
 use stiction_solver::study::montecarlo::MonteCarlo;
+use stiction_solver::valve::coupling::Profile;
 
 fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
