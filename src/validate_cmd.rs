@@ -47,7 +47,7 @@ pub fn run(args: &ValidateArgs) -> Result<ExitCode, CliError> {
 }
 
 /// The case families of the report, in order: (title, file stem, what they check).
-const FAMILIES: [(&str, &str, &str); 8] = [
+const FAMILIES: [(&str, &str, &str); 9] = [
     (
         "Closed forms, P1 elements",
         "closed_forms_p1",
@@ -88,6 +88,11 @@ const FAMILIES: [(&str, &str, &str); 8] = [
         "film2d",
         "Q1 on exact polar cells, n_phi = 4 n_r: the level valve against the closed forms (F, C_11, C_22), a tilted valve with a pressure difference and meniscus against 256 x 1024 cells, the symmetry of the damping matrix, the exact reduction to the 1-D solver, and a cavitating (reynolds) tilted film against 128 x 512 cells. N is n_r.",
     ),
+    (
+        "The reed's beam",
+        "reed",
+        "The clamped-free Euler-Bernoulli modes of the representative reed: the frequencies against roots of cos b cosh b = -1 found by bisection (N is the mode), the modes' orthonormality by quadrature and the static deflection at the port of the modal sum against the cantilever's P x_p^3/(3 EI) (N is the number of modes: order about 3, the tail of sum phi_n(x_p)^2/beta_n^4).",
+    ),
 ];
 
 /// The family (index into [`FAMILIES`]) of a validation case.
@@ -104,6 +109,8 @@ fn family(case: &str) -> usize {
         6
     } else if case.starts_with("film2d") {
         7
+    } else if case.starts_with("reed-") {
+        8
     } else if case.contains("[p2]") {
         1
     } else {

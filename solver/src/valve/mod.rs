@@ -25,6 +25,7 @@ pub mod coupling;
 mod dynamics;
 pub mod hardware;
 mod opening;
+pub mod reed;
 
 pub use dynamics::ValveRow;
 pub use hardware::{RuptureCriterion, Side, Tilt, ValveData};

@@ -15,6 +15,9 @@
 //!   kinematics.
 //! * [`cycle`]: the compressor cycle's balances, settling, ideal limits,
 //!   cycle 0 against the stroke and the squeeze closed form.
+//! * `reed`: the reed's clamped-free modes against independently found
+//!   roots, their orthonormality, and the static deflection of the modal
+//!   sum against the cantilever's `P x_p^3/(3 EI)`.
 //!
 //! Tolerances and minimum orders come from the measured convergence of each
 //! case (see BENCHMARKS.md, "Validation"): P1 with exact integration gives
@@ -29,6 +32,7 @@ mod film_cases;
 mod jfo2d;
 mod limits;
 mod real_gas;
+mod reed;
 
 use serde::Serialize;
 use stiction_solver::{ElementOrder, SolverError};
@@ -42,6 +46,7 @@ pub use film2d::{film2d_series, FILM2D_REFERENCE_RINGS, FILM2D_RINGS};
 pub use film_cases::{cases, run_case, Case, Quantity, Reference};
 pub use limits::{narrow_land_series, stefan_limit_series};
 pub use real_gas::real_gas_series;
+pub use reed::reed_series;
 
 /// The representative geometry of docs/model.md, the representative case: `R_i = 7 mm`, `X = 1.2`,
 /// `h_0 = 25.4 um`, 400 cSt at 950 kg/m^3.
@@ -82,6 +87,7 @@ pub fn run() -> Result<Report, SolverError> {
     series.extend(jfo2d::jfo2d_series()?);
     series.extend(cycle_series()?);
     series.extend(real_gas_series()?);
+    series.extend(reed_series()?);
     let passed = series.iter().all(|s| s.passed);
     Ok(Report { series, passed })
 }
