@@ -203,9 +203,12 @@ fn figures_are_written_with_their_data() {
         let rows = read_csv(&dir.join(format!("{n}.csv")));
         assert_eq!(rows[0][0], "series");
         // The axis labels of the chart are the CSV's column names, and every
-        // series in the CSV is in the legend.
+        // series in the CSV is in the legend (Fig. 3 stacks three y-axes,
+        // lift, the lift on the film and velocity: its series are named by
+        // their axes, under one column "value").
+        let stacked = n == "fig3_lift_velocity";
         assert!(
-            svg.contains(&rows[0][1]) && svg.contains(&rows[0][2]),
+            svg.contains(&rows[0][1]) && (svg.contains(&rows[0][2]) || stacked),
             "{n}: axis labels"
         );
         let series: std::collections::BTreeSet<&str> =

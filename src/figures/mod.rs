@@ -140,11 +140,12 @@ pub fn run(args: &FiguresArgs) -> Result<ExitCode, CliError> {
         .iter()
         .map(|r| (r.crank_deg, r.velocity))
         .collect();
+    // One y column for three axes: each series is named by its axis.
     write_series_csv(
         dir,
         "fig3_lift_velocity",
-        "crank_deg",
-        "y",
+        "crank angle (deg)",
+        "value",
         &[
             ("lift (mm)".into(), lift.clone()),
             ("lift on the film (um)".into(), film_lift.clone()),
