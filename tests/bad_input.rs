@@ -238,6 +238,26 @@ fn case_slips_are_refused_before_anything_is_written() {
             "film.elements takes a whole number, got 100.5 in --set \"film.elements=100.5\"",
         ),
         (
+            // Refused before timeseries.csv, profiles.csv and summary.json
+            // are written (it was refused at the film's first step).
+            &["--set", "film.jfo_scheme=bdf5"],
+            "film.jfo_scheme",
+        ),
+        (
+            // Ignored under the fixed viscosity: a study over it would
+            // return identical samples.
+            &["--set", "film.dilution=0.1"],
+            "film.dilution = 0.1 has no effect with film.viscosity_model = \"fixed\"",
+        ),
+        (
+            &["--set", "film.dilution=1.5"],
+            "film.dilution = 1.5 has no effect with film.viscosity_model = \"fixed\"",
+        ),
+        (
+            &["--set", "film.viscosity_40c_cst=46"],
+            "film.viscosity_40c_cst = 46 has no effect with film.viscosity_model = \"fixed\"",
+        ),
+        (
             // Short numbers, not the 300 digits of -1e-300 written out.
             &["--set", "film.viscosity_cst=-1e-300"],
             "film.viscosity_cst must be finite and >= 0, got -1e-300\n",

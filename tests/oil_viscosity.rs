@@ -34,8 +34,17 @@ fn a_poe_32_at_the_suction_temperature_and_diluted() {
     ])
     .unwrap();
     assert!((warm - 8.533).abs() < 5e-4, "{warm}");
-    // The default model is the fixed viscosity, untouched by the oil's keys.
+    // The default model is the fixed viscosity, untouched by the oil's
+    // keys; a case that sets one anyway is refused (naming both keys), so
+    // that a study over the dilution cannot return identical samples.
     assert!((cst(&["film.dilution=0.5"]).unwrap() - 400.0).abs() < 1e-9);
+    let mut c = Case::default();
+    c.set("film.dilution=0.5").unwrap();
+    let e = c.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("film.dilution = 0.5 has no effect with film.viscosity_model = \"fixed\""),
+        "{e}"
+    );
 }
 
 #[test]

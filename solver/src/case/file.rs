@@ -268,6 +268,42 @@ impl Case {
     /// Keys that are valid alone but not together: the closed form has no
     /// cavitation (it would silently run the full film), and the
     /// cavitating films are P1 (the M-matrix property of their QP).
+    /// The oil's data-sheet keys with `viscosity_model = "fixed"`: the
+    /// film is then `viscosity_cst` alone, and a dilution or a data sheet
+    /// other than the default would be silently ignored (a study over
+    /// them returns identical samples). Refused naming both keys.
+    fn check_unused_oil_keys(&self) -> Result<(), SolverError> {
+        let f = &self.film;
+        if f.viscosity_model != "fixed" {
+            return Ok(());
+        }
+        let d = FilmCase::default();
+        for (key, v, default) in [
+            ("film.dilution", f.dilution, d.dilution),
+            (
+                "film.viscosity_40c_cst",
+                f.viscosity_40c_cst,
+                d.viscosity_40c_cst,
+            ),
+            (
+                "film.viscosity_100c_cst",
+                f.viscosity_100c_cst,
+                d.viscosity_100c_cst,
+            ),
+        ] {
+            if v != default {
+                return Err(SolverError::Case(format!(
+                    "{key} = {} has no effect with film.viscosity_model = \"fixed\" (the film's \
+                     viscosity is film.viscosity_cst): set film.viscosity_model = \"astm-d341\" \
+                     for the oil's data sheet, temperature and dilution, or leave {key} at {}",
+                    crate::decimal(v),
+                    crate::decimal(default)
+                )));
+            }
+        }
+        Ok(())
+    }
+
     fn check_film_combinations(&self) -> Result<(), SolverError> {
         let f = &self.film;
         if f.cavitation == "none" {
@@ -470,6 +506,10 @@ impl Case {
             |v| v >= 0.0,
         )?;
         self.check_film_combinations()?;
+        self.check_unused_oil_keys()?;
+        // Checked whatever the cavitation model, so that no key is refused
+        // only after the outputs are opened.
+        self.jfo_scheme()?;
         // A real gas's fluid, backend and plenum states are checked here,
         // before anything is written (the first CoolProp state of a
         // process loads its fluid library: about 1.5 s).
