@@ -357,3 +357,54 @@ fn case_prints_the_step_budget_as_a_whole_number_and_reads_it_back_from_a_float(
     assert!(out.contains("max_steps = 30000\n"), "{out}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The oil volume covers the whole land, the rims' half cells included: a
+/// full film at t = 0 holds `h_0` times the land's area on both films (the
+/// 2-D film's interior control volumes alone held `1 - 1/n_r` of it).
+#[test]
+fn squeeze_oil_volume_is_the_whole_lands_at_t_0() {
+    let dir = std::env::temp_dir().join(format!("stiction-squeeze-oil-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let area = std::f64::consts::PI * (8.4e-3f64.powi(2) - 7e-3f64.powi(2));
+    for (name, extra) in [
+        ("one.csv", &[][..]),
+        (
+            "two.csv",
+            &[
+                "--film2d",
+                "--nr",
+                "8",
+                "--nphi",
+                "32",
+                "--tilt-amplitude",
+                "1e-3",
+            ][..],
+        ),
+    ] {
+        let out = dir.join(name);
+        let mut args = vec![
+            "squeeze",
+            "--cavitation",
+            "jfo",
+            "--t-end",
+            "2e-4",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let (code, _, err) = run(&args);
+        assert_eq!(code, 0, "{err}");
+        let text = std::fs::read_to_string(&out).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let col = |c: &str| -> f64 {
+            row[header.iter().position(|h| *h == c).unwrap()]
+                .parse()
+                .unwrap()
+        };
+        let rel = col("oil_volume_m3") / (col("h_m") * area) - 1.0;
+        assert!(rel.abs() < 1e-13, "{name}: {rel:e}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -116,8 +116,11 @@ pub struct CavitationSolution {
     pub qp_iterations: u32,
     /// A boundary pressure was below `p_cav` and was raised to it.
     pub dirichlet_raised: bool,
-    /// Oil volume over the interior nodes, `2 pi sum theta_i V_i`, m^3.
+    /// Oil volume on the whole land, m^3: `2 pi sum theta_i V_i` over the
+    /// interior nodes and the rims' half cells (flooded: `theta = 1`).
     pub oil_volume: f64,
+    /// Its interior part, the one the boundary inflow balances, m^3.
+    pub interior_oil_volume: f64,
     /// Boundary inflow `2 pi sum_D (K p)_D`, m^3/s.
     pub boundary_inflow: f64,
     /// `jfo`: the step's oil balance, `dt (a0 M^{n+1} + a1 M^n + a2 M^{n-1}
@@ -301,7 +304,8 @@ impl CavitatingFilm {
             .operator()
             .nodal_volume(state.gap, &mut self.volume);
         let mut sol = self.finish(state, p0, pn, raised, iterations);
-        sol.oil_volume = 2.0 * PI * self.volume[1..n].iter().sum::<f64>();
+        sol.interior_oil_volume = 2.0 * PI * self.volume[1..n].iter().sum::<f64>();
+        sol.oil_volume = 2.0 * PI * self.volume.iter().sum::<f64>();
         // Cavitated: p = p_cav, exactly for the active-set solver, to the
         // interior-point tolerance for clarabel (measured agreement 1e-10).
         let wmax = self.w.iter().fold(0.0f64, |m, v| m.max(*v));
@@ -431,7 +435,8 @@ impl CavitatingFilm {
             self.mass_pending[i - 1] = theta * self.volume[i];
             oil += self.mass_pending[i - 1];
         }
-        sol.oil_volume = 2.0 * PI * oil;
+        sol.interior_oil_volume = 2.0 * PI * oil;
+        sol.oil_volume = 2.0 * PI * (oil + self.volume[0] + self.volume[n]);
         sol.theta_min = theta_min;
         sol.step_order = w.order;
         sol.balance_error =
@@ -450,7 +455,8 @@ impl CavitatingFilm {
         self.steps.commit_front(&mut self.history);
     }
 
-    /// Oil volume of the committed JFO state, m^3.
+    /// Oil volume of the committed JFO state's interior nodes (the
+    /// balanced part; a solution's `oil_volume` adds the rims'), m^3.
     pub fn committed_oil_volume(&self) -> f64 {
         2.0 * PI * self.history.mass().iter().sum::<f64>()
     }
@@ -493,6 +499,7 @@ impl CavitatingFilm {
             qp_iterations: iterations,
             dirichlet_raised: raised,
             oil_volume: 0.0,
+            interior_oil_volume: 0.0,
             boundary_inflow: inflow,
             balance_error: 0.0,
             step_order: 0,

@@ -6,11 +6,13 @@
 //! `theta_f h` from a full film at `t = 0` by its scheme (BDF2 after an
 //! Euler first step, or Euler throughout).
 //!
-//! The oil volume is `2 pi sum_i theta_i V_i` over the interior nodes
-//! (`theta = 1` for `none`/`reynolds`, whose flux balance assumes a full
-//! film), and the balance error of a step is the change of that volume less
-//! `dt` times the boundary inflow at the end of the step (`jfo`: the same
-//! under the step's BDF2 weights). It is round-off for `jfo`, `O(dt^2)` for
+//! The oil volume is `2 pi sum_i theta_i V_i` over the whole land, the
+//! interior nodes and the rims' half cells (flooded: `theta = 1`; `theta =
+//! 1` everywhere for `none`/`reynolds`, whose flux balance assumes a full
+//! film); the balance error of a step is the change of its interior part
+//! less `dt` times the boundary inflow at the end of the step (`jfo`: the
+//! same under the step's BDF2 weights), the inflow being what crosses the
+//! rims into the interior. It is round-off for `jfo`, `O(dt^2)` for
 //! the full film, and the mass defect of Swift–Stieber for a cavitating
 //! `reynolds` film.
 
@@ -166,8 +168,10 @@ pub struct SqueezeRecord {
     pub p_min: f64,
     pub cavity_inner: Option<f64>,
     pub cavity_outer: Option<f64>,
+    /// On the whole land, rims included, m^3.
     pub oil_volume: f64,
-    /// `dVol - dt * inflow` of the step ending here (0 at t = 0), m^3.
+    /// `dVol - dt * inflow` of the step ending here (0 at t = 0), the
+    /// interior's volume, m^3.
     pub balance_error: f64,
     pub qp_iterations: u32,
 }
@@ -230,6 +234,8 @@ pub fn run(
             gap: st.gap,
             ..Default::default()
         };
+        // The interior's volume, which the boundary inflow balances.
+        let interior: f64;
         let balance = match &mut film {
             Film::Full(f) => {
                 let sol = f.solve(&st)?;
@@ -237,7 +243,8 @@ pub fn run(
                 rec.p_min = sol.p_min;
                 f.operator().nodal_volume(st.gap, &mut volume);
                 let n = volume.len() - 1;
-                rec.oil_volume = 2.0 * std::f64::consts::PI * volume[1..n].iter().sum::<f64>();
+                rec.oil_volume = 2.0 * std::f64::consts::PI * volume.iter().sum::<f64>();
+                interior = 2.0 * std::f64::consts::PI * volume[1..n].iter().sum::<f64>();
                 let k_all = &f.assembled().vertex;
                 Balance::Inflow(
                     2.0 * std::f64::consts::PI
@@ -258,8 +265,8 @@ pub fn run(
                         rec.cavity_inner = s0.cavity_inner;
                         rec.cavity_outer = s0.cavity_outer;
                         rec.qp_iterations = s0.qp_iterations;
-                        rec.oil_volume = c.committed_oil_volume();
-                        previous_volume = rec.oil_volume;
+                        rec.oil_volume = s0.oil_volume;
+                        previous_volume = c.committed_oil_volume();
                         on_record(&rec)?;
                         continue;
                     }
@@ -274,6 +281,7 @@ pub fn run(
                 rec.cavity_inner = sol.cavity_inner;
                 rec.cavity_outer = sol.cavity_outer;
                 rec.oil_volume = sol.oil_volume;
+                interior = sol.interior_oil_volume;
                 rec.qp_iterations = sol.qp_iterations;
                 summary.qp_iterations += sol.qp_iterations as u64;
                 if run.model == CavitationModel::Jfo {
@@ -287,12 +295,12 @@ pub fn run(
         if k > 0 {
             rec.balance_error = match balance {
                 Balance::Step(e) => e,
-                Balance::Inflow(inflow) => rec.oil_volume - previous_volume - dt * inflow,
+                Balance::Inflow(inflow) => interior - previous_volume - dt * inflow,
             };
             let rel = (rec.balance_error / rec.oil_volume).abs();
             summary.max_relative_balance_error = summary.max_relative_balance_error.max(rel);
         }
-        previous_volume = rec.oil_volume;
+        previous_volume = interior;
         on_record(&rec)?;
     }
     Ok(summary)

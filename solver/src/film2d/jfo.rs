@@ -58,7 +58,9 @@ pub struct Jfo2dSolution {
     pub p_min: f64,
     /// The lumped area of the nodes with `theta_f < 1` over the land's.
     pub cavitated_area_fraction: f64,
-    /// `sum theta_i V_i`, m^3.
+    /// The oil on the whole land, m^3: `sum theta_i V_i` over the interior
+    /// control volumes and the rims' half cells (flooded, full). The
+    /// balance is the interior's (the rims' reactions are its flux).
     pub oil_volume: f64,
     /// Flow into the film through both rims, m^3/s.
     pub boundary_inflow: f64,
@@ -85,6 +87,9 @@ struct Geometry {
     /// Per interior ring `i` (index `i - 1`): `integral phi_i r^m dr`,
     /// `m = -1, 0, 1, 2`.
     hat: Vec<[f64; 4]>,
+    /// The same integrals of the rims' half hats: the port edge's on
+    /// `[r_0, r_1]`, the outer rim's on `[r_{n-1}, r_n]`.
+    rim_hat: [[f64; 4]; 2],
     /// `cos, sin` at the angular faces `phi_{j+1/2}`.
     face_trig: Vec<(f64, f64)>,
     n_phi: usize,
@@ -114,6 +119,12 @@ impl Geometry {
                 })
             })
             .collect();
+        let n = radii.len() - 1;
+        let (r0, r1, rm, rn) = (radii[0], radii[1], radii[n - 1], radii[n]);
+        let rim_hat = [
+            std::array::from_fn(|k| int(r0, r1, &|r| (r1 - r) / (r1 - r0) * r.powi(k as i32 - 1))),
+            std::array::from_fn(|k| int(rm, rn, &|r| (r - rm) / (rn - rm) * r.powi(k as i32 - 1))),
+        ];
         let dphi = 2.0 * PI / n_phi as f64;
         let face_trig = (0..n_phi)
             .map(|j| {
@@ -125,6 +136,7 @@ impl Geometry {
             radii: radii.to_vec(),
             radial,
             hat,
+            rim_hat,
             face_trig,
             n_phi,
             dphi,
@@ -173,6 +185,8 @@ pub struct Jfo2dFilm {
     /// to the rim node (ring n_r - 1), 0 elsewhere.
     rim: Vec<[f64; 2]>,
     volume: Vec<f64>,
+    /// The rims' half cells' volume at the assembled pose (always full), m^3.
+    rim_volume: f64,
     q: Vec<f64>,
     w: Vec<f64>,
     lambda: Vec<f64>,
@@ -237,6 +251,7 @@ impl Jfo2dFilm {
             slots,
             rim: vec![[0.0; 2]; n],
             volume: vec![0.0; n],
+            rim_volume: 0.0,
             q: vec![0.0; n],
             w: vec![0.0; n],
             lambda: vec![0.0; n],
@@ -268,9 +283,13 @@ impl Jfo2dFilm {
         let h = pose.gap;
         self.solver.values.iter_mut().for_each(|v| *v = 0.0);
         self.rim.iter_mut().for_each(|v| *v = [0.0; 2]);
+        self.rim_volume = 0.0;
         let values = &mut self.solver.values;
         for j in 0..n_phi {
             let gk = g.strip_powers(j, pose);
+            for hat in &g.rim_hat {
+                self.rim_volume += h * g.dphi * hat[2] + gk[1] * hat[3];
+            }
             for (ring, hat) in g.hat.iter().enumerate() {
                 self.volume[ring * n_phi + j] = h * g.dphi * hat[2] + gk[1] * hat[3];
             }
@@ -434,7 +453,7 @@ impl Jfo2dFilm {
         let iterations = self.solve_qp()?;
         let n = self.q.len();
         let mut sol = self.finish(pose, &vec![1.0; n], iterations);
-        sol.oil_volume = self.volume.iter().sum();
+        sol.oil_volume = self.volume.iter().sum::<f64>() + self.rim_volume;
         Ok(sol)
     }
 
@@ -509,7 +528,7 @@ impl Jfo2dFilm {
             oil += self.mass_pending[i];
         }
         let mut sol = self.finish(pose, &theta, iterations);
-        sol.oil_volume = oil;
+        sol.oil_volume = oil + self.rim_volume;
         sol.step_order = w.order;
         sol.balance_error =
             w.dt * (w.a[0] * oil + self.history.known_total(&w) - sol.boundary_inflow);
@@ -537,7 +556,8 @@ impl Jfo2dFilm {
         self.steps.commit_front(&mut self.history);
     }
 
-    /// The committed oil volume, m^3.
+    /// The committed oil volume of the interior control volumes (the
+    /// balanced part; the solutions' `oil_volume` adds the rims'), m^3.
     pub fn committed_oil_volume(&self) -> f64 {
         self.history.mass().iter().sum()
     }

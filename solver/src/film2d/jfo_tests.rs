@@ -141,3 +141,28 @@ fn a_tilting_squeeze_keeps_the_film_fraction_in_range_and_balances_the_oil(
     assert!(worst < 1e-13, "balance {worst:e}");
     Ok(())
 }
+
+/// A full film holds `h_v` times the land's area, rims included (the
+/// tilt's wedge integrates to zero over the annulus); the interior
+/// control volumes alone would miss the rims' half cells, `1/n_r` of it.
+#[test]
+fn a_full_film_holds_the_gap_times_the_whole_land() -> Result<(), SolverError> {
+    let params = Film2dParams::default();
+    let area = PI * (params.r_outer.powi(2) - params.r_inner.powi(2));
+    for (n_r, n_phi) in [(8, 32), (32, 128)] {
+        let mut f = film(n_r, n_phi, JfoScheme::Bdf2)?;
+        for tilt in [0.0, 1e-3] {
+            let p = Pose {
+                tilt_x: tilt,
+                ..pose(0.0, 0.0)
+            };
+            f.reset_full_film(&p)?;
+            let s = f.solve_quasi_static(&p)?;
+            let rel = s.oil_volume / (p.gap * area) - 1.0;
+            assert!(rel.abs() < 1e-13, "{n_r} x {n_phi}, tilt {tilt}: {rel:e}");
+            let interior = f.committed_oil_volume() / (p.gap * area);
+            assert!(interior < 1.0 - 0.5 / n_r as f64, "{interior}");
+        }
+    }
+    Ok(())
+}
