@@ -490,7 +490,10 @@ fn stats_of_a_study_table_skip_failed_rows_and_text_columns() {
         out.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(stdout.contains("5 rows, 1 failed"), "{stdout}");
+    assert!(
+        stdout.contains("5 rows, 1 failed (1 of them: QP failed)"),
+        "{stdout}"
+    );
     // The table in plain decimals, seven significant digits, as the study
     // tables write numbers (no exponent form such as 4.962358e0).
     let delay = stdout
@@ -538,5 +541,55 @@ fn stats_of_a_study_table_skip_failed_rows_and_text_columns() {
     let (code, _, err) = common::stiction(&["stats", dir.join("missing.csv").to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("missing.csv"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A Monte Carlo that loses samples says so where a reader looks: the
+/// figures' titles (how many of how many, the commonest reason), the
+/// console's and stats.json's counts; its figure CSVs are in plain
+/// decimals, as the study tables.
+#[test]
+fn a_monte_carlo_with_failed_samples_says_what_it_lost() {
+    let dir = std::env::temp_dir().join(format!("stiction-mc-lost-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    // A step budget that the stiffest films (the most viscous) overrun.
+    let (code, stdout, err) = common::stiction(&[
+        "montecarlo",
+        "--set",
+        "run.max_steps=380",
+        "--dist",
+        "film.viscosity_cst=uniform:100:1000",
+        "--samples",
+        "20",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("stats.json")).unwrap()).unwrap();
+    let failed = stats["failed"].as_u64().unwrap();
+    assert!((1..20).contains(&failed), "{stats}");
+    let reason = stats["commonest_failure"].as_str().unwrap();
+    assert!(
+        reason.starts_with("the run took more than run.max_steps = 380"),
+        "{reason}"
+    );
+    assert!(
+        stdout.contains(&format!("20 rows, {failed} failed (")),
+        "{stdout}"
+    );
+    let svg = std::fs::read_to_string(dir.join("delay_deg.svg")).unwrap();
+    assert!(
+        svg.contains(&format!("{} of 20 samples", 20 - failed)),
+        "title"
+    );
+    assert!(svg.contains(&format!("{failed} failed (")), "subtitle");
+    let csv = std::fs::read_to_string(dir.join("delay_deg.csv")).unwrap();
+    for line in csv.lines().skip(1) {
+        for field in line.split(',').skip(1) {
+            assert!(!field.contains('e'), "exponent form: {line}");
+            assert!(field.parse::<f64>().is_ok(), "{line}");
+        }
+    }
     std::fs::remove_dir_all(&dir).ok();
 }

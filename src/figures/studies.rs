@@ -143,6 +143,7 @@ pub(super) fn delay_distribution(dir: &Path, base: &Case, quick: bool) -> Result
         "Fig. 11: opening delay over the oil left on the seat",
         "opening delay (crank deg); h0 lognormal (median 25.4 um, s 0.3), viscosity uniform 100-1000 cSt",
         &delays,
+        None,
     )
 }
 

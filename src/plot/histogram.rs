@@ -46,10 +46,12 @@ pub fn histogram(values: &[f64]) -> Vec<(f64, f64, usize)> {
 }
 
 /// A histogram (counts) above the empirical distribution function of the
-/// same values, on one x-axis: `base.png` and `base.svg`.
+/// same values, on one x-axis: `base.png` and `base.svg`; `subtitle` (what
+/// a study lost, say) under the title.
 pub fn histogram_chart(
     base: &Path,
     title: &str,
+    subtitle: Option<&str>,
     x_label: &str,
     bins: &[(f64, f64, usize)],
     ecdf: &[(f64, f64)],
@@ -65,7 +67,11 @@ pub fn histogram_chart(
         let e = |x: &dyn std::fmt::Display| x.to_string();
         let root = root.titled(title, font(26)).map_err(|x| e(&x))?;
         let (upper, lower) = root.split_vertically(px(360));
-        let mut chart = ChartBuilder::on(&upper)
+        let mut builder = ChartBuilder::on(&upper);
+        if let Some(sub) = subtitle {
+            builder.caption(sub, font(19));
+        }
+        let mut chart = builder
             .margin(px(18))
             .margin_right(px(36))
             .x_label_area_size(px(40))

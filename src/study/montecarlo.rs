@@ -9,11 +9,12 @@ use std::process::ExitCode;
 use clap::Args;
 use rayon::prelude::*;
 use stiction_solver::case::Case;
+use stiction_solver::decimal;
 use stiction_solver::study::dist::Distribution;
 use stiction_solver::study::montecarlo::MonteCarlo;
 
 use super::runner::{self, Ending, Study, StudyCase, StudyCommand};
-use super::stats::{print_stats, table_stats, write_stats};
+use super::stats::{print_stats, table_stats, write_stats, Lost};
 use super::sweep::parse_shard;
 use crate::plot::{histogram, histogram_chart};
 use crate::run_cmd::CaseArgs;
@@ -192,7 +193,8 @@ pub fn sample_cases(
 
 /// For each of [`FIGURE_METRICS`]: `NAME.csv` (series `count` at the bin
 /// centres, series `ecdf` at the sorted values) and the chart, over the
-/// rows without an error. `prefix` starts each file name.
+/// rows without an error; with failed rows the title says how many and
+/// why. `prefix` starts each file name.
 pub fn distribution_figures(
     dir: &Path,
     header: &[String],
@@ -200,6 +202,10 @@ pub fn distribution_figures(
     prefix: &str,
 ) -> Result<(), CliError> {
     let error_col = header.iter().position(|h| h == "error");
+    let lost = error_col.and_then(|c| {
+        let errors: Vec<&str> = rows.iter().map(|r| r[c].as_str()).collect();
+        Lost::of(&errors)
+    });
     FIGURE_METRICS.par_iter().try_for_each(|(metric, label)| {
         let Some(col) = header.iter().position(|h| h == metric) else {
             return Ok(());
@@ -209,20 +215,30 @@ pub fn distribution_figures(
             .filter(|r| error_col.is_none_or(|c| r[c].is_empty()))
             .filter_map(|r| r[col].parse::<f64>().ok())
             .collect();
-        distribution_figure(dir, &format!("{prefix}{metric}"), label, label, &values)
+        distribution_figure(
+            dir,
+            &format!("{prefix}{metric}"),
+            label,
+            label,
+            &values,
+            lost.as_ref(),
+        )
     })
 }
 
 /// `name.csv` (series `count` at the bin centres, series `ecdf` at the
-/// sorted values) and `name.png`/`name.svg`: the histogram of the finite
-/// `values` above their empirical distribution function. Nothing is drawn
-/// without a finite value.
+/// sorted values, numbers in plain decimals as the study tables write
+/// them) and `name.png`/`name.svg`: the histogram of the finite `values`
+/// above their empirical distribution function, titled with the samples
+/// drawn and, when the study `lost` some, how many and why. Nothing is
+/// drawn without a finite value.
 pub fn distribution_figure(
     dir: &Path,
     name: &str,
     title: &str,
     x_label: &str,
     values: &[f64],
+    lost: Option<&Lost>,
 ) -> Result<(), CliError> {
     let mut values: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
     if values.is_empty() {
@@ -244,24 +260,28 @@ pub fn distribution_figure(
     let mut w = csv::Writer::from_path(&path).map_err(csv_err)?;
     w.write_record(["series", "x", "y"]).map_err(csv_err)?;
     for &(a, b, c) in &bins {
-        w.write_record([
-            "count".into(),
-            format!("{:e}", 0.5 * (a + b)),
-            c.to_string(),
-        ])
-        .map_err(csv_err)?;
+        w.write_record(["count".into(), decimal(0.5 * (a + b)), c.to_string()])
+            .map_err(csv_err)?;
     }
     for &(x, f) in &ecdf {
-        w.write_record(["ecdf".into(), format!("{x:e}"), format!("{f:e}")])
+        w.write_record(["ecdf".into(), decimal(x), decimal(f)])
             .map_err(csv_err)?;
     }
     w.flush().map_err(|source| CliError::Write {
         path: path.display().to_string(),
         source,
     })?;
+    let (title, subtitle) = match lost {
+        Some(l) => (
+            format!("{title}: {n} of {} samples", l.samples),
+            Some(l.subtitle()),
+        ),
+        None => (format!("{title}: {n} samples"), None),
+    };
     histogram_chart(
         &dir.join(name),
-        &format!("{title}: {n} samples"),
+        &title,
+        subtitle.as_deref(),
         x_label,
         &bins,
         &ecdf,

@@ -28,6 +28,11 @@ pub struct StatsJson {
     pub table: String,
     pub rows: usize,
     pub failed: usize,
+    /// The commonest reason of the failed rows (the messages grouped with
+    /// their numbers left out), and how many failed of it; null without a
+    /// failure.
+    pub commonest_failure: Option<String>,
+    pub commonest_failure_count: Option<usize>,
     /// Per numeric column: n, failed, mean, sd (n - 1), se, q05, q50, q95
     /// (numpy's linear quantiles).
     pub metrics: BTreeMap<String, Stats>,
@@ -98,6 +103,13 @@ pub fn table_stats(
             }
         }
     }
+    let lost = error_col.and_then(|c| {
+        let errors: Vec<&str> = rows
+            .iter()
+            .map(|r| r.get(c).map_or("", |e| e.trim()))
+            .collect();
+        Lost::of(&errors)
+    });
     let mut metrics = BTreeMap::new();
     for (k, name) in header.iter().enumerate() {
         if !numeric[k] || Some(k) == error_col || INDEX_COLUMNS.contains(&name.as_str()) {
@@ -112,6 +124,8 @@ pub fn table_stats(
         table: name.to_string(),
         rows: rows.len(),
         failed,
+        commonest_failure: lost.as_ref().map(|l| l.reason.clone()),
+        commonest_failure_count: lost.map(|l| l.reason_count),
         metrics,
     })
 }
@@ -137,7 +151,13 @@ pub fn print_stats(stats: &StatsJson) {
             f(s.q95)
         );
     }
-    println!("{} rows, {} failed", stats.rows, stats.failed);
+    match (&stats.commonest_failure, stats.commonest_failure_count) {
+        (Some(reason), Some(k)) => println!(
+            "{} rows, {} failed ({k} of them: {reason})",
+            stats.rows, stats.failed
+        ),
+        _ => println!("{} rows, {} failed", stats.rows, stats.failed),
+    }
     // A count below the rows that succeeded: cells left empty, a metric the
     // run had no value for (no closing within the run, no rupture).
     let succeeded = stats.rows - stats.failed;
@@ -153,6 +173,66 @@ pub fn print_stats(stats: &StatsJson) {
              none (an empty cell: the run had no such event, e.g. no closing before its end): {}",
             short.join(", ")
         );
+    }
+}
+
+/// What a study lost: its failed samples, of how many, and the commonest
+/// reason (the failures' messages grouped with their numbers left out).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Lost {
+    pub failed: usize,
+    pub samples: usize,
+    pub reason: String,
+    /// The failures of the commonest reason's kind.
+    pub reason_count: usize,
+}
+
+impl Lost {
+    /// From a study table's `error` column (empty: the sample succeeded).
+    pub fn of(errors: &[&str]) -> Option<Self> {
+        let failed: Vec<&str> = errors.iter().copied().filter(|e| !e.is_empty()).collect();
+        if failed.is_empty() {
+            return None;
+        }
+        // The kind of a message: its text without the digits that differ
+        // from sample to sample (angles, states).
+        let kind = |e: &str| -> String {
+            e.chars()
+                .filter(|c| !c.is_ascii_digit() && *c != '.')
+                .collect()
+        };
+        let mut counts: std::collections::BTreeMap<String, (usize, &str)> = Default::default();
+        for e in &failed {
+            counts.entry(kind(e)).or_insert((0, e)).0 += 1;
+        }
+        let (_, (count, example)) = counts.iter().max_by_key(|(_, (n, _))| *n)?;
+        Some(Lost {
+            failed: failed.len(),
+            samples: errors.len(),
+            reason: short_reason(example),
+            reason_count: *count,
+        })
+    }
+
+    /// `k failed (j of them: reason)`, under a figure's `n of N samples`.
+    pub fn subtitle(&self) -> String {
+        format!(
+            "{} failed ({} of them: {})",
+            self.failed, self.reason_count, self.reason
+        )
+    }
+}
+
+/// A failure's message cut for a title: after its first ": " (the
+/// solver's messages say where, then why), at most 70 characters.
+fn short_reason(message: &str) -> String {
+    let why = message
+        .split_once(": ")
+        .map_or(message, |(_, why)| why)
+        .trim();
+    match why.char_indices().nth(70) {
+        Some((i, _)) => format!("{}...", &why[..i]),
+        None => why.to_string(),
     }
 }
 
