@@ -234,7 +234,43 @@ fn bad_fluids_and_states_are_refused_with_their_names() {
                 "--set",
                 "compressor.suction_temperature_k=100",
             ],
-            &["compressor", "R404A", "P = 200000 Pa, T = 100 K"],
+            // Below the dew point (and the triple point): refused by the
+            // plenum's check, naming the key and the dew temperature.
+            &[
+                "compressor.suction_temperature_k = 100 K",
+                "R404A",
+                "dew point",
+                "200000 Pa (242.882 K)",
+            ],
+        ),
+        (
+            // 240 K at 2 bar: a wet suction state (the dew point is 242.88 K).
+            &[
+                "--set",
+                "gas.model=coolprop",
+                "--set",
+                "compressor.suction_temperature_k=240",
+            ],
+            &["compressor.suction_temperature_k = 240 K", "242.882 K"],
+        ),
+        (
+            // A dry fluid compressed from near its dew point: the isentropic
+            // discharge state is inside the dome.
+            &[
+                "--set",
+                "gas.model=coolprop",
+                "--set",
+                "gas.fluid=R245fa",
+                "--set",
+                "compressor.suction_pressure_pa=1e5",
+                "--set",
+                "compressor.suction_temperature_k=290",
+            ],
+            &[
+                "the discharge plenum",
+                "inside the dome of R245fa",
+                "compressor.suction_temperature_k = 290 K",
+            ],
         ),
         (
             &[

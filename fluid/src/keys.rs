@@ -14,16 +14,19 @@ pub enum Input {
     DmassUmass,
     /// Saturation at a temperature, quality 0..1.
     QT,
+    /// Saturation at a pressure, `(P, Q)`: the dew point at `Q = 1`.
+    PQ,
 }
 
 impl Input {
-    pub(crate) const ALL: [Input; 6] = [
+    pub(crate) const ALL: [Input; 7] = [
         Input::DmassT,
         Input::PT,
         Input::DmassSmass,
         Input::PSmass,
         Input::DmassUmass,
         Input::QT,
+        Input::PQ,
     ];
 
     pub(crate) fn coolprop_name(self) -> &'static str {
@@ -34,6 +37,7 @@ impl Input {
             Input::PSmass => "PSmass_INPUTS",
             Input::DmassUmass => "DmassUmass_INPUTS",
             Input::QT => "QT_INPUTS",
+            Input::PQ => "PQ_INPUTS",
         }
     }
 
@@ -46,6 +50,7 @@ impl Input {
             Input::PSmass => ("P", "Pa", "s", "J/(kg K)"),
             Input::DmassUmass => ("rho", "kg/m^3", "u", "J/kg"),
             Input::QT => ("quality", "", "T", "K"),
+            Input::PQ => ("P", "Pa", "quality", ""),
         };
         format!("{na} = {a} {ua}, {nb} = {b} {ub}")
             .replace("  ", " ")

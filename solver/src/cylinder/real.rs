@@ -183,8 +183,43 @@ pub struct RealPlenums {
 
 impl RealPlenums {
     /// The plenums of `gas` between `(p_s, t_s)` and `p_d`.
+    /// Both plenums must be single-phase gas: a suction state at or below
+    /// its dew point, or an isentropic discharge state inside the dome (its
+    /// entropy below the saturated vapour's at `P_d`: compressing the
+    /// vapour of a dry fluid near saturation), is refused naming the keys
+    /// (before anything is written: the case's check builds the plenums).
     pub fn new(gas: &mut RealGas, p_s: f64, t_s: f64, p_d: f64) -> Result<Self, SolverError> {
+        if let Some((t_dew, _)) = gas.dew_point(p_s)? {
+            if t_s <= t_dew {
+                return Err(SolverError::Case(format!(
+                    "compressor.suction_temperature_k = {} K is at or below the dew point of {} \
+                     at compressor.suction_pressure_pa = {} Pa ({} K): the suction plenum must \
+                     hold superheated vapour; raise the temperature above {} K",
+                    crate::decimal(t_s),
+                    gas.fluid(),
+                    crate::decimal(p_s),
+                    crate::significant(t_dew, 6),
+                    crate::significant(t_dew, 6)
+                )));
+            }
+        }
         let suction = gas.at_p_t(p_s, t_s)?;
+        if let Some((t_dew, s_dew)) = gas.dew_point(p_d)? {
+            if suction.s <= s_dew {
+                return Err(SolverError::Case(format!(
+                    "the discharge plenum, the suction state compressed isentropically to \
+                     compressor.discharge_pressure_pa = {} Pa, is inside the dome of {} (its \
+                     entropy {} J/(kg K) at or below the saturated vapour's {} at {} K): raise \
+                     compressor.suction_temperature_k = {} K",
+                    crate::decimal(p_d),
+                    gas.fluid(),
+                    crate::significant(suction.s, 6),
+                    crate::significant(s_dew, 6),
+                    crate::significant(t_dew, 6),
+                    crate::decimal(t_s)
+                )));
+            }
+        }
         let discharge = gas.at_p_s(p_d, suction.s)?;
         Ok(Self { suction, discharge })
     }

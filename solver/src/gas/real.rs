@@ -154,6 +154,23 @@ impl RealGas {
             .map_err(|e| fluid_error("gas.fluid", e))
     }
 
+    /// The dew point at pressure `p` (Pa): CoolProp's saturated vapour
+    /// `(P, Q = 1)`, its temperature (K) and specific entropy (J/(kg K));
+    /// None at or above the critical pressure (no dome there).
+    pub fn dew_point(&mut self, p: f64) -> Result<Option<(f64, f64)>, SolverError> {
+        let p_c = self
+            .state
+            .get(Output::PCritical)
+            .map_err(|e| fluid_error("gas.fluid", e))?;
+        if p >= p_c {
+            return Ok(None);
+        }
+        let st = &mut self.state;
+        st.update(Input::PQ, p, 1.0)
+            .and_then(|_| Ok(Some((st.get(Output::T)?, st.get(Output::Smass)?))))
+            .map_err(|e| fluid_error("gas.fluid", e))
+    }
+
     /// The specific gas constant `R / M_w`, J/(kg K).
     pub fn gas_constant(&self) -> f64 {
         UNIVERSAL_GAS_CONSTANT / self.molar_mass
