@@ -32,7 +32,10 @@ impl Case {
     /// The discharge valve's hardware, checked.
     pub fn discharge_valve(&self) -> Result<ValveData, SolverError> {
         let v = &self.discharge_valve;
-        let out = ValveCase::from(v).hardware();
+        let out = ValveData {
+            orifice_smoothing: self.orifice_smoothing()?,
+            ..ValveCase::from(v).hardware()
+        };
         out.validate(Side::Discharge)?;
         check(
             "discharge_valve.film_thickness_m",

@@ -105,9 +105,22 @@ impl Case {
 
     /// The valve data, checked.
     pub fn valve(&self) -> Result<ValveData, SolverError> {
-        let out = self.valve.hardware();
+        let out = ValveData {
+            orifice_smoothing: self.orifice_smoothing()?,
+            ..self.valve.hardware()
+        };
         out.validate(Side::Suction)?;
         Ok(out)
+    }
+
+    /// `run.orifice_smoothing`, checked.
+    pub fn orifice_smoothing(&self) -> Result<f64, SolverError> {
+        check(
+            "run.orifice_smoothing",
+            self.run.orifice_smoothing,
+            "in [0, 0.1) (a fraction of the upstream pressure)",
+            |v| (0.0..0.1).contains(&v),
+        )
     }
 
     /// The film's dynamic viscosity, Pa s: `viscosity_cst` times the

@@ -173,6 +173,7 @@ impl ValveCase {
             discharge_coefficient: self.discharge_coefficient,
             force_coefficient: self.force_coefficient,
             restitution: self.restitution,
+            orifice_smoothing: 0.0, // set from run.orifice_smoothing by the case
         }
     }
 }
@@ -328,6 +329,10 @@ pub struct RunCase {
     /// as the whole number it is).
     #[serde(deserialize_with = "step_budget")]
     pub max_steps: u64,
+    /// The valves' orifice law smoothed within this fraction of the
+    /// upstream pressure of equal pressures (the square root's infinite
+    /// slope there); 0 is Eq. 20 exactly.
+    pub orifice_smoothing: f64,
 }
 
 impl Default for RunCase {
@@ -344,6 +349,7 @@ impl Default for RunCase {
             output: "grid".into(),
             output_step_deg: 0.05,
             max_steps: 1_000_000,
+            orifice_smoothing: 1e-4,
         }
     }
 }

@@ -20,6 +20,6 @@ pub mod real;
 
 pub use compressor::{polytropic_pressure, Compressor, Plenum};
 pub use orifice::{
-    critical_ratio, full_throat_lift, orifice_flux, plenum_flow, throat_area, throat_area_branch,
-    CylinderGas,
+    critical_ratio, full_throat_lift, orifice_flux, plenum_flow, smoothed_orifice_flux,
+    throat_area, throat_area_branch, CylinderGas,
 };

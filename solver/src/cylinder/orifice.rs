@@ -68,21 +68,52 @@ pub struct CylinderGas {
     pub kappa: f64,
 }
 
+/// [`orifice_flux`] with its square root smoothed near `P_down = P_up`
+/// (docs/model.md, cylinder): for `dP = P_up - P_down < delta = smoothing
+/// P_up`, `G = G(delta) (5 s - s^3)/4` with `s = dP/delta`, equal to Eq. 20
+/// in value at `dP = delta` and, to `O(delta/P)`, in slope, and of finite
+/// slope `5 G(delta)/(4 delta)` at `dP = 0` (Eq. 20's is infinite).
+/// `smoothing = 0` is Eq. 20 exactly. kg/(m^2 s).
+pub fn smoothed_orifice_flux(
+    p_up: f64,
+    rho_up: f64,
+    p_down: f64,
+    n: f64,
+    c_d: f64,
+    smoothing: f64,
+) -> f64 {
+    let delta = smoothing * p_up;
+    let dp = p_up - p_down;
+    if dp >= delta {
+        return orifice_flux(p_up, rho_up, p_down, n, c_d);
+    }
+    let s = dp / delta;
+    orifice_flux(p_up, rho_up, p_up - delta, n, c_d) * (5.0 * s - s * s * s) / 4.0
+}
+
 /// Mass flow into the cylinder through a throat of area `a` between a
 /// plenum and the cylinder's gas `g`, kg/s: from the plenum when `p_c` is
 /// below its pressure (positive; the plenum's density and exponent), else
-/// out of the cylinder with its density `m_c / v` and exponent (negative).
-/// For the suction valve this is the inflow with its backflow; for the
-/// discharge valve the delivery (negative) with its backflow from the
-/// plenum.
-pub fn plenum_flow(plenum: &Plenum, c_d: f64, a: f64, g: &CylinderGas) -> f64 {
+/// out of the cylinder with its density `m_c / v` and exponent (negative);
+/// the flux's root smoothed within `smoothing` of the upstream pressure
+/// ([`smoothed_orifice_flux`]). For the suction valve this is the inflow
+/// with its backflow; for the discharge valve the delivery (negative) with
+/// its backflow from the plenum.
+pub fn plenum_flow(plenum: &Plenum, c_d: f64, smoothing: f64, a: f64, g: &CylinderGas) -> f64 {
     if a == 0.0 {
         return 0.0;
     }
     if g.p < plenum.pressure {
-        a * orifice_flux(plenum.pressure, plenum.density, g.p, plenum.kappa, c_d)
+        a * smoothed_orifice_flux(
+            plenum.pressure,
+            plenum.density,
+            g.p,
+            plenum.kappa,
+            c_d,
+            smoothing,
+        )
     } else {
-        -a * orifice_flux(g.p, g.m / g.v, plenum.pressure, g.kappa, c_d)
+        -a * smoothed_orifice_flux(g.p, g.m / g.v, plenum.pressure, g.kappa, c_d, smoothing)
     }
 }
 
@@ -119,5 +150,41 @@ mod tests {
             );
         }
         assert!(orifice_flux(2e5, 2.0, 1.9e5, n, 0.7) > 0.0);
+    }
+
+    #[test]
+    fn the_smoothed_root_is_eq_20_outside_delta_continuous_and_of_finite_slope_inside() {
+        let (n, p, rho, c_d) = (1.16, 2e5, 2.0, 0.7);
+        assert_eq!(
+            smoothed_orifice_flux(p, rho, 1.9e5, n, c_d, 0.0),
+            orifice_flux(p, rho, 1.9e5, n, c_d)
+        );
+        for eps in [1e-6, 1e-4, 1e-2] {
+            let delta = eps * p;
+            let g = |dp: f64| smoothed_orifice_flux(p, rho, p - dp, n, c_d, eps);
+            // Eq. 20 from delta on; the value continuous at delta.
+            assert_eq!(
+                g(2.0 * delta),
+                orifice_flux(p, rho, p - 2.0 * delta, n, c_d)
+            );
+            let below = g(delta * (1.0 - 1e-12));
+            assert!((below / g(delta) - 1.0).abs() < 1e-9, "{eps}: {below}");
+            // The slope at delta: the smoothed one is 1/2 G/delta, Eq. 20's
+            // about 1/2 G/delta too (G ~ sqrt(dP)), to O(delta/P).
+            // (One-sided differences 1e-4 delta wide: their offsets from
+            // delta cost 1.5e-4 of the root's slope.)
+            let h = 1e-4 * delta;
+            let inner = (g(delta - h) - g(delta - 2.0 * h)) / h;
+            let outer = (g(delta + 2.0 * h) - g(delta + h)) / h;
+            assert!(
+                (inner / outer - 1.0).abs() < 10.0 * eps + 1e-3,
+                "{eps}: {inner} {outer}"
+            );
+            // Zero at zero, a finite slope there: 5 G(delta) / (4 delta).
+            assert_eq!(g(0.0), 0.0);
+            // (1e-3 delta: a smaller dP is lost in P_up - dP.)
+            let slope = g(1e-3 * delta) / (1e-3 * delta);
+            assert!((slope / (1.25 * g(delta) / delta) - 1.0).abs() < 1e-6);
+        }
     }
 }

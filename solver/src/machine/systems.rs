@@ -63,7 +63,13 @@ impl OdeSystem for Moving<'_, '_> {
             let d = v.data;
             let z = y[lay.valve[k].0];
             let a = throat_area_branch(d.port_radius, z, self.branches[k].full_throat);
-            let mdot = plenum_flow(&v.plenum, d.discharge_coefficient, a, &g_c);
+            let mdot = plenum_flow(
+                &v.plenum,
+                d.discharge_coefficient,
+                d.orifice_smoothing,
+                a,
+                &g_c,
+            );
             out[q] = mdot;
             // The upstream state: the perfect gas's temperature, the real
             // gas's enthalpy.

@@ -229,6 +229,7 @@ impl Valve<'_> {
         plenum_flow(
             &self.plenum,
             d.discharge_coefficient,
+            d.orifice_smoothing,
             throat_area(d.port_radius, z),
             g,
         )

@@ -27,6 +27,9 @@ pub struct ValveData {
     pub discharge_coefficient: f64,
     pub force_coefficient: f64,
     pub restitution: f64,
+    /// The orifice law's smoothing near equal pressures, relative to the
+    /// upstream pressure (`run.orifice_smoothing`; 0: Eq. 20 exactly).
+    pub orifice_smoothing: f64,
 }
 
 /// The valve's tilt on a 2-D film (docs/model.md, the 2-D film, coupled):
@@ -246,6 +249,7 @@ mod tests {
             discharge_coefficient: 0.7,
             force_coefficient: 1.0,
             restitution: 0.3,
+            orifice_smoothing: 0.0,
         };
         let e = 1e-12;
         assert!((v.spring_force(1.5e-3 - e) - v.spring_force(1.5e-3 + e)).abs() < 1e-7);
