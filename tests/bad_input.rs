@@ -258,6 +258,10 @@ fn case_slips_are_refused_before_anything_is_written() {
             "film.viscosity_40c_cst = 46 has no effect with film.viscosity_model = \"fixed\"",
         ),
         (
+            &["--set", "run.orifice_smoothing=-1e-4"],
+            "run.orifice_smoothing must be in [0, 0.1) (a fraction of the upstream pressure), got -0.0001",
+        ),
+        (
             // Short numbers, not the 300 digits of -1e-300 written out.
             &["--set", "film.viscosity_cst=-1e-300"],
             "film.viscosity_cst must be finite and >= 0, got -1e-300\n",
