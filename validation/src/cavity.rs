@@ -52,7 +52,9 @@ pub struct Cavity {
     pub outer: f64,
 }
 
-fn bisect(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
+/// A root of `f` in `[lo, hi]` (a bracket: `f` changes sign over it) by
+/// bisection to the last bit.
+pub(crate) fn bisect(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
     let flo = f(lo);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);

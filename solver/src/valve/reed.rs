@@ -115,10 +115,21 @@ impl Mode {
     }
 }
 
-/// The reed's hardware (`[reed]` or `[discharge_reed]`, docs/model.md, the
-/// reed valve), SI units.
+/// The reed (`[reed]` or `[discharge_reed]`, docs/model.md, the reed
+/// valve): its keys, checked, the stop's position resolved, and its modes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Reed {
+    pub keys: ReedKeys,
+    /// Where the stop bears, `x_s` in `(0, L]` (the tip unless given), m.
+    pub stop_position: f64,
+    /// The modes, `keys.modes` of them.
+    pub modes: Vec<Mode>,
+}
+
+/// The keys of a reed (SI units), for building one with checks that name
+/// them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReedKeys {
     /// Free length `L` from the clamp, m.
     pub length: f64,
     /// Width `b`, m.
@@ -131,32 +142,15 @@ pub struct Reed {
     pub density: f64,
     /// Port centre `x_p` on the centre line, m.
     pub port_position: f64,
+    /// Modes `N`, 1 to [`MAX_MODES`].
+    pub modes: usize,
     /// Structural damping ratio `zeta_s` of every mode.
     pub damping_ratio: f64,
     /// Stop height above the seat plane (0: no stop), m.
     pub stop_height: f64,
-    /// Where the stop bears, `x_s` in `(0, L]`, m.
-    pub stop_position: f64,
-    /// Stiffness of the stop's stage, N/m.
-    pub stop_stiffness: f64,
-    /// The modes, `N` of them.
-    pub modes: Vec<Mode>,
-}
-
-/// The keys of a reed, for building one with checks that name them.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ReedKeys {
-    pub length: f64,
-    pub width: f64,
-    pub thickness: f64,
-    pub youngs_modulus: f64,
-    pub density: f64,
-    pub port_position: f64,
-    pub modes: usize,
-    pub damping_ratio: f64,
-    pub stop_height: f64,
-    /// None: the tip.
+    /// Where the stop bears, m; None: the tip.
     pub stop_position: Option<f64>,
+    /// Stiffness of the stop's stage, N/m.
     pub stop_stiffness: f64,
 }
 
@@ -192,9 +186,9 @@ impl Reed {
         };
         let length = positive("length_m", keys.length)?;
         let width = positive("width_m", keys.width)?;
-        let thickness = positive("thickness_m", keys.thickness)?;
-        let youngs_modulus = positive("youngs_modulus_pa", keys.youngs_modulus)?;
-        let density = positive("density_kg_m3", keys.density)?;
+        positive("thickness_m", keys.thickness)?;
+        positive("youngs_modulus_pa", keys.youngs_modulus)?;
+        positive("density_kg_m3", keys.density)?;
         let port_position = positive("port_position_m", keys.port_position)?;
         if 2.0 * outer_radius > width {
             return Err(SolverError::Case(format!(
@@ -220,10 +214,10 @@ impl Reed {
                 keys.modes
             )));
         }
-        let damping_ratio = check(&k("damping_ratio"), keys.damping_ratio, "in [0, 1)", |v| {
+        check(&k("damping_ratio"), keys.damping_ratio, "in [0, 1)", |v| {
             (0.0..1.0).contains(&v)
         })?;
-        let stop_height = check(
+        check(
             &k("stop_height_m"),
             keys.stop_height,
             "finite and >= 0 (0: no stop)",
@@ -235,48 +229,42 @@ impl Reed {
                 v > 0.0 && v <= length
             })?,
         };
-        let stop_stiffness = positive("stop_stiffness_n_m", keys.stop_stiffness)?;
+        positive("stop_stiffness_n_m", keys.stop_stiffness)?;
         Ok(Reed {
-            length,
-            width,
-            thickness,
-            youngs_modulus,
-            density,
-            port_position,
-            damping_ratio,
-            stop_height,
+            keys: *keys,
             stop_position,
-            stop_stiffness,
             modes: (1..=keys.modes).map(Mode::new).collect(),
         })
     }
 
     /// `EI = E b t^3 / 12`, N m^2.
     pub fn bending_stiffness(&self) -> f64 {
-        self.youngs_modulus * self.width * self.thickness.powi(3) / 12.0
+        self.keys.youngs_modulus * self.keys.width * self.keys.thickness.powi(3) / 12.0
     }
 
     /// `m' = rho b t`, kg/m.
     pub fn mass_per_length(&self) -> f64 {
-        self.density * self.width * self.thickness
+        self.keys.density * self.keys.width * self.keys.thickness
     }
 
     /// `m_r = m' L`, kg.
     pub fn mass(&self) -> f64 {
-        self.mass_per_length() * self.length
+        self.mass_per_length() * self.keys.length
     }
 
     /// `omega_n = beta_n^2 sqrt(EI / (m' L^4))` of mode `n` (0-based), rad/s.
     pub fn omega(&self, n: usize) -> f64 {
         let b = self.modes[n].beta;
-        b * b * (self.bending_stiffness() / (self.mass_per_length() * self.length.powi(4))).sqrt()
+        b * b
+            * (self.bending_stiffness() / (self.mass_per_length() * self.keys.length.powi(4)))
+                .sqrt()
     }
 
     /// `(phi_n(x), phi_n'(x))` of mode `n` (0-based) at `x` in `[0, L]`
     /// (1, 1/m).
     pub fn shape(&self, n: usize, x: f64) -> (f64, f64) {
         let m = &self.modes[n];
-        let k = m.beta / self.length;
+        let k = m.beta / self.keys.length;
         let (phi, dphi) = m.at(k * x);
         (phi, k * dphi)
     }
@@ -305,7 +293,7 @@ impl Reed {
 
     /// The beam's static stiffness at the port, `3 EI / x_p^3`, N/m.
     pub fn port_stiffness(&self) -> f64 {
-        3.0 * self.bending_stiffness() / self.port_position.powi(3)
+        3.0 * self.bending_stiffness() / self.keys.port_position.powi(3)
     }
 
     /// The plate that one mode on a level film is: the mass
@@ -313,7 +301,7 @@ impl Reed {
     /// phi_1(x_p)^2` (N/m) that give the port lift `z = q_1 phi_1(x_p)`
     /// the plate's equation `m z'' + k z = F`.
     pub fn equivalent_plate(&self) -> (f64, f64) {
-        let p = self.shape(0, self.port_position).0;
+        let p = self.shape(0, self.keys.port_position).0;
         let m = self.mass() / (p * p);
         let w = self.omega(0);
         (m, m * w * w)
@@ -367,7 +355,7 @@ mod tests {
     #[test]
     fn modes_are_orthonormal_and_end_at_two() {
         let r = representative(MAX_MODES);
-        let l = r.length;
+        let l = r.keys.length;
         for m in 0..MAX_MODES {
             let tip = r.shape(m, l).0;
             let expect = if m % 2 == 0 { 2.0 } else { -2.0 };
@@ -398,7 +386,7 @@ mod tests {
                 let d = 1e-7;
                 let fd = (r.shape(n, x + d).0 - r.shape(n, x - d).0) / (2.0 * d);
                 let slope = r.shape(n, x).1;
-                let scale = r.modes[n].beta / r.length;
+                let scale = r.modes[n].beta / r.keys.length;
                 assert!(
                     (fd - slope).abs() < 1e-6 * scale,
                     "mode {}: {fd} vs {slope}",
@@ -413,7 +401,7 @@ mod tests {
         let r = representative(3);
         let f1 = r.omega(0) / (2.0 * std::f64::consts::PI);
         assert!((f1 - 276.5).abs() < 0.05, "f_1 = {f1}");
-        let p = r.shape(0, r.port_position).0;
+        let p = r.shape(0, r.keys.port_position).0;
         assert!((p - 1.0939).abs() < 5e-5, "phi_1(x_p) = {p}");
         assert!(
             (r.port_stiffness() - 3493.0).abs() < 0.5,
@@ -428,10 +416,12 @@ mod tests {
     #[test]
     fn static_deflection_converges_to_the_cantilever_at_third_order() {
         let r = representative(MAX_MODES);
-        let exact = 1.0 * r.port_position.powi(3) / (3.0 * r.bending_stiffness());
+        let exact = 1.0 * r.keys.port_position.powi(3) / (3.0 * r.bending_stiffness());
         let err: Vec<f64> = (1..=MAX_MODES)
             .map(|n| {
-                (r.static_deflection(1.0, r.port_position, r.port_position, n) / exact - 1.0).abs()
+                (r.static_deflection(1.0, r.keys.port_position, r.keys.port_position, n) / exact
+                    - 1.0)
+                    .abs()
             })
             .collect();
         assert!(err[0] < 0.05, "one mode {}", err[0]);

@@ -6,6 +6,7 @@ use stiction_mesh::quadrature::GaussLegendre;
 use stiction_solver::valve::reed::{Reed, ReedKeys, MAX_MODES};
 use stiction_solver::SolverError;
 
+use crate::cavity::bisect;
 use crate::convergence::{Criteria, Series};
 
 /// The representative reed with every mode this program allows, over the
@@ -22,29 +23,17 @@ fn reed() -> Result<Reed, SolverError> {
 /// b` in `[(n - 1) pi, n pi]` (one root each), an algorithm of its own
 /// beside the solver's Newton iteration.
 fn bisected_beta(n: usize) -> f64 {
-    let g = |b: f64| b.cos() + 1.0 / b.cosh();
     let pi = std::f64::consts::PI;
-    let (mut a, mut b) = ((n as f64 - 1.0) * pi + 1e-9, n as f64 * pi);
-    let ga = g(a);
-    for _ in 0..200 {
-        let m = 0.5 * (a + b);
-        if m == a || m == b {
-            break;
-        }
-        if (g(m) > 0.0) == (ga > 0.0) {
-            a = m;
-        } else {
-            b = m;
-        }
-    }
-    0.5 * (a + b)
+    bisect((n as f64 - 1.0) * pi + 1e-9, n as f64 * pi, |b| {
+        b.cos() + 1.0 / b.cosh()
+    })
 }
 
 /// The reed's series: frequencies against the bisected roots, the modes'
 /// orthonormality, the static deflection at the port as modes are added.
 pub fn reed_series() -> Result<Vec<Series>, SolverError> {
     let r = reed()?;
-    let l = r.length;
+    let l = r.keys.length;
     let scale = (r.bending_stiffness() / (r.mass_per_length() * l.powi(4))).sqrt();
     let frequencies: Vec<(usize, f64, f64)> = (1..=MAX_MODES)
         .map(|n| {
@@ -81,10 +70,10 @@ pub fn reed_series() -> Result<Vec<Series>, SolverError> {
             (n + 1, 1.0 / (n + 1) as f64, worst)
         })
         .collect();
-    let exact = r.port_position.powi(3) / (3.0 * r.bending_stiffness());
+    let exact = r.keys.port_position.powi(3) / (3.0 * r.bending_stiffness());
     let statics: Vec<(usize, f64, f64)> = (1..=MAX_MODES)
         .map(|n| {
-            let w = r.static_deflection(1.0, r.port_position, r.port_position, n);
+            let w = r.static_deflection(1.0, r.keys.port_position, r.keys.port_position, n);
             (n, 1.0 / n as f64, (w / exact - 1.0).abs())
         })
         .collect();
