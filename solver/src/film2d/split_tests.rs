@@ -1,8 +1,9 @@
 //! Tests of the split factorisation (`split.rs`).
 
 use crate::film2d::{Film2dParams, Film2dSettings, Film2dSolver, Pose};
+use crate::SolverError;
 
-fn pair(n_r: usize, n_phi: usize) -> (Film2dSolver, Film2dSolver) {
+fn pair(n_r: usize, n_phi: usize) -> Result<(Film2dSolver, Film2dSolver), SolverError> {
     let params = Film2dParams {
         surface_tension: 0.03,
         contact_angle_deg: 20.0,
@@ -19,9 +20,8 @@ fn pair(n_r: usize, n_phi: usize) -> (Film2dSolver, Film2dSolver) {
                 ..Default::default()
             },
         )
-        .unwrap()
     };
-    (mk(false), mk(true))
+    Ok((mk(false)?, mk(true)?))
 }
 
 const POSE: Pose = Pose {
@@ -36,8 +36,8 @@ const POSE: Pose = Pose {
 };
 
 #[test]
-fn the_halves_add_up_to_the_whole_system() {
-    let (mut w, mut s) = pair(5, 16);
+fn the_halves_add_up_to_the_whole_system() -> Result<(), SolverError> {
+    let (mut w, mut s) = pair(5, 16)?;
     w.assemble(&POSE);
     s.assemble(&POSE);
     let scale = w.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -48,13 +48,14 @@ fn the_halves_add_up_to_the_whole_system() {
     for (a, b) in w.rhs.iter().zip(&s.rhs) {
         assert!((a - b).abs() <= 1e-13 * scale, "{a} vs {b}");
     }
+    Ok(())
 }
 
 #[test]
-fn the_split_solve_equals_the_whole_one() {
+fn the_split_solve_equals_the_whole_one() -> Result<(), SolverError> {
     for (n_r, n_phi) in [(2, 8), (5, 16), (16, 64), (9, 35)] {
-        let (mut w, mut s) = pair(n_r, n_phi);
-        let (a, b) = (w.solve(&POSE).unwrap(), s.solve(&POSE).unwrap());
+        let (mut w, mut s) = pair(n_r, n_phi)?;
+        let (a, b) = (w.solve(&POSE)?, s.solve(&POSE)?);
         let scale = a.pressure.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         for (x, y) in a.pressure.iter().zip(&b.pressure) {
             assert!((x - y).abs() <= 1e-11 * scale, "{n_r}x{n_phi}: {x} vs {y}");
@@ -67,11 +68,12 @@ fn the_split_solve_equals_the_whole_one() {
             }
         }
     }
+    Ok(())
 }
 
 #[test]
-fn pinned_rows_on_both_sides_and_the_interface_are_the_identity() {
-    let (mut w, mut s) = pair(6, 16);
+fn pinned_rows_on_both_sides_and_the_interface_are_the_identity() -> Result<(), SolverError> {
+    let (mut w, mut s) = pair(6, 16)?;
     w.assemble(&POSE);
     s.assemble(&POSE);
     let n = w.unknowns();
@@ -79,9 +81,9 @@ fn pinned_rows_on_both_sides_and_the_interface_are_the_identity() {
     let active: Vec<bool> = (0..n).map(|u| u % 7 == 0 || u % 16 == 8).collect();
     let rhs0: Vec<f64> = (0..n).map(|u| 1.0 + (u as f64 * 0.37).sin()).collect();
     let (mut x, mut y) = (rhs0.clone(), rhs0.clone());
-    w.factorize(Some(&active)).unwrap();
+    w.factorize(Some(&active))?;
     w.solve_factored(&mut x, 1);
-    s.factorize(Some(&active)).unwrap();
+    s.factorize(Some(&active))?;
     s.solve_factored(&mut y, 1);
     let scale = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     for u in 0..n {
@@ -95,4 +97,5 @@ fn pinned_rows_on_both_sides_and_the_interface_are_the_identity() {
             assert!((y[u] - rhs0[u]).abs() <= 1e-12 * scale);
         }
     }
+    Ok(())
 }
