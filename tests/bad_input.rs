@@ -258,6 +258,20 @@ fn case_slips_are_refused_before_anything_is_written() {
             "film.viscosity_40c_cst = 46 has no effect with film.viscosity_model = \"fixed\"",
         ),
         (
+            // The mesh's keys: refused before the outputs are opened (the
+            // mesh is built with the film, after them).
+            &["--set", "film.grading=-1"],
+            "film.grading must be in [1, 1e6] (largest / smallest element), got -1",
+        ),
+        (
+            &["--set", "film.grading=1e300"],
+            "film.grading must be in [1, 1e6]",
+        ),
+        (
+            &["--set", "film.elements=1"],
+            "film.elements must be at least 2, got 1",
+        ),
+        (
             &["--set", "run.orifice_smoothing=-1e-4"],
             "run.orifice_smoothing must be in [0, 0.1) (a fraction of the upstream pressure), got -0.0001",
         ),

@@ -246,6 +246,22 @@ impl Case {
             .meniscus(f.surface_tension_n_m, f.contact_angle_deg)
             .inner_meniscus(f.inner_meniscus);
         params.validate()?;
+        // The mesh's keys here, before anything is written (the mesh itself
+        // is built with the film, after the outputs are opened): a grading
+        // far above 1e6 leaves elements of no width (the factorisation
+        // fails at 1e300).
+        check(
+            "film.grading",
+            f.grading,
+            "in [1, 1e6] (largest / smallest element)",
+            |g| (1.0..=1e6).contains(&g),
+        )?;
+        if f.elements < 2 {
+            return Err(SolverError::Case(format!(
+                "film.elements must be at least 2, got {}",
+                f.elements
+            )));
+        }
         let settings = FilmSettings::default()
             .elements(f.elements)
             .grading(f.grading)
