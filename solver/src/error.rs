@@ -81,3 +81,21 @@ pub(crate) fn check(
         })
     }
 }
+
+/// As [`check`] for a key named at run time (a table that has two names,
+/// `reed` and `discharge_reed`): the same message, as a case error.
+pub(crate) fn check_key(
+    key: &str,
+    value: f64,
+    requirement: &str,
+    ok: impl Fn(f64) -> bool,
+) -> Result<f64, SolverError> {
+    if value.is_finite() && ok(value) {
+        Ok(value)
+    } else {
+        Err(SolverError::Case(format!(
+            "{key} must be {requirement}, got {}",
+            crate::decimal(value)
+        )))
+    }
+}

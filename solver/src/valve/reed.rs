@@ -16,26 +16,10 @@
 //! and `sigma sinh` both near `e^(beta)/2`: 3e-9 at mode 6, 0.22 at mode 12
 //! against 50-digit arithmetic): the shapes are
 //! evaluated with `cosh y - sigma sinh y = (1 - sigma) e^y / 2 + (1 + sigma)
-//! e^-y / 2` and `1 - sigma` in a form without cancellation.
+//! e^-y / 2` and `(1 - sigma) e^beta / 2` in a form without cancellation.
 
+use crate::error::check_key as check;
 use crate::SolverError;
-
-/// `value` if finite and `ok`, else the refusal naming `key`.
-fn check(
-    key: &str,
-    value: f64,
-    requirement: &str,
-    ok: impl Fn(f64) -> bool,
-) -> Result<f64, SolverError> {
-    if value.is_finite() && ok(value) {
-        Ok(value)
-    } else {
-        Err(SolverError::Case(format!(
-            "{key} must be {requirement}, got {}",
-            crate::decimal(value)
-        )))
-    }
-}
 
 /// Modes a reed may have, at most (the twelfth is at 1.9 MHz for the
 /// representative reed: beyond it the film, not the beam, sets the time
@@ -70,48 +54,35 @@ pub struct Mode {
     pub beta: f64,
     /// `sigma_n`.
     pub sigma: f64,
-    /// `1 - sigma_n`, without cancellation.
-    one_minus_sigma: f64,
+    /// `(1 - sigma_n) e^beta / 2`, the growing exponential's coefficient
+    /// (`1 - sigma` alone cancels to nothing as `beta` grows).
+    grow: f64,
 }
 
 impl Mode {
     /// The `n`-th mode (n >= 1).
     pub fn new(n: usize) -> Self {
         let b = beta(n);
-        // sinh b + sin b - cosh b - cos b = sin b - cos b - e^-b.
-        let den = b.sinh() + b.sin();
-        let one_minus_sigma = (b.sin() - b.cos() - (-b).exp()) / den;
+        // 1 - sigma = (sinh b + sin b - cosh b - cos b)/(sinh b + sin b)
+        // = (sin b - cos b - e^-b)/(sinh b + sin b), and 2 (sinh b + sin b)
+        // e^-b = 1 - e^-2b + 2 sin b e^-b: no cancellation, no overflow.
+        let e = (-b).exp();
         Mode {
             beta: b,
-            sigma: (b.cosh() + b.cos()) / den,
-            one_minus_sigma,
+            sigma: (b.cosh() + b.cos()) / (b.sinh() + b.sin()),
+            grow: (b.sin() - b.cos() - e) / (1.0 - e * e + 2.0 * b.sin() * e),
         }
     }
 
     /// `(phi(y), dphi/dy)` at `y = beta x / L` in `[0, beta]`.
     fn at(&self, y: f64) -> (f64, f64) {
         let s = self.sigma;
-        // (1 - sigma) e^y / 2, as (1 - sigma) e^beta e^(y - beta) / 2 with
-        // (1 - sigma) e^beta / 2 in closed form (no overflow, no
-        // cancellation).
-        let b = self.beta;
-        let grow = self.one_minus_sigma_scaled() * (y - b).exp();
+        // (1 - sigma) e^y / 2 = grow e^(y - beta).
+        let grow = self.grow * (y - self.beta).exp();
         let decay = 0.5 * (1.0 + s) * (-y).exp();
         let phi = grow + decay - y.cos() + s * y.sin();
         let dphi = grow - decay + y.sin() + s * y.cos();
         (phi, dphi)
-    }
-
-    /// `(1 - sigma) e^beta / 2 = (sin b - cos b - e^-b) / (1 - e^-2b + 2
-    /// sin b e^-b)`.
-    fn one_minus_sigma_scaled(&self) -> f64 {
-        let b = self.beta;
-        let e = (-b).exp();
-        if b < 20.0 {
-            0.5 * self.one_minus_sigma * b.exp()
-        } else {
-            (b.sin() - b.cos() - e) / (1.0 - e * e + 2.0 * b.sin() * e)
-        }
     }
 }
 
