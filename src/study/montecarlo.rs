@@ -152,7 +152,13 @@ fn montecarlo(args: &MonteCarloArgs) -> Result<ExitCode, CliError> {
         )?;
         print_stats(&stats);
         write_stats(&args.out.join("stats.json"), &stats)?;
-        distribution_figures(&args.out, &report.header, &report.rows, "")?;
+        distribution_figures(
+            &args.out,
+            &report.header,
+            &report.rows,
+            "",
+            stats.lost().as_ref(),
+        )?;
     }
     Ok(code)
 }
@@ -193,19 +199,17 @@ pub fn sample_cases(
 
 /// For each of [`FIGURE_METRICS`]: `NAME.csv` (series `count` at the bin
 /// centres, series `ecdf` at the sorted values) and the chart, over the
-/// rows without an error; with failed rows the title says how many and
-/// why. `prefix` starts each file name.
+/// rows without an error; with failed rows (`lost`, the table's
+/// statistics say what) the title says how many and why. `prefix` starts
+/// each file name.
 pub fn distribution_figures(
     dir: &Path,
     header: &[String],
     rows: &[Vec<String>],
     prefix: &str,
+    lost: Option<&Lost>,
 ) -> Result<(), CliError> {
     let error_col = header.iter().position(|h| h == "error");
-    let lost = error_col.and_then(|c| {
-        let errors: Vec<&str> = rows.iter().map(|r| r[c].as_str()).collect();
-        Lost::of(&errors)
-    });
     FIGURE_METRICS.par_iter().try_for_each(|(metric, label)| {
         let Some(col) = header.iter().position(|h| h == metric) else {
             return Ok(());
@@ -221,7 +225,7 @@ pub fn distribution_figures(
             label,
             label,
             &values,
-            lost.as_ref(),
+            lost,
         )
     })
 }

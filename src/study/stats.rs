@@ -38,6 +38,19 @@ pub struct StatsJson {
     pub metrics: BTreeMap<String, Stats>,
 }
 
+impl StatsJson {
+    /// What the table lost, from its counts and commonest failure (None
+    /// when every row succeeded).
+    pub fn lost(&self) -> Option<Lost> {
+        Some(Lost {
+            failed: self.failed,
+            samples: self.rows,
+            reason: self.commonest_failure.clone()?,
+            reason_count: self.commonest_failure_count?,
+        })
+    }
+}
+
 /// Columns that index the study rather than measure it.
 const INDEX_COLUMNS: [&str; 2] = ["case", "sample"];
 
