@@ -80,7 +80,7 @@ impl SummaryJson {
     pub fn columns(&self) -> Vec<(&'static str, String)> {
         let o = |v: Option<f64>| v.map(decimal).unwrap_or_default();
         let f = decimal;
-        vec![
+        let mut cols = vec![
             ("film_model", self.film_model.clone()),
             ("viscosity_cst", o(self.viscosity_cst)),
             ("rupture_deg", o(self.rupture_deg)),
@@ -130,7 +130,19 @@ impl SummaryJson {
             ("suction_loss_j", f(self.suction_loss_j)),
             ("end_deg", f(self.end_deg)),
             ("wall_time_s", f(self.wall_time_s)),
-        ]
+        ];
+        if let Some(r) = &self.reed {
+            cols.extend([
+                ("port_lift_at_rupture_m", o(r.port_lift_at_rupture_m)),
+                (
+                    "tip_deflection_at_rupture_m",
+                    o(r.tip_deflection_at_rupture_m),
+                ),
+                ("max_tip_deflection_m", f(r.max_tip_deflection_m)),
+                ("stop_contact_s", f(r.stop_contact_s)),
+            ]);
+        }
+        cols
     }
 }
 
@@ -193,7 +205,23 @@ pub struct SummaryJson {
     suction_loss_j: f64,
     end_deg: f64,
     wall_time_s: f64,
+    /// A reed valve's keys (absent for a plate).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    reed: Option<ReedJson>,
     pub error: Option<String>,
+}
+
+/// What a reed adds to the summary: its frequencies `omega_n / 2 pi`
+/// (Hz), `w(x_p)` and `w(L)` at rupture (m; the slope `w'(x_p)` is
+/// `tilt_at_rupture_rad`), the largest `w(L)` (m), the time against the
+/// stop (s).
+#[derive(Debug, Serialize)]
+struct ReedJson {
+    reed_frequencies_hz: Vec<f64>,
+    port_lift_at_rupture_m: Option<f64>,
+    tip_deflection_at_rupture_m: Option<f64>,
+    max_tip_deflection_m: f64,
+    stop_contact_s: f64,
 }
 
 /// The viscosity a case's film has, cSt (None when the case cannot tell).
@@ -247,6 +275,13 @@ pub fn summary_json(
         suction_loss_j: s.suction_loss,
         end_deg: s.end_deg,
         wall_time_s: wall,
+        reed: s.reed.as_ref().map(|r| ReedJson {
+            reed_frequencies_hz: r.frequencies_hz.clone(),
+            port_lift_at_rupture_m: r.port_lift_at_rupture,
+            tip_deflection_at_rupture_m: r.tip_deflection_at_rupture,
+            max_tip_deflection_m: r.max_tip_deflection,
+            stop_contact_s: r.stop_contact,
+        }),
         error,
     }
 }

@@ -9,7 +9,7 @@ use crate::machine::output::{Row, Sink};
 use crate::machine::{check_run_settings, Machine, RunSettings, Settings};
 use crate::valve::contact::Contact;
 use crate::valve::coupling::{FilmForceModel, Profile};
-use crate::valve::{FilmReform, Phase, RuptureCriterion, Side, Tilt, Valve, ValveData};
+use crate::valve::{Body, FilmReform, Phase, RuptureCriterion, Side, Tilt, Valve, ValveData};
 
 pub use crate::machine::output::OutputMode;
 pub use crate::machine::StrokeMethod;
@@ -19,6 +19,9 @@ use crate::SolverError;
 pub struct Simulation<'a> {
     pub compressor: Compressor,
     pub valve: ValveData,
+    /// What moves on the film: the plate (`valve`'s mass and springs) or a
+    /// reed (the port and coefficients of `valve`).
+    pub body: Body,
     /// Initial film thickness h_0, m.
     pub initial_gap: f64,
     pub rupture: RuptureCriterion,
@@ -148,6 +151,23 @@ pub struct Summary {
     /// `integral (P_s - P_c) dV` from the first opening to the last closing
     /// (or the end), J: the work lost to throttling and to the late opening.
     pub suction_loss: f64,
+    /// A reed's (None for a plate).
+    pub reed: Option<ReedSummary>,
+}
+
+/// What a reed valve adds to the summary (docs/model.md, the reed valve).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ReedSummary {
+    /// `omega_n / 2 pi`, Hz.
+    pub frequencies_hz: Vec<f64>,
+    /// `w(x_p)` and `w(L)` at the first rupture, m (the slope `w'(x_p)` is
+    /// the summary's `tilt_at_rupture`).
+    pub port_lift_at_rupture: Option<f64>,
+    pub tip_deflection_at_rupture: Option<f64>,
+    /// The largest `w(L)` of the run, m.
+    pub max_tip_deflection: f64,
+    /// Time against the stop, s.
+    pub stop_contact: f64,
 }
 
 impl<'a> Simulation<'a> {
@@ -161,6 +181,7 @@ impl<'a> Simulation<'a> {
         Ok(Self {
             compressor: case.compressor()?,
             valve: case.valve()?,
+            body: case.suction_body()?,
             initial_gap: case.film.initial_thickness_m,
             rupture: case.rupture()?,
             tilt: case.tilt()?,
@@ -221,7 +242,8 @@ impl<'a> Simulation<'a> {
                 .map(|f| -> &mut dyn FilmForceModel { f }),
             FilmReform::Never,
             c.suction_plenum(),
-        );
+        )
+        .with_body(self.body.clone());
         let mut m = match Machine::new(c, vec![valve], false, self.settings) {
             Ok(m) => m,
             Err(e) => return (summary, Err(e)),
@@ -348,5 +370,18 @@ fn fill_summary(s: &mut Summary, m: &Machine) -> Result<(), SolverError> {
     s.volumetric_efficiency = s.inducted_mass / cap.swept_mass;
     s.ideal_volumetric_efficiency = cap.ideal_volumetric_efficiency;
     s.suction_loss = last.and_then(|o| o.loss_at_close).unwrap_or(log.loss);
+    if let Some(r) = v.reed() {
+        let at = first.and_then(|o| o.reed_at_rupture);
+        if let Some(a) = at {
+            s.tilt_at_rupture = Some(a.slope);
+        }
+        s.reed = Some(ReedSummary {
+            frequencies_hz: r.frequencies_hz(),
+            port_lift_at_rupture: at.map(|a| a.port_lift),
+            tip_deflection_at_rupture: at.map(|a| a.tip),
+            max_tip_deflection: log.max_tip,
+            stop_contact: log.stop_time_at(m.t),
+        });
+    }
     Ok(())
 }

@@ -21,10 +21,11 @@ impl Case {
     /// `discharge_valve.kind`.
     pub fn discharge_kind(&self) -> Result<DischargeKind, SolverError> {
         match self.discharge_valve.kind.as_str() {
-            "dynamic" => Ok(DischargeKind::Dynamic),
+            "dynamic" | "reed" => Ok(DischargeKind::Dynamic),
             "ideal" => Ok(DischargeKind::Ideal),
             other => Err(SolverError::Case(format!(
-                "discharge_valve.kind must be \"dynamic\" or \"ideal\", got {other:?}"
+                "discharge_valve.kind must be \"dynamic\" (a plate), \"reed\" or \"ideal\", \
+                 got {other:?}"
             ))),
         }
     }
@@ -62,6 +63,11 @@ impl Case {
         self.discharge_valve()?;
         let mut view = self.clone();
         view.valve = ValveCase::from(d);
+        // The discharge reed is the view's reed.
+        if d.kind == "reed" {
+            view.valve.kind = "reed".into();
+        }
+        view.reed = self.discharge_reed.clone();
         view.film.initial_thickness_m = d.film_thickness_m;
         view.film.viscosity_cst = d.viscosity_cst;
         view.film.initial_tilt_rad = 0.0;
@@ -118,8 +124,13 @@ impl Case {
             Ok(())
         };
         floor_below("film.initial_thickness_m", self.film.initial_thickness_m)?;
+        if self.discharge_kind()? == DischargeKind::Ideal {
+            // A discharge reed's keys do nothing without a discharge valve.
+            self.discharge_body()?;
+        }
         if self.discharge_kind()? == DischargeKind::Dynamic {
             self.discharge_valve()?;
+            self.discharge_body()?;
             floor_below(
                 "discharge_valve.film_thickness_m",
                 self.discharge_valve.film_thickness_m,

@@ -39,6 +39,10 @@ pub struct Case {
     pub discharge_valve: DischargeValveCase,
     pub cycle: CycleCase,
     pub gas: GasCase,
+    /// The suction reed (`valve.kind = "reed"`).
+    pub reed: super::ReedCase,
+    /// The discharge reed (`discharge_valve.kind = "reed"`).
+    pub discharge_reed: super::ReedCase,
 }
 
 /// How the film force is computed.
@@ -520,6 +524,7 @@ impl Case {
         self.compressor()?;
         self.valve()?;
         self.film_kind()?;
+        self.suction_body()?;
         self.cavitation()?;
         self.rupture()?;
         let tilt = self.tilt()?;

@@ -7,14 +7,16 @@
 //! * `tables`: the tables and their defaults; `cycle`: the checked data of
 //!   the cycle's discharge valve and settings.
 //! * [`overrides`]: `--set table.key=value` for any case structure;
-//!   `removed`: the keys that were removed, refused with what replaced
+//!   `reed`: the reed valve's tables; `removed`: the keys that were removed, refused with what replaced
 //!   them.
 
 mod cycle;
 mod file;
 pub mod overrides;
+mod reed;
 mod removed;
 mod tables;
 
 pub use cycle::DischargeKind;
 pub use file::*;
+pub use reed::{ReedCase, StopPosition};

@@ -112,6 +112,10 @@ impl<'de> Deserialize<'de> for Auto {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ValveCase {
+    /// "plate" (a rigid disc on springs) or "reed" (the cantilever of
+    /// `[reed]`; the plate's mass, springs, stop, preload and tilt keys are
+    /// then not used).
+    pub kind: String,
     /// R_i, m.
     pub port_radius_m: f64,
     /// X = R_o/R_i.
@@ -143,6 +147,7 @@ pub struct ValveCase {
 impl Default for ValveCase {
     fn default() -> Self {
         Self {
+            kind: "plate".into(),
             port_radius_m: 7e-3,
             land_ratio: 1.2,
             mass_kg: 1.5e-3,
@@ -384,7 +389,8 @@ impl Default for MonteCarloCase {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DischargeValveCase {
-    /// "dynamic" (a valve on its film) or "ideal" (no valve: P_c never
+    /// "dynamic" (a plate valve on its film), "reed" (the reed of
+    /// `[discharge_reed]` on its film) or "ideal" (no valve: P_c never
     /// exceeds P_d; the cylinder delivers at P_d while it would).
     pub kind: String,
     /// R_i,d, m.

@@ -8,9 +8,9 @@
 /// Valves a machine has, at most.
 pub const MAX_VALVES: usize = 2;
 
-/// Components of the integrated state, at most: two tilting valves and the
-/// open cylinder with two flows.
-pub const MAX_DIM: usize = 16;
+/// Components of the integrated state, at most: two reeds of the most
+/// modes and the open cylinder with two flows.
+pub const MAX_DIM: usize = MAX_VALVES * crate::valve::MAX_COORDS + 4;
 
 /// Where each part sits in the integrated state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

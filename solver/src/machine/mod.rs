@@ -212,7 +212,7 @@ impl<'f> Machine<'f> {
             let pose = v.pose(&q, p);
             if v.film.is_none() || v.zeta_margin(&pose)? <= 0.0 {
                 v.phase = Phase::Seated;
-                v.q = [0.0; 6];
+                v.q = [0.0; crate::valve::MAX_COORDS];
                 v.log.ruptured_at_start = true;
             }
         }

@@ -146,7 +146,7 @@ impl Machine<'_> {
         for (k, v) in self.valves.iter().enumerate() {
             if v.dim() > 0 {
                 let q = self.coords_at(k, &self.y);
-                b[k] = Branches::at(&v.data, q[0], q[1]);
+                b[k] = Branches::of(v, &q);
             }
         }
         b

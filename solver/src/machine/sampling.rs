@@ -333,9 +333,13 @@ impl Machine<'_> {
         for k in 0..self.valves.len() {
             let q = self.coords_at(k, y);
             let v = &mut self.valves[k];
-            let f_k = v.data.spring_force(q[0]);
-            v.log.observe(q[1], f_k);
-            self.tally.speed[k] = self.tally.speed[k].max(q[1].abs());
+            let f_k = v.spring_force(&q);
+            let (_, speed) = v.port(&q);
+            v.log.observe(speed, f_k);
+            if let Some(r) = v.reed() {
+                v.log.observe_tip(r.tip(&q).0);
+            }
+            self.tally.speed[k] = self.tally.speed[k].max(speed.abs());
         }
         Ok(())
     }
@@ -372,34 +376,63 @@ impl Machine<'_> {
         ts[n] = t1;
         states[n] = &y1;
         let (ts, states) = (&ts[..=n], &states[..=n]);
-        let peak = |k: usize, sign: f64| {
+        // The peak of a function of the state over the step.
+        let peak_of = |f: &dyn Fn(&[f64]) -> f64, sign: f64| {
             let mut v = [0.0; STEP_SAMPLES + 2];
             for (vi, y) in v.iter_mut().zip(states) {
-                *vi = sign * y[k];
+                *vi = sign * f(&y[..dim]);
             }
             let v = &v[..ts.len()];
-            let f = |t: f64| {
+            let g = |t: f64| {
                 let mut y = [0.0; MAX_DIM];
                 state_at(t, &mut y[..dim]);
-                sign * y[k]
+                sign * f(&y[..dim])
             };
-            sign * events::maximum(f, ts, v).1
+            sign * events::maximum(g, ts, v).1
         };
+        let peak = |k: usize, sign: f64| peak_of(&|y: &[f64]| y[k], sign);
         let lay = self.layout;
         for k in 0..self.valves.len() {
             let (o, d) = lay.valve[k];
             if d == 0 {
                 continue;
             }
-            let z = peak(o, 1.0);
+            let first = {
+                let v = &mut self.valves[k];
+                v.log.current().is_some_and(|o| o.first_impact.is_none())
+            };
+            let v = &self.valves[k];
+            let (f_k, vel, tip) = match v.reed() {
+                None => {
+                    let z = peak(o, 1.0);
+                    let vel = if first { peak(o + 1, 1.0) } else { 0.0 };
+                    (v.data.spring_force(z), vel, None)
+                }
+                Some(r) => {
+                    let f_k = peak_of(&|y: &[f64]| r.port_spring_force(&y[o..o + d]), 1.0);
+                    let vel = match first {
+                        true => peak_of(&|y: &[f64]| r.port(&y[o..o + d]).1, 1.0),
+                        false => 0.0,
+                    };
+                    (
+                        f_k,
+                        vel,
+                        Some(peak_of(&|y: &[f64]| r.tip(&y[o..o + d]).0, 1.0)),
+                    )
+                }
+            };
             let v = &mut self.valves[k];
-            let f_k = v.data.spring_force(z);
-            let first = v.log.current().is_some_and(|o| o.first_impact.is_none());
-            let vel = if first { peak(o + 1, 1.0) } else { 0.0 };
             v.log.observe(vel, f_k);
+            if let Some(tip) = tip {
+                v.log.observe_tip(tip);
+            }
             let s = &mut self.tally.speed[k];
             for y in states {
-                *s = s.max(y[o + 1].abs());
+                let speed = match v.body.reed() {
+                    None => y[o + 1],
+                    Some(r) => r.port(&y[o..o + d]).1,
+                };
+                *s = s.max(speed.abs());
             }
         }
         if let Some(g) = lay.gas {

@@ -61,7 +61,8 @@ impl OdeSystem for Moving<'_, '_> {
         for (k, v) in m.valves.iter().enumerate() {
             let Some(q) = lay.flow[k] else { continue };
             let d = v.data;
-            let z = y[lay.valve[k].0];
+            let (o, len) = lay.valve[k];
+            let z = v.port(&y[o..o + len]).0;
             let a = throat_area_branch(d.port_radius, z, self.branches[k].full_throat);
             let mdot = plenum_flow(
                 &v.plenum,

@@ -8,7 +8,7 @@ use crate::cylinder::gas::{Delivery, Gas, Sealed};
 use crate::machine::output::{OutputMode, Sink};
 use crate::machine::{EventId, Machine};
 use crate::valve::contact::Contact;
-use crate::valve::{FilmReform, Phase, ValveEvent, RESEAT_SPEED};
+use crate::valve::{coords, Body, FilmReform, Phase, ValveEvent, MAX_COORDS, RESEAT_SPEED};
 use crate::SolverError;
 
 impl Machine<'_> {
@@ -74,18 +74,21 @@ impl Machine<'_> {
             ValveEvent::Floor => self.floor(k, t, p_c)?,
             ValveEvent::LiftOff => {
                 v.lifted = true;
-                let gap = v.initial_gap + v.q[0];
+                let gap = v.initial_gap + v.port(&v.q).0;
                 v.log.lift_off(t, cycle, Some(gap), v.last_crossing);
             }
             ValveEvent::Edge => self.edge_impact(k, t, p_c)?,
             ValveEvent::Release => v.end_contact(t, true),
             ValveEvent::Seat => self.impact(k, t, p_c)?,
             ValveEvent::Opens => self.open(k, t, p_c)?,
-            // The stop, P_c = P_plenum, the full throat: restart only.
-            ValveEvent::Stop
-            | ValveEvent::Plenum
-            | ValveEvent::FullThroat
-            | ValveEvent::Crossing => {}
+            ValveEvent::Stop => {
+                if let Some(r) = v.body.reed() {
+                    let onto = r.at_stop(&v.q).1 > 0.0;
+                    v.log.stop_crossed(t, onto);
+                }
+            }
+            // P_c = P_plenum, the full throat: restart only.
+            ValveEvent::Plenum | ValveEvent::FullThroat | ValveEvent::Crossing => {}
         }
         Ok(())
     }
@@ -116,7 +119,18 @@ impl Machine<'_> {
         v.end_contact(t, false);
         v.log
             .rupture(t, pose.tilt_x.hypot(pose.tilt_y), v.last_crossing);
-        v.q = [v.q[0].max(0.0), v.q[1], 0.0, 0.0, 0.0, 0.0];
+        match &v.body {
+            // The plate levels.
+            Body::Plate => v.q = coords(&[v.q[0].max(0.0), v.q[1]]),
+            // The reed keeps its shape (the port off the seat).
+            Body::Reed(r) => {
+                let (lift, _) = r.port(&v.q);
+                v.log.reed_rupture(r, &v.q);
+                let mut q = v.q;
+                r.project_port(&mut q, lift.max(0.0));
+                v.q = q;
+            }
+        }
         v.phase = Phase::Free;
         if let Gas::Sealed(s) = self.gas {
             let p = self.gas_at(t, &[])?.0;
@@ -170,8 +184,14 @@ impl Machine<'_> {
     fn floor(&mut self, k: usize, t: f64, p_c: f64) -> Result<(), SolverError> {
         let v = &mut self.valves[k];
         v.end_contact(t, false);
-        v.q[0] = v.floor;
-        v.q[1] = 0.0;
+        // A plate keeps turning (its slopes' rates); a reed comes to rest.
+        match &v.body {
+            Body::Plate => {
+                v.q[0] = v.floor;
+                v.q[1] = 0.0;
+            }
+            Body::Reed(r) => v.q = r.rest_at(v.floor),
+        }
         let q = v.q;
         if v.tilting() && v.opening_force_at(&q, true, p_c)? > 0.0 {
             let above = v.above_stop(&q);
@@ -183,7 +203,7 @@ impl Machine<'_> {
         }
         v.log.returned(t);
         v.phase = Phase::Resting;
-        v.q = [v.floor, 0.0, v.q[2], 0.0, v.q[4], 0.0];
+        v.q = v.rest_coords(v.floor, &v.q);
         Ok(())
     }
 
@@ -194,15 +214,31 @@ impl Machine<'_> {
     fn impact(&mut self, k: usize, t: f64, p_c: f64) -> Result<(), SolverError> {
         let v = &mut self.valves[k];
         v.log.impact(t);
-        let rebound = -v.data.restitution * v.q[1];
-        v.q[0] = 0.0;
+        let e = v.data.restitution;
+        let mut q = v.q;
+        let rebound = match &v.body {
+            Body::Plate => {
+                q[0] = 0.0;
+                q[1] *= -e;
+                q[1]
+            }
+            Body::Reed(r) => {
+                r.impact(&mut q, e);
+                r.port(&q).1
+            }
+        };
         let (port, back) = v.pressures(p_c);
         let closing = v.data.ruptured_gas_force(port, back) - v.data.preload <= 0.0;
         if !(rebound < RESEAT_SPEED && closing) {
-            v.q[1] = rebound.max(RESEAT_SPEED);
+            match &v.body {
+                Body::Plate => q[1] = rebound.max(RESEAT_SPEED),
+                Body::Reed(r) if rebound < RESEAT_SPEED => r.set_port_rate(&mut q, RESEAT_SPEED),
+                Body::Reed(_) => {}
+            }
+            v.q = q;
             return Ok(());
         }
-        v.q[1] = 0.0;
+        v.q = [0.0; MAX_COORDS];
         v.log.closing(t);
         v.last_crossing = None;
         self.land(k, t, p_c)?;
@@ -220,7 +256,7 @@ impl Machine<'_> {
     fn land(&mut self, k: usize, t: f64, p_c: f64) -> Result<(), SolverError> {
         let cycle = self.cycle;
         let v = &mut self.valves[k];
-        v.q = [0.0; 6];
+        v.q = [0.0; MAX_COORDS];
         let holds = match v.reform {
             FilmReform::Never => false,
             _ if v.film.is_none() => false,
@@ -262,7 +298,7 @@ impl Machine<'_> {
         let v = &mut self.valves[k];
         match v.phase {
             Phase::Resting => {
-                let gap = v.initial_gap + v.q[0];
+                let gap = v.initial_gap + v.port(&v.q).0;
                 // At rest: the rates are zero.
                 let pose = v.pose(&v.q, p_c);
                 if let Some(f) = v.film.as_mut() {

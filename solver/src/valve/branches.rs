@@ -3,7 +3,7 @@
 //! step keeps the branch it started on and the kinks are events, so no
 //! step integrates across one.
 
-use super::ValveData;
+use super::{Body, Valve, ValveData};
 use crate::cylinder;
 
 /// Which branch of each kinked law a step uses (fixed from the step's
@@ -24,6 +24,21 @@ impl Branches {
         Self {
             above_stop: side(valve.stop_height),
             full_throat: side(cylinder::full_throat_lift(valve.port_radius)),
+        }
+    }
+
+    /// The branches of valve `v` at its coordinates `q`: a plate's at its
+    /// lift; a reed's stop at `w(x_s)`, its throat at the port's lift.
+    pub fn of(v: &Valve, q: &[f64]) -> Self {
+        match &v.body {
+            Body::Plate => Self::at(&v.data, q[0], q[1]),
+            Body::Reed(r) => {
+                let (lift, rate) = r.port(q);
+                Self {
+                    above_stop: r.above_stop(q),
+                    ..Self::at(&v.data, lift, rate)
+                }
+            }
         }
     }
 }

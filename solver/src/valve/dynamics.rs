@@ -11,7 +11,7 @@
 //!
 //! The spring law is the branch the step started on (the stop is an event).
 
-use super::{coords, Phase, Valve};
+use super::{coords, Body, Phase, Valve};
 use crate::cylinder::{plenum_flow, throat_area, CylinderGas};
 use crate::SolverError;
 
@@ -40,6 +40,11 @@ pub struct ValveRow {
     /// The seat's force on a plate pivoting on its thin edge, N (0 off
     /// the edge).
     pub contact_force: f64,
+    /// A reed's tip deflection `w(L)`, m, and its modal coordinates `q_n`,
+    /// m (0 for a plate; a reed's slope `w'(x_p)` and its rate are in
+    /// `tilt_x`, `tilt_rate_x`).
+    pub tip: f64,
+    pub modes: [f64; crate::valve::reed::MAX_MODES],
 }
 
 impl ValveRow {
@@ -74,6 +79,9 @@ impl Valve<'_> {
         above_stop: bool,
         out: &mut [f64],
     ) -> Result<(), SolverError> {
+        if let Body::Reed(_) = self.body {
+            return self.reed_rates(t, y, p_c, above_stop, out);
+        }
         let d = self.data;
         let f_k = d.spring_force_branch(y[0], above_stop);
         out[0] = y[1];
@@ -105,6 +113,37 @@ impl Valve<'_> {
                 let (port, back) = self.pressures(p_c);
                 out[1] = (d.ruptured_gas_force(port, back) - f_k - d.preload) / d.mass;
             }
+        }
+        Ok(())
+    }
+
+    /// A reed's rates: its modes under the port's load, the film's on the
+    /// level approximation at the port's lift (film phase) or the gas
+    /// force `C_F A_p (P_port - P_back)` (free), docs/model.md, the reed
+    /// valve.
+    fn reed_rates(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        p_c: f64,
+        above_stop: bool,
+        out: &mut [f64],
+    ) -> Result<(), SolverError> {
+        let load = match self.phase {
+            Phase::Film => {
+                let (lift, _) = self.port(y);
+                self.gap(lift)?;
+                let pose = self.pose(y, p_c);
+                self.film_loads(t, &pose)?.force.f_film
+            }
+            _ => {
+                let (port, back) = self.pressures(p_c);
+                self.data.ruptured_gas_force(port, back)
+            }
+        };
+        if let Body::Reed(r) = &self.body {
+            r.check(y)?;
+            r.rates(y, load, above_stop, out);
         }
         Ok(())
     }
@@ -143,7 +182,7 @@ impl Valve<'_> {
         if self.phase != Phase::Film || self.contact.is_some() {
             return Ok(());
         }
-        self.gap(y[0])?;
+        self.gap(self.port(y).0)?;
         let pose = self.pose(y, p_c);
         let squeezing = self.squeezing();
         let Some(dq) = (match self.film.as_mut() {
@@ -153,6 +192,10 @@ impl Valve<'_> {
         }) else {
             return Ok(());
         };
+        if let Body::Reed(r) = &self.body {
+            r.rate_columns(dq[0][0], off, n, jac, known);
+            return Ok(());
+        }
         let dim = y.len();
         let scale = [self.data.mass, self.tilt.inertia, self.tilt.inertia];
         for (k, col) in [1, 3, 5].into_iter().take(dim / 2).enumerate() {
@@ -186,19 +229,28 @@ impl Valve<'_> {
     ) -> Result<ValveRow, SolverError> {
         let p_c = g.p;
         let d = self.data;
-        let z = q[0];
+        let (z, velocity) = self.port(q);
         let mut r = ValveRow {
             lift: z,
-            velocity: q[1],
+            velocity,
             film_gap: self.initial_gap + z,
-            f_spring: d.spring_force(z),
+            f_spring: self.spring_force(q),
             film_intact: self.phase.film_intact(),
             ..Default::default()
         };
+        if let Body::Reed(b) = &self.body {
+            (r.tilt_x, r.tilt_rate_x) = b.slope(q);
+            r.tip = b.tip(q).0;
+            for k in 0..b.modes() {
+                r.modes[k] = q[2 * k];
+            }
+        }
         if self.phase.film_intact() {
             let pose = self.pose(q, p_c);
-            (r.tilt_x, r.tilt_y) = (pose.tilt_x, pose.tilt_y);
-            (r.tilt_rate_x, r.tilt_rate_y) = (pose.tilt_rate_x, pose.tilt_rate_y);
+            if let Body::Plate = self.body {
+                (r.tilt_x, r.tilt_y) = (pose.tilt_x, pose.tilt_y);
+                (r.tilt_rate_x, r.tilt_rate_y) = (pose.tilt_rate_x, pose.tilt_rate_y);
+            }
             if self.pivoting() {
                 let q = super::coords(q);
                 let above = self.above_stop(&q);

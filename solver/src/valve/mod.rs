@@ -19,6 +19,7 @@
 //! After rupture a valve that comes to rest on its seat gets its film back
 //! ([`FilmReform`]), or stays ruptured (the stroke of `stiction run`).
 
+pub mod body;
 pub(crate) mod branches;
 pub mod contact;
 pub mod coupling;
@@ -27,9 +28,10 @@ pub mod hardware;
 mod opening;
 pub mod reed;
 
+pub use body::{Body, ReedBody, MAX_COORDS};
 pub use dynamics::ValveRow;
 pub use hardware::{RuptureCriterion, Side, Tilt, ValveData};
-pub use opening::{Opening, ValveLog};
+pub use opening::{Opening, ReedAtRupture, ValveLog};
 
 use crate::cylinder::Plenum;
 use crate::valve::coupling::{FilmForceModel, FilmLoads, Pose};
@@ -39,13 +41,15 @@ use branches::Branches;
 /// Re-seating threshold of docs/model.md, valve dynamics: rebounds slower than this stop.
 pub const RESEAT_SPEED: f64 = 1e-3;
 
-/// The coordinates of a valve: lift z (m), velocity (m/s), the slopes
-/// `a_x`, `a_y` (rad) and their rates (rad/s), as `(z, v, a_x, w_x, a_y, w_y)`.
-pub type Coords = [f64; 6];
+/// The coordinates of a valve's body ([`Body`]): a plate's lift z (m),
+/// velocity (m/s), the slopes `a_x`, `a_y` (rad) and their rates (rad/s),
+/// as `(z, v, a_x, w_x, a_y, w_y)`; a reed's `(q_1, q_1', ..., q_N,
+/// q_N')` (m, m/s); the rest zero.
+pub type Coords = [f64; MAX_COORDS];
 
-/// Full coordinates from a valve's slice of the state (the missing tilts 0).
+/// Full coordinates from a valve's slice of the state (the rest 0).
 pub(crate) fn coords(q: &[f64]) -> Coords {
-    let mut c = [0.0; 6];
+    let mut c = [0.0; MAX_COORDS];
     c[..q.len()].copy_from_slice(q);
     c
 }
@@ -142,6 +146,8 @@ pub struct Valve<'f> {
     pub reform: FilmReform,
     /// The plenum on the far side of the valve from the cylinder.
     pub plenum: Plenum,
+    /// What moves: a plate (the default) or a reed.
+    pub body: Body,
     pub(crate) phase: Phase,
     /// The coordinates while the valve is not integrated (at rest, seated),
     /// else at the last restart.
@@ -187,8 +193,9 @@ impl<'f> Valve<'f> {
             film,
             reform,
             plenum,
+            body: Body::Plate,
             phase: Phase::Resting,
-            q: [0.0, 0.0, tilt.initial, 0.0, 0.0, 0.0],
+            q: coords(&[0.0, 0.0, tilt.initial]),
             floor: 0.0,
             lifted: false,
             contact: None,
@@ -199,8 +206,56 @@ impl<'f> Valve<'f> {
         }
     }
 
+    /// The valve with the body `body` at rest (a reed lies flat).
+    pub fn with_body(mut self, body: Body) -> Self {
+        if let Body::Reed(_) = body {
+            self.q = [0.0; MAX_COORDS];
+        }
+        self.body = body;
+        self
+    }
+
     pub fn phase(&self) -> Phase {
         self.phase
+    }
+
+    /// The lift at the port (m) and its rate (m/s) of coordinates `q`: a
+    /// plate's `(z, v)`, a reed's `(w(x_p), w'(x_p))` in time.
+    pub fn port(&self, q: &[f64]) -> (f64, f64) {
+        match &self.body {
+            Body::Plate => (q[0], q[1]),
+            Body::Reed(r) => r.port(q),
+        }
+    }
+
+    /// The reed, if the body is one.
+    pub fn reed(&self) -> Option<&ReedBody> {
+        self.body.reed()
+    }
+
+    /// The body's elastic force at the port (the spring column), N.
+    pub fn spring_force(&self, q: &[f64]) -> f64 {
+        match &self.body {
+            Body::Plate => self.data.spring_force(q[0]),
+            Body::Reed(r) => r.port_spring_force(q),
+        }
+    }
+
+    /// The body's damping ratio on the film of lift damping `c` (N s/m).
+    pub fn damping_ratio(&self, c: f64) -> f64 {
+        match &self.body {
+            Body::Plate => self.data.damping_ratio(c),
+            Body::Reed(r) => r.damping_ratio(c),
+        }
+    }
+
+    /// The coordinates at rest with the port at `lift`, rates zero (a
+    /// plate keeps its slopes from `q`).
+    pub(crate) fn rest_coords(&self, lift: f64, q: &Coords) -> Coords {
+        match &self.body {
+            Body::Plate => coords(&[lift, 0.0, q[2], 0.0, q[4], 0.0]),
+            Body::Reed(r) => r.rest_at(lift),
+        }
     }
 
     /// The coordinates at the last restart (at rest: where it rests).
@@ -211,11 +266,19 @@ impl<'f> Valve<'f> {
     /// Whether the valve tilts on its film (its film phase then has six
     /// components).
     pub fn tilting(&self) -> bool {
-        self.film.as_ref().is_some_and(|f| f.tilts())
+        matches!(self.body, Body::Plate) && self.film.as_ref().is_some_and(|f| f.tilts())
     }
 
     /// Components of the valve in the integrated state (0 at rest or seated).
     pub fn dim(&self) -> usize {
+        match (self.phase, &self.body) {
+            (Phase::Resting | Phase::Seated, _) => 0,
+            (_, Body::Reed(r)) => r.dim(),
+            _ => self.plate_dim(),
+        }
+    }
+
+    fn plate_dim(&self) -> usize {
         match self.phase {
             Phase::Film if self.tilting() => 6,
             Phase::Film | Phase::Free => 2,
@@ -229,6 +292,20 @@ impl<'f> Valve<'f> {
     pub fn atol(&self) -> &'static [f64] {
         const LEVEL: [f64; 2] = [1e-11, 1e-8];
         const TILTING: [f64; 6] = [1e-11, 1e-8, 1e-9, 1e-6, 1e-9, 1e-6];
+        // A reed's modal coordinates are in metres at the port's scale
+        // (`phi_n(x_p)` of order 1): the plate's lift and velocity.
+        const REED: [f64; MAX_COORDS] = {
+            let mut a = [1e-11; MAX_COORDS];
+            let mut k = 1;
+            while k < MAX_COORDS {
+                a[k] = 1e-8;
+                k += 2;
+            }
+            a
+        };
+        if let Body::Reed(_) = self.body {
+            return &REED[..self.dim()];
+        }
         match self.dim() {
             6 => &TILTING,
             2 => &LEVEL,
@@ -244,10 +321,15 @@ impl<'f> Valve<'f> {
     /// The film's pose at coordinates `q` with the cylinder at `p_c`.
     pub fn pose(&self, q: &[f64], p_c: f64) -> Pose {
         let (port, back) = self.pressures(p_c);
-        let c = |k: usize| q.get(k).copied().unwrap_or(0.0);
+        let c = |k: usize| match self.body {
+            Body::Plate => q.get(k).copied().unwrap_or(0.0),
+            // The level approximation: the film at the port's lift.
+            Body::Reed(_) => 0.0,
+        };
+        let (lift, rate) = self.port(q);
         Pose {
-            gap: self.initial_gap + q[0],
-            gap_rate: q[1],
+            gap: self.initial_gap + lift,
+            gap_rate: rate,
             tilt_x: c(2),
             tilt_rate_x: c(3),
             tilt_y: c(4),
@@ -272,7 +354,7 @@ impl<'f> Valve<'f> {
                     Some(f) => f.lift_damping(pose)?,
                     None => 0.0,
                 };
-                let margin = self.data.damping_ratio(c) - zr;
+                let margin = self.damping_ratio(c) - zr;
                 if !self.tilting() {
                     return Ok(margin);
                 }
@@ -306,7 +388,7 @@ impl<'f> Valve<'f> {
             Some(f) => f.lift_damping(&level)?,
             None => 0.0,
         };
-        let cap = self.initial_gap * (self.data.damping_ratio(c0) / zr).cbrt();
+        let cap = self.initial_gap * (self.damping_ratio(c0) / zr).cbrt();
         self.gap_cap = Some(cap);
         Ok(cap)
     }
@@ -330,18 +412,19 @@ impl<'f> Valve<'f> {
         p_c: f64,
     ) -> Result<f64, SolverError> {
         let d = self.data;
-        let pose = self.pose(&[q[0], 0.0, q[2], 0.0, q[4], 0.0], p_c);
+        let rest = self.rest_coords(self.port(q).0, q);
+        let pose = self.pose(&rest, p_c);
         let f = match (on_film, self.film.as_mut()) {
             (true, Some(m)) => m.loads(&pose)?.force.f_film,
             _ => d.ruptured_gas_force(pose.p_suction, pose.p_cylinder),
         };
-        Ok(f - d.spring_force(q[0]) - d.preload)
+        Ok(f - self.spring_force(&rest) - d.preload)
     }
 
     /// The spring's branch at `q`, as the integrator picks it
-    /// ([`Branches::at`]).
+    /// ([`Branches::of`]).
     pub(crate) fn above_stop(&self, q: &Coords) -> bool {
-        Branches::at(&self.data, q[0], q[1]).above_stop
+        Branches::of(self, q).above_stop
     }
 
     /// Whether the valve squeezes the film it landed on (film phase, not
@@ -415,13 +498,16 @@ impl<'f> Valve<'f> {
                 let above = self.above_stop(&q);
                 self.held(t, &q, p_c, above)?.force
             }
-            Floor => q[0] - self.floor,
-            Stop => self.data.stop_height - q[0],
-            LiftOff => -q[1],
+            Floor => self.port(q).0 - self.floor,
+            Stop => match &self.body {
+                Body::Plate => self.data.stop_height - q[0],
+                Body::Reed(r) => r.stop_margin(q),
+            },
+            LiftOff => -self.port(q).1,
             Crossing => back - port,
-            Seat => q[0],
+            Seat => self.port(q).0,
             Plenum => self.plenum.pressure - p_c,
-            FullThroat => crate::cylinder::full_throat_lift(self.data.port_radius) - q[0],
+            FullThroat => crate::cylinder::full_throat_lift(self.data.port_radius) - self.port(q).0,
             Opens => -self.opening_force(p_c)?,
         })
     }

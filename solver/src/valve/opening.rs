@@ -40,6 +40,9 @@ pub struct Opening {
     pub peak_spring_force: f64,
     /// The valve loss integral at the closing, J.
     pub loss_at_close: Option<f64>,
+    /// A reed at rupture: the port lift `w(x_p)`, the tip's deflection
+    /// `w(L)`, m, and the slope `w'(x_p)`, rad.
+    pub reed_at_rupture: Option<ReedAtRupture>,
     /// When the valve settled back on its film without rupturing.
     pub(crate) returned: Option<f64>,
 }
@@ -50,6 +53,14 @@ impl Opening {
     pub fn open_time(&self) -> f64 {
         self.rupture.map_or(self.lift_off, |r| r.max(self.lift_off))
     }
+}
+
+/// A reed's shape at rupture.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ReedAtRupture {
+    pub port_lift: f64,
+    pub tip: f64,
+    pub slope: f64,
 }
 
 /// Every opening of one valve, and the loss integral.
@@ -63,6 +74,12 @@ pub struct ValveLog {
     /// the closing (the opening keeps its value at the closing).
     pub loss: f64,
     loss_running: bool,
+    /// A reed's largest tip deflection `w(L)` so far, m.
+    pub max_tip: f64,
+    /// A reed's time against its stop so far, s, and since when it bears
+    /// on it now.
+    pub stop_time: f64,
+    pub stop_since: Option<f64>,
 }
 
 impl ValveLog {
@@ -106,6 +123,39 @@ impl ValveLog {
             o.tilt_at_rupture = Some(tilt);
             o.crossing = crossing;
         }
+    }
+
+    /// A reed's shape at the rupture just logged.
+    pub fn reed_rupture(&mut self, r: &super::ReedBody, q: &[f64]) {
+        if let Some(o) = self.current() {
+            o.reed_at_rupture = Some(ReedAtRupture {
+                port_lift: r.port(q).0,
+                tip: r.tip(q).0,
+                slope: r.slope(q).0,
+            });
+        }
+    }
+
+    /// A reed's tip deflection seen in a state.
+    pub fn observe_tip(&mut self, tip: f64) {
+        self.max_tip = self.max_tip.max(tip);
+    }
+
+    /// A reed reached (`onto`) or left its stop at `t`.
+    pub fn stop_crossed(&mut self, t: f64, onto: bool) {
+        match (onto, self.stop_since) {
+            (true, None) => self.stop_since = Some(t),
+            (false, Some(since)) => {
+                self.stop_time += t - since;
+                self.stop_since = None;
+            }
+            _ => {}
+        }
+    }
+
+    /// The time against the stop up to `t` (a stay under way counted to `t`), s.
+    pub fn stop_time_at(&self, t: f64) -> f64 {
+        self.stop_time + self.stop_since.map_or(0.0, |s| t - s)
     }
 
     /// The thin edge of a tilted plate reached the seat at `t`.

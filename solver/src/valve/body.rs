@@ -1,0 +1,355 @@
+//! What moves on a valve's film (docs/model.md, the reed valve): the
+//! body's part of the phase machine. A rigid plate (level, or tilting on a
+//! 2-D film) integrates `(z, v)` or `(z, v, a_x, w_x, a_y, w_y)`; a reed of
+//! `N` modes integrates `(q_1, q_1', ..., q_N, q_N')`. The phase machine
+//! ([`super::Valve`]) asks the body only for its port: the lift `w(x_p)`
+//! and its rate, the stop's margin, how an impact and a rest set the
+//! coordinates, and the rates under the port's load; everything else (the
+//! film, the gas, the events, the phases) is the same for every body.
+
+use super::reed::{Reed, MAX_MODES};
+use super::Coords;
+use crate::SolverError;
+
+/// Coordinates a body has, at most: a reed of [`MAX_MODES`] modes.
+pub const MAX_COORDS: usize = 2 * MAX_MODES;
+
+/// The body of a valve.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Body {
+    /// A rigid plate on its two-stage spring (tilting on a 2-D film).
+    Plate,
+    /// A cantilever reed of `N` modes on the level film.
+    Reed(Box<ReedBody>),
+}
+
+impl Body {
+    /// The reed, if the body is one.
+    pub fn reed(&self) -> Option<&ReedBody> {
+        match self {
+            Body::Plate => None,
+            Body::Reed(r) => Some(r),
+        }
+    }
+}
+
+/// A reed as a valve body: its beam and what the machine evaluates of it
+/// at every right-hand side, computed once (the shapes at the port, the
+/// stop and the tip, the frequencies, the static shape of a port load).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReedBody {
+    pub reed: Reed,
+    n: usize,
+    /// `m_r`, kg.
+    mass: f64,
+    /// `omega_n`, rad/s.
+    omega: [f64; MAX_MODES],
+    /// `phi_n(x_p)`, `phi_n'(x_p)` (1/m), `phi_n(x_s)`, `phi_n(L)`.
+    at_port: [f64; MAX_MODES],
+    slope_at_port: [f64; MAX_MODES],
+    at_stop: [f64; MAX_MODES],
+    at_tip: [f64; MAX_MODES],
+    /// The modal coordinates of the static shape under a point load at the
+    /// port with a unit deflection there: `k_p phi_n(x_p) / (m_r omega_n^2)`.
+    rest_shape: [f64; MAX_MODES],
+    /// The `N`-mode static stiffness at the port, `1 / sum_n phi_n(x_p)^2
+    /// / (m_r omega_n^2)`, N/m (`3 EI / x_p^3` as `N` grows).
+    port_stiffness: f64,
+}
+
+/// How the reed's lift goes into the film's level approximation.
+impl ReedBody {
+    pub fn new(reed: Reed) -> Self {
+        let n = reed.modes.len();
+        let mass = reed.mass();
+        let x_p = reed.keys.port_position;
+        let mut b = Self {
+            n,
+            mass,
+            omega: [0.0; MAX_MODES],
+            at_port: [0.0; MAX_MODES],
+            slope_at_port: [0.0; MAX_MODES],
+            at_stop: [0.0; MAX_MODES],
+            at_tip: [0.0; MAX_MODES],
+            rest_shape: [0.0; MAX_MODES],
+            port_stiffness: 0.0,
+            reed,
+        };
+        let mut flexibility = 0.0;
+        for k in 0..n {
+            b.omega[k] = b.reed.omega(k);
+            (b.at_port[k], b.slope_at_port[k]) = b.reed.shape(k, x_p);
+            b.at_stop[k] = b.reed.shape(k, b.reed.stop_position).0;
+            b.at_tip[k] = b.reed.shape(k, b.reed.keys.length).0;
+            flexibility += b.at_port[k].powi(2) / (mass * b.omega[k].powi(2));
+        }
+        b.port_stiffness = 1.0 / flexibility;
+        for k in 0..n {
+            b.rest_shape[k] = b.port_stiffness * b.at_port[k] / (mass * b.omega[k].powi(2));
+        }
+        b
+    }
+
+    /// Modes `N`.
+    pub fn modes(&self) -> usize {
+        self.n
+    }
+
+    /// Components in the integrated state, `2 N`.
+    pub fn dim(&self) -> usize {
+        2 * self.n
+    }
+
+    /// `m_r`, kg.
+    pub fn mass(&self) -> f64 {
+        self.mass
+    }
+
+    /// `omega_n / 2 pi` of every mode, Hz.
+    pub fn frequencies_hz(&self) -> Vec<f64> {
+        self.omega[..self.n]
+            .iter()
+            .map(|w| w / std::f64::consts::TAU)
+            .collect()
+    }
+
+    /// The `N`-mode static stiffness at the port, N/m.
+    pub fn port_stiffness(&self) -> f64 {
+        self.port_stiffness
+    }
+
+    /// `sum_n a_n q_n` and `sum_n a_n q_n'` of `(q_1, q_1', ...)`.
+    fn sum(&self, a: &[f64; MAX_MODES], q: &[f64]) -> (f64, f64) {
+        (0..self.n).fold((0.0, 0.0), |(w, r), k| {
+            (w + a[k] * q[2 * k], r + a[k] * q[2 * k + 1])
+        })
+    }
+
+    /// The port lift `w(x_p)` (m) and its rate (m/s).
+    pub fn port(&self, q: &[f64]) -> (f64, f64) {
+        self.sum(&self.at_port, q)
+    }
+
+    /// The slope `w'(x_p)` (rad) and its rate (rad/s).
+    pub fn slope(&self, q: &[f64]) -> (f64, f64) {
+        self.sum(&self.slope_at_port, q)
+    }
+
+    /// The tip's deflection `w(L)` (m) and its rate (m/s).
+    pub fn tip(&self, q: &[f64]) -> (f64, f64) {
+        self.sum(&self.at_tip, q)
+    }
+
+    /// The deflection `w(x_s)` at the stop (m) and its rate (m/s).
+    pub fn at_stop(&self, q: &[f64]) -> (f64, f64) {
+        self.sum(&self.at_stop, q)
+    }
+
+    /// The deflection `w(x)` of the coordinates `q`, m.
+    pub fn deflection(&self, q: &[f64], x: f64) -> f64 {
+        (0..self.n)
+            .map(|k| q[2 * k] * self.reed.shape(k, x).0)
+            .sum()
+    }
+
+    /// Whether the reed has a stop.
+    pub fn has_stop(&self) -> bool {
+        self.reed.keys.stop_height > 0.0
+    }
+
+    /// `h_stop - w(x_s)`: positive below the stop, m (1 without a stop).
+    pub fn stop_margin(&self, q: &[f64]) -> f64 {
+        match self.has_stop() {
+            true => self.reed.keys.stop_height - self.at_stop(q).0,
+            false => 1.0,
+        }
+    }
+
+    /// Whether the stop's stage acts at `q` (at the stop itself the
+    /// direction of motion decides).
+    pub fn above_stop(&self, q: &[f64]) -> bool {
+        let (w, r) = self.at_stop(q);
+        let h = self.reed.keys.stop_height;
+        self.has_stop() && (w > h || (w == h && r > 0.0))
+    }
+
+    /// The stop's force on the reed at `x_s` on the branch `above`,
+    /// `-k_stop (w(x_s) - h_stop)` (0 below), N.
+    pub fn stop_force(&self, q: &[f64], above: bool) -> f64 {
+        match above {
+            true => {
+                -self.reed.keys.stop_stiffness * (self.at_stop(q).0 - self.reed.keys.stop_height)
+            }
+            false => 0.0,
+        }
+    }
+
+    /// The elastic force the port feels, as the plate's spring column:
+    /// `k_p w(x_p)` (the point load at the port that holds the reed's
+    /// static shape there) plus the stop's force, N. With one mode it is
+    /// the equivalent plate's `k z`.
+    pub fn port_spring_force(&self, q: &[f64]) -> f64 {
+        self.port_stiffness * self.port(q).0 - self.stop_force(q, self.above_stop(q))
+    }
+
+    /// The rates of `y = (q_1, q_1', ...)` under the load `port_load` (N)
+    /// at the port: `q_n'' = (F phi_n(x_p) + F_s phi_n(x_s)) / m_r - 2
+    /// zeta_s omega_n q_n' - omega_n^2 q_n`, with the stop's force `F_s` on
+    /// the branch `above_stop`.
+    pub fn rates(&self, y: &[f64], port_load: f64, above_stop: bool, out: &mut [f64]) {
+        let f_s = self.stop_force(y, above_stop);
+        let z = self.reed.keys.damping_ratio;
+        for k in 0..self.n {
+            let w = self.omega[k];
+            out[2 * k] = y[2 * k + 1];
+            out[2 * k + 1] = (port_load * self.at_port[k] + f_s * self.at_stop[k]) / self.mass
+                - 2.0 * z * w * y[2 * k + 1]
+                - w * w * y[2 * k];
+        }
+    }
+
+    /// The Jacobian columns of the modal rates `q_m'` in the state's
+    /// row-major `n x n` matrix `jac` (the reed's slice from `off`), with
+    /// `df_dv` the port load's derivative in the port velocity (N s/m):
+    /// `d q_n'' / d q_m' = df_dv phi_n(x_p) phi_m(x_p) / m_r - 2 zeta_s
+    /// omega_n [n = m]`.
+    pub fn rate_columns(
+        &self,
+        df_dv: f64,
+        off: usize,
+        n: usize,
+        jac: &mut [f64],
+        known: &mut [bool],
+    ) {
+        let z = self.reed.keys.damping_ratio;
+        for m in 0..self.n {
+            let c = off + 2 * m + 1;
+            for row in 0..n {
+                jac[row * n + c] = 0.0;
+            }
+            for k in 0..self.n {
+                jac[(off + 2 * k) * n + c] = f64::from(k == m);
+                let structural = if k == m { 2.0 * z * self.omega[k] } else { 0.0 };
+                jac[(off + 2 * k + 1) * n + c] =
+                    df_dv * self.at_port[k] * self.at_port[m] / self.mass - structural;
+            }
+            known[c] = true;
+        }
+    }
+
+    /// `zeta_1 = c_11 / (2 m_r omega_1)` with `c_11 = c phi_1(x_p)^2`, the
+    /// first mode's damping ratio on the level film of damping `c` (N s/m).
+    pub fn damping_ratio(&self, damping: f64) -> f64 {
+        damping * self.at_port[0].powi(2) / (2.0 * self.mass * self.omega[0])
+    }
+
+    /// The reed at rest with the port lift `z`: the static shape of a port
+    /// load with `w(x_p) = z`, every rate zero.
+    pub fn rest_at(&self, z: f64) -> Coords {
+        let mut q = [0.0; MAX_COORDS];
+        for k in 0..self.n {
+            q[2 * k] = z * self.rest_shape[k];
+        }
+        q
+    }
+
+    /// Moves the port to the lift `z` along the static shape, the rates
+    /// kept.
+    pub fn project_port(&self, q: &mut Coords, z: f64) {
+        let d = z - self.port(q).0;
+        for k in 0..self.n {
+            q[2 * k] += d * self.rest_shape[k];
+        }
+    }
+
+    /// Adds to the rates the static shape's, so that the port's rate is
+    /// `speed`, m/s.
+    pub fn set_port_rate(&self, q: &mut Coords, speed: f64) {
+        let d = speed - self.port(q).1;
+        for k in 0..self.n {
+            q[2 * k + 1] += d * self.rest_shape[k];
+        }
+    }
+
+    /// A landing on the seat along the whole reed: every modal rate `q_n'
+    /// -> -e q_n'` and the port projected onto the seat, `w(x_p) = 0`
+    /// (docs/model.md, the reed valve: a point impulse at the port alone
+    /// would leave the higher modes ringing).
+    pub fn impact(&self, q: &mut Coords, restitution: f64) {
+        for k in 0..self.n {
+            q[2 * k + 1] *= -restitution;
+        }
+        self.project_port(q, 0.0);
+    }
+
+    /// Checks a trial state's coordinates (finite).
+    pub fn check(&self, q: &[f64]) -> Result<(), SolverError> {
+        match q.iter().all(|v| v.is_finite()) {
+            true => Ok(()),
+            false => Err(SolverError::Parameter {
+                name: "reed modal coordinates during the step",
+                requirement: "finite",
+                value: f64::NAN,
+            }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::valve::reed::ReedKeys;
+
+    fn body(modes: usize) -> ReedBody {
+        let keys = ReedKeys {
+            modes,
+            ..ReedKeys::representative()
+        };
+        ReedBody::new(Reed::new("reed", &keys, 8.4e-3).unwrap())
+    }
+
+    #[test]
+    fn one_mode_is_the_equivalent_plate() {
+        let b = body(1);
+        let (m, k) = b.reed.equivalent_plate();
+        assert!((b.port_stiffness() / k - 1.0).abs() < 1e-14);
+        // z'' = phi^2 F / m_r - omega^2 z: the plate's (F - k z) / m.
+        let q = b.rest_at(1e-4);
+        let mut out = [0.0; 2];
+        b.rates(&q[..2], 0.7, false, &mut out);
+        let plate = (0.7 - k * 1e-4) / m;
+        assert!((out[1] * b.at_port[0] / plate - 1.0).abs() < 1e-13);
+        // zeta = c / (2 sqrt(k m)).
+        assert!((b.damping_ratio(3.0) / (3.0 / (2.0 * (k * m).sqrt())) - 1.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn the_rest_shape_is_the_static_deflection_and_the_port_stiffness_converges() {
+        let b = body(12);
+        let q = b.rest_at(1e-4);
+        assert!((b.port(&q[..24]).0 - 1e-4).abs() < 1e-19);
+        // The shape of a port load: w(L) / w(x_p) of the cantilever,
+        // (3 L - x_p) / (2 x_p) at x_p... (w(L) = P x_p^2 (3 L - x_p) / (6 EI)).
+        let (l, x) = (b.reed.keys.length, b.reed.keys.port_position);
+        let ratio = b.tip(&q[..24]).0 / 1e-4;
+        assert!((ratio - (3.0 * l - x) / (2.0 * x)).abs() < 1e-4, "{ratio}");
+        assert!((b.port_stiffness() / b.reed.port_stiffness() - 1.0).abs() < 1e-4);
+    }
+
+    #[test]
+    fn an_impact_seats_the_port_and_reverses_every_mode() {
+        let b = body(3);
+        let mut q = b.rest_at(2e-5);
+        for k in 0..3 {
+            q[2 * k + 1] = -0.1 * (k + 1) as f64;
+        }
+        let before = q;
+        b.impact(&mut q, 0.3);
+        assert!(b.port(&q).0.abs() < 1e-20);
+        for k in 0..3 {
+            assert!((q[2 * k + 1] + 0.3 * before[2 * k + 1]).abs() < 1e-16);
+        }
+        b.set_port_rate(&mut q, 1e-3);
+        assert!((b.port(&q).1 - 1e-3).abs() < 1e-16);
+    }
+}
