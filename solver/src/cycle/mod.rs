@@ -28,7 +28,7 @@ use crate::integrator::IntegratorStats;
 use crate::machine::output::{OutputMode, Row, Sink, Span};
 use crate::machine::{Machine, Settings};
 use crate::valve::coupling::{FilmForceModel, Profile};
-use crate::valve::{FilmReform, RuptureCriterion, Side, Tilt, Valve, ValveData};
+use crate::valve::{Body, FilmReform, RuptureCriterion, Side, Tilt, Valve, ValveData};
 use crate::SolverError;
 
 pub use metrics::{CycleMetrics, ValveMetrics};
@@ -42,6 +42,8 @@ pub struct ValveSetup<'a> {
     pub rupture: RuptureCriterion,
     pub tilt: Tilt,
     pub film: Option<&'a mut dyn FilmForceModel>,
+    /// A plate or a reed.
+    pub body: Body,
 }
 
 impl ValveSetup<'_> {
@@ -61,6 +63,7 @@ impl ValveSetup<'_> {
             reform,
             plenum,
         )
+        .with_body(self.body.clone())
     }
 }
 
@@ -129,6 +132,7 @@ impl<'a> Cycle<'a> {
             rupture: case.rupture()?,
             tilt: case.tilt()?,
             film: suction_film,
+            body: case.suction_body()?,
         };
         let discharge = match case.discharge_kind()? {
             DischargeKind::Ideal => None,
@@ -140,6 +144,7 @@ impl<'a> Cycle<'a> {
                     rupture: view.rupture()?,
                     tilt: view.tilt()?,
                     film: discharge_film,
+                    body: case.discharge_body()?,
                 })
             }
         };

@@ -1,7 +1,9 @@
 //! The state at TDC and how far two of them are apart (docs/model.md,
 //! periodic steady state): `P_c / P_d`, `M / M_cl`, and for each valve its
 //! lift over its stop height, its velocity over its peak speed in the
-//! cycle, its film gap over `h_0` while it is on its film, and its phase.
+//! cycle, its film gap over `h_0` while it is on its film, and its phase;
+//! a reed's port lift and rate, and each mode's `phi_n(x_p) q_n` and rate
+//! on the same scales.
 
 use crate::machine::layout::MAX_VALVES;
 use crate::machine::Machine;
@@ -17,6 +19,8 @@ pub struct ValveAtTdc {
     pub velocity: f64,
     /// The film gap `h_v` while the film is intact, m.
     pub gap: Option<f64>,
+    /// A reed's modal coordinates `(q_1, q_1', ...)` (empty for a plate).
+    pub modes: [f64; crate::valve::MAX_COORDS],
 }
 
 /// The machine at a TDC.
@@ -36,11 +40,16 @@ impl TdcState {
             .map(|k| {
                 let q = m.coords_at(k, &m.y);
                 let v = &m.valves[k];
+                let (lift, velocity) = v.port(&q);
                 ValveAtTdc {
                     phase: v.phase(),
-                    lift: q[0],
-                    velocity: q[1],
-                    gap: v.phase().film_intact().then(|| v.initial_gap + q[0]),
+                    lift,
+                    velocity,
+                    gap: v.phase().film_intact().then(|| v.initial_gap + lift),
+                    modes: match v.reed() {
+                        Some(_) => q,
+                        None => [0.0; crate::valve::MAX_COORDS],
+                    },
                 }
             })
             .collect();
@@ -69,6 +78,19 @@ impl TdcState {
             r = r.max(((b.lift - a.lift) / v.data.stop_height).abs());
             if speed[k] > 0.0 {
                 r = r.max(((b.velocity - a.velocity) / speed[k]).abs());
+            }
+            if let Some(reed) = v.reed() {
+                // Each mode's share of the port's lift and rate.
+                for n in 0..reed.modes() {
+                    let mut unit = [0.0; crate::valve::MAX_COORDS];
+                    unit[2 * n] = b.modes[2 * n] - a.modes[2 * n];
+                    unit[2 * n + 1] = b.modes[2 * n + 1] - a.modes[2 * n + 1];
+                    let (dz, dv) = reed.port(&unit);
+                    r = r.max((dz / v.data.stop_height).abs());
+                    if speed[k] > 0.0 {
+                        r = r.max((dv / speed[k]).abs());
+                    }
+                }
             }
             match (a.gap, b.gap) {
                 (Some(ga), Some(gb)) => r = r.max(((gb - ga) / v.initial_gap).abs()),

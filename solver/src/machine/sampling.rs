@@ -240,7 +240,7 @@ impl Machine<'_> {
                 None => gas::heat_capacity(&c) * v.plenum.temperature,
             }));
         }
-        let o = self.layout.valve[k].0;
+        let (o, d) = self.layout.valve[k];
         let (mut weighted, mut weight) = (0.0, 0.0);
         for i in 0..4 {
             let (p, m) = pm[i];
@@ -265,7 +265,7 @@ impl Machine<'_> {
                     None,
                 ),
             };
-            let mdot = v.flow_at(ys[i][o], &g);
+            let mdot = v.flow_at(v.port(&ys[i][o..o + d]).0, &g);
             let upstream = match real {
                 Some(g) => g.h,
                 None => gas::upstream_temperature(&c, &v.plenum, mdot, p, m, vol),

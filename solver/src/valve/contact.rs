@@ -169,7 +169,7 @@ mod tests {
     #[test]
     fn the_impact_stops_the_contact_point() {
         let r = rim();
-        let mut q = [0.0, -0.3, 3e-3, 20.0, -1e-3, 5.0];
+        let mut q = super::super::coords(&[0.0, -0.3, 3e-3, 20.0, -1e-3, 5.0]);
         r.constrain(&mut q);
         q[1] = -0.3;
         let before = q;
@@ -191,7 +191,7 @@ mod tests {
     #[test]
     fn the_pivot_holds_the_constraint_with_its_force() {
         let r = rim();
-        let mut q = [0.0, 0.0, 2e-3, 3.0, 1e-3, -4.0];
+        let mut q = super::super::coords(&[0.0, 0.0, 2e-3, 3.0, 1e-3, -4.0]);
         r.constrain(&mut q);
         let loads = Loads {
             lift: -12.0,

@@ -498,18 +498,30 @@ impl<'f> Valve<'f> {
                 let above = self.above_stop(&q);
                 self.held(t, &q, p_c, above)?.force
             }
-            Floor => self.port(q).0 - self.floor,
+            Floor => self.on_seat_exactly(self.port(q).0 - self.floor),
             Stop => match &self.body {
                 Body::Plate => self.data.stop_height - q[0],
                 Body::Reed(r) => r.stop_margin(q),
             },
             LiftOff => -self.port(q).1,
             Crossing => back - port,
-            Seat => self.port(q).0,
+            Seat => self.on_seat_exactly(self.port(q).0),
             Plenum => self.plenum.pressure - p_c,
             FullThroat => crate::cylinder::full_throat_lift(self.data.port_radius) - self.port(q).0,
             Opens => -self.opening_force(p_c)?,
         })
+    }
+
+    /// A reed's port lift over its seat (or floor) as an event function:
+    /// a reed projected onto the seat has its port there only to the
+    /// rounding of a modal sum, whose sign would hide the next landing; on
+    /// it to round-off it is exactly zero, so that the event is watched by
+    /// its slope (a plate's lift is set to the seat exactly).
+    fn on_seat_exactly(&self, g: f64) -> f64 {
+        match &self.body {
+            Body::Reed(_) if g.abs() <= 64.0 * f64::EPSILON * self.initial_gap => 0.0,
+            _ => g,
+        }
     }
 
     /// The plate's rim and inertia, for its edge contact.

@@ -1,0 +1,246 @@
+//! The reed valve on the level film (docs/model.md, the reed valve): one
+//! mode is the equivalent plate, the default reed's stroke and cycle, and
+//! bad reed input refused before anything is written.
+
+mod common;
+
+use std::path::PathBuf;
+
+use stiction_solver::valve::reed::{Reed, ReedKeys};
+
+fn out_dir(name: &str) -> PathBuf {
+    std::env::temp_dir().join(format!("stiction-reed-{name}-{}", std::process::id()))
+}
+
+/// Runs `stiction <command>` with overrides and returns its summary.json.
+fn summary(command: &str, name: &str, sets: &[&str]) -> serde_json::Value {
+    let dir = out_dir(name);
+    let mut args = vec![command, "--out", dir.to_str().unwrap()];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    let (code, out, err) = common::stiction(&args);
+    assert_eq!(code, 0, "{out}\n{err}");
+    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+fn num(v: &serde_json::Value, k: &str) -> f64 {
+    v[k].as_f64()
+        .unwrap_or_else(|| panic!("{k} missing in {v}"))
+}
+
+#[test]
+fn one_mode_on_the_level_film_is_the_equivalent_plate() {
+    // N = 1, no structural damping, no stop: the plate of mass m_r /
+    // phi_1(x_p)^2 and stiffness m_r omega_1^2 / phi_1(x_p)^2, one stage.
+    let keys = ReedKeys {
+        modes: 1,
+        ..ReedKeys::representative()
+    };
+    let (m, k) = Reed::new("reed", &keys, 8.4e-3).unwrap().equivalent_plate();
+    let (m, k) = (format!("valve.mass_kg={m:e}"), k);
+    let (k1, k2) = (format!("valve.k1_n_m={k:e}"), format!("valve.k2_n_m={k:e}"));
+    // At run.rtol = 1e-10 the two integrations agree to the event
+    // tolerance (1e-10 s = 1.05e-6 deg); measured: rupture 5.1e-7 deg,
+    // first impact 2.8e-7, closing 1.8e-7, eta_v 5.1e-9, the suction loss
+    // 8.1e-9 relative. (At the default 1e-6 they agree to 1e-7 deg up to
+    // the first impact; the chatter at the closing is sensitive to the
+    // integration's error.)
+    let tight = "run.rtol=1e-10";
+    let reed = summary(
+        "run",
+        "eq-reed",
+        &[
+            tight,
+            "valve.kind=reed",
+            "reed.modes=1",
+            "reed.damping_ratio=0",
+            "reed.stop_height_m=0",
+            "run.output=none",
+        ],
+    );
+    let plate = summary(
+        "run",
+        "eq-plate",
+        &[
+            tight,
+            &m,
+            &k1,
+            &k2,
+            "valve.stop_height_m=1",
+            "run.output=none",
+        ],
+    );
+    for key in [
+        "rupture_deg",
+        "lift_off_deg",
+        "first_impact_deg",
+        "closing_deg",
+    ] {
+        let (a, b) = (num(&reed, key), num(&plate, key));
+        assert!((a - b).abs() < 2.1e-6, "{key}: reed {a}, plate {b}");
+    }
+    assert_eq!(reed["impacts"], plate["impacts"]);
+    let eta = |s: &serde_json::Value| num(s, "volumetric_efficiency");
+    assert!((eta(&reed) - eta(&plate)).abs() < 5e-8);
+    let loss = |s: &serde_json::Value| num(s, "suction_loss_j");
+    assert!((loss(&reed) / loss(&plate) - 1.0).abs() < 5e-8);
+    let v = |s: &serde_json::Value| num(s, "max_velocity_first_opening_m_s");
+    assert!((v(&reed) / v(&plate) - 1.0).abs() < 1e-7);
+    // The reed reports its own keys; the plate does not have them.
+    let f1 = reed["reed_frequencies_hz"][0].as_f64().unwrap();
+    assert!((f1 - 276.509).abs() < 1e-3, "{f1}");
+    assert!(plate.get("reed_frequencies_hz").is_none());
+}
+
+#[test]
+fn the_default_reed_stroke_ruptures_where_the_level_film_says_and_reports_its_shape() {
+    let s = summary("run", "default", &["valve.kind=reed", "run.output=none"]);
+    // Three modes on the level film: 51.94 deg (docs/model.md).
+    let rupture = num(&s, "rupture_deg");
+    assert!((rupture - 51.94).abs() < 0.005, "{rupture}");
+    let f = s["reed_frequencies_hz"].as_array().unwrap();
+    assert_eq!(f.len(), 3);
+    assert!((f[0].as_f64().unwrap() - 276.509).abs() < 1e-3);
+    // The reed at rupture: its port lifted, its tip further, the slope
+    // w'(x_p) as the tilt.
+    let (port, tip) = (
+        num(&s, "port_lift_at_rupture_m"),
+        num(&s, "tip_deflection_at_rupture_m"),
+    );
+    assert!(port > 25.4e-6 && tip > port, "port {port}, tip {tip}");
+    assert!(num(&s, "tilt_at_rupture_rad") > 0.0);
+    // The stop at the tip (2 mm) is reached: the tip passes it a little
+    // (its stage is stiff, not rigid) and the reed bears on it a while.
+    let max_tip = num(&s, "max_tip_deflection_m");
+    assert!(max_tip > 2e-3 && max_tip < 3e-3, "{max_tip}");
+    assert!(num(&s, "stop_contact_s") > 0.0);
+    assert!(num(&s, "mass_balance_error") < 1e-12);
+    assert!(s["closing_deg"].as_f64().is_some());
+}
+
+#[test]
+fn the_cycle_with_two_reeds_reaches_its_periodic_state_with_its_energy_balanced() {
+    let dir = out_dir("cycle");
+    let (code, out, err) = common::stiction(&[
+        "cycle",
+        "--out",
+        dir.to_str().unwrap(),
+        "--set",
+        "valve.kind=reed",
+        "--set",
+        "discharge_valve.kind=reed",
+        "--set",
+        "run.output=none",
+    ]);
+    assert_eq!(code, 0, "{out}\n{err}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["periodic"], true, "{s}");
+    // Measured 5.4e-10 (the plate cycle's 4.6e-8).
+    assert!(num(&s, "energy_balance_error").abs() < 1e-8, "{s}");
+    let lift_off = num(&s, "discharge_lift_off_deg");
+    assert!((288.0..289.0).contains(&lift_off), "{lift_off}");
+}
+
+#[test]
+fn bad_reed_input_is_refused_before_anything_is_written() {
+    for (set, message) in [
+        (
+            "reed.width_m=0.01",
+            "reed.width_m = 0.01 is narrower than the land",
+        ),
+        (
+            "reed.port_position_m=0.025",
+            "the land runs past the reed's tip",
+        ),
+        (
+            "reed.length_m=-1",
+            "reed.length_m must be finite and > 0, got -1",
+        ),
+        (
+            "reed.thickness_m=0",
+            "reed.thickness_m must be finite and > 0",
+        ),
+        (
+            "reed.youngs_modulus_pa=nan",
+            "reed.youngs_modulus_pa must be finite",
+        ),
+        (
+            "reed.density_kg_m3=0",
+            "reed.density_kg_m3 must be finite and > 0",
+        ),
+        (
+            "reed.modes=0",
+            "reed.modes must be a whole number in [1, 12], got 0",
+        ),
+        (
+            "reed.modes=13",
+            "reed.modes must be a whole number in [1, 12], got 13",
+        ),
+        (
+            "reed.damping_ratio=1",
+            "reed.damping_ratio must be in [0, 1)",
+        ),
+        (
+            "reed.stop_position_m=0.031",
+            "reed.stop_position_m must be in (0, length_m]",
+        ),
+        (
+            "valve.mass_kg=0.002",
+            "valve.mass_kg = 0.002 is the plate's",
+        ),
+        ("valve.k1_n_m=1", "valve.k1_n_m = 1 is the plate's"),
+        (
+            "valve.preload_n=0.5",
+            "valve.preload_n = 0.5 is the plate's",
+        ),
+        (
+            "valve.inertia_kg_m2=1e-7",
+            "valve.inertia_kg_m2 = 1e-7 is the plate's",
+        ),
+        ("reed.gap=curved", "reed.gap must be \"full\" or \"linear\""),
+        ("film.model=fem2d", "the 2-D film under the bending reed"),
+    ] {
+        let dir = out_dir("bad");
+        let (code, _, err) = common::stiction(&[
+            "run",
+            "--out",
+            dir.to_str().unwrap(),
+            "--set",
+            "valve.kind=reed",
+            "--set",
+            set,
+        ]);
+        assert_ne!(code, 0, "{set} accepted");
+        assert!(err.contains(message), "{set}: {err}");
+        assert!(!dir.exists(), "{set}: outputs written before the refusal");
+    }
+    // A reed's keys beside a plate, and a discharge reed's beside the
+    // discharge plate, are refused as well (a study over them would
+    // return identical samples).
+    for (cmd, set, message) in [
+        (
+            "run",
+            "reed.modes=2",
+            "reed.modes = 2 has no effect on a plate valve",
+        ),
+        (
+            "cycle",
+            "discharge_reed.modes=2",
+            "discharge_reed.modes = 2 has no effect on a plate valve",
+        ),
+        (
+            "run",
+            "valve.kind=disc",
+            "valve.kind must be \"plate\" or \"reed\"",
+        ),
+    ] {
+        let dir = out_dir("bad-plate");
+        let (code, _, err) = common::stiction(&[cmd, "--out", dir.to_str().unwrap(), "--set", set]);
+        assert_ne!(code, 0, "{set} accepted");
+        assert!(err.contains(message), "{set}: {err}");
+        assert!(!dir.exists());
+    }
+}
