@@ -18,16 +18,7 @@ fn out_dir(name: &str) -> PathBuf {
 
 /// Runs `stiction run` with overrides and returns summary.json.
 fn run(name: &str, sets: &[&str]) -> serde_json::Value {
-    let dir = out_dir(name);
-    let mut args = vec!["run", "--out", dir.to_str().unwrap()];
-    for s in sets {
-        args.push("--set");
-        args.push(s);
-    }
-    let (code, out, err) = common::stiction(&args);
-    assert_eq!(code, 0, "{out}\n{err}");
-    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
-    serde_json::from_str(&text).unwrap()
+    common::summary("run", &out_dir(name), sets)
 }
 
 fn num(v: &serde_json::Value, k: &str) -> f64 {

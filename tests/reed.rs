@@ -14,15 +14,7 @@ fn out_dir(name: &str) -> PathBuf {
 
 /// Runs `stiction <command>` with overrides and returns its summary.json.
 fn summary(command: &str, name: &str, sets: &[&str]) -> serde_json::Value {
-    let dir = out_dir(name);
-    let mut args = vec![command, "--out", dir.to_str().unwrap()];
-    for s in sets {
-        args.extend(["--set", s]);
-    }
-    let (code, out, err) = common::stiction(&args);
-    assert_eq!(code, 0, "{out}\n{err}");
-    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
-    serde_json::from_str(&text).unwrap()
+    common::summary(command, &out_dir(name), sets)
 }
 
 fn num(v: &serde_json::Value, k: &str) -> f64 {
