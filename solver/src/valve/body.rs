@@ -57,8 +57,8 @@ pub struct ReedBody {
     port_stiffness: f64,
 }
 
-/// How the reed's lift goes into the film's level approximation.
 impl ReedBody {
+    /// The body of the checked reed `reed`.
     pub fn new(reed: Reed) -> Self {
         let n = reed.modes.len();
         let mass = reed.mass();
@@ -328,8 +328,8 @@ mod tests {
         let b = body(12);
         let q = b.rest_at(1e-4);
         assert!((b.port(&q[..24]).0 - 1e-4).abs() < 1e-19);
-        // The shape of a port load: w(L) / w(x_p) of the cantilever,
-        // (3 L - x_p) / (2 x_p) at x_p... (w(L) = P x_p^2 (3 L - x_p) / (6 EI)).
+        // The shape of a port load: the cantilever's w(L) / w(x_p) =
+        // (3 L - x_p) / (2 x_p) (w(x) = P x_p^2 (3 x - x_p) / (6 EI) past x_p).
         let (l, x) = (b.reed.keys.length, b.reed.keys.port_position);
         let ratio = b.tip(&q[..24]).0 / 1e-4;
         assert!((ratio - (3.0 * l - x) / (2.0 * x)).abs() < 1e-4, "{ratio}");
