@@ -113,6 +113,35 @@ fn the_default_reed_stroke_ruptures_where_the_level_film_says_and_reports_its_sh
 }
 
 #[test]
+fn on_the_2d_film_the_linear_gap_converges_to_the_rupture_of_docs_model() {
+    // The tilting plate's 2-D film at the pose (w(x_p), w'(x_p)): 51.40,
+    // 51.60, 51.65, 51.66 deg at 8 x 32 to 64 x 256 (measured); docs/model.md
+    // gives 51.66 deg, against 51.94 deg on the level film.
+    let at = |nr: &str, nphi: &str| {
+        let s = summary(
+            "run",
+            &format!("fem2d-{nr}"),
+            &[
+                "valve.kind=reed",
+                "film.model=fem2d",
+                "reed.gap=linear",
+                &format!("film.nr={nr}"),
+                &format!("film.nphi={nphi}"),
+                "run.output=none",
+            ],
+        );
+        num(&s, "rupture_deg")
+    };
+    let (coarse, fine) = (at("16", "64"), at("32", "128"));
+    // 32 x 128 is 0.014 deg short of 51.66 (its mesh error; measured).
+    assert!((fine - 51.66).abs() < 0.02, "{fine}");
+    assert!(
+        (coarse - 51.66).abs() > (fine - 51.66).abs(),
+        "{coarse} {fine}"
+    );
+}
+
+#[test]
 fn the_cycle_with_two_reeds_reaches_its_periodic_state_with_its_energy_balanced() {
     let dir = out_dir("cycle");
     let (code, out, err) = common::stiction(&[
@@ -193,7 +222,14 @@ fn bad_reed_input_is_refused_before_anything_is_written() {
             "valve.inertia_kg_m2 = 1e-7 is the plate's",
         ),
         ("reed.gap=curved", "reed.gap must be \"full\" or \"linear\""),
-        ("film.model=fem2d", "the 2-D film under the bending reed"),
+        (
+            "film.model=fem2d",
+            "the full gap h_0 + w(x) under the bending reed is not built",
+        ),
+        (
+            "reed.gap=linear",
+            "reed.gap = \"linear\" is the gap of the 2-D film",
+        ),
     ] {
         let dir = out_dir("bad");
         let (code, _, err) = common::stiction(&[

@@ -268,27 +268,29 @@ impl Case {
                 )));
             }
         }
-        match keys.gap.as_str() {
-            "full" => {}
-            "linear" => {
+        let fem2d = self.film.model == "fem2d";
+        match (keys.gap.as_str(), fem2d) {
+            ("linear", true) | ("full", false) => {}
+            ("linear", false) => {
                 return Err(SolverError::Case(format!(
-                    "{reed_table}.gap = \"linear\" linearises the gap of the 2-D film under the \
-                     bending reed (film.model = \"fem2d\"), which this version does not couple \
-                     to a reed yet: leave {reed_table}.gap = \"full\""
+                    "{reed_table}.gap = \"linear\" is the gap of the 2-D film under the reed \
+                     (film.model = \"fem2d\"); the level films (film.model = {:?}) see the port's \
+                     lift alone: leave {reed_table}.gap = \"full\"",
+                    self.film.model
                 )))
             }
-            other => {
+            ("full", true) => {
+                return Err(SolverError::Case(format!(
+                    "{kind} on film.model = \"fem2d\" takes {reed_table}.gap = \"linear\" in this \
+                     version (the tilting plate's 2-D film at the pose w(x_p), w'(x_p), docs/model.md); \
+                     the full gap h_0 + w(x) under the bending reed is not built yet"
+                )))
+            }
+            (other, _) => {
                 return Err(SolverError::Case(format!(
                     "{reed_table}.gap must be \"full\" or \"linear\", got {other:?}"
                 )))
             }
-        }
-        if self.film.model == "fem2d" {
-            return Err(SolverError::Case(format!(
-                "{kind} runs on the level films in this version (film.model = \"fem\" or \
-                 \"closed-form\": the film at the port's lift, docs/model.md); the 2-D film \
-                 under the bending reed (film.model = \"fem2d\") is not coupled to a reed yet"
-            )));
         }
         let r = Reed::new(reed_table, &keys.keys(), outer_radius)?;
         Ok(Body::Reed(Box::new(ReedBody::new(r))))

@@ -192,30 +192,38 @@ impl ReedBody {
         self.port_stiffness * self.port(q).0 - self.stop_force(q, self.above_stop(q))
     }
 
-    /// The rates of `y = (q_1, q_1', ...)` under the load `port_load` (N)
-    /// at the port: `q_n'' = (F phi_n(x_p) + F_s phi_n(x_s)) / m_r - 2
-    /// zeta_s omega_n q_n' - omega_n^2 q_n`, with the stop's force `F_s` on
-    /// the branch `above_stop`.
-    pub fn rates(&self, y: &[f64], port_load: f64, above_stop: bool, out: &mut [f64]) {
+    /// The generalised loads `Q_n = F phi_n(x_p) + M_x phi_n'(x_p)` of a
+    /// force `F` (N) and a moment `M_x` (N m, about the port's centre,
+    /// positive lifting the tip side) at the port: the virtual work of the
+    /// film's loads on the reed's gap linearised about `x_p`.
+    fn load(&self, k: usize, force: f64, moment: f64) -> f64 {
+        force * self.at_port[k] + moment * self.slope_at_port[k]
+    }
+
+    /// The rates of `y = (q_1, q_1', ...)` under the force `force` (N) and
+    /// the moment `moment` (N m) at the port: `q_n'' = (Q_n + F_s
+    /// phi_n(x_s)) / m_r - 2 zeta_s omega_n q_n' - omega_n^2 q_n`, with the
+    /// stop's force `F_s` on the branch `above_stop`.
+    pub fn rates(&self, y: &[f64], force: f64, moment: f64, above_stop: bool, out: &mut [f64]) {
         let f_s = self.stop_force(y, above_stop);
         let z = self.reed.keys.damping_ratio;
         for k in 0..self.n {
             let w = self.omega[k];
             out[2 * k] = y[2 * k + 1];
-            out[2 * k + 1] = (port_load * self.at_port[k] + f_s * self.at_stop[k]) / self.mass
+            out[2 * k + 1] = (self.load(k, force, moment) + f_s * self.at_stop[k]) / self.mass
                 - 2.0 * z * w * y[2 * k + 1]
                 - w * w * y[2 * k];
         }
     }
 
     /// The Jacobian columns of the modal rates `q_m'` in the state's
-    /// row-major `n x n` matrix `jac` (the reed's slice from `off`), with
-    /// `df_dv` the port load's derivative in the port velocity (N s/m):
-    /// `d q_n'' / d q_m' = df_dv phi_n(x_p) phi_m(x_p) / m_r - 2 zeta_s
-    /// omega_n [n = m]`.
+    /// row-major `n x n` matrix `jac` (the reed's slice from `off`), from
+    /// the film's `d(F, M_x)/d(hdot_v, adot_x)` (`dq`, rows and columns in
+    /// that order): `d q_n'' / d q_m' = [phi_n, phi_n'] dq [phi_m,
+    /// phi_m']^T / m_r - 2 zeta_s omega_n [n = m]` at `x_p`.
     pub fn rate_columns(
         &self,
-        df_dv: f64,
+        dq: &[[f64; 3]; 3],
         off: usize,
         n: usize,
         jac: &mut [f64],
@@ -227,20 +235,34 @@ impl ReedBody {
             for row in 0..n {
                 jac[row * n + c] = 0.0;
             }
+            // The loads of a unit q_m': the film's to the port's rates
+            // (phi_m(x_p), phi_m'(x_p)).
+            let (u, s) = (self.at_port[m], self.slope_at_port[m]);
+            let force = dq[0][0] * u + dq[0][1] * s;
+            let moment = dq[1][0] * u + dq[1][1] * s;
             for k in 0..self.n {
                 jac[(off + 2 * k) * n + c] = f64::from(k == m);
                 let structural = if k == m { 2.0 * z * self.omega[k] } else { 0.0 };
                 jac[(off + 2 * k + 1) * n + c] =
-                    df_dv * self.at_port[k] * self.at_port[m] / self.mass - structural;
+                    self.load(k, force, moment) / self.mass - structural;
             }
             known[c] = true;
         }
     }
 
-    /// `zeta_1 = c_11 / (2 m_r omega_1)` with `c_11 = c phi_1(x_p)^2`, the
-    /// first mode's damping ratio on the level film of damping `c` (N s/m).
-    pub fn damping_ratio(&self, damping: f64) -> f64 {
-        damping * self.at_port[0].powi(2) / (2.0 * self.mass * self.omega[0])
+    /// `zeta_1 = c_11 / (2 m_r omega_1)`, the first mode's damping ratio
+    /// on a film of damping matrix `c` (rows `F, M_x, M_y`, columns
+    /// `hdot_v, adot_x, adot_y`): `c_11 = [phi_1, phi_1'] C [phi_1,
+    /// phi_1']^T` at `x_p` (a level film's `c phi_1(x_p)^2`).
+    pub fn damping_ratio(&self, c: &[[f64; 3]; 3]) -> f64 {
+        let v = [self.at_port[0], self.slope_at_port[0]];
+        let mut c11 = 0.0;
+        for i in 0..2 {
+            for j in 0..2 {
+                c11 += v[i] * c[i][j] * v[j];
+            }
+        }
+        c11 / (2.0 * self.mass * self.omega[0])
     }
 
     /// The reed at rest with the port lift `z`: the static shape of a port
@@ -316,11 +338,12 @@ mod tests {
         // z'' = phi^2 F / m_r - omega^2 z: the plate's (F - k z) / m.
         let q = b.rest_at(1e-4);
         let mut out = [0.0; 2];
-        b.rates(&q[..2], 0.7, false, &mut out);
+        b.rates(&q[..2], 0.7, 0.0, false, &mut out);
         let plate = (0.7 - k * 1e-4) / m;
         assert!((out[1] * b.at_port[0] / plate - 1.0).abs() < 1e-13);
         // zeta = c / (2 sqrt(k m)).
-        assert!((b.damping_ratio(3.0) / (3.0 / (2.0 * (k * m).sqrt())) - 1.0).abs() < 1e-14);
+        let c = [[3.0, 0.0, 0.0], [0.0; 3], [0.0; 3]];
+        assert!((b.damping_ratio(&c) / (3.0 / (2.0 * (k * m).sqrt())) - 1.0).abs() < 1e-14);
     }
 
     #[test]

@@ -80,7 +80,7 @@ impl Valve<'_> {
         out: &mut [f64],
     ) -> Result<(), SolverError> {
         if let Body::Reed(_) = self.body {
-            return self.reed_rates(t, y, p_c, above_stop, out);
+            return self.reed_rates(t, crank_deg, y, p_c, above_stop, out);
         }
         let d = self.data;
         let f_k = d.spring_force_branch(y[0], above_stop);
@@ -121,29 +121,35 @@ impl Valve<'_> {
     /// level approximation at the port's lift (film phase) or the gas
     /// force `C_F A_p (P_port - P_back)` (free), docs/model.md, the reed
     /// valve.
+    #[allow(clippy::too_many_arguments)] // as `rates`
     fn reed_rates(
         &mut self,
         t: f64,
+        crank_deg: f64,
         y: &[f64],
         p_c: f64,
         above_stop: bool,
         out: &mut [f64],
     ) -> Result<(), SolverError> {
-        let load = match self.phase {
+        let (force, moment) = match self.phase {
             Phase::Film => {
                 let (lift, _) = self.port(y);
                 self.gap(lift)?;
                 let pose = self.pose(y, p_c);
-                self.film_loads(t, &pose)?.force.f_film
+                if self.film_tilts() {
+                    self.check_edge(crank_deg, &pose)?;
+                }
+                let l = self.film_loads(t, &pose)?;
+                (l.force.f_film, l.moment_x)
             }
             _ => {
                 let (port, back) = self.pressures(p_c);
-                self.data.ruptured_gas_force(port, back)
+                (self.data.ruptured_gas_force(port, back), 0.0)
             }
         };
         if let Body::Reed(r) = &self.body {
             r.check(y)?;
-            r.rates(y, load, above_stop, out);
+            r.rates(y, force, moment, above_stop, out);
         }
         Ok(())
     }
@@ -193,7 +199,7 @@ impl Valve<'_> {
             return Ok(());
         };
         if let Body::Reed(r) = &self.body {
-            r.rate_columns(dq[0][0], off, n, jac, known);
+            r.rate_columns(&dq, off, n, jac, known);
             return Ok(());
         }
         let dim = y.len();

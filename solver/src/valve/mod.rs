@@ -241,12 +241,18 @@ impl<'f> Valve<'f> {
         }
     }
 
-    /// The body's damping ratio on the film of lift damping `c` (N s/m).
+    /// The body's damping ratio on a level film of lift damping `c` (N
+    /// s/m): a plate's `c / (2 sqrt(k_1 m))`, a reed's first mode's.
     pub fn damping_ratio(&self, c: f64) -> f64 {
         match &self.body {
             Body::Plate => self.data.damping_ratio(c),
-            Body::Reed(r) => r.damping_ratio(c),
+            Body::Reed(r) => r.damping_ratio(&[[c, 0.0, 0.0], [0.0; 3], [0.0; 3]]),
         }
+    }
+
+    /// Whether the film tilts (the 2-D film), whatever the body.
+    pub fn film_tilts(&self) -> bool {
+        self.film.as_ref().is_some_and(|f| f.tilts())
     }
 
     /// The coordinates at rest with the port at `lift`, rates zero (a
@@ -321,12 +327,20 @@ impl<'f> Valve<'f> {
     /// The film's pose at coordinates `q` with the cylinder at `p_c`.
     pub fn pose(&self, q: &[f64], p_c: f64) -> Pose {
         let (port, back) = self.pressures(p_c);
+        let (lift, rate) = self.port(q);
+        // A reed: the level approximation (the film at the port's lift),
+        // or on a tilting film its gap linearised about the port, the
+        // pose `(w(x_p), w'(x_p), 0)` and its rates.
+        let slope = match (&self.body, self.film_tilts()) {
+            (Body::Reed(r), true) => r.slope(q),
+            _ => (0.0, 0.0),
+        };
         let c = |k: usize| match self.body {
             Body::Plate => q.get(k).copied().unwrap_or(0.0),
-            // The level approximation: the film at the port's lift.
+            Body::Reed(_) if k == 2 => slope.0,
+            Body::Reed(_) if k == 3 => slope.1,
             Body::Reed(_) => 0.0,
         };
-        let (lift, rate) = self.port(q);
         Pose {
             gap: self.initial_gap + lift,
             gap_rate: rate,
@@ -350,12 +364,13 @@ impl<'f> Valve<'f> {
     pub fn zeta_margin(&mut self, pose: &Pose) -> Result<f64, SolverError> {
         match self.rupture {
             RuptureCriterion::DampingRatio(zr) => {
-                let c = match self.film.as_mut() {
-                    Some(f) => f.lift_damping(pose)?,
-                    None => 0.0,
+                let zeta = match (self.film.as_mut(), &self.body) {
+                    (Some(f), Body::Reed(r)) => r.damping_ratio(&f.damping_matrix(pose)?),
+                    (Some(f), Body::Plate) => self.data.damping_ratio(f.lift_damping(pose)?),
+                    (None, _) => 0.0,
                 };
-                let margin = self.damping_ratio(c) - zr;
-                if !self.tilting() {
+                let margin = zeta - zr;
+                if !self.film_tilts() {
                     return Ok(margin);
                 }
                 let cap = self.gap_cap(zr, pose)?;

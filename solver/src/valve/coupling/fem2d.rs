@@ -313,6 +313,10 @@ impl FilmForceModel for Fem2dFilm {
         Ok(self.full_film(pose)?.damping[0][0])
     }
 
+    fn damping_matrix(&mut self, pose: &Pose) -> Result<[[f64; 3]; 3], SolverError> {
+        Ok(self.full_film(pose)?.damping)
+    }
+
     fn rate_jacobian(&mut self, pose: &Pose) -> Result<Option<[[f64; 3]; 3]>, SolverError> {
         if self.cavitation.is_some() {
             return Ok(None);

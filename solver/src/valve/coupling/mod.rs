@@ -171,6 +171,15 @@ pub trait FilmForceModel {
         self.damping(pose.gap)
     }
 
+    /// The full film's damping matrix `C_ij = -dQ_i/dqdot_j` at a pose,
+    /// rows `F, M_x, M_y`, columns `hdot_v, adot_x, adot_y` (N s/m, N s,
+    /// N m s): a reed's first-mode damping on a tilting film. Default, for
+    /// a film that does not tilt: `c(h_v)` alone.
+    fn damping_matrix(&mut self, pose: &Pose) -> Result<[[f64; 3]; 3], SolverError> {
+        let c = self.lift_damping(pose)?;
+        Ok([[c, 0.0, 0.0], [0.0; 3], [0.0; 3]])
+    }
+
     /// `dQ/dqdot = -C` at a pose when the model knows it exactly (the full
     /// film, by linearity), rows `F, M_x, M_y`, columns `hdot_v, adot_x,
     /// adot_y`; None: the integrator differences it. Default: from
