@@ -12,8 +12,12 @@ use stiction_solver::SolverError;
 use stiction_validation::closed_form_film::film_for_case;
 
 use crate::run_plot::{plot_run, Trace};
-use crate::timeseries::{NumericCsv, PROFILE_COLUMNS, TIMESERIES_COLUMNS};
+use crate::timeseries::{
+    reed_columns, NumericCsv, PROFILE_COLUMNS, SHAPE_COLUMNS, TIMESERIES_COLUMNS,
+};
 use crate::CliError;
+use stiction_solver::machine::output::ReedShape;
+use stiction_solver::valve::Body;
 
 /// Arguments shared by `run` and `case`.
 #[derive(Debug, Args)]
@@ -305,6 +309,16 @@ pub fn simulate(
     on_record: impl FnMut(&Record) -> Result<(), SolverError>,
     on_profile: impl FnMut(f64, &Profile) -> Result<(), SolverError>,
 ) -> Result<Outcome, SolverError> {
+    simulate_with_shapes(case, on_record, on_profile, None)
+}
+
+/// As [`simulate`], with a reed's shape at the profile angles to `on_shape`.
+pub fn simulate_with_shapes(
+    case: &Case,
+    on_record: impl FnMut(&Record) -> Result<(), SolverError>,
+    on_profile: impl FnMut(f64, &Profile) -> Result<(), SolverError>,
+    on_shape: Option<&mut dyn FnMut(f64, &ReedShape) -> Result<(), SolverError>>,
+) -> Result<Outcome, SolverError> {
     let mut model = film_for_case(case)?;
     let name = model
         .as_ref()
@@ -314,7 +328,7 @@ pub fn simulate(
         case,
         model.as_deref_mut().map(|m| m as &mut dyn FilmForceModel),
     )?;
-    let (summary, result) = sim.run_partial(on_record, on_profile);
+    let (summary, result) = sim.run_with_shapes(on_record, on_profile, on_shape);
     Ok(Outcome {
         model: name,
         summary,
@@ -325,8 +339,34 @@ pub fn simulate(
 pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let case = args.case.load()?;
     crate::error::create_out_dir(&args.out)?;
-    let ts = NumericCsv::create(&args.out.join("timeseries.csv"), &TIMESERIES_COLUMNS)?;
+    let modes = match case.suction_body()? {
+        Body::Reed(r) => r.modes(),
+        Body::Plate => 0,
+    };
+    let mut columns: Vec<String> = TIMESERIES_COLUMNS.iter().map(|s| s.to_string()).collect();
+    if modes > 0 {
+        columns.extend(reed_columns("", modes));
+    }
+    let ts = NumericCsv::create_with_reeds(&args.out.join("timeseries.csv"), &columns, [modes, 0])?;
     let mut pr = NumericCsv::create(&args.out.join("profiles.csv"), &PROFILE_COLUMNS)?;
+    // A reed's shape at the profile angles.
+    let mut shapes = match modes {
+        0 => None,
+        _ => Some(NumericCsv::create(
+            &args.out.join("reed_shape.csv"),
+            &SHAPE_COLUMNS,
+        )?),
+    };
+    let mut shape_err: Option<std::io::Error> = None;
+    let mut on_shape = |deg: f64, w: &ReedShape| {
+        if let Some(csv) = shapes.as_mut() {
+            if let Err(e) = csv.write(|rows| rows.shape(&[], deg, w)) {
+                shape_err = Some(e);
+                return Err(SolverError::Case("output stopped".into()));
+            }
+        }
+        Ok(())
+    };
     let start = Instant::now();
     let mut last = start;
     let r_i = case.valve.port_radius_m;
@@ -360,7 +400,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
         // (0.3-0.4 ms on this 2-core machine against a 1 ms stroke).
         let mut ts = ts;
         let mut ts_err = None;
-        let outcome = simulate(
+        let outcome = simulate_with_shapes(
             &case,
             |rec| {
                 on_row(rec);
@@ -371,6 +411,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
                 Ok(())
             },
             on_profile,
+            Some(&mut on_shape),
         );
         let written = match ts_err {
             Some(e) => Err(ts.error(e)),
@@ -393,7 +434,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
                 ts.finish()
             });
             let mut batch = Vec::with_capacity(ROW_BATCH);
-            let outcome = simulate(
+            let outcome = simulate_with_shapes(
                 &case,
                 |rec| {
                     batch.push(*rec);
@@ -408,6 +449,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
                     Ok(())
                 },
                 on_profile,
+                Some(&mut on_shape),
             );
             let _ = tx.send(batch);
             drop(tx);
@@ -422,6 +464,12 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
         return Err(pr.error(e));
     }
     pr.finish()?;
+    if let Some(csv) = shapes {
+        match shape_err {
+            Some(e) => return Err(csv.error(e)),
+            None => csv.finish()?,
+        }
+    }
     let wall = start.elapsed().as_secs_f64();
     let sum_path = args.out.join("summary.json");
     let (name, summary, error) = match outcome {

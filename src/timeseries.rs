@@ -90,6 +90,18 @@ pub const CYCLE_PROFILE_COLUMNS: [&str; 7] = [
     "phi_rad",
 ];
 
+/// The columns a reed of `modes` modes adds to a valve's rows: its tip
+/// deflection `w(L)` and its modal coordinates, each prefixed `prefix`.
+pub fn reed_columns(prefix: &str, modes: usize) -> Vec<String> {
+    let mut c = vec![format!("{prefix}tip_m")];
+    c.extend((1..=modes).map(|n| format!("{prefix}q_{n}_m")));
+    c
+}
+
+/// The columns of a reed's `reed_shape.csv`: the deflection `w(x)` at the
+/// profile angles, clamp to tip (the cycle's are prefixed by `valve`).
+pub const SHAPE_COLUMNS: [&str; 3] = ["crank_deg", "x_m", "w_m"];
+
 /// Bytes gathered before a write to the file.
 const CHUNK: usize = 1 << 16;
 
@@ -104,6 +116,9 @@ pub struct Rows {
     radii_inner: f64,
     radii_text: Vec<u8>,
     radii_ends: Vec<usize>,
+    /// Modes of each valve that is a reed (0: a plate), whose tip and
+    /// modal coordinates end its rows.
+    pub reed_modes: [usize; 2],
 }
 
 impl Rows {
@@ -168,7 +183,30 @@ impl Rows {
         self.number(rec.tilt_y);
         self.number(rec.contact_force);
         self.number(rec.t_cyl);
+        if self.reed_modes[0] > 0 {
+            self.number(rec.tip);
+            for k in 0..self.reed_modes[0] {
+                self.number(rec.modes[k]);
+            }
+        }
         self.end_row();
+    }
+
+    /// One row of `reed_shape.csv` per point of a reed's shape (`prefix`
+    /// first: the cycle's valve).
+    pub fn shape(
+        &mut self,
+        prefix: &[u8],
+        crank_deg: f64,
+        s: &stiction_solver::machine::output::ReedShape,
+    ) {
+        for (x, w) in s.x.iter().zip(&s.w) {
+            self.bytes.extend_from_slice(prefix);
+            self.degrees(crank_deg);
+            self.number(*x);
+            self.number(*w);
+            self.end_row();
+        }
     }
 
     fn valve(&mut self, v: &ValveRow) {
@@ -193,6 +231,15 @@ impl Rows {
         }
         for v in &r.valves {
             self.valve(v);
+        }
+        for (k, v) in r.valves.iter().enumerate() {
+            let n = self.reed_modes.get(k).copied().unwrap_or(0);
+            if n > 0 {
+                self.number(v.tip);
+                for q in &v.modes[..n] {
+                    self.number(*q);
+                }
+            }
         }
         self.end_row();
     }
@@ -268,6 +315,20 @@ pub struct NumericCsv {
 }
 
 impl NumericCsv {
+    /// Creates the file and writes the header; the rows end with the
+    /// columns of each reed of `reed_modes` modes (prefixed as the
+    /// header's `reed_columns`).
+    pub fn create_with_reeds(
+        path: &Path,
+        columns: &[String],
+        reed_modes: [usize; 2],
+    ) -> Result<Self, CliError> {
+        let names: Vec<&str> = columns.iter().map(|s| s.as_str()).collect();
+        let mut csv = Self::create(path, &names)?;
+        csv.rows.reed_modes = reed_modes;
+        Ok(csv)
+    }
+
     /// Creates the file and writes the header.
     pub fn create(path: &Path, columns: &[&str]) -> Result<Self, CliError> {
         let file = File::create(path).map_err(|source| CliError::Write {

@@ -106,13 +106,26 @@ struct TimeSeries {
     /// The numeric columns of timeseries.csv but film_intact, in order.
     cols: [Vec<f64>; 17],
     intact: Vec<bool>,
+    /// A reed's tip deflection and modal coordinates (empty for a plate).
+    reed: Vec<Vec<f64>>,
 }
 
+/// The names of a reed's columns: its tip, then up to twelve modes.
+const REED_COLUMNS: [&str; 13] = [
+    "tip_m", "q_1_m", "q_2_m", "q_3_m", "q_4_m", "q_5_m", "q_6_m", "q_7_m", "q_8_m", "q_9_m",
+    "q_10_m", "q_11_m", "q_12_m",
+];
+
 impl TimeSeries {
-    fn with_capacity(n: usize) -> Self {
+    /// Room for `n` rows, and for a reed of `modes` modes (0: a plate).
+    fn with_capacity(n: usize, modes: usize) -> Self {
         Self {
             cols: std::array::from_fn(|_| Vec::with_capacity(n)),
             intact: Vec::with_capacity(n),
+            reed: match modes {
+                0 => Vec::new(),
+                m => vec![Vec::with_capacity(n); m + 1],
+            },
         }
     }
 
@@ -140,6 +153,12 @@ impl TimeSeries {
             c.push(x);
         }
         self.intact.push(r.film_intact);
+        if let Some((tip, modes)) = self.reed.split_first_mut() {
+            tip.push(r.tip);
+            for (c, q) in modes.iter_mut().zip(r.modes) {
+                c.push(q);
+            }
+        }
     }
 
     /// One numpy array per column of timeseries.csv (film_intact as bool).
@@ -166,7 +185,11 @@ impl TimeSeries {
             contact,
             t_cyl,
         ];
-        TIMESERIES_COLUMNS.iter().copied().zip(arrays).collect()
+        let mut out: Columns<'_> = TIMESERIES_COLUMNS.iter().copied().zip(arrays).collect();
+        for (name, c) in REED_COLUMNS.iter().zip(self.reed) {
+            out.push((name, c.into_pyarray(py).into_any()));
+        }
+        out
     }
 }
 
@@ -207,11 +230,13 @@ fn run<'py>(
             let start = Instant::now();
             // The grid's rows and a margin for the events: one allocation.
             let expected = case.run.end_deg / case.run.output_step_deg + 512.0;
-            let mut series = TimeSeries::with_capacity(if case.run.output == "grid" {
+            let modes = case.suction_body()?.reed().map_or(0, |r| r.modes());
+            let rows = if case.run.output == "grid" {
                 expected.min(1e7) as usize
             } else {
                 1024
-            });
+            };
+            let mut series = TimeSeries::with_capacity(rows, modes);
             let mut profs: Vec<(f64, Profile)> = Vec::new();
             let outcome = simulate(
                 &case,

@@ -76,7 +76,10 @@ class Run:
             ``f_gas_n``, ``f_surface_n``, ``f_viscous_n``, ``f_spring_n``,
             ``mdot_kg_s``, ``film_intact`` (bool), ``cavity_fraction``,
             ``tilt_x_rad``, ``tilt_y_rad``, ``contact_force_n``,
-            ``t_cyl_k``) at
+            ``t_cyl_k``; a reed, ``valve.kind = "reed"``, adds its tip
+            deflection ``tip_m`` and its modal coordinates ``q_1_m`` ...
+            ``q_N_m``, with the port's lift and velocity in ``lift_m`` and
+            ``velocity_m_s`` and its slope there in ``tilt_x_rad``) at
             full double precision (the CSV rounds ``crank_deg`` to 1e-6).
         profiles: column name -> numpy array, the columns of
             ``profiles.csv`` (``crank_deg``, ``r_m``, ``xi`` = r/R_i,

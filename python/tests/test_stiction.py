@@ -89,7 +89,7 @@ def test_case_dicts_round_trip_through_toml(tmp_path: Path) -> None:
     case = stiction.default_case()
     assert set(case) == {
         "compressor", "valve", "film", "rupture", "run", "montecarlo", "discharge_valve", "cycle",
-        "gas",
+        "gas", "reed", "discharge_reed",
     }
     assert case["film"]["viscosity_cst"] == 400.0
     path = tmp_path / "case.toml"
@@ -384,3 +384,23 @@ def test_cycle_equals_the_cli_and_releases_the_gil(cli: str, tmp_path: Path) -> 
                                     "cycle.max_cycles": 1})
     )
     assert middle > 10, (duration, middle)
+
+
+def test_a_reed_run_returns_its_modes_and_matches_the_command_line(cli, tmp_path):
+    r = stiction.run(set={"valve.kind": "reed", "run.output": "steps"})
+    f = r.summary["reed_frequencies_hz"]
+    assert len(f) == 3 and abs(f[0] - 276.509) < 1e-3
+    assert abs(r.summary["rupture_deg"] - 51.94) < 0.005
+    for k in ["tip_m", "q_1_m", "q_2_m", "q_3_m"]:
+        assert k in r.timeseries
+    assert "q_4_m" not in r.timeseries
+    out = tmp_path / "reed"
+    subprocess.run(
+        [cli, "run", "--set", "valve.kind=reed", "--set", "run.output=steps", "--out", str(out)],
+        check=True, capture_output=True,
+    )
+    rows = read_table(out / "timeseries.csv")
+    assert rows[0][-4:] == ["tip_m", "q_1_m", "q_2_m", "q_3_m"]
+    tip = np.array([float(x[-4]) for x in rows[1:]])
+    assert np.array_equal(tip, r.timeseries["tip_m"])
+    assert r.summary["rupture_deg"] == json.loads((out / "summary.json").read_text())["rupture_deg"]

@@ -5,7 +5,7 @@
 
 use crate::cylinder::real::GasModel;
 use crate::cylinder::Compressor;
-use crate::machine::output::{Row, Sink};
+use crate::machine::output::{ReedShape, Row, Sink};
 use crate::machine::{check_run_settings, Machine, RunSettings, Settings};
 use crate::valve::contact::Contact;
 use crate::valve::coupling::{FilmForceModel, Profile};
@@ -68,6 +68,10 @@ pub struct Record {
     pub tilt_rate_y: f64,
     /// The seat's force on the plate pivoting on its thin edge, N.
     pub contact_force: f64,
+    /// A reed's tip deflection `w(L)` and modal coordinates `q_n`, m (0
+    /// for a plate).
+    pub tip: f64,
+    pub modes: [f64; crate::valve::reed::MAX_MODES],
 }
 
 impl From<&Row> for Record {
@@ -94,6 +98,8 @@ impl From<&Row> for Record {
             tilt_rate_x: v.tilt_rate_x,
             tilt_rate_y: v.tilt_rate_y,
             contact_force: v.contact_force,
+            tip: v.tip,
+            modes: v.modes,
         }
     }
 }
@@ -216,8 +222,19 @@ impl<'a> Simulation<'a> {
     /// the error.
     pub fn run_partial(
         &mut self,
+        on_record: impl FnMut(&Record) -> Result<(), SolverError>,
+        on_profile: impl FnMut(f64, &Profile) -> Result<(), SolverError>,
+    ) -> (Summary, Result<(), SolverError>) {
+        self.run_with_shapes(on_record, on_profile, None)
+    }
+
+    /// As [`run_partial`](Self::run_partial), with a reed's shape at the
+    /// profile angles to `on_shape` (crank angle, deg; the shape).
+    pub fn run_with_shapes(
+        &mut self,
         mut on_record: impl FnMut(&Record) -> Result<(), SolverError>,
         mut on_profile: impl FnMut(f64, &Profile) -> Result<(), SolverError>,
+        on_shape: Option<&mut dyn FnMut(f64, &ReedShape) -> Result<(), SolverError>>,
     ) -> (Summary, Result<(), SolverError>) {
         let c = self.compressor;
         let mut summary = Summary {
@@ -255,7 +272,15 @@ impl<'a> Simulation<'a> {
         let t_end = c.time_of_deg(self.end_deg);
         let mut on_row = |r: &Row| on_record(&Record::from(r));
         let mut on_prof = |_: usize, deg: f64, p: &Profile| on_profile(deg, p);
+        let mut on_shape = on_shape;
+        let mut shapes = |_: usize, deg: f64, w: &ReedShape| match on_shape.as_mut() {
+            Some(f) => f(deg, w),
+            None => Ok(()),
+        };
         let mut sink = Sink::new(&mut on_row, &mut on_prof, self.output);
+        if self.body.reed().is_some() {
+            sink.on_shape = Some(&mut shapes);
+        }
         sink.grid_dt = c.time_of_deg(self.output_step_deg);
         let profiles: Vec<f64> = self
             .profile_angles_deg

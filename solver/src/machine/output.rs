@@ -74,10 +74,27 @@ pub type RowFn<'o> = &'o mut dyn FnMut(&Row) -> Result<(), SolverError>;
 /// A callback for the film profiles: valve index, crank angle (deg), profile.
 pub type ProfileFn<'o> = &'o mut dyn FnMut(usize, f64, &Profile) -> Result<(), SolverError>;
 
+/// A callback for a reed's shape at the profile angles: valve index, crank
+/// angle (deg), `(x, w(x))` on [`SHAPE_POINTS`] points (m).
+pub type ShapeFn<'o> = &'o mut dyn FnMut(usize, f64, &ReedShape) -> Result<(), SolverError>;
+
+/// Points of a reed's reported shape, clamp to tip.
+pub const SHAPE_POINTS: usize = 41;
+
+/// A reed's deflection `w(x)` at [`SHAPE_POINTS`] evenly spaced points from
+/// the clamp to the tip, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReedShape {
+    pub x: [f64; SHAPE_POINTS],
+    pub w: [f64; SHAPE_POINTS],
+}
+
 /// Where rows and profiles go, and when.
 pub struct Sink<'o> {
     pub on_row: RowFn<'o>,
     pub on_profile: ProfileFn<'o>,
+    /// A reed's shape at the profile angles (None: not wanted).
+    pub on_shape: Option<ShapeFn<'o>>,
     pub mode: OutputMode,
     /// Grid spacing, s; rows at `origin + k grid_dt` up to `t_end`.
     pub grid_dt: f64,
@@ -97,6 +114,7 @@ impl<'o> Sink<'o> {
         Self {
             on_row,
             on_profile,
+            on_shape: None,
             mode,
             grid_dt: 1.0,
             origin: 0.0,

@@ -80,6 +80,10 @@ impl Machine<'_> {
         let (p, _) = self.gas_at(t, y)?;
         let deg = self.deg(t);
         for k in 0..self.valves.len() {
+            if let (Some(on_shape), Some(r)) = (sink.on_shape.as_mut(), self.valves[k].reed()) {
+                let q = self.coords_at(k, y);
+                on_shape(k, deg, &r.shape_points(&q))?;
+            }
             if !self.valves[k].phase.film_intact() {
                 continue;
             }

@@ -9,6 +9,7 @@
 
 use super::reed::{Reed, MAX_MODES};
 use super::Coords;
+use crate::machine::output::{ReedShape, SHAPE_POINTS};
 use crate::SolverError;
 
 /// Coordinates a body has, at most: a reed of [`MAX_MODES`] modes.
@@ -150,6 +151,26 @@ impl ReedBody {
         (0..self.n)
             .map(|k| q[2 * k] * self.reed.shape(k, x).0)
             .sum()
+    }
+
+    /// The shape `w(x)` on [`SHAPE_POINTS`] evenly spaced points from the
+    /// clamp to the tip, m.
+    pub fn shape_points(&self, q: &[f64]) -> ReedShape {
+        let l = self.reed.keys.length;
+        let mut s = ReedShape {
+            x: [0.0; SHAPE_POINTS],
+            w: [0.0; SHAPE_POINTS],
+        };
+        for j in 0..SHAPE_POINTS {
+            s.x[j] = l * j as f64 / (SHAPE_POINTS - 1) as f64;
+            // The clamp is at rest exactly (the modal sum there is rounding).
+            s.w[j] = if j == 0 {
+                0.0
+            } else {
+                self.deflection(q, s.x[j])
+            };
+        }
+        s
     }
 
     /// Whether the reed has a stop.
