@@ -371,6 +371,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let mut last = start;
     let r_i = case.valve.port_radius_m;
     let mut trace = Trace::default();
+    trace.reed = modes > 0;
     let mut pr_err: Option<std::io::Error> = None;
     let mut rows = 0u64;
     // What every row does besides being written: the plot's trace and the

@@ -23,6 +23,10 @@ pub struct Trace {
     force_n: Vec<f64>,
     tilt_x_mrad: Vec<f64>,
     tilt_y_mrad: Vec<f64>,
+    /// A reed's tip deflection, mm (the lift is then its port's).
+    tip_mm: Vec<f64>,
+    /// Whether the valve is a reed.
+    pub reed: bool,
 }
 
 impl Trace {
@@ -45,6 +49,7 @@ impl Trace {
         });
         self.tilt_x_mrad.push(rec.tilt_x * 1e3);
         self.tilt_y_mrad.push(rec.tilt_y * 1e3);
+        self.tip_mm.push(rec.tip * 1e3);
     }
 
     fn against_crank(&self, y: &[f64]) -> Vec<(f64, f64)> {
@@ -83,7 +88,15 @@ pub fn plot_run(
     // On the millimetre axis the lift on the film (microns) is a flat
     // line: it gets the right-hand axis, over the film phase only.
     let lifts_on_film = film_lift.iter().any(|p| p.1.is_finite() && p.1 > 0.0);
+    let tip = trace.against_crank(&trace.tip_mm);
     let mut panels = lift_and_velocity(&lift, lifts_on_film.then_some(&film_lift[..]), &velocity);
+    if trace.reed {
+        // The reed's port lift beside its tip's deflection.
+        panels[0].series = vec![
+            Series::solid("port lift w(x_p)", &lift),
+            Series::solid("tip deflection w(L)", &tip),
+        ];
+    }
     panels.extend([
         Panel {
             y_label: "pressure (bar)",

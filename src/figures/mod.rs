@@ -8,6 +8,7 @@
 //! * [`tilt`]: the film under a tilting valve; [`cavity`]: the 2-D
 //!   mass-conserving film's cavity; [`cycle`]: the cycle at periodic
 //!   steady state; [`gas`]: real refrigerants and the oil's viscosity;
+//! * [`reed`]: the reed valve's shape, its 2-D film and its delay;
 //! * [`common`]: what they share (a stroke's trace, cases with overrides,
 //!   the series CSV).
 
@@ -15,6 +16,7 @@ pub mod cavity;
 mod common;
 pub mod cycle;
 pub mod gas;
+pub mod reed;
 mod studies;
 pub mod tilt;
 
@@ -332,8 +334,11 @@ pub fn run(args: &FiguresArgs) -> Result<ExitCode, CliError> {
     gas::oil_temperature_and_dilution(dir, &base, args.quick)?;
     gas::real_against_perfect_stroke(dir, &base)?;
     cavity::cavity_maps(dir, args.quick)?;
+    reed::shapes(dir, &base)?;
+    reed::pressure_under_reed(dir, &base, args.quick)?;
+    reed::delay_against_viscosity(dir, &base, args.quick)?;
     println!(
-        "figures: 21 figures (PNG, SVG, CSV) in {:.1} s -> {}",
+        "figures: 24 figures (PNG, SVG, CSV) in {:.1} s -> {}",
         start.elapsed().as_secs_f64(),
         dir.display()
     );

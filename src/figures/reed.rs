@@ -1,0 +1,275 @@
+//! The reed valve's figures (docs/model.md, the reed valve):
+//!
+//! * Fig. 20: the reed's shape `w(x)` at crank angles through lift-off,
+//!   the peeling of its film and rupture (the level `fem` film);
+//! * Fig. 21: the 2-D film's pressure over the land under the bending reed
+//!   (`fem2d`, the gap linearised about the port, `reynolds` cavitation) at
+//!   lift-off and just before rupture, the cavity outlined;
+//! * Fig. 22: the opening delay against the oil's viscosity for the reed
+//!   and for the plate of the same static stiffness at the port.
+
+use std::path::Path;
+
+use rayon::prelude::*;
+use stiction_solver::case::Case;
+use stiction_solver::machine::output::ReedShape;
+use stiction_solver::valve::reed::{Reed, ReedKeys};
+
+use super::common::{trace, with, write_series_csv, Trace};
+use crate::plot::{heat_map, line_chart_legend_below, HeatPanel, Series};
+use crate::run_cmd::simulate_with_shapes;
+use crate::CliError;
+
+/// A reed stroke's trace and its shapes at the profile angles.
+fn reed_trace(case: &Case) -> Result<(Trace, Vec<(f64, ReedShape)>), CliError> {
+    let (mut records, mut profiles, mut shapes) = (Vec::new(), Vec::new(), Vec::new());
+    let mut on_shape = |deg: f64, s: &ReedShape| {
+        shapes.push((deg, *s));
+        Ok(())
+    };
+    let outcome = simulate_with_shapes(
+        case,
+        |r| {
+            records.push(*r);
+            Ok(())
+        },
+        |deg, p| {
+            profiles.push((deg, p.clone()));
+            Ok(())
+        },
+        Some(&mut on_shape),
+    )?;
+    if let Some(e) = outcome.error {
+        return Err(e.into());
+    }
+    let t = Trace {
+        summary: outcome.summary,
+        records,
+        profiles,
+    };
+    Ok((t, shapes))
+}
+
+/// Fig. 20: the default reed's shape from lift-off (25.46 deg) to just
+/// past rupture (51.94 deg), in micrometres over the reed's length.
+pub fn shapes(dir: &Path, base: &Case) -> Result<(), CliError> {
+    let mut case = with(base, &["valve.kind=reed".into()])?;
+    case.run.profile_angles_deg = vec![27.0, 35.0, 45.0, 50.0, 51.9, 53.0];
+    let (t, shapes) = reed_trace(&case)?;
+    let rupture = t.summary.rupture_deg.unwrap_or(f64::NAN);
+    let series: Vec<(String, Vec<(f64, f64)>)> = shapes
+        .iter()
+        .map(|(deg, s)| {
+            let state = if *deg < rupture {
+                "on the film"
+            } else {
+                "ruptured"
+            };
+            (
+                format!("{deg:.1} deg ({state})"),
+                s.x.iter()
+                    .zip(&s.w)
+                    .map(|(x, w)| (x * 1e3, w * 1e6))
+                    .collect(),
+            )
+        })
+        .collect();
+    let (x, y) = (
+        "distance from the clamp, x (mm); the port at 20 mm",
+        "deflection w (um)",
+    );
+    write_series_csv(dir, "fig20_reed_shape", x, y, &series)?;
+    let s: Vec<Series> = series.iter().map(|(l, p)| Series::solid(l, p)).collect();
+    // The legend below: the ruptured reed's bulge fills the top right.
+    line_chart_legend_below(
+        &dir.join("fig20_reed_shape"),
+        &format!(
+            "Fig. 20: the reed's deflection, lift-off to rupture ({rupture:.2} deg), level film"
+        ),
+        x,
+        y,
+        &s,
+    )
+}
+
+/// Fig. 21: the film's pressure over the land under the reed on the 2-D
+/// film (the gap linearised about the port), `reynolds` cavitation, from
+/// just after lift-off to just before rupture.
+pub fn pressure_under_reed(dir: &Path, base: &Case, quick: bool) -> Result<(), CliError> {
+    let (n_r, n_phi) = if quick { (8, 32) } else { (16, 96) };
+    let mut case = with(
+        base,
+        &[
+            "valve.kind=reed".into(),
+            "reed.gap=linear".into(),
+            "film.model=fem2d".into(),
+            format!("film.nr={n_r}"),
+            format!("film.nphi={n_phi}"),
+            "film.cavitation=reynolds".into(),
+            "film.qp=active-set".into(),
+        ],
+    )?;
+    // Lift-off and rupture of this run (25.46 and 34.6 deg: the cavity
+    // ruptures the film sooner than the full film's 51.6), a first run to
+    // find them.
+    let mut probe = case.clone();
+    probe.run.output = "none".into();
+    probe.run.profile_angles_deg.clear();
+    let s = trace(&probe)?.summary;
+    let (Some(lift_off), Some(rupture)) = (s.lift_off_deg, s.rupture_deg) else {
+        return Err(CliError::Input(
+            "the reed's film did not lift and rupture".into(),
+        ));
+    };
+    case.run.profile_angles_deg = vec![lift_off + 0.5, 0.5 * (lift_off + rupture), rupture - 0.3];
+    let (t, _) = reed_trace(&case)?;
+    let mut panels_data = Vec::new();
+    let path = dir.join("fig21_reed_film_pressure_2d.csv");
+    let csv_err = |source| CliError::Csv {
+        path: path.display().to_string(),
+        source,
+    };
+    let mut w = csv::Writer::from_path(&path).map_err(csv_err)?;
+    w.write_record(["crank_deg", "r_m", "phi_rad", "p_pa", "cavitated"])
+        .map_err(csv_err)?;
+    for (deg, p) in &t.profiles {
+        for k in 0..p.radii.len() {
+            w.write_record([
+                format!("{}", (deg * 1e6).round() / 1e6),
+                format!("{:e}", p.radii[k]),
+                format!("{:e}", p.phi[k]),
+                format!("{:e}", p.pressure[k]),
+                format!("{}", u8::from(p.theta[k] == 0.0)),
+            ])
+            .map_err(csv_err)?;
+        }
+        let rec = t.records.iter().min_by(|a, b| {
+            (a.crank_deg - deg)
+                .abs()
+                .total_cmp(&(b.crank_deg - deg).abs())
+        });
+        let caption = match rec {
+            Some(r) => format!(
+                "{deg:.1} deg: w(x_p) {:.1} um, w'(x_p) {:.0} urad, cavity {:.1} %",
+                r.lift * 1e6,
+                r.tilt_x * 1e6,
+                100.0 * r.cavity_fraction
+            ),
+            None => format!("{deg:.1} deg"),
+        };
+        let rings: Vec<f64> = p.radii.iter().step_by(n_phi).map(|r| r * 1e3).collect();
+        let kpa: Vec<f64> = p.pressure.iter().map(|v| v * 1e-3).collect();
+        let cavity: Vec<bool> = p.theta.iter().map(|t| *t == 0.0).collect();
+        panels_data.push((caption, rings, kpa, cavity));
+    }
+    w.flush().map_err(|source| CliError::Write {
+        path: path.display().to_string(),
+        source,
+    })?;
+    let panels: Vec<HeatPanel> = panels_data
+        .iter()
+        .map(|(caption, rings, kpa, cavity)| HeatPanel {
+            caption: caption.clone(),
+            radii: rings,
+            n_phi,
+            value: kpa,
+            outlined: cavity,
+        })
+        .collect();
+    heat_map(
+        &dir.join("fig21_reed_film_pressure_2d"),
+        &format!(
+            "Fig. 21: film under the reed (fem2d, linear gap, reynolds; rupture {rupture:.2} deg)"
+        ),
+        (
+            "angle from the tip side, phi (deg)",
+            "radius (mm)",
+            "p (kPa)",
+        ),
+        &panels,
+    )
+}
+
+/// Fig. 22: the opening delay against the oil's viscosity, the reed (3
+/// modes) on the level film and on the 2-D film (the gap linearised about
+/// the port), and the plate of its static stiffness at the port `k_p`,
+/// with the mass of its first mode there, `m_r / phi_1(x_p)^2` (the
+/// plate's other keys the case's).
+pub fn delay_against_viscosity(dir: &Path, base: &Case, quick: bool) -> Result<(), CliError> {
+    let viscosities: Vec<f64> = if quick {
+        vec![100.0, 400.0, 1000.0]
+    } else {
+        vec![50.0, 100.0, 200.0, 400.0, 700.0, 1000.0, 1500.0, 2000.0]
+    };
+    let reed = Reed::new(
+        "reed",
+        &ReedKeys::representative(),
+        base.valve.hardware().outer_radius(),
+    )?;
+    let body = stiction_solver::valve::ReedBody::new(reed.clone());
+    let (mass, _) = reed.equivalent_plate();
+    let k_p = body.port_stiffness();
+    let plate = vec![
+        format!("valve.mass_kg={mass:e}"),
+        format!("valve.k1_n_m={k_p:e}"),
+    ];
+    let reed_sets = vec!["valve.kind=reed".to_string()];
+    let (n_r, n_phi) = if quick { (8, 32) } else { (16, 64) };
+    let reed_2d = vec![
+        "valve.kind=reed".to_string(),
+        "film.model=fem2d".into(),
+        "reed.gap=linear".into(),
+        format!("film.nr={n_r}"),
+        format!("film.nphi={n_phi}"),
+    ];
+    let jobs: Vec<(usize, f64, Vec<String>)> = viscosities
+        .iter()
+        .flat_map(|nu| {
+            [(0, &reed_sets), (1, &plate), (2, &reed_2d)].map(|(k, sets)| {
+                let mut s = sets.clone();
+                s.push(format!("film.viscosity_cst={nu}"));
+                s.push("run.output=none".into());
+                (k, *nu, s)
+            })
+        })
+        .collect();
+    let delays: Vec<Result<(usize, f64, Option<f64>), CliError>> = jobs
+        .par_iter()
+        .map(|(k, nu, sets)| {
+            let mut c = with(base, sets)?;
+            c.run.profile_angles_deg.clear();
+            Ok((*k, *nu, trace(&c)?.summary.delay_deg))
+        })
+        .collect();
+    let mut series = vec![
+        ("reed, 3 modes".to_string(), Vec::new()),
+        (
+            format!("plate, k_1 = {k_p:.0} N/m, m = {:.3} g", mass * 1e3),
+            Vec::new(),
+        ),
+        (
+            format!("reed on the 2-D film, linear gap, {n_r} x {n_phi}"),
+            Vec::new(),
+        ),
+    ];
+    for d in delays {
+        let (k, nu, delay) = d?;
+        if let Some(delay) = delay {
+            series[k].1.push((nu, delay));
+        }
+    }
+    let (name, x, y) = (
+        "fig22_delay_reed_and_plate",
+        "viscosity (cSt)",
+        "opening delay (deg)",
+    );
+    write_series_csv(dir, name, x, y, &series)?;
+    let s: Vec<Series> = series.iter().map(|(l, p)| Series::solid(l, p)).collect();
+    line_chart_legend_below(
+        &dir.join(name),
+        "Fig. 22: opening delay, the reed and the plate of its port stiffness",
+        x,
+        y,
+        &s,
+    )
+}
