@@ -47,7 +47,7 @@ pub fn run(args: &ValidateArgs) -> Result<ExitCode, CliError> {
 }
 
 /// The case families of the report, in order: (title, file stem, what they check).
-const FAMILIES: [(&str, &str, &str); 9] = [
+const FAMILIES: [(&str, &str, &str); 10] = [
     (
         "Closed forms, P1 elements",
         "closed_forms_p1",
@@ -93,6 +93,11 @@ const FAMILIES: [(&str, &str, &str); 9] = [
         "reed",
         "The clamped-free Euler-Bernoulli modes of the representative reed: the frequencies against roots of cos b cosh b = -1 found by bisection (N is the mode), the modes' orthonormality by quadrature and the static deflection at the port of the modal sum against the cantilever's P x_p^3/(3 EI) (N is the number of modes: order about 3, the tail of sum phi_n(x_p)^2/beta_n^4).",
     ),
+    (
+        "The reed on its film",
+        "reed_stroke",
+        "The reed in the stroke. One mode on the level film (no structural damping, no stop) against stiction run of its equivalent plate (mass m_r/phi_1(x_p)^2, stiffness m_r omega_1^2/phi_1(x_p)^2, one stage) as run.rtol tightens (N = -log10 rtol): the two integrations agree to their error and, at 1e-10, to the event tolerance (1e-10 s = 1.05e-6 deg), so no order is claimed there. The 2-D film with the gap linearised about the port: the rupture's change from n_r = N to 2N (order 2).",
+    ),
 ];
 
 /// The family (index into [`FAMILIES`]) of a validation case.
@@ -109,6 +114,8 @@ fn family(case: &str) -> usize {
         6
     } else if case.starts_with("film2d") {
         7
+    } else if case.starts_with("reed-stroke") {
+        9
     } else if case.starts_with("reed-") {
         8
     } else if case.contains("[p2]") {

@@ -46,7 +46,7 @@ pub use film2d::{film2d_series, FILM2D_REFERENCE_RINGS, FILM2D_RINGS};
 pub use film_cases::{cases, run_case, Case, Quantity, Reference};
 pub use limits::{narrow_land_series, stefan_limit_series};
 pub use real_gas::real_gas_series;
-pub use reed::reed_series;
+pub use reed::{reed_series, reed_stroke_series};
 
 /// The representative geometry of docs/model.md, the representative case: `R_i = 7 mm`, `X = 1.2`,
 /// `h_0 = 25.4 um`, 400 cSt at 950 kg/m^3.
@@ -88,6 +88,7 @@ pub fn run() -> Result<Report, SolverError> {
     series.extend(cycle_series()?);
     series.extend(real_gas_series()?);
     series.extend(reed_series()?);
+    series.extend(reed_stroke_series()?);
     let passed = series.iter().all(|s| s.passed);
     Ok(Report { series, passed })
 }

@@ -3,10 +3,14 @@
 //! modal sum's static deflection against the cantilever's closed form.
 
 use stiction_mesh::quadrature::GaussLegendre;
+use stiction_solver::case::Case;
+use stiction_solver::stroke::{Simulation, Summary};
+use stiction_solver::valve::coupling::FilmForceModel;
 use stiction_solver::valve::reed::{Reed, ReedKeys, MAX_MODES};
 use stiction_solver::SolverError;
 
 use crate::cavity::bisect;
+use crate::closed_form_film::film_for_case;
 use crate::convergence::{Criteria, Series};
 
 /// The representative reed with every mode this program allows, over the
@@ -95,6 +99,115 @@ pub fn reed_series() -> Result<Vec<Series>, SolverError> {
             "w(x_p) against P x_p^3/(3 EI) (rel)",
             &statics,
             Criteria::fitted(2.5),
+        ),
+    ])
+}
+
+/// A stroke of the case with the overrides `sets` (no rows), its summary.
+fn stroke(sets: &[String]) -> Result<Summary, SolverError> {
+    let mut c = Case::default();
+    for s in sets {
+        c.set(s)?;
+    }
+    c.run.output = "none".into();
+    c.run.profile_angles_deg.clear();
+    c.validate()?;
+    let mut film = film_for_case(&c)?;
+    let film = film.as_deref_mut().map(|f| f as &mut dyn FilmForceModel);
+    Simulation::from_case(&c, film)?.run(|_| Ok(()), |_, _| Ok(()))
+}
+
+/// The reed on the film in the stroke: one mode on the level film (no
+/// structural damping, no stop) against `stiction run` of its equivalent
+/// plate as `run.rtol` tightens (N = -log10 rtol; they agree to the
+/// integration's error and, at the last, to the event tolerance 1e-10 s =
+/// 1.05e-6 deg), and the 2-D film with the gap linearised about the port:
+/// the rupture's change from one mesh to the next finer (N = n_r).
+pub fn reed_stroke_series() -> Result<Vec<Series>, SolverError> {
+    let keys = ReedKeys {
+        modes: 1,
+        ..ReedKeys::representative()
+    };
+    let (m, k) = Reed::new("reed", &keys, 8.4e-3)?.equivalent_plate();
+    let plate = [
+        format!("valve.mass_kg={m:e}"),
+        format!("valve.k1_n_m={k:e}"),
+        format!("valve.k2_n_m={k:e}"),
+        "valve.stop_height_m=1".into(),
+    ];
+    let reed = [
+        "valve.kind=reed".to_string(),
+        "reed.modes=1".into(),
+        "reed.damping_ratio=0".into(),
+        "reed.stop_height_m=0".into(),
+    ];
+    let (mut rupture, mut impact, mut eta) = (Vec::new(), Vec::new(), Vec::new());
+    for rtol in [1e-6, 1e-8, 1e-10] {
+        let with = |base: &[String]| {
+            let mut s = base.to_vec();
+            s.push(format!("run.rtol={rtol:e}"));
+            stroke(&s)
+        };
+        let (a, b) = (with(&reed)?, with(&plate)?);
+        let n = (-f64::log10(rtol)).round() as usize;
+        let d = |x: Option<f64>, y: Option<f64>| match (x, y) {
+            (Some(x), Some(y)) => (x - y).abs(),
+            _ => f64::INFINITY,
+        };
+        rupture.push((n, rtol, d(a.rupture_deg, b.rupture_deg)));
+        impact.push((n, rtol, d(a.first_impact_deg, b.first_impact_deg)));
+        eta.push((
+            n,
+            rtol,
+            (a.volumetric_efficiency - b.volumetric_efficiency).abs(),
+        ));
+    }
+    let mut ruptures = Vec::new();
+    for (nr, nphi) in [(8, 32), (16, 64), (32, 128)] {
+        let s = stroke(&[
+            "valve.kind=reed".into(),
+            "film.model=fem2d".into(),
+            "reed.gap=linear".into(),
+            format!("film.nr={nr}"),
+            format!("film.nphi={nphi}"),
+        ])?;
+        let r = s
+            .rupture_deg
+            .ok_or_else(|| SolverError::Case("the reed's 2-D film did not rupture".into()))?;
+        ruptures.push((nr, r));
+    }
+    let mesh: Vec<(usize, f64, f64)> = ruptures
+        .windows(2)
+        .map(|w| (w[0].0, 1.0 / w[0].0 as f64, (w[1].1 - w[0].1).abs()))
+        .collect();
+    // Measured: rupture 8.5e-8, 2.0e-9, 5.1e-7 deg (the last at the event
+    // tolerance); first impact 2.7e-9, 3.5e-8, 2.8e-7 deg; eta_v 1.2e-5
+    // (the closing's chatter follows the integration error at 1e-6),
+    // 4.4e-7, 5.1e-9.
+    Ok(vec![
+        Series::new(
+            "reed-stroke plate rupture (N=-log10 rtol)",
+            "|rupture, 1 mode - equivalent plate| (deg)",
+            &rupture,
+            Criteria::exact(2.1e-6),
+        ),
+        Series::new(
+            "reed-stroke plate impact (N=-log10 rtol)",
+            "|first impact, 1 mode - equivalent plate| (deg)",
+            &impact,
+            Criteria::exact(2.1e-6),
+        ),
+        Series::new(
+            "reed-stroke plate eta_v (N=-log10 rtol)",
+            "|eta_v, 1 mode - equivalent plate|",
+            &eta,
+            Criteria::exact(2e-5).with_tolerance_at(10, 5e-8),
+        ),
+        Series::new(
+            "reed-stroke fem2d-linear (N=n_r, n_phi=4 n_r)",
+            "|rupture(N) - rupture(2N)| (deg)",
+            &mesh,
+            Criteria::fitted(1.5),
         ),
     ])
 }
