@@ -17,8 +17,9 @@ use stiction_solver::decimal;
 pub use stiction_validation::cycle_run::{run_cycle, CycleOutcome};
 
 use crate::run_cmd::CaseArgs;
-use crate::timeseries::{cycle_columns, NumericCsv, CYCLE_PROFILE_COLUMNS};
+use crate::timeseries::{cycle_columns, reed_columns, NumericCsv, CYCLE_PROFILE_COLUMNS};
 use crate::CliError;
+use stiction_solver::valve::Body;
 
 #[derive(Debug, Args)]
 pub struct CycleArgs {
@@ -208,9 +209,20 @@ fn write_cycles(path: &Path, run: &CycleRun) -> Result<(), CliError> {
 /// `timeseries.csv` and `profiles.csv` of the last cycle, times and
 /// angles from its TDC.
 fn write_last_cycle(out: &Path, case: &Case, run: &CycleRun) -> Result<(), CliError> {
-    let columns = cycle_columns();
-    let cols: Vec<&str> = columns.iter().map(String::as_str).collect();
-    let mut ts = NumericCsv::create(&out.join("timeseries.csv"), &cols)?;
+    let mut columns = cycle_columns();
+    // Each reed's tip and modes end the rows (suction, then discharge).
+    let modes_of = |b: Body| b.reed().map_or(0, |r| r.modes());
+    let discharge = match case.discharge_kind()? {
+        stiction_solver::case::DischargeKind::Ideal => 0,
+        stiction_solver::case::DischargeKind::Dynamic => modes_of(case.discharge_body()?),
+    };
+    let modes = [modes_of(case.suction_body()?), discharge];
+    for (side, n) in ["suction_", "discharge_"].iter().zip(modes) {
+        if n > 0 {
+            columns.extend(reed_columns(side, n));
+        }
+    }
+    let mut ts = NumericCsv::create_with_reeds(&out.join("timeseries.csv"), &columns, modes)?;
     let deg0 = 360.0 * run.cycles.len().saturating_sub(1) as f64;
     for r in &run.rows {
         ts.write(|w| w.cycle_row(r, run.origin, deg0))

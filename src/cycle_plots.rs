@@ -79,6 +79,11 @@ pub fn draw(out: &Path, case: &Case, run: &CycleRun) -> Result<(), CliError> {
     let p = pick(&|r| r.p_cyl * 1e-5);
     let lift_s = pick(&|r| r.valves[0].lift * 1e3);
     let lift_d = pick(&|r| r.valves[1].lift * 1e3);
+    // A reed's tip beside its port's lift.
+    let tip_s = pick(&|r| r.valves[0].tip * 1e3);
+    let tip_d = pick(&|r| r.valves.get(1).map_or(0.0, |v| v.tip) * 1e3);
+    let reed_s = case.suction_is_reed()?;
+    let reed_d = case.discharge_valve.kind == "reed";
     let ends = [0.0, 360.0];
     let level = |x: f64| -> Vec<(f64, f64)> { ends.iter().map(|&a| (a, x * 1e-5)).collect() };
     let (p_s, p_d) = (
@@ -115,13 +120,25 @@ pub fn draw(out: &Path, case: &Case, run: &CycleRun) -> Result<(), CliError> {
             Panel {
                 secondary: None,
                 y_label: "suction lift (mm)",
-                series: vec![curve("suction valve", &lift_s)],
+                series: match reed_s {
+                    true => vec![
+                        curve("suction reed, port lift w(x_p)", &lift_s),
+                        curve("tip deflection w(L)", &tip_s),
+                    ],
+                    false => vec![curve("suction valve", &lift_s)],
+                },
                 legend: SeriesLabelPosition::UpperRight,
             },
             Panel {
                 secondary: None,
                 y_label: "discharge lift (mm)",
-                series: vec![curve("discharge valve", &lift_d)],
+                series: match reed_d {
+                    true => vec![
+                        curve("discharge reed, port lift w(x_p)", &lift_d),
+                        curve("tip deflection w(L)", &tip_d),
+                    ],
+                    false => vec![curve("discharge valve", &lift_d)],
+                },
                 legend: SeriesLabelPosition::UpperLeft,
             },
         ],
