@@ -135,17 +135,21 @@ impl SummaryJson {
             ("end_deg", f(self.end_deg)),
             ("wall_time_s", f(self.wall_time_s)),
         ];
-        if let Some(r) = &self.reed {
-            cols.extend([
-                ("port_lift_at_rupture_m", o(r.port_lift_at_rupture_m)),
-                (
-                    "tip_deflection_at_rupture_m",
-                    o(r.tip_deflection_at_rupture_m),
-                ),
-                ("max_tip_deflection_m", f(r.max_tip_deflection_m)),
-                ("stop_contact_s", f(r.stop_contact_s)),
-            ]);
-        }
+        // A reed's keys, empty for a plate: every row of a study has the
+        // same columns, whichever valve.kind it takes.
+        let r = self.reed.as_ref();
+        cols.extend([
+            (
+                "port_lift_at_rupture_m",
+                o(r.and_then(|r| r.port_lift_at_rupture_m)),
+            ),
+            (
+                "tip_deflection_at_rupture_m",
+                o(r.and_then(|r| r.tip_deflection_at_rupture_m)),
+            ),
+            ("max_tip_deflection_m", o(r.map(|r| r.max_tip_deflection_m))),
+            ("stop_contact_s", o(r.map(|r| r.stop_contact_s))),
+        ]);
         cols
     }
 }

@@ -272,3 +272,42 @@ fn bad_reed_input_is_refused_before_anything_is_written() {
         assert!(!dir.exists());
     }
 }
+
+#[test]
+fn a_sweep_over_reed_keys_and_over_the_valve_kind_has_one_table() {
+    // The reed's columns are in every study row (empty for a plate), so
+    // a sweep may vary reed.* keys or valve.kind itself.
+    let dir = out_dir("sweep");
+    let (code, out, err) = common::stiction(&[
+        "sweep",
+        "--set",
+        "valve.kind=reed",
+        "--vary",
+        "reed.thickness_m=2.5e-4,3.5e-4",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{out}\n{err}");
+    let text = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let mut rows = text.lines().map(|l| l.split(',').collect::<Vec<_>>());
+    let header = rows.next().unwrap();
+    let col = |k: &str| header.iter().position(|h| *h == k).unwrap();
+    let rows: Vec<Vec<&str>> = rows.collect();
+    let lift = |r: &Vec<&str>| r[col("port_lift_at_rupture_m")].parse::<f64>().unwrap();
+    // A thinner reed is softer: it lifts further on the film before it
+    // ruptures (measured 127 um against 96 um).
+    assert!(lift(&rows[0]) > lift(&rows[1]), "{text}");
+    let dir = out_dir("sweep-kind");
+    let (code, out, err) = common::stiction(&[
+        "sweep",
+        "--vary",
+        "valve.kind=plate,reed",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{out}\n{err}");
+    let text = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let widths: Vec<usize> = text.lines().map(|l| l.split(',').count()).collect();
+    assert!(widths.iter().all(|w| *w == widths[0]), "{text}");
+    assert!(text.lines().nth(1).unwrap().contains("plate"));
+}
