@@ -142,6 +142,41 @@ fn on_the_2d_film_the_linear_gap_converges_to_the_rupture_of_docs_model() {
 }
 
 #[test]
+fn on_the_2d_film_the_full_gap_bulges_over_the_port_and_its_curvature_converges() {
+    // The gap h_0 + w(x) under the bending reed: rupture at 49.657, 49.837,
+    // 49.882, 49.893 deg from 8 x 32 to 64 x 256 (order 2.0; docs/model.md:
+    // 49.90), the tip 28.3 um below the seat plane then.
+    let at = |nr: &str, nphi: &str, gap: &str| {
+        summary(
+            "run",
+            &format!("full-{nr}-{gap}"),
+            &[
+                "valve.kind=reed",
+                "film.model=fem2d",
+                &format!("reed.gap={gap}"),
+                &format!("film.nr={nr}"),
+                &format!("film.nphi={nphi}"),
+                "run.output=none",
+            ],
+        )
+    };
+    let (coarse, fine) = (at("16", "64", "full"), at("32", "128", "full"));
+    let r = num(&fine, "rupture_deg");
+    // 0.018 deg short of the 64 x 256 value (measured).
+    assert!((r - 49.90).abs() < 0.03, "{r}");
+    let tip = num(&fine, "tip_deflection_at_rupture_m");
+    assert!((-29e-6..-27.5e-6).contains(&tip), "{tip}");
+    // The full gap against the linear one: the difference is the
+    // curvature's, not the mesh's (1.7604 and 1.7640 deg, measured).
+    let lin = (at("16", "64", "linear"), at("32", "128", "linear"));
+    let d = |a: &serde_json::Value, b: &serde_json::Value| {
+        num(a, "rupture_deg") - num(b, "rupture_deg")
+    };
+    let (d16, d32) = (d(&lin.0, &coarse), d(&lin.1, &fine));
+    assert!(d16 > 1.7 && (d32 - d16).abs() < 0.01, "{d16} {d32}");
+}
+
+#[test]
 fn the_cycle_with_two_reeds_reaches_its_periodic_state_with_its_energy_balanced() {
     let dir = out_dir("cycle");
     let (code, out, err) = common::stiction(&[
@@ -223,8 +258,8 @@ fn bad_reed_input_is_refused_before_anything_is_written() {
         ),
         ("reed.gap=curved", "reed.gap must be \"full\" or \"linear\""),
         (
-            "film.model=fem2d",
-            "the full gap h_0 + w(x) under the bending reed is not built",
+            "film.model=fem2d film.cavitation=reynolds",
+            "is built for the full 2-D film in this version",
         ),
         (
             "reed.gap=linear",
@@ -232,15 +267,17 @@ fn bad_reed_input_is_refused_before_anything_is_written() {
         ),
     ] {
         let dir = out_dir("bad");
-        let (code, _, err) = common::stiction(&[
+        let mut args = vec![
             "run",
             "--out",
             dir.to_str().unwrap(),
             "--set",
             "valve.kind=reed",
-            "--set",
-            set,
-        ]);
+        ];
+        for s in set.split(' ') {
+            args.extend(["--set", s]);
+        }
+        let (code, _, err) = common::stiction(&args);
         assert_ne!(code, 0, "{set} accepted");
         assert!(err.contains(message), "{set}: {err}");
         assert!(!dir.exists(), "{set}: outputs written before the refusal");

@@ -261,6 +261,10 @@ impl<'a> Simulation<'a> {
             c.suction_plenum(),
         )
         .with_body(self.body.clone());
+        let valve = match valve {
+            Ok(v) => v,
+            Err(e) => return (summary, Err(e)),
+        };
         let mut m = match Machine::new(c, vec![valve], false, self.settings) {
             Ok(m) => m,
             Err(e) => return (summary, Err(e)),

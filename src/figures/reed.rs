@@ -75,7 +75,7 @@ pub fn shapes(dir: &Path, base: &Case) -> Result<(), CliError> {
         })
         .collect();
     let (x, y) = (
-        "distance from the clamp, x (mm); the port at 20 mm",
+        "x from the clamp (mm; the port at 20 mm)",
         "deflection w (um)",
     );
     write_series_csv(dir, "fig20_reed_shape", x, y, &series)?;
@@ -192,7 +192,7 @@ pub fn pressure_under_reed(dir: &Path, base: &Case, quick: bool) -> Result<(), C
 
 /// Fig. 22: the opening delay against the oil's viscosity, the reed (3
 /// modes) on the level film and on the 2-D film (the gap linearised about
-/// the port), and the plate of its static stiffness at the port `k_p`,
+/// the port, and the full gap under the bending reed), and the plate of its static stiffness at the port `k_p`,
 /// with the mass of its first mode there, `m_r / phi_1(x_p)^2` (the
 /// plate's other keys the case's).
 pub fn delay_against_viscosity(dir: &Path, base: &Case, quick: bool) -> Result<(), CliError> {
@@ -222,10 +222,12 @@ pub fn delay_against_viscosity(dir: &Path, base: &Case, quick: bool) -> Result<(
         format!("film.nr={n_r}"),
         format!("film.nphi={n_phi}"),
     ];
+    let mut reed_full = reed_2d.clone();
+    reed_full[2] = "reed.gap=full".into();
     let jobs: Vec<(usize, f64, Vec<String>)> = viscosities
         .iter()
         .flat_map(|nu| {
-            [(0, &reed_sets), (1, &plate), (2, &reed_2d)].map(|(k, sets)| {
+            [(0, &reed_sets), (1, &plate), (2, &reed_2d), (3, &reed_full)].map(|(k, sets)| {
                 let mut s = sets.clone();
                 s.push(format!("film.viscosity_cst={nu}"));
                 s.push("run.output=none".into());
@@ -249,6 +251,10 @@ pub fn delay_against_viscosity(dir: &Path, base: &Case, quick: bool) -> Result<(
         ),
         (
             format!("reed on the 2-D film, linear gap, {n_r} x {n_phi}"),
+            Vec::new(),
+        ),
+        (
+            format!("reed on the 2-D film, full gap h_0 + w(x), {n_r} x {n_phi}"),
             Vec::new(),
         ),
     ];

@@ -279,13 +279,17 @@ impl Case {
                     self.film.model
                 )))
             }
-            ("full", true) => {
+            ("full", true) if self.film.cavitation != "none" => {
                 return Err(SolverError::Case(format!(
-                    "{kind} on film.model = \"fem2d\" takes {reed_table}.gap = \"linear\" in this \
-                     version (the tilting plate's 2-D film at the pose w(x_p), w'(x_p), docs/model.md); \
-                     the full gap h_0 + w(x) under the bending reed is not built yet"
+                    "{kind} with {reed_table}.gap = \"full\" (the gap h_0 + w(x) under the \
+                     bending reed) is built for the full 2-D film in this version, got \
+                     film.cavitation = {:?}: set film.cavitation = \"none\", or \
+                     {reed_table}.gap = \"linear\" (the cavitating films at the pose w(x_p), \
+                     w'(x_p))",
+                    self.film.cavitation
                 )))
             }
+            ("full", true) => {}
             (other, _) => {
                 return Err(SolverError::Case(format!(
                     "{reed_table}.gap must be \"full\" or \"linear\", got {other:?}"
@@ -293,6 +297,8 @@ impl Case {
             }
         }
         let r = Reed::new(reed_table, &keys.keys(), outer_radius)?;
-        Ok(Body::Reed(Box::new(ReedBody::new(r))))
+        let mut body = ReedBody::new(r);
+        body.full_gap = fem2d && keys.gap == "full";
+        Ok(Body::Reed(Box::new(body)))
     }
 }

@@ -48,7 +48,12 @@ pub struct ValveSetup<'a> {
 
 impl ValveSetup<'_> {
     /// The valve at rest on its film at TDC, on `side` of the cylinder.
-    fn valve(&mut self, side: Side, reform: FilmReform, plenum: Plenum) -> Valve<'_> {
+    fn valve(
+        &mut self,
+        side: Side,
+        reform: FilmReform,
+        plenum: Plenum,
+    ) -> Result<Valve<'_>, SolverError> {
         let film = self
             .film
             .as_deref_mut()
@@ -191,9 +196,9 @@ impl<'a> Cycle<'a> {
         let ideal = self.discharge.is_none();
         let mut valves = vec![self
             .suction
-            .valve(Side::Suction, reform, c.suction_plenum())];
+            .valve(Side::Suction, reform, c.suction_plenum())?];
         if let Some(d) = self.discharge.as_mut() {
-            valves.push(d.valve(Side::Discharge, reform, c.discharge_plenum()));
+            valves.push(d.valve(Side::Discharge, reform, c.discharge_plenum())?);
         }
         let mut m = Machine::new(c, valves, ideal, self.settings)?;
         if let Some(real) = self.gas.cylinder(&c)? {

@@ -29,16 +29,23 @@ pub(super) struct Cells<'a> {
     pub trig: &'a [[(f64, f64); RULE_POINTS]],
     /// Dirichlet pressures: ring 0, then ring n_r.
     pub bc: &'a [f64],
+    /// A bending reed's residual gap at every quadrature point, cell by
+    /// cell (`(i n_phi + j) points + q`), m (None: the affine gap).
+    pub residual: Option<&'a [f64]>,
 }
 
 impl Cells<'_> {
     /// The 4 x 4 matrix of cell `(i, j)`: `sum_q h_q^3 S_q` with the gap
-    /// `h = h_v + r (a_x cos(phi) + a_y sin(phi))` at each point.
+    /// `h = h_v + r (a_x cos(phi) + a_y sin(phi))` (plus a bending reed's
+    /// residual) at each point.
     pub fn matrix(&self, i: usize, j: usize, pose: &Pose) -> [f64; 16] {
         let mut ke = [0.0; 16];
+        let points = self.rules[i].len();
+        let first = (i * self.trig.len() + j) * points;
         for (q, (p, s)) in self.rules[i].iter().zip(&self.stiffness[i]).enumerate() {
             let (c, sn) = self.trig[j][q % RULE_POINTS];
-            let h = pose.gap + p.r * (pose.tilt_x * c + pose.tilt_y * sn);
+            let bend = self.residual.map_or(0.0, |r| r[first + q]);
+            let h = pose.gap + p.r * (pose.tilt_x * c + pose.tilt_y * sn) + bend;
             let h3 = h * h * h;
             for (k, &(a, b)) in UPPER_PAIRS.iter().enumerate() {
                 ke[4 * a + b] += h3 * s[k];

@@ -14,6 +14,8 @@
 //! * [`Film2dParams`], [`Pose`]: the land, the oil and the valve's pose;
 //! * [`Film2dSolver::solve_reynolds`]: the `reynolds` cavitating film as a
 //!   bound-constrained QP (clarabel or the active set);
+//! * [`Film2dSolver::solve_bent`]: the film under a bending reed, the gap
+//!   `h_0 + w(x)` exact at the quadrature points (`bend`);
 //! * [`Jfo2dFilm`]: the mass-conserving film, on an M-matrix operator (P1
 //!   radially, two-point fluxes across the angular faces);
 //! * [`Film2dSolver`]: the mesh, the sparsity pattern and the symbolic
@@ -23,6 +25,7 @@
 //!   factorisations run in parallel, joined through the dense Schur
 //!   complement of their two interface lines.
 
+mod bend;
 mod cavitation;
 mod cells;
 mod jfo;
@@ -31,6 +34,7 @@ mod solver;
 mod split;
 pub mod squeeze;
 
+pub use bend::{BentSolution, Shapes, MAX_BEND_MODES};
 pub use cavitation::Cavitating2dSolution;
 pub use jfo::{Jfo2dFilm, Jfo2dSolution};
 pub use ordering::{nested_dissection, Ordering2d};

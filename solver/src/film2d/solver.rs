@@ -110,6 +110,11 @@ pub struct Film2dSolver {
     pub(super) factor: Factor,
     /// Four right-hand sides, column after column (lift, unit rates).
     pub(super) rhs: Vec<f64>,
+    /// A bending reed's modes on this mesh (see [`super::bend`]).
+    pub(super) bend: Option<Box<super::bend::Bend>>,
+    /// The curvature's residual gap of the shape being assembled, at the
+    /// quadrature points and the boundary nodes (None: the affine gap).
+    pub(super) bend_residual: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 /// The factorisation of `K_II` (or of its pinned form).
@@ -296,6 +301,8 @@ impl Film2dSolver {
             stiffness,
             rate_rhs,
             bc: vec![0.0; 2 * n_phi],
+            bend: None,
+            bend_residual: None,
             bc_floor: f64::NEG_INFINITY,
             load,
         })
@@ -348,16 +355,22 @@ impl Film2dSolver {
         let n_phi = self.mesh.n_phi();
         let (ri, ro) = (self.params.r_inner, self.params.r_outer);
         let m = self.params.meniscus();
+        let residual = |k: usize| match &self.bend_residual {
+            Some((_, edges)) => edges[k],
+            None => 0.0,
+        };
         for j in 0..n_phi {
             let (c, s) = self.node_trig[j];
             let tilt = pose.tilt_x * c + pose.tilt_y * s;
             let inner = if self.params.inner_meniscus {
-                m / (pose.gap + ri * tilt)
+                m / (pose.gap + ri * tilt + residual(j))
             } else {
                 0.0
             };
             self.bc[j] = (pose.p_suction - inner).max(self.bc_floor);
-            self.bc[n_phi + j] = (pose.p_cylinder - m / (pose.gap + ro * tilt)).max(self.bc_floor);
+            self.bc[n_phi + j] = (pose.p_cylinder
+                - m / (pose.gap + ro * tilt + residual(n_phi + j)))
+            .max(self.bc_floor);
         }
     }
 
@@ -386,6 +399,7 @@ impl Film2dSolver {
             stiffness: &self.stiffness,
             trig: &self.trig,
             bc: &self.bc,
+            residual: self.bend_residual.as_ref().map(|(r, _)| &r[..]),
         };
         if let Factor::Split(split) = &mut self.factor {
             split.assemble(&cells, pose, &mut self.values, &mut self.rhs[..n]);

@@ -209,8 +209,7 @@ impl<'f> Machine<'f> {
         let p = compressor.p_discharge;
         for v in &mut m.valves {
             let q = v.q;
-            let pose = v.pose(&q, p);
-            if v.film.is_none() || v.zeta_margin(&pose)? <= 0.0 {
+            if v.film.is_none() || v.zeta_margin_at(&q, p)? <= 0.0 {
                 v.phase = Phase::Seated;
                 v.q = [0.0; crate::valve::MAX_COORDS];
                 v.log.ruptured_at_start = true;

@@ -89,11 +89,8 @@ impl Machine<'_> {
             }
             let q = self.coords_at(k, y);
             let v = &mut self.valves[k];
-            let pose = v.pose(&q, p);
-            if let Some(f) = v.film.as_mut() {
-                if let Some(pr) = f.profile_at(&pose)? {
-                    (sink.on_profile)(k, deg, &pr)?;
-                }
+            if let Some(pr) = v.film_profile(&q, p)? {
+                (sink.on_profile)(k, deg, &pr)?;
             }
         }
         Ok(())

@@ -261,8 +261,8 @@ impl Machine<'_> {
             FilmReform::Never => false,
             _ if v.film.is_none() => false,
             _ => {
-                let pose = v.pose(&v.q, p_c);
-                v.zeta_margin(&pose)? > 0.0
+                let q = v.q;
+                v.zeta_margin_at(&q, p_c)? > 0.0
             }
         };
         v.phase = match (holds, v.reform) {

@@ -56,6 +56,9 @@ pub struct ReedBody {
     /// The `N`-mode static stiffness at the port, `1 / sum_n phi_n(x_p)^2
     /// / (m_r omega_n^2)`, N/m (`3 EI / x_p^3` as `N` grows).
     port_stiffness: f64,
+    /// On a 2-D film: the gap `h_0 + w(x)` under the bending reed (true,
+    /// `reed.gap = "full"`) or linearised about the port (false).
+    pub full_gap: bool,
 }
 
 impl ReedBody {
@@ -74,6 +77,7 @@ impl ReedBody {
             at_tip: [0.0; MAX_MODES],
             rest_shape: [0.0; MAX_MODES],
             port_stiffness: 0.0,
+            full_gap: false,
             reed,
         };
         let mut flexibility = 0.0;
@@ -89,6 +93,11 @@ impl ReedBody {
             b.rest_shape[k] = b.port_stiffness * b.at_port[k] / (mass * b.omega[k].powi(2));
         }
         b
+    }
+
+    /// `phi_1(x_p)`.
+    pub fn port_shape(&self) -> f64 {
+        self.at_port[0]
     }
 
     /// Modes `N`.
@@ -237,6 +246,65 @@ impl ReedBody {
         }
     }
 
+    /// The rates of `y` under the generalised loads `loads` (N) of a film
+    /// that sees the reed bend: as [`Self::rates`] with `Q_n` given.
+    pub fn rates_under(&self, y: &[f64], loads: &[f64], above_stop: bool, out: &mut [f64]) {
+        let f_s = self.stop_force(y, above_stop);
+        let z = self.reed.keys.damping_ratio;
+        for k in 0..self.n {
+            let w = self.omega[k];
+            out[2 * k] = y[2 * k + 1];
+            out[2 * k + 1] = (loads[k] + f_s * self.at_stop[k]) / self.mass
+                - 2.0 * z * w * y[2 * k + 1]
+                - w * w * y[2 * k];
+        }
+    }
+
+    /// The Jacobian columns of the modal rates under a film of modal
+    /// damping `c` (`C_nm = -dQ_n/dq_m'`, N s/m): `d q_n'' / d q_m' =
+    /// -C_nm / m_r - 2 zeta_s omega_n [n = m]`.
+    pub fn modal_rate_columns(
+        &self,
+        c: &[[f64; MAX_MODES]; MAX_MODES],
+        off: usize,
+        n: usize,
+        jac: &mut [f64],
+        known: &mut [bool],
+    ) {
+        let z = self.reed.keys.damping_ratio;
+        for m in 0..self.n {
+            let col = off + 2 * m + 1;
+            for row in 0..n {
+                jac[row * n + col] = 0.0;
+            }
+            for k in 0..self.n {
+                jac[(off + 2 * k) * n + col] = f64::from(k == m);
+                let structural = if k == m { 2.0 * z * self.omega[k] } else { 0.0 };
+                jac[(off + 2 * k + 1) * n + col] = -c[k][m] / self.mass - structural;
+            }
+            known[col] = true;
+        }
+    }
+
+    /// The mode shapes and slopes at `x` (m from the clamp), for a film
+    /// that bends with them.
+    pub fn shapes_at(&self, x: f64) -> ([f64; MAX_MODES], [f64; MAX_MODES]) {
+        let (mut phi, mut dphi) = ([0.0; MAX_MODES], [0.0; MAX_MODES]);
+        for k in 0..self.n {
+            (phi[k], dphi[k]) = self.reed.shape(k, x);
+        }
+        (phi, dphi)
+    }
+
+    /// The largest deflection on the land's centre line, `max w(x)` over
+    /// `x_p - R_o .. x_p + R_o` (33 points), m.
+    pub fn largest_on_land(&self, q: &[f64], outer_radius: f64) -> f64 {
+        let x_p = self.reed.keys.port_position;
+        (0..=32)
+            .map(|j| self.deflection(q, x_p - outer_radius + outer_radius * j as f64 / 16.0))
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
     /// The Jacobian columns of the modal rates `q_m'` in the state's
     /// row-major `n x n` matrix `jac` (the reed's slice from `off`), from
     /// the film's `d(F, M_x)/d(hdot_v, adot_x)` (`dq`, rows and columns in
@@ -283,6 +351,12 @@ impl ReedBody {
                 c11 += v[i] * c[i][j] * v[j];
             }
         }
+        c11 / (2.0 * self.mass * self.omega[0])
+    }
+
+    /// `zeta_1 = c_11 / (2 m_r omega_1)` of the first mode's film damping
+    /// `c_11 = -dQ_1/dq_1'` (N s/m).
+    pub fn first_mode_damping_ratio(&self, c11: f64) -> f64 {
         c11 / (2.0 * self.mass * self.omega[0])
     }
 

@@ -131,6 +131,18 @@ impl Valve<'_> {
         above_stop: bool,
         out: &mut [f64],
     ) -> Result<(), SolverError> {
+        if self.phase == Phase::Film && self.bent() {
+            self.gap(self.port(y).0)?;
+            let Some(s) = self.bent_loads(y, p_c)? else {
+                return Ok(());
+            };
+            if let Body::Reed(r) = &self.body {
+                r.check(y)?;
+                let rates: Vec<f64> = (0..r.modes()).map(|k| y[2 * k + 1]).collect();
+                r.rates_under(y, &s.loads(&rates), above_stop, out);
+            }
+            return Ok(());
+        }
         let (force, moment) = match self.phase {
             Phase::Film => {
                 let (lift, _) = self.port(y);
@@ -189,6 +201,14 @@ impl Valve<'_> {
             return Ok(());
         }
         self.gap(self.port(y).0)?;
+        if self.bent() {
+            if let Some(s) = self.bent_loads(y, p_c)? {
+                if let Body::Reed(r) = &self.body {
+                    r.modal_rate_columns(&s.damping, off, n, jac, known);
+                }
+            }
+            return Ok(());
+        }
         let pose = self.pose(y, p_c);
         let squeezing = self.squeezing();
         let Some(dq) = (match self.film.as_mut() {
@@ -262,7 +282,13 @@ impl Valve<'_> {
                 let above = self.above_stop(&q);
                 r.contact_force = self.held(t, &q, p_c, above)?.force;
             }
-            if self.film.is_some() {
+            if self.bent() {
+                if let Some(s) = self.bent_loads(q, p_c)? {
+                    let n = self.reed().map_or(0, |r| r.modes());
+                    let rates: Vec<f64> = (0..n).map(|k| q[2 * k + 1]).collect();
+                    r.f_gas = s.force_and_moment(&rates).0;
+                }
+            } else if self.film.is_some() {
                 let ff = self.film_loads(t, &pose)?.force;
                 r.f_gas = ff.f_gas;
                 r.f_surface = ff.f_surface;

@@ -206,13 +206,99 @@ impl<'f> Valve<'f> {
         }
     }
 
-    /// The valve with the body `body` at rest (a reed lies flat).
-    pub fn with_body(mut self, body: Body) -> Self {
-        if let Body::Reed(_) = body {
+    /// The valve with the body `body` at rest (a reed lies flat); a reed
+    /// with the full gap bends its 2-D film with its modes.
+    pub fn with_body(mut self, body: Body) -> Result<Self, SolverError> {
+        if let Body::Reed(r) = &body {
             self.q = [0.0; MAX_COORDS];
+            if r.full_gap {
+                if let Some(f) = self.film.as_mut() {
+                    let shapes = |x: f64| r.shapes_at(x);
+                    f.set_bend(&shapes, r.reed.keys.port_position, r.modes())?;
+                }
+            }
         }
         self.body = body;
-        self
+        Ok(self)
+    }
+
+    /// Whether the film sees the reed bend (a reed with the full gap on a
+    /// 2-D film).
+    pub fn bent(&self) -> bool {
+        matches!(&self.body, Body::Reed(r) if r.full_gap) && self.film_tilts()
+    }
+
+    /// The bent film's loads on the reed at `q` with the cylinder at
+    /// `p_c` (None unless [`Self::bent`]).
+    pub(crate) fn bent_loads(
+        &mut self,
+        q: &[f64],
+        p_c: f64,
+    ) -> Result<Option<crate::film2d::BentSolution>, SolverError> {
+        if !self.bent() {
+            return Ok(None);
+        }
+        let n = self.reed().map_or(0, |r| r.modes());
+        let (mut pos, mut rate) = ([0.0; reed::MAX_MODES], [0.0; reed::MAX_MODES]);
+        for k in 0..n {
+            (pos[k], rate[k]) = (q[2 * k], q[2 * k + 1]);
+        }
+        let (port, back) = self.pressures(p_c);
+        let h_0 = self.initial_gap;
+        match self.film.as_mut() {
+            Some(f) => f.bent_loads(h_0, &pos[..n], &rate[..n], port, back),
+            None => Ok(None),
+        }
+    }
+
+    /// The film's pressure profile at coordinates `q` with the cylinder at
+    /// `p_c` (None without a film or a profile); a bent film's under the
+    /// bent reed at its modal rates.
+    pub(crate) fn film_profile(
+        &mut self,
+        q: &[f64],
+        p_c: f64,
+    ) -> Result<Option<coupling::Profile>, SolverError> {
+        if self.bent() {
+            let n = self.reed().map_or(0, |r| r.modes());
+            let (mut pos, mut rate) = ([0.0; reed::MAX_MODES], [0.0; reed::MAX_MODES]);
+            for k in 0..n {
+                (pos[k], rate[k]) = (q[2 * k], q[2 * k + 1]);
+            }
+            let (port, back) = self.pressures(p_c);
+            let h_0 = self.initial_gap;
+            return match self.film.as_mut() {
+                Some(f) => f.bent_profile(h_0, &pos[..n], &rate[..n], port, back),
+                None => Ok(None),
+            };
+        }
+        let pose = self.pose(q, p_c);
+        match self.film.as_mut() {
+            Some(f) => f.profile_at(&pose),
+            None => Ok(None),
+        }
+    }
+
+    /// The rupture criterion's margin at coordinates `q` with the cylinder
+    /// at `p_c` (see [`Self::zeta_margin`]); on a bent film the first
+    /// mode's damping `C_11` of the film under the bent reed, capped by the
+    /// largest gap on the land, `h_0 + max w`.
+    pub fn zeta_margin_at(&mut self, q: &[f64], p_c: f64) -> Result<f64, SolverError> {
+        let pose = self.pose(q, p_c);
+        let zr = match self.rupture {
+            RuptureCriterion::DampingRatio(zr) if self.bent() => zr,
+            _ => return self.zeta_margin(&pose),
+        };
+        let Some(s) = self.bent_loads(q, p_c)? else {
+            return self.zeta_margin(&pose);
+        };
+        let Some(r) = self.reed() else {
+            return self.zeta_margin(&pose);
+        };
+        let zeta = r.first_mode_damping_ratio(s.damping[0][0]);
+        let g_max = self.initial_gap + r.largest_on_land(q, self.data.outer_radius());
+        let cap = self.gap_cap(zr, &pose)?;
+        Ok((zeta - zr).min(3.0 * zr * (cap - g_max) / cap))
     }
 
     pub fn phase(&self) -> Phase {
@@ -428,6 +514,12 @@ impl<'f> Valve<'f> {
     ) -> Result<f64, SolverError> {
         let d = self.data;
         let rest = self.rest_coords(self.port(q).0, q);
+        if on_film && self.bent() {
+            // The first mode's load at rest, as a force at the port.
+            if let (Some(s), Some(r)) = (self.bent_loads(&rest, p_c)?, self.reed()) {
+                return Ok(s.statics[0] / r.port_shape() - self.spring_force(&rest));
+            }
+        }
         let pose = self.pose(&rest, p_c);
         let f = match (on_film, self.film.as_mut()) {
             (true, Some(m)) => m.loads(&pose)?.force.f_film,
@@ -495,10 +587,7 @@ impl<'f> Valve<'f> {
         use ValveEvent::*;
         let (port, back) = self.pressures(p_c);
         Ok(match e {
-            Rupture => {
-                let pose = self.pose(q, p_c);
-                self.zeta_margin(&pose)?
-            }
+            Rupture => self.zeta_margin_at(q, p_c)?,
             Edge => {
                 let g = self.rim().clearance(&coords(q));
                 // On the contact to round-off (a restart there): exactly

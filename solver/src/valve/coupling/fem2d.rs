@@ -16,7 +16,9 @@
 
 use crate::film::jfo::JfoScheme;
 use crate::film::qp::QpMethod;
-use crate::film2d::{Film2dParams, Film2dSettings, Film2dSolver, Jfo2dFilm, Jfo2dSolution};
+use crate::film2d::{
+    BentSolution, Film2dParams, Film2dSettings, Film2dSolver, Jfo2dFilm, Jfo2dSolution, Shapes,
+};
 use crate::valve::coupling::{FilmForce, FilmForceModel, FilmLoads, Pose, Profile};
 use crate::SolverError;
 
@@ -69,6 +71,10 @@ pub struct Fem2dFilm {
     cavitation: Option<Cavitation2d>,
     jfo: Option<Jfo2d>,
     cache: Option<PoseCache>,
+    /// A bent reed's last shape (`h_0`, `P_s`, `P_c`, then its modal
+    /// coordinates) and the film there: the loads are affine in the modal
+    /// rates, so the integrator's stages at one shape cost one solve.
+    bent_cache: Option<(Vec<f64>, BentSolution)>,
 }
 
 /// The loads of a cavitating solution: the force all in `f_gas` (not
@@ -136,6 +142,7 @@ impl Fem2dFilm {
             cavitation: reynolds,
             jfo,
             cache: None,
+            bent_cache: None,
         })
     }
 
@@ -311,6 +318,64 @@ impl FilmForceModel for Fem2dFilm {
 
     fn lift_damping(&mut self, pose: &Pose) -> Result<f64, SolverError> {
         Ok(self.full_film(pose)?.damping[0][0])
+    }
+
+    fn set_bend(&mut self, shapes: Shapes, x_p: f64, modes: usize) -> Result<bool, SolverError> {
+        if self.cavitation.is_some() || self.jfo.is_some() {
+            return Err(SolverError::Case(
+                "the full gap under a bending reed is built for the full 2-D film \
+                 (film.cavitation = \"none\"); with cavitation set reed.gap = \"linear\""
+                    .into(),
+            ));
+        }
+        self.solver.set_bend(shapes, x_p, modes)?;
+        self.bent_cache = None;
+        Ok(true)
+    }
+
+    fn bent_loads(
+        &mut self,
+        h_0: f64,
+        q: &[f64],
+        rate: &[f64],
+        p_s: f64,
+        p_c: f64,
+    ) -> Result<Option<BentSolution>, SolverError> {
+        if !self.solver.bent() {
+            return Ok(None);
+        }
+        let mut key = vec![h_0, p_s, p_c];
+        key.extend_from_slice(q);
+        if let Some((k, s)) = &self.bent_cache {
+            if *k == key {
+                return Ok(Some(s.clone()));
+            }
+        }
+        let s = self.solver.solve_bent(h_0, q, rate, p_s, p_c)?;
+        self.bent_cache = Some((key, s.clone()));
+        Ok(Some(s))
+    }
+
+    fn bent_profile(
+        &mut self,
+        h_0: f64,
+        q: &[f64],
+        rate: &[f64],
+        p_s: f64,
+        p_c: f64,
+    ) -> Result<Option<Profile>, SolverError> {
+        if !self.solver.bent() {
+            return Ok(None);
+        }
+        let pressure = self.solver.solve_bent(h_0, q, rate, p_s, p_c)?.pressure;
+        let mesh = self.solver.mesh();
+        let (radii, phi) = (0..mesh.nodes()).map(|m| mesh.position(m)).unzip();
+        Ok(Some(Profile {
+            theta: vec![1.0; pressure.len()],
+            radii,
+            pressure,
+            phi,
+        }))
     }
 
     fn damping_matrix(&mut self, pose: &Pose) -> Result<[[f64; 3]; 3], SolverError> {

@@ -171,6 +171,48 @@ pub trait FilmForceModel {
         self.damping(pose.gap)
     }
 
+    /// Bends the film with a reed's `modes` mode `shapes` (docs/model.md,
+    /// the reed valve: the gap `h_0 + w(x)` under the bending reed), the
+    /// port's centre `x_p` from the clamp (m). Ok(false): this film does
+    /// not bend (the level films see the port's lift alone).
+    fn set_bend(
+        &mut self,
+        _shapes: crate::film2d::Shapes,
+        _x_p: f64,
+        _modes: usize,
+    ) -> Result<bool, SolverError> {
+        Ok(false)
+    }
+
+    /// The loads on a bent reed of modal coordinates `q` (m) over a film
+    /// of rest thickness `h_0` (m), the pressures `p_s` on the port side
+    /// and `p_c` on the back (Pa), affine in the modal rates `rate` (which
+    /// set the returned pressure field only); None: the film does not bend.
+    fn bent_loads(
+        &mut self,
+        _h_0: f64,
+        _q: &[f64],
+        _rate: &[f64],
+        _p_s: f64,
+        _p_c: f64,
+    ) -> Result<Option<crate::film2d::BentSolution>, SolverError> {
+        Ok(None)
+    }
+
+    /// The pressure profile under a bent reed (as
+    /// [`bent_loads`](Self::bent_loads), the pressures at the modal rates);
+    /// None: the film does not bend.
+    fn bent_profile(
+        &mut self,
+        _h_0: f64,
+        _q: &[f64],
+        _rate: &[f64],
+        _p_s: f64,
+        _p_c: f64,
+    ) -> Result<Option<Profile>, SolverError> {
+        Ok(None)
+    }
+
     /// The full film's damping matrix `C_ij = -dQ_i/dqdot_j` at a pose,
     /// rows `F, M_x, M_y`, columns `hdot_v, adot_x, adot_y` (N s/m, N s,
     /// N m s): a reed's first-mode damping on a tilting film. Default, for
