@@ -183,7 +183,7 @@ fn figures_are_written_with_their_data() {
     let (code, out, err) =
         common::stiction(&["figures", "--quick", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("24 figures"), "{out}");
+    assert!(out.contains("25 figures"), "{out}");
     let names = [
         "fig2_lift_vs_viscosity",
         "fig3_lift_velocity",
@@ -198,6 +198,7 @@ fn figures_are_written_with_their_data() {
         "fig20_reed_shape",
         "fig21_reed_film_pressure_2d",
         "fig22_delay_reed_and_plate",
+        "fig23_reed_film_pressure_full_gap",
     ];
     for n in names {
         let png = std::fs::read(dir.join(format!("{n}.png"))).unwrap();

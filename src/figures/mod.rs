@@ -338,7 +338,7 @@ pub fn run(args: &FiguresArgs) -> Result<ExitCode, CliError> {
     reed::pressure_under_reed(dir, &base, args.quick)?;
     reed::delay_against_viscosity(dir, &base, args.quick)?;
     println!(
-        "figures: 24 figures (PNG, SVG, CSV) in {:.1} s -> {}",
+        "figures: 25 figures (PNG, SVG, CSV) in {:.1} s -> {}",
         start.elapsed().as_secs_f64(),
         dir.display()
     );

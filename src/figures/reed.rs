@@ -6,7 +6,9 @@
 //!   (`fem2d`, the gap linearised about the port, `reynolds` cavitation) at
 //!   lift-off and just before rupture, the cavity outlined;
 //! * Fig. 22: the opening delay against the oil's viscosity for the reed
-//!   and for the plate of the same static stiffness at the port.
+//!   and for the plate of the same static stiffness at the port;
+//! * Fig. 23: as Fig. 21 with the full gap `h_0 + w(x)` under the bending
+//!   reed (the full film).
 
 use std::path::Path;
 
@@ -96,19 +98,45 @@ pub fn shapes(dir: &Path, base: &Case) -> Result<(), CliError> {
 /// film (the gap linearised about the port), `reynolds` cavitation, from
 /// just after lift-off to just before rupture.
 pub fn pressure_under_reed(dir: &Path, base: &Case, quick: bool) -> Result<(), CliError> {
+    pressure_maps(dir, base, quick, Map::LinearReynolds)?;
+    pressure_maps(dir, base, quick, Map::FullGap)
+}
+
+/// The two maps of the film under the reed.
+#[derive(Clone, Copy, PartialEq)]
+enum Map {
+    /// Fig. 21: the linear gap, `reynolds` cavitation.
+    LinearReynolds,
+    /// Fig. 23: the full gap `h_0 + w(x)`, the full film.
+    FullGap,
+}
+
+fn pressure_maps(dir: &Path, base: &Case, quick: bool, map: Map) -> Result<(), CliError> {
     let (n_r, n_phi) = if quick { (8, 32) } else { (16, 96) };
-    let mut case = with(
-        base,
-        &[
-            "valve.kind=reed".into(),
-            "reed.gap=linear".into(),
-            "film.model=fem2d".into(),
-            format!("film.nr={n_r}"),
-            format!("film.nphi={n_phi}"),
-            "film.cavitation=reynolds".into(),
-            "film.qp=active-set".into(),
-        ],
-    )?;
+    let mut sets = vec![
+        "valve.kind=reed".to_string(),
+        "film.model=fem2d".into(),
+        format!("film.nr={n_r}"),
+        format!("film.nphi={n_phi}"),
+    ];
+    let (name, title) = match map {
+        Map::LinearReynolds => {
+            sets.extend([
+                "reed.gap=linear".into(),
+                "film.cavitation=reynolds".into(),
+                "film.qp=active-set".into(),
+            ]);
+            (
+                "fig21_reed_film_pressure_2d",
+                "Fig. 21: film under the reed (fem2d, linear gap, reynolds",
+            )
+        }
+        Map::FullGap => (
+            "fig23_reed_film_pressure_full_gap",
+            "Fig. 23: film under the bending reed (fem2d, gap h_0 + w(x), full film",
+        ),
+    };
+    let mut case = with(base, &sets)?;
     // Lift-off and rupture of this run (25.46 and 34.6 deg: the cavity
     // ruptures the film sooner than the full film's 51.6), a first run to
     // find them.
@@ -124,7 +152,7 @@ pub fn pressure_under_reed(dir: &Path, base: &Case, quick: bool) -> Result<(), C
     case.run.profile_angles_deg = vec![lift_off + 0.5, 0.5 * (lift_off + rupture), rupture - 0.3];
     let (t, _) = reed_trace(&case)?;
     let mut panels_data = Vec::new();
-    let path = dir.join("fig21_reed_film_pressure_2d.csv");
+    let path = dir.join(format!("{name}.csv"));
     let csv_err = |source| CliError::Csv {
         path: path.display().to_string(),
         source,
@@ -177,10 +205,8 @@ pub fn pressure_under_reed(dir: &Path, base: &Case, quick: bool) -> Result<(), C
         })
         .collect();
     heat_map(
-        &dir.join("fig21_reed_film_pressure_2d"),
-        &format!(
-            "Fig. 21: film under the reed (fem2d, linear gap, reynolds; rupture {rupture:.2} deg)"
-        ),
+        &dir.join(name),
+        &format!("{title}; rupture {rupture:.2} deg)"),
         (
             "angle from the tip side, phi (deg)",
             "radius (mm)",

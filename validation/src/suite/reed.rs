@@ -121,8 +121,10 @@ fn stroke(sets: &[String]) -> Result<Summary, SolverError> {
 /// structural damping, no stop) against `stiction run` of its equivalent
 /// plate as `run.rtol` tightens (N = -log10 rtol; they agree to the
 /// integration's error and, at the last, to the event tolerance 1e-10 s =
-/// 1.05e-6 deg), and the 2-D film with the gap linearised about the port:
-/// the rupture's change from one mesh to the next finer (N = n_r).
+/// 1.05e-6 deg), and the 2-D film with the gap linearised about the port
+/// and with the full gap under the bending reed: the rupture's change from
+/// one mesh to the next finer (N = n_r), and the change of their
+/// difference.
 pub fn reed_stroke_series() -> Result<Vec<Series>, SolverError> {
     let keys = ReedKeys {
         modes: 1,
@@ -162,24 +164,39 @@ pub fn reed_stroke_series() -> Result<Vec<Series>, SolverError> {
             (a.volumetric_efficiency - b.volumetric_efficiency).abs(),
         ));
     }
-    let mut ruptures = Vec::new();
-    for (nr, nphi) in [(8, 32), (16, 64), (32, 128)] {
-        let s = stroke(&[
-            "valve.kind=reed".into(),
-            "film.model=fem2d".into(),
-            "reed.gap=linear".into(),
-            format!("film.nr={nr}"),
-            format!("film.nphi={nphi}"),
-        ])?;
-        let r = s
-            .rupture_deg
-            .ok_or_else(|| SolverError::Case("the reed's 2-D film did not rupture".into()))?;
-        ruptures.push((nr, r));
+    // The rupture on the 2-D film, the gap linearised and full, n_r = 8,
+    // 16, 32 (n_phi = 4 n_r).
+    let mut ruptures = [Vec::new(), Vec::new()];
+    for (g, gap) in ["linear", "full"].iter().enumerate() {
+        for (nr, nphi) in [(8, 32), (16, 64), (32, 128)] {
+            let s = stroke(&[
+                "valve.kind=reed".into(),
+                "film.model=fem2d".into(),
+                format!("reed.gap={gap}"),
+                format!("film.nr={nr}"),
+                format!("film.nphi={nphi}"),
+            ])?;
+            let r = s
+                .rupture_deg
+                .ok_or_else(|| SolverError::Case("the reed's 2-D film did not rupture".into()))?;
+            ruptures[g].push((nr, r));
+        }
     }
-    let mesh: Vec<(usize, f64, f64)> = ruptures
-        .windows(2)
-        .map(|w| (w[0].0, 1.0 / w[0].0 as f64, (w[1].1 - w[0].1).abs()))
+    let changes = |r: &[(usize, f64)]| -> Vec<(usize, f64, f64)> {
+        r.windows(2)
+            .map(|w| (w[0].0, 1.0 / w[0].0 as f64, (w[1].1 - w[0].1).abs()))
+            .collect()
+    };
+    let mesh = changes(&ruptures[0]);
+    let full = changes(&ruptures[1]);
+    // The full gap against the linear one: the difference's change from
+    // one mesh to the next (it converges: it is the curvature's).
+    let difference: Vec<(usize, f64)> = ruptures[0]
+        .iter()
+        .zip(&ruptures[1])
+        .map(|(l, f)| (l.0, l.1 - f.1))
         .collect();
+    let difference = changes(&difference);
     // Measured: rupture 8.5e-8, 2.0e-9, 5.1e-7 deg (the last at the event
     // tolerance); first impact 2.7e-9, 3.5e-8, 2.8e-7 deg; eta_v 1.2e-5
     // (the closing's chatter follows the integration error at 1e-6),
@@ -207,6 +224,18 @@ pub fn reed_stroke_series() -> Result<Vec<Series>, SolverError> {
             "reed-stroke fem2d-linear (N=n_r, n_phi=4 n_r)",
             "|rupture(N) - rupture(2N)| (deg)",
             &mesh,
+            Criteria::fitted(1.5),
+        ),
+        Series::new(
+            "reed-stroke fem2d-full (N=n_r, n_phi=4 n_r)",
+            "|rupture(N) - rupture(2N)| (deg)",
+            &full,
+            Criteria::fitted(1.5),
+        ),
+        Series::new(
+            "reed-stroke full-linear (N=n_r, n_phi=4 n_r)",
+            "change of rupture(linear) - rupture(full) from N to 2N (deg)",
+            &difference,
             Criteria::fitted(1.5),
         ),
     ])
