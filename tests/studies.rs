@@ -196,10 +196,19 @@ fn figures_are_written_with_their_data() {
         "fig9_mesh_convergence",
         "fig10_work_precision",
         "fig20_reed_shape",
-        "fig21_reed_film_pressure_2d",
         "fig22_delay_reed_and_plate",
-        "fig23_reed_film_pressure_full_gap",
     ];
+    // The reed's 2-D pressure maps: a row per node and angle.
+    for n in [
+        "fig21_reed_film_pressure_2d",
+        "fig23_reed_film_pressure_full_gap",
+    ] {
+        let png = std::fs::read(dir.join(format!("{n}.png"))).unwrap();
+        assert!(png.len() > 10_000 && &png[1..4] == b"PNG", "{n}.png");
+        let rows = read_csv(&dir.join(format!("{n}.csv")));
+        assert_eq!(rows[0][..4], ["crank_deg", "r_m", "phi_rad", "p_pa"], "{n}");
+        assert!(rows.len() > 3 * 8 * 32, "{n}: three maps of 9 x 32 nodes");
+    }
     for n in names {
         let png = std::fs::read(dir.join(format!("{n}.png"))).unwrap();
         assert!(png.len() > 10_000 && &png[1..4] == b"PNG", "{n}.png");

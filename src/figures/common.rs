@@ -8,8 +8,9 @@ use stiction_solver::stroke::{Record, Summary};
 use stiction_solver::valve::coupling::Profile;
 
 use crate::plot::{line_chart, Series};
-use crate::run_cmd::simulate;
+use crate::run_cmd::simulate_with_shapes;
 use crate::CliError;
+use stiction_solver::machine::output::ReedShape;
 
 pub(crate) struct Trace {
     pub summary: Summary,
@@ -18,9 +19,17 @@ pub(crate) struct Trace {
 }
 
 pub(crate) fn trace(case: &Case) -> Result<Trace, CliError> {
-    let mut records = Vec::new();
-    let mut profiles = Vec::new();
-    let outcome = simulate(
+    trace_with_shapes(case).map(|(t, _)| t)
+}
+
+/// A stroke's trace and, for a reed, its shapes at the profile angles.
+pub(crate) fn trace_with_shapes(case: &Case) -> Result<(Trace, Vec<(f64, ReedShape)>), CliError> {
+    let (mut records, mut profiles, mut shapes) = (Vec::new(), Vec::new(), Vec::new());
+    let mut on_shape = |deg: f64, s: &ReedShape| {
+        shapes.push((deg, *s));
+        Ok(())
+    };
+    let outcome = simulate_with_shapes(
         case,
         |r| {
             records.push(*r);
@@ -30,15 +39,36 @@ pub(crate) fn trace(case: &Case) -> Result<Trace, CliError> {
             profiles.push((deg, p.clone()));
             Ok(())
         },
+        Some(&mut on_shape),
     )?;
     if let Some(e) = outcome.error {
         return Err(e.into());
     }
-    Ok(Trace {
+    let t = Trace {
         summary: outcome.summary,
         records,
         profiles,
+    };
+    Ok((t, shapes))
+}
+
+/// The output row nearest to `deg`, for a caption.
+pub(crate) fn nearest_record(t: &Trace, deg: f64) -> Option<&Record> {
+    t.records.iter().min_by(|a, b| {
+        (a.crank_deg - deg)
+            .abs()
+            .total_cmp(&(b.crank_deg - deg).abs())
     })
+}
+
+/// A 2-D profile as a heat panel's data: the ring radii (mm), the
+/// pressures (kPa) and the cavity (the nodes at the cavitation pressure).
+pub(crate) fn heat_fields(p: &Profile, n_phi: usize) -> (Vec<f64>, Vec<f64>, Vec<bool>) {
+    (
+        p.radii.iter().step_by(n_phi).map(|r| r * 1e3).collect(),
+        p.pressure.iter().map(|v| v * 1e-3).collect(),
+        p.theta.iter().map(|t| *t == 0.0).collect(),
+    )
 }
 
 /// Writes `name.csv`: columns `series`, `x`, `y`, a row per point of each

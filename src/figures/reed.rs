@@ -14,50 +14,20 @@ use std::path::Path;
 
 use rayon::prelude::*;
 use stiction_solver::case::Case;
-use stiction_solver::machine::output::ReedShape;
 use stiction_solver::valve::reed::{Reed, ReedKeys};
 
-use super::common::{trace, with, write_series_csv, Trace};
+use super::common::{
+    heat_fields, nearest_record, trace, trace_with_shapes, with, write_series_csv,
+};
 use crate::plot::{heat_map, line_chart_legend_below, HeatPanel, Series};
-use crate::run_cmd::simulate_with_shapes;
 use crate::CliError;
-
-/// A reed stroke's trace and its shapes at the profile angles.
-fn reed_trace(case: &Case) -> Result<(Trace, Vec<(f64, ReedShape)>), CliError> {
-    let (mut records, mut profiles, mut shapes) = (Vec::new(), Vec::new(), Vec::new());
-    let mut on_shape = |deg: f64, s: &ReedShape| {
-        shapes.push((deg, *s));
-        Ok(())
-    };
-    let outcome = simulate_with_shapes(
-        case,
-        |r| {
-            records.push(*r);
-            Ok(())
-        },
-        |deg, p| {
-            profiles.push((deg, p.clone()));
-            Ok(())
-        },
-        Some(&mut on_shape),
-    )?;
-    if let Some(e) = outcome.error {
-        return Err(e.into());
-    }
-    let t = Trace {
-        summary: outcome.summary,
-        records,
-        profiles,
-    };
-    Ok((t, shapes))
-}
 
 /// Fig. 20: the default reed's shape from lift-off (25.46 deg) to just
 /// past rupture (51.94 deg), in micrometres over the reed's length.
 pub fn shapes(dir: &Path, base: &Case) -> Result<(), CliError> {
     let mut case = with(base, &["valve.kind=reed".into()])?;
     case.run.profile_angles_deg = vec![27.0, 35.0, 45.0, 50.0, 51.9, 53.0];
-    let (t, shapes) = reed_trace(&case)?;
+    let (t, shapes) = trace_with_shapes(&case)?;
     let rupture = t.summary.rupture_deg.unwrap_or(f64::NAN);
     let series: Vec<(String, Vec<(f64, f64)>)> = shapes
         .iter()
@@ -150,7 +120,7 @@ fn pressure_maps(dir: &Path, base: &Case, quick: bool, map: Map) -> Result<(), C
         ));
     };
     case.run.profile_angles_deg = vec![lift_off + 0.5, 0.5 * (lift_off + rupture), rupture - 0.3];
-    let (t, _) = reed_trace(&case)?;
+    let (t, _) = trace_with_shapes(&case)?;
     let mut panels_data = Vec::new();
     let path = dir.join(format!("{name}.csv"));
     let csv_err = |source| CliError::Csv {
@@ -171,12 +141,7 @@ fn pressure_maps(dir: &Path, base: &Case, quick: bool, map: Map) -> Result<(), C
             ])
             .map_err(csv_err)?;
         }
-        let rec = t.records.iter().min_by(|a, b| {
-            (a.crank_deg - deg)
-                .abs()
-                .total_cmp(&(b.crank_deg - deg).abs())
-        });
-        let caption = match rec {
+        let caption = match nearest_record(&t, *deg) {
             Some(r) => format!(
                 "{deg:.1} deg: w(x_p) {:.1} um, w'(x_p) {:.0} urad, cavity {:.1} %",
                 r.lift * 1e6,
@@ -185,9 +150,7 @@ fn pressure_maps(dir: &Path, base: &Case, quick: bool, map: Map) -> Result<(), C
             ),
             None => format!("{deg:.1} deg"),
         };
-        let rings: Vec<f64> = p.radii.iter().step_by(n_phi).map(|r| r * 1e3).collect();
-        let kpa: Vec<f64> = p.pressure.iter().map(|v| v * 1e-3).collect();
-        let cavity: Vec<bool> = p.theta.iter().map(|t| *t == 0.0).collect();
+        let (rings, kpa, cavity) = heat_fields(p, n_phi);
         panels_data.push((caption, rings, kpa, cavity));
     }
     w.flush().map_err(|source| CliError::Write {
@@ -270,17 +233,17 @@ pub fn delay_against_viscosity(dir: &Path, base: &Case, quick: bool) -> Result<(
         })
         .collect();
     let mut series = vec![
-        ("reed, 3 modes".to_string(), Vec::new()),
+        ("reed (3 modes)".to_string(), Vec::new()),
         (
-            format!("plate, k_1 = {k_p:.0} N/m, m = {:.3} g", mass * 1e3),
+            format!("plate (k_1 = {k_p:.0} N/m; m = {:.3} g)", mass * 1e3),
             Vec::new(),
         ),
         (
-            format!("reed on the 2-D film, linear gap, {n_r} x {n_phi}"),
+            format!("reed on the 2-D film (linear gap; {n_r} x {n_phi})"),
             Vec::new(),
         ),
         (
-            format!("reed on the 2-D film, full gap h_0 + w(x), {n_r} x {n_phi}"),
+            format!("reed on the 2-D film (full gap h_0 + w(x); {n_r} x {n_phi})"),
             Vec::new(),
         ),
     ];

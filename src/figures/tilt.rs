@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use stiction_solver::case::Case;
 use stiction_solver::stroke::Summary;
 
-use super::common::{trace, with};
+use super::common::{heat_fields, nearest_record, trace, with};
 use crate::plot::{
     heat_map, stacked_chart, HeatPanel, Marker, Panel, Series, SeriesLabelPosition, NO_LEGEND,
 };
@@ -96,12 +96,7 @@ pub fn pressure_maps(dir: &Path, base: &Case, quick: bool) -> Result<(), CliErro
             .map_err(&err)?;
         }
         // The state at the angle, for the caption.
-        let rec = t.records.iter().min_by(|a, b| {
-            (a.crank_deg - deg)
-                .abs()
-                .total_cmp(&(b.crank_deg - deg).abs())
-        });
-        let caption = match rec {
+        let caption = match nearest_record(&t, *deg) {
             Some(r) => format!(
                 "{deg:.1} deg: centre gap {:.1} um, a_x {:.3} mrad, cavity {:.1} % of the land",
                 r.film_gap * 1e6,
@@ -110,9 +105,7 @@ pub fn pressure_maps(dir: &Path, base: &Case, quick: bool) -> Result<(), CliErro
             ),
             None => format!("{deg:.1} deg"),
         };
-        let rings: Vec<f64> = p.radii.iter().step_by(n_phi).map(|r| r * 1e3).collect();
-        let kpa: Vec<f64> = p.pressure.iter().map(|v| v * 1e-3).collect();
-        let cavity: Vec<bool> = p.theta.iter().map(|t| *t == 0.0).collect();
+        let (rings, kpa, cavity) = heat_fields(p, n_phi);
         fields.push((caption, rings, kpa, cavity));
     }
     flush(&mut w, &path)?;

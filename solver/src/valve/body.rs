@@ -235,15 +235,11 @@ impl ReedBody {
     /// phi_n(x_s)) / m_r - 2 zeta_s omega_n q_n' - omega_n^2 q_n`, with the
     /// stop's force `F_s` on the branch `above_stop`.
     pub fn rates(&self, y: &[f64], force: f64, moment: f64, above_stop: bool, out: &mut [f64]) {
-        let f_s = self.stop_force(y, above_stop);
-        let z = self.reed.keys.damping_ratio;
-        for k in 0..self.n {
-            let w = self.omega[k];
-            out[2 * k] = y[2 * k + 1];
-            out[2 * k + 1] = (self.load(k, force, moment) + f_s * self.at_stop[k]) / self.mass
-                - 2.0 * z * w * y[2 * k + 1]
-                - w * w * y[2 * k];
+        let mut loads = [0.0; MAX_MODES];
+        for (k, q) in loads.iter_mut().enumerate().take(self.n) {
+            *q = self.load(k, force, moment);
         }
+        self.rates_under(y, &loads, above_stop, out);
     }
 
     /// The rates of `y` under the generalised loads `loads` (N) of a film
