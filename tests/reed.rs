@@ -177,6 +177,34 @@ fn on_the_2d_film_the_full_gap_bulges_over_the_port_and_its_curvature_converges(
 }
 
 #[test]
+fn the_cavitating_film_under_the_bending_reed_ruptures_before_the_linear_gaps() {
+    // reynolds at 8 x 32: 34.196 deg with the full gap, 34.377 with the
+    // linear one (measured; 16 x 64: 34.37 and 34.61). The cavity makes
+    // the film rupture 17 deg before the full film's 51.6.
+    let at = |gap: &str| {
+        let s = summary(
+            "run",
+            &format!("reynolds-{gap}"),
+            &[
+                "valve.kind=reed",
+                "film.model=fem2d",
+                "film.cavitation=reynolds",
+                "film.qp=active-set",
+                &format!("reed.gap={gap}"),
+                "film.nr=8",
+                "film.nphi=32",
+                "run.output=none",
+            ],
+        );
+        (num(&s, "rupture_deg"), num(&s, "mass_balance_error"))
+    };
+    let (full, linear) = (at("full"), at("linear"));
+    assert!((full.0 - 34.196).abs() < 0.01, "{full:?}");
+    assert!(linear.0 - full.0 > 0.15, "{full:?} {linear:?}");
+    assert!(full.1 < 1e-12);
+}
+
+#[test]
 fn the_cycle_with_two_reeds_reaches_its_periodic_state_with_its_energy_balanced() {
     let dir = out_dir("cycle");
     let (code, out, err) = common::stiction(&[
@@ -258,8 +286,8 @@ fn bad_reed_input_is_refused_before_anything_is_written() {
         ),
         ("reed.gap=curved", "reed.gap must be \"full\" or \"linear\""),
         (
-            "film.model=fem2d film.cavitation=reynolds",
-            "is built for the full 2-D film in this version",
+            "film.model=fem2d film.cavitation=jfo",
+            "is built for the full and the reynolds 2-D film in this version",
         ),
         (
             "reed.gap=linear",

@@ -63,12 +63,20 @@ pub struct BentSolution {
     /// Nodal pressures at the rates of the solve, ring by ring, Pa.
     pub pressure: Vec<f64>,
     pub p_min: f64,
+    /// Whether the loads are affine in the rates (the full film); a
+    /// cavitating film's are its loads at the rates of its solve.
+    pub affine: bool,
+    /// The cavitated fraction of the land.
+    pub cavity_fraction: f64,
 }
 
 impl BentSolution {
     /// `Q_n = Q_n,0 - sum_m C_nm q_m'` at the modal rates `rate`, N.
     pub fn loads(&self, rate: &[f64]) -> [f64; MAX_BEND_MODES] {
         let mut q = self.statics;
+        if !self.affine {
+            return q;
+        }
         for (k, qk) in q.iter_mut().enumerate().take(rate.len()) {
             *qk -= (0..rate.len())
                 .map(|m| self.damping[k][m] * rate[m])
@@ -79,6 +87,9 @@ impl BentSolution {
 
     /// The force (N) and moment (N m) at the modal rates `rate`.
     pub fn force_and_moment(&self, rate: &[f64]) -> (f64, f64) {
+        if !self.affine {
+            return (self.force, self.moment_x);
+        }
         let dot =
             |d: &[f64; MAX_BEND_MODES]| -> f64 { rate.iter().zip(d).map(|(r, d)| r * d).sum() };
         (
@@ -191,16 +202,19 @@ impl Film2dSolver {
         result
     }
 
-    #[allow(clippy::too_many_arguments)] // the reed's state and the pressures
-    fn solve_with_bend(
+    /// Assembles the film under the reed of modal coordinates `q` (m) over
+    /// the rest film `h_0` (m), pressures `p_s`, `p_c` (Pa): the tilting
+    /// plate's pose `(h_0 + w(x_p), w'(x_p), 0)` with the curvature's
+    /// residual at every quadrature point and edge node; an error if the
+    /// reed reaches the seat anywhere on the land.
+    fn assemble_bent(
         &mut self,
         bend: &mut Bend,
         h_0: f64,
         q: &[f64],
-        rate: &[f64],
         p_s: f64,
         p_c: f64,
-    ) -> Result<BentSolution, SolverError> {
+    ) -> Result<Pose, SolverError> {
         let modes = bend.modes;
         let (mut w, mut dw) = (0.0, 0.0);
         for k in 0..modes {
@@ -250,13 +264,121 @@ impl Film2dSolver {
             std::mem::take(&mut bend.residual_bc),
         ));
         self.assemble(&pose);
-        let factored = self.factorize(None);
         if let Some((r, rb)) = self.bend_residual.take() {
             bend.residual = r;
             bend.residual_bc = rb;
         }
+        Ok(pose)
+    }
+
+    /// The `reynolds` cavitating film under the bent reed (as
+    /// [`Self::solve_bent`]) at the modal rates `rate`, cavitation pressure
+    /// `p_cav` (Pa), the QP by `method` warm-started from `active`: the
+    /// loads at those rates (not affine in them: `damping` is zero and
+    /// `affine` false) with the cavitated fraction of the land.
+    #[allow(clippy::too_many_arguments)] // the reed's state, pressures and QP
+    pub fn solve_bent_reynolds(
+        &mut self,
+        h_0: f64,
+        q: &[f64],
+        rate: &[f64],
+        p_s: f64,
+        p_c: f64,
+        p_cav: f64,
+        method: crate::film::qp::QpMethod,
+        active: &mut Vec<bool>,
+    ) -> Result<BentSolution, SolverError> {
+        let Some(mut bend) = self.bend.take() else {
+            return Err(SolverError::Case(
+                "the 2-D film has no reed modes (set_bend)".into(),
+            ));
+        };
+        super::check_p_cav(p_cav)?;
+        self.bc_floor = p_cav;
+        let assembled = self.assemble_bent(&mut bend, h_0, q, p_s, p_c);
+        self.bc_floor = f64::NEG_INFINITY;
+        let result = assembled.and_then(|_| {
+            let (n, n_phi) = (self.n, self.mesh.n_phi());
+            let mut f = self.rhs[..n].to_vec();
+            for (m, r) in rate.iter().enumerate().take(bend.modes) {
+                for (i, fi) in f.iter_mut().enumerate() {
+                    *fi -= r * bend.weight[m][i + n_phi];
+                }
+            }
+            let mut qv = vec![0.0; n];
+            self.k_times(&vec![p_cav; n], &mut qv);
+            qv.iter_mut().zip(&f).for_each(|(q, f)| *q -= f);
+            active.resize(n, false);
+            let mut w = vec![0.0; n];
+            match method {
+                crate::film::qp::QpMethod::ActiveSet => {
+                    self.active_set(&qv, active, &mut w, n as u32 + 2)?
+                }
+                crate::film::qp::QpMethod::Clarabel => self.clarabel(&qv, active, &mut w)?,
+            };
+            let nodes = self.mesh.nodes();
+            let mut pressure = vec![0.0; nodes];
+            let (mut cavitated, mut land) = (0.0, 0.0);
+            let wmax = w.iter().fold(0.0f64, |m, v| m.max(*v));
+            for node in 0..nodes {
+                let ring = node / n_phi;
+                land += self.load[0][node];
+                if ring == 0 || ring == self.mesh.n_r() {
+                    pressure[node] = self.bc_of(node).max(p_cav);
+                } else {
+                    let wi = w[node - n_phi];
+                    pressure[node] = p_cav + wi;
+                    if wi <= 1e-9 * wmax {
+                        cavitated += self.load[0][node];
+                    }
+                }
+            }
+            let mut statics = [0.0; MAX_BEND_MODES];
+            let (mut force, mut moment_x) = (self.params.port_area() * (p_s - p_c), 0.0);
+            for node in 0..nodes {
+                let dp = pressure[node] - p_c;
+                force += self.load[0][node] * dp;
+                moment_x += self.load[1][node] * dp;
+                for (k, sk) in statics.iter_mut().enumerate().take(bend.modes) {
+                    *sk += bend.weight[k][node] * dp;
+                }
+            }
+            for (k, sk) in statics.iter_mut().enumerate().take(bend.modes) {
+                *sk += bend.port[k] * (p_s - p_c);
+            }
+            let p_min = pressure.iter().copied().fold(f64::INFINITY, f64::min);
+            Ok(BentSolution {
+                statics,
+                damping: [[0.0; MAX_BEND_MODES]; MAX_BEND_MODES],
+                force,
+                moment_x,
+                force_rate: [0.0; MAX_BEND_MODES],
+                moment_rate: [0.0; MAX_BEND_MODES],
+                pressure,
+                p_min,
+                affine: false,
+                cavity_fraction: cavitated / land,
+            })
+        });
+        self.bend = Some(bend);
+        result
+    }
+
+    #[allow(clippy::too_many_arguments)] // the reed's state and the pressures
+    fn solve_with_bend(
+        &mut self,
+        bend: &mut Bend,
+        h_0: f64,
+        q: &[f64],
+        rate: &[f64],
+        p_s: f64,
+        p_c: f64,
+    ) -> Result<BentSolution, SolverError> {
+        let modes = bend.modes;
+        self.assemble_bent(bend, h_0, q, p_s, p_c)?;
+        let factored = self.factorize(None);
         factored?;
-        let n = self.n;
+        let (n, n_phi) = (self.n, self.mesh.n_phi());
         // Columns: the boundary lift, then a unit rate of each mode, whose
         // squeeze term is -int N phi_m dA at the unknowns.
         let cols = 1 + modes;
@@ -325,6 +447,8 @@ impl Film2dSolver {
             moment_rate,
             pressure,
             p_min,
+            affine: true,
+            cavity_fraction: 0.0,
         })
     }
 }

@@ -202,7 +202,9 @@ impl Valve<'_> {
         }
         self.gap(self.port(y).0)?;
         if self.bent() {
-            if let Some(s) = self.bent_loads(y, p_c)? {
+            // A cavitating film is not affine in the rates: its columns
+            // are left to differences.
+            if let Some(s) = self.bent_loads(y, p_c)?.filter(|s| s.affine) {
                 if let Body::Reed(r) = &self.body {
                     r.modal_rate_columns(&s.damping, off, n, jac, known);
                 }
@@ -287,6 +289,7 @@ impl Valve<'_> {
                     let n = self.reed().map_or(0, |r| r.modes());
                     let rates: Vec<f64> = (0..n).map(|k| q[2 * k + 1]).collect();
                     r.f_gas = s.force_and_moment(&rates).0;
+                    r.cavity_fraction = s.cavity_fraction;
                 }
             } else if self.film.is_some() {
                 let ff = self.film_loads(t, &pose)?.force;

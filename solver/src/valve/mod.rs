@@ -235,6 +235,17 @@ impl<'f> Valve<'f> {
         q: &[f64],
         p_c: f64,
     ) -> Result<Option<crate::film2d::BentSolution>, SolverError> {
+        self.bent_film(q, p_c, false)
+    }
+
+    /// The bent film at `q` (`full`: the full film whatever the
+    /// cavitation model, for its damping).
+    fn bent_film(
+        &mut self,
+        q: &[f64],
+        p_c: f64,
+        full: bool,
+    ) -> Result<Option<crate::film2d::BentSolution>, SolverError> {
         if !self.bent() {
             return Ok(None);
         }
@@ -245,9 +256,10 @@ impl<'f> Valve<'f> {
         }
         let (port, back) = self.pressures(p_c);
         let h_0 = self.initial_gap;
-        match self.film.as_mut() {
-            Some(f) => f.bent_loads(h_0, &pos[..n], &rate[..n], port, back),
-            None => Ok(None),
+        match (self.film.as_mut(), full) {
+            (Some(f), true) => f.bent_full_film(h_0, &pos[..n], port, back),
+            (Some(f), false) => f.bent_loads(h_0, &pos[..n], &rate[..n], port, back),
+            (None, _) => Ok(None),
         }
     }
 
@@ -289,7 +301,7 @@ impl<'f> Valve<'f> {
             RuptureCriterion::DampingRatio(zr) if self.bent() => zr,
             _ => return self.zeta_margin(&pose),
         };
-        let Some(s) = self.bent_loads(q, p_c)? else {
+        let Some(s) = self.bent_film(q, p_c, true)? else {
             return self.zeta_margin(&pose);
         };
         let Some(r) = self.reed() else {

@@ -321,10 +321,10 @@ impl FilmForceModel for Fem2dFilm {
     }
 
     fn set_bend(&mut self, shapes: Shapes, x_p: f64, modes: usize) -> Result<bool, SolverError> {
-        if self.cavitation.is_some() || self.jfo.is_some() {
+        if self.jfo.is_some() {
             return Err(SolverError::Case(
-                "the full gap under a bending reed is built for the full 2-D film \
-                 (film.cavitation = \"none\"); with cavitation set reed.gap = \"linear\""
+                "the full gap under a bending reed is built for the full and the reynolds 2-D \
+                 film; with film.cavitation = \"jfo\" set reed.gap = \"linear\""
                     .into(),
             ));
         }
@@ -344,6 +344,34 @@ impl FilmForceModel for Fem2dFilm {
         if !self.solver.bent() {
             return Ok(None);
         }
+        let Some(cav) = self.cavitation.as_mut() else {
+            return self.bent_full_film(h_0, q, p_s, p_c);
+        };
+        // The cavitating film's loads at the rates (the rupture criterion
+        // reads the full film's damping, `bent_full_film`).
+        let s = self.solver.solve_bent_reynolds(
+            h_0,
+            q,
+            rate,
+            p_s,
+            p_c,
+            cav.p_cav,
+            cav.method,
+            &mut cav.active,
+        )?;
+        Ok(Some(s))
+    }
+
+    fn bent_full_film(
+        &mut self,
+        h_0: f64,
+        q: &[f64],
+        p_s: f64,
+        p_c: f64,
+    ) -> Result<Option<BentSolution>, SolverError> {
+        if !self.solver.bent() {
+            return Ok(None);
+        }
         let mut key = vec![h_0, p_s, p_c];
         key.extend_from_slice(q);
         if let Some((k, s)) = &self.bent_cache {
@@ -351,7 +379,8 @@ impl FilmForceModel for Fem2dFilm {
                 return Ok(Some(s.clone()));
             }
         }
-        let s = self.solver.solve_bent(h_0, q, rate, p_s, p_c)?;
+        let rest = [0.0; crate::film2d::MAX_BEND_MODES];
+        let s = self.solver.solve_bent(h_0, q, &rest[..q.len()], p_s, p_c)?;
         self.bent_cache = Some((key, s.clone()));
         Ok(Some(s))
     }
@@ -367,11 +396,38 @@ impl FilmForceModel for Fem2dFilm {
         if !self.solver.bent() {
             return Ok(None);
         }
-        let pressure = self.solver.solve_bent(h_0, q, rate, p_s, p_c)?.pressure;
+        let (pressure, theta) = match self.cavitation.as_mut() {
+            None => {
+                let p = self.solver.solve_bent(h_0, q, rate, p_s, p_c)?.pressure;
+                let n = p.len();
+                (p, vec![1.0; n])
+            }
+            Some(cav) => {
+                let s = self.solver.solve_bent_reynolds(
+                    h_0,
+                    q,
+                    rate,
+                    p_s,
+                    p_c,
+                    cav.p_cav,
+                    cav.method,
+                    &mut cav.active,
+                )?;
+                // theta: 0 on the cavity (as the tilting plate's profile).
+                let top = s.pressure.iter().fold(cav.p_cav, |m, p| m.max(*p));
+                let floor = cav.p_cav + 1e-9 * (top - cav.p_cav);
+                let theta = s
+                    .pressure
+                    .iter()
+                    .map(|p| if *p <= floor { 0.0 } else { 1.0 })
+                    .collect();
+                (s.pressure, theta)
+            }
+        };
         let mesh = self.solver.mesh();
         let (radii, phi) = (0..mesh.nodes()).map(|m| mesh.position(m)).unzip();
         Ok(Some(Profile {
-            theta: vec![1.0; pressure.len()],
+            theta,
             radii,
             pressure,
             phi,

@@ -199,6 +199,19 @@ pub trait FilmForceModel {
         Ok(None)
     }
 
+    /// The full film under a bent reed (whatever the cavitation model),
+    /// for its modal damping: the rupture criterion's; None: the film does
+    /// not bend.
+    fn bent_full_film(
+        &mut self,
+        _h_0: f64,
+        _q: &[f64],
+        _p_s: f64,
+        _p_c: f64,
+    ) -> Result<Option<crate::film2d::BentSolution>, SolverError> {
+        Ok(None)
+    }
+
     /// The pressure profile under a bent reed (as
     /// [`bent_loads`](Self::bent_loads), the pressures at the modal rates);
     /// None: the film does not bend.
