@@ -3,12 +3,11 @@
 //! * Fig. 20: the reed's shape `w(x)` at crank angles through lift-off,
 //!   the peeling of its film and rupture (the level `fem` film);
 //! * Fig. 21: the 2-D film's pressure over the land under the bending reed
-//!   (`fem2d`, the gap linearised about the port, `reynolds` cavitation) at
-//!   lift-off and just before rupture, the cavity outlined;
+//!   (`fem2d`, the gap `h_0 + w(x)`, `reynolds` cavitation) from lift-off
+//!   to just before rupture, the cavity outlined;
 //! * Fig. 22: the opening delay against the oil's viscosity for the reed
 //!   and for the plate of the same static stiffness at the port;
-//! * Fig. 23: as Fig. 21 with the full gap `h_0 + w(x)` under the bending
-//!   reed (the full film).
+//! * Fig. 23: as Fig. 21 on the full film (no cavitation).
 
 use std::path::Path;
 
@@ -64,19 +63,20 @@ pub fn shapes(dir: &Path, base: &Case) -> Result<(), CliError> {
     )
 }
 
-/// Fig. 21: the film's pressure over the land under the reed on the 2-D
-/// film (the gap linearised about the port), `reynolds` cavitation, from
-/// just after lift-off to just before rupture.
+/// Figs. 21 and 23: the film's pressure over the land under the bending
+/// reed on the 2-D film (the gap `h_0 + w(x)`), with `reynolds`
+/// cavitation and without, from just after lift-off to just before
+/// rupture.
 pub fn pressure_under_reed(dir: &Path, base: &Case, quick: bool) -> Result<(), CliError> {
-    pressure_maps(dir, base, quick, Map::LinearReynolds)?;
+    pressure_maps(dir, base, quick, Map::Reynolds)?;
     pressure_maps(dir, base, quick, Map::FullGap)
 }
 
 /// The two maps of the film under the reed.
 #[derive(Clone, Copy, PartialEq)]
 enum Map {
-    /// Fig. 21: the linear gap, `reynolds` cavitation.
-    LinearReynolds,
+    /// Fig. 21: the full gap, `reynolds` cavitation.
+    Reynolds,
     /// Fig. 23: the full gap `h_0 + w(x)`, the full film.
     FullGap,
 }
@@ -90,15 +90,14 @@ fn pressure_maps(dir: &Path, base: &Case, quick: bool, map: Map) -> Result<(), C
         format!("film.nphi={n_phi}"),
     ];
     let (name, title) = match map {
-        Map::LinearReynolds => {
+        Map::Reynolds => {
             sets.extend([
-                "reed.gap=linear".into(),
                 "film.cavitation=reynolds".into(),
                 "film.qp=active-set".into(),
             ]);
             (
                 "fig21_reed_film_pressure_2d",
-                "Fig. 21: film under the reed (fem2d, linear gap, reynolds",
+                "Fig. 21: film under the bending reed (fem2d, gap h_0 + w(x), reynolds",
             )
         }
         Map::FullGap => (
@@ -107,9 +106,8 @@ fn pressure_maps(dir: &Path, base: &Case, quick: bool, map: Map) -> Result<(), C
         ),
     };
     let mut case = with(base, &sets)?;
-    // Lift-off and rupture of this run (25.46 and 34.6 deg: the cavity
-    // ruptures the film sooner than the full film's 51.6), a first run to
-    // find them.
+    // Lift-off and rupture of this run (25.46 and 34.4 deg with the
+    // cavity, 49.8 deg without), a first run to find them.
     let mut probe = case.clone();
     probe.run.output = "none".into();
     probe.run.profile_angles_deg.clear();
