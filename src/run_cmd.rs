@@ -6,7 +6,7 @@ use clap::Args;
 use serde::Serialize;
 use stiction_solver::case::Case;
 use stiction_solver::decimal;
-use stiction_solver::stroke::{Record, Simulation, Summary};
+use stiction_solver::stroke::{Record, ShapeCallback, Simulation, Summary};
 use stiction_solver::valve::coupling::{FilmForceModel, Profile};
 use stiction_solver::SolverError;
 use stiction_validation::closed_form_film::film_for_case;
@@ -321,7 +321,7 @@ pub fn simulate_with_shapes(
     case: &Case,
     on_record: impl FnMut(&Record) -> Result<(), SolverError>,
     on_profile: impl FnMut(f64, &Profile) -> Result<(), SolverError>,
-    on_shape: Option<&mut dyn FnMut(f64, &ReedShape) -> Result<(), SolverError>>,
+    on_shape: Option<ShapeCallback>,
 ) -> Result<Outcome, SolverError> {
     let mut model = film_for_case(case)?;
     let name = model

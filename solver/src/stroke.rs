@@ -15,6 +15,10 @@ pub use crate::machine::output::OutputMode;
 pub use crate::machine::StrokeMethod;
 use crate::SolverError;
 
+/// A callback for a reed's shape at the profile angles: crank angle
+/// (deg), the shape.
+pub type ShapeCallback<'a> = &'a mut dyn FnMut(f64, &ReedShape) -> Result<(), SolverError>;
+
 /// What to simulate.
 pub struct Simulation<'a> {
     pub compressor: Compressor,
@@ -234,7 +238,7 @@ impl<'a> Simulation<'a> {
         &mut self,
         mut on_record: impl FnMut(&Record) -> Result<(), SolverError>,
         mut on_profile: impl FnMut(f64, &Profile) -> Result<(), SolverError>,
-        on_shape: Option<&mut dyn FnMut(f64, &ReedShape) -> Result<(), SolverError>>,
+        on_shape: Option<ShapeCallback>,
     ) -> (Summary, Result<(), SolverError>) {
         let c = self.compressor;
         let mut summary = Summary {

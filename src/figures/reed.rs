@@ -222,7 +222,9 @@ pub fn delay_against_viscosity(dir: &Path, base: &Case, quick: bool) -> Result<(
             })
         })
         .collect();
-    let delays: Vec<Result<(usize, f64, Option<f64>), CliError>> = jobs
+    // (series, viscosity, delay) of each run.
+    type Delay = (usize, f64, Option<f64>);
+    let delays: Vec<Result<Delay, CliError>> = jobs
         .par_iter()
         .map(|(k, nu, sets)| {
             let mut c = with(base, sets)?;

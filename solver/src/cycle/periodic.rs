@@ -45,7 +45,7 @@ impl TdcState {
                     phase: v.phase(),
                     lift,
                     velocity,
-                    gap: v.phase().film_intact().then(|| v.initial_gap + lift),
+                    gap: v.phase().film_intact().then_some(v.initial_gap + lift),
                     modes: match v.reed() {
                         Some(_) => q,
                         None => [0.0; crate::valve::MAX_COORDS],

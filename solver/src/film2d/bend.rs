@@ -254,7 +254,7 @@ impl Film2dSolver {
             };
             thinnest = thinnest.min(pose.gap + radius * self.node_trig[k % n_phi].0 * dw + r);
         }
-        if !(thinnest > 0.0) {
+        if thinnest.is_nan() || thinnest <= 0.0 {
             return Err(SolverError::Case(format!(
                 "the bending reed touches the seat on the land: its thinnest gap is {thinnest:e} m"
             )));
