@@ -7,6 +7,17 @@ use super::{coupling, reed, Body, RuptureCriterion, Valve};
 use crate::SolverError;
 
 impl Valve<'_> {
+    /// A reed's modal positions and rates apart, from `(q_1, q_1', ...)`,
+    /// and their number.
+    fn modal_split(&self, q: &[f64]) -> ([f64; reed::MAX_MODES], [f64; reed::MAX_MODES], usize) {
+        let n = self.reed().map_or(0, |r| r.modes());
+        let (mut pos, mut rate) = ([0.0; reed::MAX_MODES], [0.0; reed::MAX_MODES]);
+        for k in 0..n {
+            (pos[k], rate[k]) = (q[2 * k], q[2 * k + 1]);
+        }
+        (pos, rate, n)
+    }
+
     /// Whether the film sees the reed bend (a reed with the full gap on a
     /// 2-D film).
     pub fn bent(&self) -> bool {
@@ -34,11 +45,7 @@ impl Valve<'_> {
         if !self.bent() {
             return Ok(None);
         }
-        let n = self.reed().map_or(0, |r| r.modes());
-        let (mut pos, mut rate) = ([0.0; reed::MAX_MODES], [0.0; reed::MAX_MODES]);
-        for k in 0..n {
-            (pos[k], rate[k]) = (q[2 * k], q[2 * k + 1]);
-        }
+        let (pos, rate, n) = self.modal_split(q);
         let (port, back) = self.pressures(p_c);
         let h_0 = self.initial_gap;
         match (self.film.as_mut(), full) {
@@ -57,11 +64,7 @@ impl Valve<'_> {
         p_c: f64,
     ) -> Result<Option<coupling::Profile>, SolverError> {
         if self.bent() {
-            let n = self.reed().map_or(0, |r| r.modes());
-            let (mut pos, mut rate) = ([0.0; reed::MAX_MODES], [0.0; reed::MAX_MODES]);
-            for k in 0..n {
-                (pos[k], rate[k]) = (q[2 * k], q[2 * k + 1]);
-            }
+            let (pos, rate, n) = self.modal_split(q);
             let (port, back) = self.pressures(p_c);
             let h_0 = self.initial_gap;
             return match self.film.as_mut() {

@@ -314,25 +314,18 @@ impl ReedBody {
         jac: &mut [f64],
         known: &mut [bool],
     ) {
-        let z = self.reed.keys.damping_ratio;
+        // The modal damping of the loads of a unit q_m' (the film's at the
+        // port's rates (phi_m(x_p), phi_m'(x_p))).
+        let mut c = [[0.0; MAX_MODES]; MAX_MODES];
         for m in 0..self.n {
-            let c = off + 2 * m + 1;
-            for row in 0..n {
-                jac[row * n + c] = 0.0;
-            }
-            // The loads of a unit q_m': the film's to the port's rates
-            // (phi_m(x_p), phi_m'(x_p)).
             let (u, s) = (self.at_port[m], self.slope_at_port[m]);
             let force = dq[0][0] * u + dq[0][1] * s;
             let moment = dq[1][0] * u + dq[1][1] * s;
-            for k in 0..self.n {
-                jac[(off + 2 * k) * n + c] = f64::from(k == m);
-                let structural = if k == m { 2.0 * z * self.omega[k] } else { 0.0 };
-                jac[(off + 2 * k + 1) * n + c] =
-                    self.load(k, force, moment) / self.mass - structural;
+            for (k, row) in c.iter_mut().enumerate().take(self.n) {
+                row[m] = -self.load(k, force, moment);
             }
-            known[c] = true;
         }
+        self.modal_rate_columns(&c, off, n, jac, known);
     }
 
     /// `zeta_1 = c_11 / (2 m_r omega_1)`, the first mode's damping ratio

@@ -97,6 +97,17 @@ fn jfo_loads(s: &Jfo2dSolution) -> FilmLoads {
     cavitating_loads(s.force, s.moment_x, s.moment_y, s.cavitated_area_fraction)
 }
 
+/// A cavitating profile's film fraction: 0 on the cavity (the pressure at
+/// `p_cav`, within the QP's 1e-9 of the pressure range), 1 in the film.
+fn cavity_theta(pressure: &[f64], p_cav: f64) -> Vec<f64> {
+    let top = pressure.iter().fold(p_cav, |m, p| m.max(*p));
+    let floor = p_cav + 1e-9 * (top - p_cav);
+    pressure
+        .iter()
+        .map(|p| if *p <= floor { 0.0 } else { 1.0 })
+        .collect()
+}
+
 fn key(pose: &Pose) -> [f64; 5] {
     [
         pose.gap,
@@ -413,14 +424,7 @@ impl FilmForceModel for Fem2dFilm {
                     cav.method,
                     &mut cav.active,
                 )?;
-                // theta: 0 on the cavity (as the tilting plate's profile).
-                let top = s.pressure.iter().fold(cav.p_cav, |m, p| m.max(*p));
-                let floor = cav.p_cav + 1e-9 * (top - cav.p_cav);
-                let theta = s
-                    .pressure
-                    .iter()
-                    .map(|p| if *p <= floor { 0.0 } else { 1.0 })
-                    .collect();
+                let theta = cavity_theta(&s.pressure, cav.p_cav);
                 (s.pressure, theta)
             }
         };
@@ -469,15 +473,7 @@ impl FilmForceModel for Fem2dFilm {
                 let s = self
                     .solver
                     .solve_reynolds(pose, cav.p_cav, cav.method, &mut cav.active)?;
-                // theta: 0 on the cavity (p at p_cav, within the QP's
-                // 1e-9 of the pressure range), 1 in the full film.
-                let top = s.pressure.iter().fold(cav.p_cav, |m, p| m.max(*p));
-                let floor = cav.p_cav + 1e-9 * (top - cav.p_cav);
-                let theta = s
-                    .pressure
-                    .iter()
-                    .map(|p| if *p <= floor { 0.0 } else { 1.0 })
-                    .collect();
+                let theta = cavity_theta(&s.pressure, cav.p_cav);
                 (s.pressure, theta)
             }
         };
