@@ -214,7 +214,7 @@ impl Case {
             Side::Suction,
             &self.reed,
             &plate_keys(&self.valve),
-            self.valve.hardware().outer_radius(),
+            self.valve.hardware(),
         )
     }
 
@@ -231,7 +231,7 @@ impl Case {
             Side::Discharge,
             &self.discharge_reed,
             &plate,
-            view.hardware().outer_radius(),
+            view.hardware(),
         )
     }
 
@@ -241,8 +241,9 @@ impl Case {
         side: Side,
         keys: &ReedCase,
         plate: &[(&'static str, String, String)],
-        outer_radius: f64,
+        port: crate::valve::ValveData,
     ) -> Result<Body, SolverError> {
+        let outer_radius = port.outer_radius();
         let (valve_table, reed_table, kind) = match side {
             Side::Suction => ("valve", "reed", "valve.kind = \"reed\""),
             Side::Discharge => (
@@ -296,7 +297,9 @@ impl Case {
         }
         let r = Reed::new(reed_table, &keys.keys(), outer_radius)?;
         let mut body = ReedBody::new(r);
-        body.full_gap = fem2d && keys.gap == "full";
+        if fem2d && keys.gap == "full" {
+            body.bend_over_port(port.port_radius);
+        }
         Ok(Body::Reed(Box::new(body)))
     }
 }

@@ -266,7 +266,7 @@ impl Machine<'_> {
                     None,
                 ),
             };
-            let mdot = v.flow_at(v.port(&ys[i][o..o + d]).0, &g);
+            let mdot = v.flow_at(v.throat_lift(&ys[i][o..o + d]), &g);
             let upstream = match real {
                 Some(g) => g.h,
                 None => gas::upstream_temperature(&c, &v.plenum, mdot, p, m, vol),

@@ -62,7 +62,7 @@ impl OdeSystem for Moving<'_, '_> {
             let Some(q) = lay.flow[k] else { continue };
             let d = v.data;
             let (o, len) = lay.valve[k];
-            let z = v.port(&y[o..o + len]).0;
+            let z = v.throat_lift(&y[o..o + len]);
             let a = throat_area_branch(d.port_radius, z, self.branches[k].full_throat);
             let mdot = plenum_flow(
                 &v.plenum,

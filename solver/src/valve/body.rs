@@ -59,6 +59,13 @@ pub struct ReedBody {
     /// On a 2-D film: the gap `h_0 + w(x)` under the bending reed (true,
     /// `reed.gap = "full"`) or linearised about the port (false).
     pub full_gap: bool,
+    /// With the full gap: `int_port phi_n dA` (m^2), the gas's load after
+    /// rupture, and `R_i int_0^{2 pi} phi_n(x_p + R_i cos psi) dpsi` (m),
+    /// the curtain under the bent reed.
+    port_integral: [f64; MAX_MODES],
+    curtain: [f64; MAX_MODES],
+    /// The port radius `R_i`, m (0 until [`Self::bend_over_port`]).
+    port_radius: f64,
 }
 
 impl ReedBody {
@@ -78,6 +85,9 @@ impl ReedBody {
             rest_shape: [0.0; MAX_MODES],
             port_stiffness: 0.0,
             full_gap: false,
+            port_integral: [0.0; MAX_MODES],
+            curtain: [0.0; MAX_MODES],
+            port_radius: 0.0,
             reed,
         };
         let mut flexibility = 0.0;
@@ -93,6 +103,57 @@ impl ReedBody {
             b.rest_shape[k] = b.port_stiffness * b.at_port[k] / (mass * b.omega[k].powi(2));
         }
         b
+    }
+
+    /// The reed on a 2-D film that sees it bend over a port of radius
+    /// `r_i` (m): the gap `h_0 + w(x)` on the land, and after rupture the
+    /// gas's load spread over the port, `Q_n = C_F (P_port - P_back)
+    /// int_port phi_n dA`, and the throat the curtain under the bent reed,
+    /// `min(R_i int_0^{2 pi} w(x_p + R_i cos psi) dpsi, A_p)`. The port's
+    /// integrals by Gauss-Legendre in the radius and the trapezoid rule
+    /// round it (periodic: exponentially convergent).
+    pub fn bend_over_port(&mut self, r_i: f64) {
+        self.full_gap = true;
+        self.port_radius = r_i;
+        let x_p = self.reed.keys.port_position;
+        let angles = 128;
+        let dpsi = std::f64::consts::TAU / angles as f64;
+        let rule = stiction_mesh::quadrature::GaussLegendre::new(12);
+        for k in 0..self.n {
+            let round = |r: f64| -> f64 {
+                (0..angles)
+                    .map(|m| self.reed.shape(k, x_p + r * (m as f64 * dpsi).cos()).0 * dpsi)
+                    .sum()
+            };
+            self.curtain[k] = r_i * round(r_i);
+            self.port_integral[k] = rule.points(0.0, r_i).map(|(r, w)| w * r * round(r)).sum();
+        }
+    }
+
+    /// The lift of the throat: the port's `w(x_p)`, or with the full gap the
+    /// curtain's `sum_n q_n c_n / (2 pi R_i)` (the lift of a level valve
+    /// with the same curtain area), m.
+    pub fn throat_lift(&self, q: &[f64]) -> f64 {
+        if self.port_radius == 0.0 {
+            return self.port(q).0;
+        }
+        let a: f64 = (0..self.n).map(|k| q[2 * k] * self.curtain[k]).sum();
+        a / (std::f64::consts::TAU * self.port_radius)
+    }
+
+    /// The generalised loads of the gas after rupture, `C_F A_p (P_port -
+    /// P_back)` (`gas_force`, N) at the port's centre, or with the full gap
+    /// spread over the port: `gas_force int_port phi_n dA / A_p`.
+    pub fn gas_loads(&self, gas_force: f64) -> [f64; MAX_MODES] {
+        let mut q = [0.0; MAX_MODES];
+        let area = std::f64::consts::PI * self.port_radius * self.port_radius;
+        for (k, qk) in q.iter_mut().enumerate().take(self.n) {
+            *qk = match self.port_radius > 0.0 {
+                true => gas_force * self.port_integral[k] / area,
+                false => gas_force * self.at_port[k],
+            };
+        }
+        q
     }
 
     /// `phi_1(x_p)`.
@@ -441,6 +502,48 @@ mod tests {
         let ratio = b.tip(&q[..24]).0 / 1e-4;
         assert!((ratio - (3.0 * l - x) / (2.0 * x)).abs() < 1e-4, "{ratio}");
         assert!((b.port_stiffness() / b.reed.port_stiffness() - 1.0).abs() < 1e-4);
+    }
+
+    #[test]
+    fn the_curtain_and_the_port_load_tend_to_the_port_centres_as_the_port_shrinks() {
+        let mut b = body(3);
+        let q = b.rest_at(1e-4);
+        // A vanishing port: the centre's lift and load, to the curvature's
+        // (k R_i)^2 / 8 ~ 1e-8 at R_i = 1 um.
+        b.bend_over_port(1e-6);
+        assert!((b.throat_lift(&q) / 1e-4 - 1.0).abs() < 1e-7);
+        let level = b.gas_loads(1.0);
+        for k in 0..3 {
+            assert!((level[k] / b.at_port[k] - 1.0).abs() < 1e-7, "mode {k}");
+        }
+        // The 7 mm port against the midpoint rule on a finer grid (1000
+        // angles; 200 radii x 400 angles for the disc).
+        let r_i = 7e-3;
+        b.bend_over_port(r_i);
+        let x_p = b.reed.keys.port_position;
+        let tau = std::f64::consts::TAU;
+        let edge: f64 = (0..1000)
+            .map(|m| b.deflection(&q, x_p + r_i * (tau * (m as f64 + 0.5) / 1000.0).cos()))
+            .sum::<f64>()
+            / 1000.0;
+        assert!(
+            (b.throat_lift(&q) / edge - 1.0).abs() < 1e-12,
+            "{}",
+            b.throat_lift(&q) / edge
+        );
+        let loads = b.gas_loads(1.0);
+        for k in 0..3 {
+            let mut disc = 0.0;
+            for i in 0..200 {
+                let r = r_i * (i as f64 + 0.5) / 200.0;
+                for m in 0..400 {
+                    let x = x_p + r * (tau * (m as f64 + 0.5) / 400.0).cos();
+                    disc += b.reed.shape(k, x).0 * r * (r_i / 200.0) * (tau / 400.0);
+                }
+            }
+            let area = std::f64::consts::PI * r_i * r_i;
+            assert!((loads[k] * area / disc - 1.0).abs() < 1e-5, "mode {k}");
+        }
     }
 
     #[test]

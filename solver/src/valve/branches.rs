@@ -33,10 +33,15 @@ impl Branches {
         match &v.body {
             Body::Plate => Self::at(&v.data, q[0], q[1]),
             Body::Reed(r) => {
-                let (lift, rate) = r.port(q);
+                // The throat's rate, as its lift's: the curtain's.
+                let lift = r.throat_lift(q);
+                let mut rates = [0.0; crate::valve::MAX_COORDS];
+                for k in 0..r.modes() {
+                    rates[2 * k] = q[2 * k + 1];
+                }
                 Self {
                     above_stop: r.above_stop(q),
-                    ..Self::at(&v.data, lift, rate)
+                    ..Self::at(&v.data, lift, r.throat_lift(&rates))
                 }
             }
         }

@@ -161,7 +161,14 @@ impl Valve<'_> {
         };
         if let Body::Reed(r) = &self.body {
             r.check(y)?;
-            r.rates(y, force, moment, above_stop, out);
+            match self.phase {
+                // After rupture the gas over the port (spread over it under
+                // a bent reed).
+                Phase::Free | Phase::Seated => {
+                    r.rates_under(y, &r.gas_loads(force), above_stop, out)
+                }
+                _ => r.rates(y, force, moment, above_stop, out),
+            }
         }
         Ok(())
     }
@@ -301,7 +308,7 @@ impl Valve<'_> {
         } else {
             let (port, back) = self.pressures(p_c);
             r.f_gas = d.ruptured_gas_force(port, back);
-            r.mdot = self.flow_at(z, g);
+            r.mdot = self.flow_at(self.throat_lift(q), g);
         }
         Ok(r)
     }

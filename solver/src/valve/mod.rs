@@ -236,6 +236,15 @@ impl<'f> Valve<'f> {
         }
     }
 
+    /// The throat's lift at coordinates `q`: a plate's lift, a reed's port
+    /// lift, or the curtain's under a bent reed ([`ReedBody::throat_lift`]), m.
+    pub fn throat_lift(&self, q: &[f64]) -> f64 {
+        match &self.body {
+            Body::Plate => q[0],
+            Body::Reed(r) => r.throat_lift(q),
+        }
+    }
+
     /// The reed, if the body is one.
     pub fn reed(&self) -> Option<&ReedBody> {
         self.body.reed()
@@ -533,7 +542,9 @@ impl<'f> Valve<'f> {
             Crossing => back - port,
             Seat => self.on_seat_exactly(self.port(q).0),
             Plenum => self.plenum.pressure - p_c,
-            FullThroat => crate::cylinder::full_throat_lift(self.data.port_radius) - self.port(q).0,
+            FullThroat => {
+                crate::cylinder::full_throat_lift(self.data.port_radius) - self.throat_lift(q)
+            }
             Opens => -self.opening_force(p_c)?,
         })
     }
