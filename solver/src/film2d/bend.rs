@@ -305,34 +305,9 @@ impl Film2dSolver {
                     *fi -= r * bend.weight[m][i + n_phi];
                 }
             }
-            let mut qv = vec![0.0; n];
-            self.k_times(&vec![p_cav; n], &mut qv);
-            qv.iter_mut().zip(&f).for_each(|(q, f)| *q -= f);
-            active.resize(n, false);
-            let mut w = vec![0.0; n];
-            match method {
-                crate::film::qp::QpMethod::ActiveSet => {
-                    self.active_set(&qv, active, &mut w, n as u32 + 2)?
-                }
-                crate::film::qp::QpMethod::Clarabel => self.clarabel(&qv, active, &mut w)?,
-            };
+            let (pressure, cavitated, _) = self.cavitating_pressure(&f, p_cav, method, active)?;
             let nodes = self.mesh.nodes();
-            let mut pressure = vec![0.0; nodes];
-            let (mut cavitated, mut land) = (0.0, 0.0);
-            let wmax = w.iter().fold(0.0f64, |m, v| m.max(*v));
-            for node in 0..nodes {
-                let ring = node / n_phi;
-                land += self.load[0][node];
-                if ring == 0 || ring == self.mesh.n_r() {
-                    pressure[node] = self.bc_of(node).max(p_cav);
-                } else {
-                    let wi = w[node - n_phi];
-                    pressure[node] = p_cav + wi;
-                    if wi <= 1e-9 * wmax {
-                        cavitated += self.load[0][node];
-                    }
-                }
-            }
+            let land: f64 = self.load[0].iter().sum();
             let mut statics = [0.0; MAX_BEND_MODES];
             let (mut force, mut moment_x) = (self.params.port_area() * (p_s - p_c), 0.0);
             for node in 0..nodes {

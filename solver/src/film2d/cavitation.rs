@@ -190,6 +190,48 @@ impl Film2dSolver {
         Ok(iterations)
     }
 
+    /// The `reynolds` film of the assembled matrix with the right-hand
+    /// side `f` (the lift and the squeeze terms): the QP `q = K (p_cav 1) -
+    /// f` by `method`, warm-started from `active`; the nodal pressures (the
+    /// boundary's floored at `p_cav`), the cavitated area (m^2) and the QP's
+    /// iterations.
+    pub(super) fn cavitating_pressure(
+        &mut self,
+        f: &[f64],
+        p_cav: f64,
+        method: QpMethod,
+        active: &mut Vec<bool>,
+    ) -> Result<(Vec<f64>, f64, u32), SolverError> {
+        let n = self.n;
+        let mut q = vec![0.0; n];
+        self.k_times(&vec![p_cav; n], &mut q);
+        q.iter_mut().zip(f).for_each(|(q, f)| *q -= f);
+        active.resize(n, false);
+        let mut w = vec![0.0; n];
+        let qp_iterations = match method {
+            QpMethod::ActiveSet => self.active_set(&q, active, &mut w, n as u32 + 2)?,
+            QpMethod::Clarabel => self.clarabel(&q, active, &mut w)?,
+        };
+        let n_phi = self.mesh.n_phi();
+        let nodes = self.mesh.nodes();
+        let mut pressure = vec![0.0; nodes];
+        let mut cavitated_area = 0.0;
+        let wmax = w.iter().fold(0.0f64, |m, v| m.max(*v));
+        for node in 0..nodes {
+            let ring = node / n_phi;
+            if ring == 0 || ring == self.mesh.n_r() {
+                pressure[node] = self.bc_of(node).max(p_cav);
+            } else {
+                let wi = w[node - n_phi];
+                pressure[node] = p_cav + wi;
+                if wi <= 1e-9 * wmax {
+                    cavitated_area += self.load[0][node];
+                }
+            }
+        }
+        Ok((pressure, cavitated_area, qp_iterations))
+    }
+
     /// The `reynolds` cavitating film at `pose` with cavitation pressure
     /// `p_cav` (Pa), by `method`. `active` carries the active set from one
     /// call to the next (resize to the unknowns; false = full film start).
@@ -214,32 +256,8 @@ impl Film2dSolver {
                 f[i] += rates[k] * self.rhs[(k + 1) * n + i];
             }
         }
-        let mut q = vec![0.0; n];
-        self.k_times(&vec![p_cav; n], &mut q);
-        q.iter_mut().zip(&f).for_each(|(q, f)| *q -= f);
-        active.resize(n, false);
-        let mut w = vec![0.0; n];
-        let qp_iterations = match method {
-            QpMethod::ActiveSet => self.active_set(&q, active, &mut w, n as u32 + 2)?,
-            QpMethod::Clarabel => self.clarabel(&q, active, &mut w)?,
-        };
-        let n_phi = self.mesh.n_phi();
-        let nodes = self.mesh.nodes();
-        let mut pressure = vec![0.0; nodes];
-        let mut cavitated_area = 0.0;
-        let wmax = w.iter().fold(0.0f64, |m, v| m.max(*v));
-        for node in 0..nodes {
-            let ring = node / n_phi;
-            if ring == 0 || ring == self.mesh.n_r() {
-                pressure[node] = self.bc_of(node).max(p_cav);
-            } else {
-                let wi = w[node - n_phi];
-                pressure[node] = p_cav + wi;
-                if wi <= 1e-9 * wmax {
-                    cavitated_area += self.load[0][node];
-                }
-            }
-        }
+        let (pressure, cavitated_area, qp_iterations) =
+            self.cavitating_pressure(&f, p_cav, method, active)?;
         let land: f64 = self.load[0].iter().sum();
         let loads: Vec<f64> = (0..3)
             .map(|k| {

@@ -183,6 +183,19 @@ impl Fem2dFilm {
         Ok(c)
     }
 
+    /// A profile of every node of the mesh, ring by ring: its radius and
+    /// angle, the pressure and the film fraction given.
+    fn nodal_profile(&self, pressure: Vec<f64>, theta: Vec<f64>) -> Profile {
+        let mesh = self.solver.mesh();
+        let (radii, phi) = (0..mesh.nodes()).map(|m| mesh.position(m)).unzip();
+        Profile {
+            radii,
+            pressure,
+            theta,
+            phi,
+        }
+    }
+
     fn level(gap: f64, gap_rate: f64, p_s: f64, p_c: f64) -> Pose {
         Pose {
             gap,
@@ -407,35 +420,24 @@ impl FilmForceModel for Fem2dFilm {
         if !self.solver.bent() {
             return Ok(None);
         }
-        let (pressure, theta) = match self.cavitation.as_mut() {
+        let (pressure, theta) = match self.cavitation.as_ref().map(|c| c.p_cav) {
+            // The full film's pressure at these rates (the cached solve's
+            // is at its own).
             None => {
                 let p = self.solver.solve_bent(h_0, q, rate, p_s, p_c)?.pressure;
                 let n = p.len();
                 (p, vec![1.0; n])
             }
-            Some(cav) => {
-                let s = self.solver.solve_bent_reynolds(
-                    h_0,
-                    q,
-                    rate,
-                    p_s,
-                    p_c,
-                    cav.p_cav,
-                    cav.method,
-                    &mut cav.active,
-                )?;
-                let theta = cavity_theta(&s.pressure, cav.p_cav);
-                (s.pressure, theta)
+            Some(p_cav) => {
+                let p = match self.bent_loads(h_0, q, rate, p_s, p_c)? {
+                    Some(s) => s.pressure,
+                    None => return Ok(None),
+                };
+                let theta = cavity_theta(&p, p_cav);
+                (p, theta)
             }
         };
-        let mesh = self.solver.mesh();
-        let (radii, phi) = (0..mesh.nodes()).map(|m| mesh.position(m)).unzip();
-        Ok(Some(Profile {
-            theta,
-            radii,
-            pressure,
-            phi,
-        }))
+        Ok(Some(self.nodal_profile(pressure, theta)))
     }
 
     fn damping_matrix(&mut self, pose: &Pose) -> Result<[[f64; 3]; 3], SolverError> {
@@ -477,13 +479,6 @@ impl FilmForceModel for Fem2dFilm {
                 (s.pressure, theta)
             }
         };
-        let mesh = self.solver.mesh();
-        let (radii, phi) = (0..mesh.nodes()).map(|m| mesh.position(m)).unzip();
-        Ok(Some(Profile {
-            radii,
-            pressure,
-            theta,
-            phi,
-        }))
+        Ok(Some(self.nodal_profile(pressure, theta)))
     }
 }
