@@ -86,6 +86,21 @@ pub fn metric_values(m: Option<&CycleMetrics>) -> Vec<(String, Value)> {
         ("discharge_loss_j", f(c.discharge.loss_j)),
         ("min_cylinder_pressure_pa", f(c.min_cylinder_pressure)),
         ("max_cylinder_pressure_pa", f(c.max_cylinder_pressure)),
+        ("min_quality", f(c.dome.min_quality)),
+        (
+            "dome_entry_deg",
+            c.dome
+                .entry_deg
+                .filter(|_| m.is_some())
+                .map_or(Value::Null, num),
+        ),
+        (
+            "dome_exit_deg",
+            c.dome
+                .exit_deg
+                .filter(|_| m.is_some())
+                .map_or(Value::Null, num),
+        ),
     ]
     .into_iter()
     .map(|(k, v)| (k.to_string(), v))
@@ -222,7 +237,11 @@ fn write_last_cycle(out: &Path, case: &Case, run: &CycleRun) -> Result<(), CliEr
             columns.extend(reed_columns(side, n));
         }
     }
-    let mut ts = NumericCsv::create_with_reeds(&out.join("timeseries.csv"), &columns, modes)?;
+    let real = case.gas.model == "coolprop";
+    if real {
+        columns.push("quality".into());
+    }
+    let mut ts = NumericCsv::create_with_reeds(&out.join("timeseries.csv"), &columns, modes, real)?;
     let deg0 = 360.0 * run.cycles.len().saturating_sub(1) as f64;
     for r in &run.rows {
         ts.write(|w| w.cycle_row(r, run.origin, deg0))

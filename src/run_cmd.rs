@@ -111,6 +111,9 @@ impl SummaryJson {
                 "cylinder_pressure_at_bdc_pa",
                 o(self.cylinder_pressure_at_bdc_pa),
             ),
+            ("min_quality", f(self.min_quality)),
+            ("dome_entry_deg", o(self.dome_entry_deg)),
+            ("dome_exit_deg", o(self.dome_exit_deg)),
             ("closing_deg", o(self.closing_deg)),
             ("impacts", self.impacts.to_string()),
             ("steps", self.steps.to_string()),
@@ -196,6 +199,11 @@ pub struct SummaryJson {
     max_spring_force_n: f64,
     min_cylinder_pressure_pa: f64,
     cylinder_pressure_at_bdc_pa: Option<f64>,
+    /// The cylinder's passage through the vapour dome: its lowest quality
+    /// (1: never inside), the first entry and the last exit (null: never).
+    min_quality: f64,
+    dome_entry_deg: Option<f64>,
+    dome_exit_deg: Option<f64>,
     closing_deg: Option<f64>,
     impacts: usize,
     steps: usize,
@@ -266,6 +274,9 @@ pub fn summary_json(
         max_spring_force_n: s.max_spring_force,
         min_cylinder_pressure_pa: s.min_cylinder_pressure,
         cylinder_pressure_at_bdc_pa: s.cylinder_pressure_at_bdc,
+        min_quality: s.dome.min_quality,
+        dome_entry_deg: s.dome.entry_deg,
+        dome_exit_deg: s.dome.exit_deg,
         closing_deg: s.closing_deg,
         impacts: s.impacts,
         steps: s.steps,
@@ -351,7 +362,16 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     if modes > 0 {
         columns.extend(reed_columns("", modes));
     }
-    let ts = NumericCsv::create_with_reeds(&args.out.join("timeseries.csv"), &columns, [modes, 0])?;
+    let real = case.gas.model == "coolprop";
+    if real {
+        columns.push("quality".into());
+    }
+    let ts = NumericCsv::create_with_reeds(
+        &args.out.join("timeseries.csv"),
+        &columns,
+        [modes, 0],
+        real,
+    )?;
     let mut pr = NumericCsv::create(&args.out.join("profiles.csv"), &PROFILE_COLUMNS)?;
     // A reed's shape at the profile angles.
     let mut shapes = match modes {

@@ -119,6 +119,8 @@ pub struct Rows {
     /// Modes of each valve that is a reed (0: a plate), whose tip and
     /// modal coordinates end its rows.
     pub reed_modes: [usize; 2],
+    /// A real gas's rows end with the cylinder's quality.
+    pub quality: bool,
 }
 
 impl Rows {
@@ -189,6 +191,9 @@ impl Rows {
                 self.number(rec.modes[k]);
             }
         }
+        if self.quality {
+            self.number(rec.quality);
+        }
         self.end_row();
     }
 
@@ -240,6 +245,9 @@ impl Rows {
                     self.number(*q);
                 }
             }
+        }
+        if self.quality {
+            self.number(r.quality);
         }
         self.end_row();
     }
@@ -318,14 +326,19 @@ impl NumericCsv {
     /// Creates the file and writes the header; the rows end with the
     /// columns of each reed of `reed_modes` modes (prefixed as the
     /// header's `reed_columns`).
+    /// Creates the file of `columns`, whose rows end with each reed's
+    /// tip and modes and, with `quality` (a real gas), the cylinder's
+    /// quality (the caller's `columns` name them).
     pub fn create_with_reeds(
         path: &Path,
         columns: &[String],
         reed_modes: [usize; 2],
+        quality: bool,
     ) -> Result<Self, CliError> {
         let names: Vec<&str> = columns.iter().map(|s| s.as_str()).collect();
         let mut csv = Self::create(path, &names)?;
         csv.rows.reed_modes = reed_modes;
+        csv.rows.quality = quality;
         Ok(csv)
     }
 

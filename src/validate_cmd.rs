@@ -47,7 +47,7 @@ pub fn run(args: &ValidateArgs) -> Result<ExitCode, CliError> {
 }
 
 /// The case families of the report, in order: (title, file stem, what they check).
-const FAMILIES: [(&str, &str, &str); 10] = [
+const FAMILIES: [(&str, &str, &str); 11] = [
     (
         "Closed forms, P1 elements",
         "closed_forms_p1",
@@ -98,6 +98,11 @@ const FAMILIES: [(&str, &str, &str); 10] = [
         "reed_stroke",
         "The reed in the stroke. One mode on the level film (no structural damping, no stop) against stiction run of its equivalent plate (mass m_r/phi_1(x_p)^2, stiffness m_r omega_1^2/phi_1(x_p)^2, one stage) as run.rtol tightens (N = -log10 rtol): the two integrations agree to their error and, at 1e-10, to the event tolerance (1e-10 s = 1.05e-6 deg), so no order is claimed there. The 2-D film with the gap linearised about the port and with the full gap h_0 + w(x) under the bending reed: the rupture's change from n_r = N to 2N (order 2), and the change of their difference (it converges: the full gap ruptures 1.76 deg before the linear one, the curvature's difference, not the mesh's).",
     ),
+    (
+        "Real refrigerants and the vapour dome",
+        "real_gas",
+        "The oil's ASTM D341 line and Yokozeki's rule at its ends; nitrogen at low pressure against the perfect gas; the sealed rows of an R404A stroke on their isentrope and the energy balance of the R404A cycle. The vapour dome, for the pure R134a and the blend R404A held shut at 1200 cSt: the sealed rows' entropy through the dome (N: rows inside), the closed mixture's first law integrated by RK4 from the dew point against the isentrope (N: steps; exact for the pure fluid, the lever rule on the blend's glide otherwise), the entry angle against a scan of CoolProp's (T, Q = 1) flashes and the slider-crank alone, the saturation tables against every state flashed, and the energy balance of a cycle whose cycle 0 passes through the dome.",
+    ),
 ];
 
 /// The family (index into [`FAMILIES`]) of a validation case.
@@ -118,6 +123,11 @@ fn family(case: &str) -> usize {
         9
     } else if case.starts_with("reed-") {
         8
+    } else if ["oil-", "nitrogen-", "r404a-", "dome-"]
+        .iter()
+        .any(|p| case.starts_with(p))
+    {
+        10
     } else if case.contains("[p2]") {
         1
     } else {

@@ -300,46 +300,126 @@ fn bad_fluids_and_states_are_refused_with_their_names() {
         }
     }
     // R134a from 1.5 bar and 263 K: the closed re-expansion enters the
-    // dome before the film lets go (measured at 62.18 deg, 0.578 bar and
-    // 235.5 K with the default film).
-    // A run with the real gas and `sets`, which must stop: its message.
-    let stopped = |sets: &[&str]| -> String {
+    // dome before the film lets go (62.18 deg, 0.578 bar, 235.5 K with
+    // the default film) and the run follows the mixture through it.
+    let summary = |sets: &[&str]| -> (i32, serde_json::Value, String) {
         let mut args = vec!["run", "--out", out_s, "--set", "gas.model=coolprop"];
         for s in sets {
             args.extend(["--set", s]);
         }
         let (code, _, err) = common::stiction(&args);
-        assert_eq!(code, 2, "{sets:?}: {err}");
-        err
+        let text = std::fs::read_to_string(out.join("summary.json")).unwrap_or_default();
+        (code, serde_json::from_str(&text).unwrap_or_default(), err)
     };
-    let err = stopped(&[
+    let (code, s, err) = summary(&[
         "gas.fluid=R134a",
         "compressor.suction_pressure_pa=1.5e5",
         "compressor.suction_temperature_k=263",
     ]);
+    assert_eq!(code, 0, "{err}");
+    let entry = s["dome_entry_deg"].as_f64().expect("entered the dome");
+    assert!((entry - 62.18).abs() < 0.01, "{entry}");
+    let x = s["min_quality"].as_f64().expect("a quality");
+    assert!(x > 0.9 && x < 1.0, "{x}");
+    assert!(s["rupture_deg"].as_f64().is_some(), "{s}");
+    // R404A held shut by a cold, undiluted oil: the sealed isentrope
+    // crosses the dew line at 64.96 deg (0.5307 bar, 215.15 K by an
+    // independent scan) and reaches the saturated liquid's 200 K, the
+    // lower end of CoolProp's equation of state, at 119.31 deg: the run
+    // stops there, naming the limit.
+    let (code, s, err) = summary(&[
+        "film.viscosity_model=astm-d341",
+        "film.oil_temperature_k=233.15",
+    ]);
+    assert_eq!(code, 2, "{err}");
     for e in [
-        "R134a is not a single phase at crank 62.",
-        "P = ",
-        "T = 235.",
-        "two-phase",
+        "at crank 119.31",
+        "below R404A's 200 K limit",
+        "P = 22649",
+        "quality 0.97",
     ] {
         assert!(err.contains(e), "{err:?} lacks {e:?}");
     }
     assert!(!err.contains("NaN"), "{err}");
-    // R404A held shut by a cold, undiluted oil: refused where its isentrope
-    // meets the dew line of CoolProp's (T, Q) saturation (64.960 deg,
-    // 0.5307 bar, 215.151 K by an independent scan), not where CoolProp's
-    // (rho, T) phase would first say two-phase (67.45 deg).
-    let err = stopped(&[
-        "film.viscosity_model=astm-d341",
-        "film.oil_temperature_k=233.15",
-    ]);
-    for e in [
-        "R404A is not a single phase at crank 64.96",
-        "P = 5307",
-        "T = 215.15",
-    ] {
-        assert!(err.contains(e), "{err:?} lacks {e:?}");
-    }
+    let entry = s["dome_entry_deg"].as_f64().expect("the partial summary");
+    assert!((entry - 64.96).abs() < 0.01, "{entry}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The cold-oil R404A Monte Carlo loses no sample at the dew line: the
+/// samples whose valve stays shut into the dome run through it; those
+/// whose sealed isentrope reaches the 200 K limit of CoolProp's equation
+/// of state fail with that reason, and the study says so in its figures'
+/// titles and stats, beside the delay without the dome's samples.
+#[test]
+fn a_cold_oil_study_runs_through_the_dome_and_names_its_limit() {
+    let dir = std::env::temp_dir().join(format!("stiction-dome-mc-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let (code, stdout, err) = common::stiction(&[
+        "montecarlo",
+        "--set",
+        "gas.model=coolprop",
+        "--set",
+        "film.viscosity_model=astm-d341",
+        "--dist",
+        "film.oil_temperature_k=uniform:228:273",
+        "--dist",
+        "film.dilution=uniform:0:0.3",
+        "--samples",
+        "24",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    // Measured with seed 0: 2 failed, 2 ran through the dome.
+    assert!(
+        stdout.contains("24 rows, 2 failed (2 of them: below R404A's 200 K limit)"),
+        "{stdout}"
+    );
+    let table = std::fs::read_to_string(dir.join("samples.csv")).unwrap();
+    let mut lines = table.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let (entry, quality, error) = (col("dome_entry_deg"), col("min_quality"), col("error"));
+    let mut through = 0;
+    for line in lines {
+        // The error is the last column (it may hold commas).
+        let f: Vec<&str> = line.splitn(header.len(), ',').collect();
+        if !f[error].is_empty() {
+            assert!(f[error].contains("below R404A's 200 K limit"), "{line}");
+            continue;
+        }
+        let x: f64 = f[quality].parse().unwrap();
+        if !f[entry].is_empty() {
+            through += 1;
+            let deg: f64 = f[entry].parse().unwrap();
+            assert!((deg - 64.96).abs() < 0.01, "{deg}");
+            assert!(x < 1.0 && x > 0.97, "{x}");
+        } else {
+            assert_eq!(x, 1.0, "{line}");
+        }
+    }
+    assert_eq!(through, 2);
+    let svg = std::fs::read_to_string(dir.join("delay_deg.svg")).unwrap();
+    assert!(svg.contains("22 of 24 samples"), "title");
+    assert!(
+        svg.contains("2 failed (2 of them: below R404A&apos;s 200 K limit)")
+            || svg.contains("2 failed (2 of them: below R404A's 200 K limit)"),
+        "subtitle"
+    );
+    let svg = std::fs::read_to_string(dir.join("delay_deg_outside_dome.svg")).unwrap();
+    assert!(
+        svg.contains("without the dome&apos;s 2: 20 of 24 samples")
+            || svg.contains("without the dome's 2: 20 of 24 samples"),
+        "the dome's samples left out"
+    );
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("stats.json")).unwrap()).unwrap();
+    assert_eq!(stats["failed"].as_u64(), Some(2), "{stats}");
+    assert_eq!(
+        stats["commonest_failure"].as_str(),
+        Some("below R404A's 200 K limit"),
+        "{stats}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }

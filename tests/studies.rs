@@ -356,8 +356,8 @@ fn figures_are_written_with_their_data() {
     }
     // The oil's temperature with R404A: at 0 C every dilution has a point,
     // the delay falling with the dilution; at -40 C the undiluted and 10 %
-    // oils hold the valve until the gas reaches its dome, said on the
-    // console.
+    // oils hold the valve until the gas, through its dome, reaches the 200
+    // K limit of CoolProp's equation of state, said on the console.
     let rows = read_csv(&dir.join("fig17_oil_temperature.csv"));
     let at = |series: &str, t: f64| -> Option<f64> {
         rows[1..]
@@ -377,9 +377,10 @@ fn figures_are_written_with_their_data() {
         .collect();
     assert!(warm.windows(2).all(|w| w[1] < w[0]), "{warm:?}");
     assert!(delay("0", -40.0).is_none() && delay("30", -40.0).is_some());
-    assert!(
-        out.contains("fig17: no point at -40 C, dilution 0: the gas R404A is not a single phase")
-    );
+    assert!(out.contains(
+        "fig17: no point at -40 C, dilution 0: the gas left its model's range at \
+                      crank 119.313 deg: below R404A's 200 K limit"
+    ));
     // The stroke with R404A and with the perfect gas: the same start at P_d.
     let rows = read_csv(&dir.join("fig18_real_gas_stroke.csv"));
     for gas in ["R404A (CoolProp)", "perfect gas (n = 1.16)"] {

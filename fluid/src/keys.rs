@@ -91,10 +91,14 @@ pub enum Output {
     TTriple,
     TCritical,
     PCritical,
+    /// K: the lowest temperature of the fluid's equation of state.
+    TMin,
+    /// kg/m^3: the critical density.
+    RhoCritical,
 }
 
 impl Output {
-    pub(crate) const ALL: [Output; 15] = [
+    pub(crate) const ALL: [Output; 17] = [
         Output::P,
         Output::T,
         Output::Dmass,
@@ -110,6 +114,8 @@ impl Output {
         Output::TTriple,
         Output::TCritical,
         Output::PCritical,
+        Output::TMin,
+        Output::RhoCritical,
     ];
 
     pub(crate) fn coolprop_name(self) -> &'static str {
@@ -129,6 +135,8 @@ impl Output {
             Output::TTriple => "T_triple",
             Output::TCritical => "T_critical",
             Output::PCritical => "p_critical",
+            Output::TMin => "Tmin",
+            Output::RhoCritical => "rhomass_critical",
         }
     }
 

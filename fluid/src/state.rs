@@ -250,7 +250,12 @@ impl State {
         if self.last.is_none()
             && !matches!(
                 output,
-                Output::MolarMass | Output::TTriple | Output::TCritical | Output::PCritical
+                Output::MolarMass
+                    | Output::TTriple
+                    | Output::TCritical
+                    | Output::PCritical
+                    | Output::TMin
+                    | Output::RhoCritical
             )
         {
             return Err(self.output_error(output, "no state set".into()));

@@ -108,6 +108,8 @@ struct TimeSeries {
     intact: Vec<bool>,
     /// A reed's tip deflection and modal coordinates (empty for a plate).
     reed: Vec<Vec<f64>>,
+    /// A real gas's cylinder quality (None for the perfect gas).
+    quality: Option<Vec<f64>>,
 }
 
 /// The names of a reed's columns: its tip, then up to twelve modes.
@@ -117,8 +119,9 @@ const REED_COLUMNS: [&str; 13] = [
 ];
 
 impl TimeSeries {
-    /// Room for `n` rows, and for a reed of `modes` modes (0: a plate).
-    fn with_capacity(n: usize, modes: usize) -> Self {
+    /// Room for `n` rows, for a reed of `modes` modes (0: a plate) and,
+    /// with `real`, for the cylinder's quality.
+    fn with_capacity(n: usize, modes: usize, real: bool) -> Self {
         Self {
             cols: std::array::from_fn(|_| Vec::with_capacity(n)),
             intact: Vec::with_capacity(n),
@@ -126,6 +129,7 @@ impl TimeSeries {
                 0 => Vec::new(),
                 m => vec![Vec::with_capacity(n); m + 1],
             },
+            quality: real.then(|| Vec::with_capacity(n)),
         }
     }
 
@@ -159,6 +163,9 @@ impl TimeSeries {
                 c.push(q);
             }
         }
+        if let Some(x) = self.quality.as_mut() {
+            x.push(r.quality);
+        }
     }
 
     /// One numpy array per column of timeseries.csv (film_intact as bool).
@@ -188,6 +195,9 @@ impl TimeSeries {
         let mut out: Columns<'_> = TIMESERIES_COLUMNS.iter().copied().zip(arrays).collect();
         for (name, c) in REED_COLUMNS.iter().zip(self.reed) {
             out.push((name, c.into_pyarray(py).into_any()));
+        }
+        if let Some(x) = self.quality {
+            out.push(("quality", x.into_pyarray(py).into_any()));
         }
         out
     }
@@ -236,7 +246,8 @@ fn run<'py>(
             } else {
                 1024
             };
-            let mut series = TimeSeries::with_capacity(rows, modes);
+            let real = case.gas.model == "coolprop";
+            let mut series = TimeSeries::with_capacity(rows, modes, real);
             let mut profs: Vec<(f64, Profile)> = Vec::new();
             let outcome = simulate(
                 &case,

@@ -127,6 +127,14 @@ def test_a_real_refrigerant_through_the_same_keys(cli: str, tmp_path: Path) -> N
     assert abs(r.summary["rupture_deg"] / expected["rupture_deg"] - 1) < 1e-12
     with pytest.raises(ValueError, match="R9999"):
         stiction.run(set={"gas.model": "coolprop", "gas.fluid": "R9999"})
+    # Held shut by a viscous film the clearance gas enters the vapour dome:
+    # the quality column follows it, the summary gives its lowest and the
+    # entry (64.96 deg).
+    d = stiction.run(set={**sets, "film.viscosity_cst": 1200})
+    x = d.timeseries["quality"]
+    assert x.min() < 0.99 and x[0] == 1.0
+    assert abs(d.summary["min_quality"] - x.min()) < 1e-3
+    assert abs(d.summary["dome_entry_deg"] - 64.96) < 0.01
 
 
 def test_bad_keys_and_values_raise_value_error_with_the_cli_message(cli: str) -> None:

@@ -44,6 +44,26 @@ pub enum SolverError {
         t: f64,
         crank_deg: Option<f64>,
     },
+    /// A real gas's state left its model's range: below the equation of
+    /// state's lower temperature limit (CoolProp's `Tmin`), or past the
+    /// bubble line (the cylinder would hold liquid).
+    #[error(
+        "the gas left its model's range{}: {} (P = {} Pa, T = {} K, quality {}; {})",
+        .crank_deg.map(|d| format!(" at crank {d:.3} deg")).unwrap_or_default(),
+        .limit.what(.fluid),
+        crate::numbers::significant(*.p, 6),
+        crate::numbers::significant(*.t, 6),
+        crate::numbers::significant(*.quality, 4),
+        .limit.why()
+    )]
+    FluidRange {
+        fluid: String,
+        limit: RangeLimit,
+        p: f64,
+        t: f64,
+        quality: f64,
+        crank_deg: Option<f64>,
+    },
     /// Mesh construction failed.
     #[error("mesh: {0}")]
     Mesh(#[from] MeshError),
@@ -62,6 +82,39 @@ pub enum SolverError {
     /// positive definite: a degenerate mesh or gap).
     #[error("sparse Cholesky failed: {0}")]
     Factorization(String),
+}
+
+/// Which end of a real gas's model a state passed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RangeLimit {
+    /// Below the equation of state's lower temperature limit, K.
+    BelowTmin(f64),
+    /// Past the bubble line.
+    PastBubbleLine,
+}
+
+impl RangeLimit {
+    /// Which limit, for `fluid`: the reason a study groups its failures by.
+    fn what(&self, fluid: &str) -> String {
+        match self {
+            RangeLimit::BelowTmin(t_min) => format!(
+                "below {fluid}'s {} K limit",
+                crate::numbers::significant(*t_min, 6)
+            ),
+            RangeLimit::PastBubbleLine => format!("past {fluid}'s bubble line"),
+        }
+    }
+
+    /// What the limit is.
+    fn why(&self) -> &'static str {
+        match self {
+            RangeLimit::BelowTmin(_) => {
+                "CoolProp's Tmin, the lower end of its equation of state, reached by the \
+                 saturated liquid"
+            }
+            RangeLimit::PastBubbleLine => "the cylinder would hold liquid",
+        }
+    }
 }
 
 /// Checks `value` is finite and satisfies `ok`, else a [`SolverError::Parameter`].

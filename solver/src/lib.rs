@@ -48,7 +48,7 @@ pub mod stroke;
 pub mod study;
 pub mod valve;
 
-pub use error::SolverError;
+pub use error::{RangeLimit, SolverError};
 pub use film::cavitation::{CavitatingFilm, CavitationModel, CavitationSolution};
 pub use film::jfo::JfoScheme;
 pub use film::linalg::LinearSolver;

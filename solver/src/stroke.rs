@@ -56,8 +56,10 @@ pub struct Record {
     pub film_gap: f64,
     pub p_cyl: f64,
     pub m_cyl: f64,
-    /// The cylinder's temperature, K.
+    /// The cylinder's temperature, K, and its quality (1 outside the
+    /// vapour dome).
     pub t_cyl: f64,
+    pub quality: f64,
     pub f_gas: f64,
     pub f_surface: f64,
     pub f_viscous: f64,
@@ -90,6 +92,7 @@ impl From<&Row> for Record {
             p_cyl: r.p_cyl,
             m_cyl: r.m_cyl,
             t_cyl: r.t_cyl,
+            quality: r.quality,
             f_gas: v.f_gas,
             f_surface: v.f_surface,
             f_viscous: v.f_viscous,
@@ -163,6 +166,8 @@ pub struct Summary {
     pub suction_loss: f64,
     /// A reed's (None for a plate).
     pub reed: Option<ReedSummary>,
+    /// The cylinder's passage through the vapour dome.
+    pub dome: crate::machine::output::Dome,
 }
 
 /// What a reed valve adds to the summary (docs/model.md, the reed valve).
@@ -403,6 +408,7 @@ fn fill_summary(s: &mut Summary, m: &Machine) -> Result<(), SolverError> {
     s.volumetric_efficiency = s.inducted_mass / cap.swept_mass;
     s.ideal_volumetric_efficiency = cap.ideal_volumetric_efficiency;
     s.suction_loss = last.and_then(|o| o.loss_at_close).unwrap_or(log.loss);
+    s.dome = m.tally.dome(deg);
     if let Some(r) = v.reed() {
         let at = first.and_then(|o| o.reed_at_rupture);
         if let Some(a) = at {

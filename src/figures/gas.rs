@@ -72,8 +72,9 @@ pub fn oil_temperature_and_dilution(dir: &Path, base: &Case, quick: bool) -> Res
             )?);
         }
     }
-    // A stroke that cannot finish (the cold, undiluted oil holds the valve
-    // shut until the re-expanding R404A reaches its dome) is a gap in its
+    // A stroke that cannot finish (the cold oil with little refrigerant
+    // holds the valve shut until the re-expanding R404A, through its dome,
+    // reaches the 200 K limit of its equation of state) is a gap in its
     // curve, reported.
     let outcomes: Vec<Result<Summary, CliError>> = cases
         .par_iter()

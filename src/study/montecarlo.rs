@@ -210,6 +210,7 @@ pub fn distribution_figures(
     lost: Option<&Lost>,
 ) -> Result<(), CliError> {
     let error_col = header.iter().position(|h| h == "error");
+    dome_figures(dir, header, rows, prefix, lost)?;
     FIGURE_METRICS.par_iter().try_for_each(|(metric, label)| {
         let Some(col) = header.iter().position(|h| h == metric) else {
             return Ok(());
@@ -228,6 +229,50 @@ pub fn distribution_figures(
             lost,
         )
     })
+}
+
+/// With samples whose cylinder entered the vapour dome (a real gas held
+/// shut by a cold film: a non-empty `dome_entry_deg`), the delay's
+/// distribution also over the samples that stayed out of it,
+/// `{prefix}{metric}_outside_dome`, beside the whole one: what the dome's
+/// samples add to the long-delay tail.
+fn dome_figures(
+    dir: &Path,
+    header: &[String],
+    rows: &[Vec<String>],
+    prefix: &str,
+    lost: Option<&Lost>,
+) -> Result<(), CliError> {
+    let col = |name: &str| header.iter().position(|h| h == name);
+    let (Some(dome), error_col) = (col("dome_entry_deg"), col("error")) else {
+        return Ok(());
+    };
+    let ok: Vec<&Vec<String>> = rows
+        .iter()
+        .filter(|r| error_col.is_none_or(|c| r[c].is_empty()))
+        .collect();
+    let entered = ok.iter().filter(|r| !r[dome].is_empty()).count();
+    if entered == 0 {
+        return Ok(());
+    }
+    for (metric, label) in &FIGURE_METRICS[..2] {
+        let Some(c) = col(metric) else { continue };
+        let values: Vec<f64> = ok
+            .iter()
+            .filter(|r| r[dome].is_empty())
+            .filter_map(|r| r[c].parse::<f64>().ok())
+            .collect();
+        let title = format!("{label} without the dome's {entered}");
+        distribution_figure(
+            dir,
+            &format!("{prefix}{metric}_outside_dome"),
+            &title,
+            label,
+            &values,
+            lost,
+        )?;
+    }
+    Ok(())
 }
 
 /// `name.csv` (series `count` at the bin centres, series `ecdf` at the

@@ -237,12 +237,19 @@ impl Lost {
 }
 
 /// A failure's message cut for a title: after its first ": " (the
-/// solver's messages say where, then why), at most 70 characters.
+/// solver's messages say where, then why), before a parenthesis of the
+/// sample's own numbers, at most 70 characters.
 fn short_reason(message: &str) -> String {
     let why = message
         .split_once(": ")
         .map_or(message, |(_, why)| why)
         .trim();
+    // A reason's numbers in parentheses after it are the sample's, not
+    // the reason's.
+    let why = match why.find(" (") {
+        Some(i) if i >= 10 => &why[..i],
+        _ => why,
+    };
     match why.char_indices().nth(70) {
         Some((i, _)) => format!("{}...", &why[..i]),
         None => why.to_string(),

@@ -156,6 +156,8 @@ pub struct CycleMetrics {
     /// The cylinder pressure's extremes, Pa.
     pub min_cylinder_pressure: f64,
     pub max_cylinder_pressure: f64,
+    /// The cylinder's passage through the vapour dome in this cycle.
+    pub dome: crate::machine::output::Dome,
     pub suction: ValveMetrics,
     pub discharge: ValveMetrics,
 }
@@ -201,6 +203,7 @@ impl CycleMetrics {
             enthalpy_out: t.h_out,
             min_cylinder_pressure: t.p_min,
             max_cylinder_pressure: t.p_max,
+            dome: t.dome(deg),
             suction,
             discharge,
         }

@@ -59,13 +59,43 @@ pub fn throat_area_branch(r_inner: f64, lift: f64, full: bool) -> f64 {
 
 /// The cylinder's gas as a valve's flow sees it: pressure (Pa), mass (kg),
 /// volume (m^3) and the exponent of the nozzle its outflow goes through
-/// (`n`, or `c_p/c_v` of the cylinder's state for a real gas).
+/// (`n`, or `c_p/c_v` of the cylinder's state for a real gas); a
+/// two-phase cylinder's outflow goes through the homogeneous
+/// incompressible orifice instead ([`incompressible_flux`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CylinderGas {
     pub p: f64,
     pub m: f64,
     pub v: f64,
     pub kappa: f64,
+    pub two_phase: bool,
+}
+
+impl CylinderGas {
+    /// The perfect gas's cylinder (exponent `n`), or the real gas's of
+    /// state `real`.
+    pub fn new(p: f64, m: f64, v: f64, n: f64, real: Option<&crate::gas::real::GasPoint>) -> Self {
+        Self {
+            p,
+            m,
+            v,
+            kappa: real.map_or(n, |g| g.kappa()),
+            two_phase: real.is_some_and(|g| g.two_phase()),
+        }
+    }
+}
+
+/// The homogeneous incompressible orifice of a two-phase upstream state,
+/// `G = C_d sqrt(2 rho_up dP)`, its root smoothed within `delta =
+/// smoothing P_up` as [`smoothed_orifice_flux`]'s, kg/(m^2 s).
+pub fn incompressible_flux(p_up: f64, rho_up: f64, p_down: f64, c_d: f64, smoothing: f64) -> f64 {
+    let g = |dp: f64| c_d * (2.0 * rho_up * dp.max(0.0)).sqrt();
+    let (dp, delta) = (p_up - p_down, smoothing * p_up);
+    if dp >= delta {
+        return g(dp);
+    }
+    let s = dp / delta;
+    g(delta) * (5.0 * s - s * s * s) / 4.0
 }
 
 /// [`orifice_flux`] with its square root smoothed near `P_down = P_up`
@@ -112,6 +142,8 @@ pub fn plenum_flow(plenum: &Plenum, c_d: f64, smoothing: f64, a: f64, g: &Cylind
             c_d,
             smoothing,
         )
+    } else if g.two_phase {
+        -a * incompressible_flux(g.p, g.m / g.v, plenum.pressure, c_d, smoothing)
     } else {
         -a * smoothed_orifice_flux(g.p, g.m / g.v, plenum.pressure, g.kappa, c_d, smoothing)
     }
@@ -186,5 +218,32 @@ mod tests {
             let slope = g(1e-3 * delta) / (1e-3 * delta);
             assert!((slope / (1.25 * g(delta) / delta) - 1.0).abs() < 1e-6);
         }
+    }
+
+    #[test]
+    fn a_two_phase_outflow_goes_through_the_incompressible_orifice() {
+        let (p, rho, c_d) = (0.5e5, 3.0, 0.7);
+        let g = |dp: f64, eps: f64| incompressible_flux(p, rho, p - dp, c_d, eps);
+        assert_eq!(g(1e3, 0.0), c_d * (2.0 * rho * 1e3f64).sqrt());
+        assert_eq!(g(0.0, 1e-4), 0.0);
+        // Continuous at delta, of finite slope inside it.
+        let delta = 1e-4 * p;
+        assert!((g(delta * (1.0 - 1e-12), 1e-4) / g(delta, 1e-4) - 1.0).abs() < 1e-9);
+        let cyl = CylinderGas {
+            p,
+            m: rho * 1e-5,
+            v: 1e-5,
+            kappa: 1.0,
+            two_phase: true,
+        };
+        let plenum = Plenum {
+            pressure: p - 1e3,
+            density: 2.0,
+            temperature: 250.0,
+            enthalpy: 3e5,
+            kappa: 1.15,
+        };
+        let a = 1e-5;
+        assert_eq!(plenum_flow(&plenum, c_d, 0.0, a, &cyl), -a * g(1e3, 0.0));
     }
 }

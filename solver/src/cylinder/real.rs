@@ -151,6 +151,12 @@ impl RealCylinder {
         }
     }
 
+    /// How far `g` is from the dew line, positive outside the dome
+    /// ([`RealGas::dew_margin`]).
+    pub fn dew_margin(&self, g: &GasPoint) -> Result<f64, SolverError> {
+        self.gas.borrow_mut().dew_margin(g)
+    }
+
     /// The state at `(rho, T)`.
     pub fn at_rho_t(&self, rho: f64, t: f64) -> Result<GasPoint, SolverError> {
         self.gas.borrow_mut().at_rho_t(rho, t)
@@ -171,6 +177,29 @@ pub fn temperature_rates(g: &GasPoint, m: f64, v_rate: f64, flows: &[(f64, f64)]
     let inflow: f64 = flows.iter().map(|f| f.0 * f.1).sum();
     let work = g.t * g.dp_dt * (v_rate - dm / g.rho);
     (dm, (inflow - work - g.h * dm) / (m * g.cv))
+}
+
+/// The first law of the open cylinder holding the dome's mixture, in
+/// `(rho, u)` (docs/model.md, the vapour dome): `dM/dt = sum mdot_k`,
+/// `M du/dt = sum mdot_k h_k - P V' - u dM/dt`, `rho' = (M' - rho V')/V`
+/// and `dP/dt = (dP/drho)_u rho' + (dP/du)_rho u'` with the mixture's
+/// derivatives (for a pure fluid the temperature form's, since its
+/// mixture obeys `T ds = du + P dv`; a blend's lever rule on its glide
+/// does not quite, and this form keeps the energy exact).
+///
+/// Returns `(dM/dt, dP/dt)` in kg/s and Pa/s.
+pub fn mixture_rates(
+    g: &GasPoint,
+    m: f64,
+    v: f64,
+    v_rate: f64,
+    flows: &[(f64, f64)],
+) -> (f64, f64) {
+    let dm: f64 = flows.iter().map(|f| f.0).sum();
+    let inflow: f64 = flows.iter().map(|f| f.0 * f.1).sum();
+    let du = (inflow - g.p * v_rate - g.u * dm) / m;
+    let drho = (dm - g.rho * v_rate) / v;
+    (dm, g.dp_drho_u * drho + g.dp_du_rho * du)
 }
 
 /// The plenums and the capacity references of a real gas (docs/model.md):

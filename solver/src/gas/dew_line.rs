@@ -24,13 +24,47 @@ pub const WIDTH: f64 = 5.0;
 /// Chebyshev points per segment.
 pub const NODES: usize = 12;
 
-/// The segments built in this process, by fluid and backend.
-type Shared = RwLock<HashMap<(String, String, i64), Segment>>;
+/// A process's interpolation segments of one kind, by fluid, backend and
+/// index: a segment is a property of the fluid and backend, built once and
+/// shared by every run of the process (a study builds each once).
+pub(crate) struct SegmentCache<S: 'static>(OnceLock<RwLock<HashMap<SegmentKey, S>>>);
 
-fn shared() -> &'static Shared {
-    static SEGMENTS: OnceLock<Shared> = OnceLock::new();
-    SEGMENTS.get_or_init(Default::default)
+/// A segment's fluid, backend and index.
+type SegmentKey = (String, String, i64);
+
+impl<S: Copy> SegmentCache<S> {
+    pub(crate) const fn new() -> Self {
+        Self(OnceLock::new())
+    }
+
+    /// Segment `k` of the fluid and backend `of` (a state's), built by
+    /// `build` if this process has none yet.
+    pub(crate) fn get_or_build<E>(
+        &self,
+        of: (String, String),
+        k: i64,
+        build: impl FnOnce() -> Result<S, E>,
+    ) -> Result<S, E> {
+        let map = self.0.get_or_init(Default::default);
+        let key = (of.0, of.1, k);
+        let known = map
+            .read()
+            .unwrap_or_else(|e| e.into_inner())
+            .get(&key)
+            .copied();
+        if let Some(s) = known {
+            return Ok(s);
+        }
+        let s = build()?;
+        map.write()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert(key, s);
+        Ok(s)
+    }
 }
+
+/// The saturation densities' segments built in this process.
+static SEGMENTS: SegmentCache<Segment> = SegmentCache::new();
 
 /// One segment `[k W, (k + 1) W]` K: the coefficients of `ln rho_v` and
 /// `ln rho_l`.
@@ -47,6 +81,7 @@ pub struct DewLine {
     state: State,
     t_triple: f64,
     t_critical: f64,
+    rho_critical: f64,
     segments: Vec<Segment>,
 }
 
@@ -57,6 +92,7 @@ impl DewLine {
         Ok(Self {
             t_triple: state.get(Output::TTriple)?,
             t_critical: state.get(Output::TCritical)?,
+            rho_critical: state.get(Output::RhoCritical)?,
             state,
             segments: Vec::new(),
         })
@@ -84,48 +120,46 @@ impl DewLine {
         if !(t >= self.t_triple && t < self.t_critical) {
             return Ok(false);
         }
-        let k = (t / WIDTH).floor() as i64;
-        let (rho_v, rho_l) = if ((k + 1) as f64) * WIDTH >= self.t_critical {
-            self.flash(t)?
-        } else {
-            let seg = match self.segments.iter().find(|s| s.k == k) {
-                Some(s) => *s,
-                None => {
-                    let s = self.shared_segment(k)?;
-                    self.segments.push(s);
-                    s
-                }
-            };
-            let x = (t - (k as f64 + 0.5) * WIDTH) / (0.5 * WIDTH);
-            (
-                clenshaw(&seg.vapour, x).exp(),
-                clenshaw(&seg.liquid, x).exp(),
-            )
-        };
+        let (rho_v, rho_l) = self.densities(t)?;
         Ok(rho > rho_v && rho < rho_l)
+    }
+
+    /// The saturated vapour's density at `t`, kg/m^3: the dew line's
+    /// density (the critical density at and above the critical
+    /// temperature, the triple point's below it).
+    pub fn vapour_density(&mut self, t: f64) -> Result<f64, FluidError> {
+        if t >= self.t_critical {
+            return Ok(self.rho_critical);
+        }
+        Ok(self.densities(t.max(self.t_triple))?.0)
+    }
+
+    /// `(rho_v, rho_l)` at `t`, triple point to critical point: the
+    /// segment's interpolants, or the flashes on the critical point's.
+    fn densities(&mut self, t: f64) -> Result<(f64, f64), FluidError> {
+        let k = (t / WIDTH).floor() as i64;
+        if ((k + 1) as f64) * WIDTH >= self.t_critical {
+            return self.flash(t);
+        }
+        let seg = match self.segments.iter().find(|s| s.k == k) {
+            Some(s) => *s,
+            None => {
+                let s = self.shared_segment(k)?;
+                self.segments.push(s);
+                s
+            }
+        };
+        let x = (t - (k as f64 + 0.5) * WIDTH) / (0.5 * WIDTH);
+        Ok((
+            clenshaw(&seg.vapour, x).exp(),
+            clenshaw(&seg.liquid, x).exp(),
+        ))
     }
 
     /// Segment `k` from the process's segments, built there if new.
     fn shared_segment(&mut self, k: i64) -> Result<Segment, FluidError> {
-        let key = (
-            self.state.fluid().to_string(),
-            self.state.backend().to_string(),
-            k,
-        );
-        let known = shared()
-            .read()
-            .unwrap_or_else(|e| e.into_inner())
-            .get(&key)
-            .copied();
-        if let Some(s) = known {
-            return Ok(s);
-        }
-        let s = self.build(k)?;
-        shared()
-            .write()
-            .unwrap_or_else(|e| e.into_inner())
-            .insert(key, s);
-        Ok(s)
+        let of = (self.state.fluid().into(), self.state.backend().into());
+        SEGMENTS.get_or_build(of, k, || self.build(k))
     }
 
     fn build(&mut self, k: i64) -> Result<Segment, FluidError> {

@@ -79,21 +79,40 @@ impl IsentropeTable {
 
 /// Segment `k` of the isentrope `s` from exact solves at its Chebyshev
 /// points (`ln rho_j = mid + half cos(pi (j + 1/2)/n)`), `c_m = (2/n) sum_j
-/// ln P_j cos(pi m (j + 1/2)/n)`; None if a node is not one phase.
+/// ln P_j cos(pi m (j + 1/2)/n)`; None unless its nodes and both ends lie
+/// in one phase, the gas or the dome's mixture (the dew line is a kink of
+/// the isentrope: no series spans it), or where a state is outside the
+/// fluid's range (the exact solve then names it).
 fn build(gas: &mut RealGas, k: i64, s: f64, guess: f64) -> Result<Option<Segment>, SolverError> {
     let (mid, half) = ((k as f64 + 0.5) * WIDTH, 0.5 * WIDTH);
     let n = NODES as f64;
     let mut f = [0.0; NODES];
     let mut t = guess;
-    for (j, fj) in f.iter_mut().enumerate() {
-        let x = (std::f64::consts::PI * (j as f64 + 0.5) / n).cos();
-        let point: GasPoint = match gas.on_isentrope((mid + half * x).exp(), s, t) {
+    let mut phase = None;
+    let mut solve = |x: f64, t: &mut f64| -> Result<Option<f64>, SolverError> {
+        let point: GasPoint = match gas.on_isentrope((mid + half * x).exp(), s, *t) {
             Ok(p) => p,
-            Err(SolverError::TwoPhase { .. }) => return Ok(None),
+            Err(SolverError::TwoPhase { .. } | SolverError::FluidRange { .. }) => return Ok(None),
             Err(e) => return Err(e),
         };
-        t = point.t;
-        *fj = point.p.ln();
+        *t = point.t;
+        if *phase.get_or_insert(point.two_phase()) != point.two_phase() {
+            return Ok(None);
+        }
+        Ok(Some(point.p.ln()))
+    };
+    for (j, fj) in f.iter_mut().enumerate() {
+        let x = (std::f64::consts::PI * (j as f64 + 0.5) / n).cos();
+        match solve(x, &mut t)? {
+            Some(v) => *fj = v,
+            None => return Ok(None),
+        }
+    }
+    let mut t_end = t;
+    for x in [-1.0, 1.0] {
+        if solve(x, &mut t_end)?.is_none() {
+            return Ok(None);
+        }
     }
     let c = chebyshev(&f);
     Ok(Some(Segment { s, k, c }))

@@ -12,6 +12,9 @@ use stiction_fluid::{FluidError, Input, Output, State};
 
 use crate::gas::dew_line::DewLine;
 use crate::gas::eos_table::{self, EosTable, Quantities};
+use crate::gas::saturation::{Mixture, SaturationCurve};
+
+mod dome;
 
 use crate::SolverError;
 
@@ -35,6 +38,15 @@ pub struct GasPoint {
     /// `(dP/dT)_rho`, Pa/K, and `(dP/drho)_T`, Pa m^3/kg.
     pub dp_dt: f64,
     pub dp_drho: f64,
+    /// The vapour's mass share: 1 for a single-phase gas, in `(0, 1)` for
+    /// the two-phase mixture of the dome ([`Mixture`]; its `c_p` is not
+    /// defined, infinite for a pure fluid: `cp` holds its `c_v`, and its
+    /// outflow goes through the incompressible orifice, not `kappa`'s).
+    pub quality: f64,
+    /// `(dP/drho)_u`, Pa m^3/kg, and `(dP/du)_rho`, Pa kg/J: the first
+    /// law's pressure rate in `(rho, u)` (the mixture's form).
+    pub dp_drho_u: f64,
+    pub dp_du_rho: f64,
 }
 
 impl GasPoint {
@@ -42,6 +54,33 @@ impl GasPoint {
     /// nozzle (Eqs. 20–21 with the upstream state).
     pub fn kappa(&self) -> f64 {
         self.cp / self.cv
+    }
+
+    /// Whether the state is the two-phase mixture of the dome.
+    pub fn two_phase(&self) -> bool {
+        self.quality < 1.0
+    }
+
+    /// The mixture's state.
+    fn of_mixture(m: &Mixture) -> Self {
+        GasPoint {
+            rho: m.rho,
+            t: m.t,
+            p: m.p,
+            u: m.u,
+            h: m.h,
+            s: m.s,
+            cv: m.cv,
+            cp: m.cv,
+            dp_dt: m.dp_dt,
+            dp_drho: m.dp_drho,
+            // Just past the dew line's interpolated position a state may
+            // carry a quality a hair above 1 (within the flashes'
+            // consistency): it is still the mixture.
+            quality: m.x.min(1.0 - f64::EPSILON),
+            dp_drho_u: m.dp_drho_u,
+            dp_du_rho: m.dp_du_rho,
+        }
     }
 }
 
@@ -68,6 +107,14 @@ pub struct RealGas {
     /// sealed gas's state depends on the time alone).
     recent: [Option<(Target, f64, f64, GasPoint)>; RECENT],
     next: usize,
+    /// The saturation curve against pressure, built when a state first
+    /// enters the dome.
+    saturation: Option<SaturationCurve>,
+    /// Whether the saturation's values are interpolated (`gas.interpolate`).
+    interpolate: bool,
+    /// The last state found was the mixture (at this pressure): the next
+    /// is tried as one first.
+    in_dome: Option<f64>,
 }
 
 /// How many states [`RealGas`] remembers.
@@ -112,6 +159,9 @@ impl RealGas {
             last: None,
             recent: [None; RECENT],
             next: 0,
+            saturation: None,
+            interpolate: false,
+            in_dome: None,
         })
     }
 
@@ -120,6 +170,7 @@ impl RealGas {
     /// every state from CoolProp.
     pub fn interpolated(mut self, on: bool) -> Self {
         self.table = on.then(EosTable::default);
+        self.interpolate = on;
         self
     }
 
@@ -194,6 +245,8 @@ impl RealGas {
     /// complaint) or not in the equation of state's range.
     pub fn at_rho_t(&mut self, rho: f64, t: f64) -> Result<GasPoint, SolverError> {
         match self.quantities(rho, t).map_err(|e| fluid_error("gas", e))? {
+            // (du/drho)_T = (P - T (dP/dT)_rho)/rho^2, so at fixed u
+            // dT/drho = (T (dP/dT)_rho - P)/(rho^2 c_v).
             Ok([p, h, s, cv, cp, dp_dt, dp_drho]) => Ok(GasPoint {
                 rho,
                 t,
@@ -205,6 +258,9 @@ impl RealGas {
                 cp,
                 dp_dt,
                 dp_drho,
+                quality: 1.0,
+                dp_drho_u: dp_drho + dp_dt * (t * dp_dt - p) / (rho * rho * cv),
+                dp_du_rho: dp_dt / cv,
             }),
             Err(p) => Err(SolverError::TwoPhase {
                 fluid: self.fluid().to_string(),
@@ -391,19 +447,55 @@ impl RealGas {
 
     /// The state of density `rho` and pressure `p`: Newton on `T` with
     /// `(dP/dT)_rho`.
+    ///
+    /// Inside the dome (its density above the saturated vapour's at `p`)
+    /// the state is the mixture ([`Self::mixture_at_rho_p`]).
     pub fn at_rho_p(&mut self, rho: f64, p: f64, t_guess: f64) -> Result<GasPoint, SolverError> {
-        self.solve_t(rho, t_guess, Target::Pressure, p)
+        if self.in_dome.is_some() {
+            if let Some(g) = self.mixture_at_rho_p(rho, p, false)? {
+                return Ok(g);
+            }
+        }
+        match self.solve_t(rho, t_guess, Target::Pressure, p) {
+            Ok(g) => {
+                self.in_dome = None;
+                Ok(g)
+            }
+            Err(e) => self.mixture_at_rho_p(rho, p, true)?.ok_or(e),
+        }
     }
 
     /// The state of density `rho` on the isentrope `s`: Newton on `T` with
     /// `(ds/dT)_rho = c_v / T`.
+    ///
+    /// Inside the dome the state is the mixture of that entropy
+    /// ([`Self::mixture_on_isentrope`]).
     pub fn on_isentrope(
         &mut self,
         rho: f64,
         s: f64,
         t_guess: f64,
     ) -> Result<GasPoint, SolverError> {
-        self.solve_t(rho, t_guess, Target::Entropy, s)
+        if let Some(p) = self.in_dome {
+            if let Some(g) = self.mixture_on_isentrope(rho, s, p, false)? {
+                return Ok(g);
+            }
+        }
+        match self.solve_t(rho, t_guess, Target::Entropy, s) {
+            Ok(g) => {
+                self.in_dome = None;
+                Ok(g)
+            }
+            Err(e) => {
+                // The metastable vapour's pressure starts the mixture's
+                // iteration (close to it just inside the dew line).
+                let guess = match &e {
+                    SolverError::TwoPhase { p, .. } => *p,
+                    _ => self.saturation_curve()?.p_min() * 2.0,
+                };
+                self.mixture_on_isentrope(rho, s, guess, true)?.ok_or(e)
+            }
+        }
     }
 }
 

@@ -62,6 +62,7 @@ impl Machine<'_> {
                 None => (t1, p1),
             };
             self.exact_crossings(t0, end, p0, p_end)?;
+            self.exact_dew_line(t0, end)?;
             let span = Span {
                 t0,
                 t1: end,
@@ -114,6 +115,35 @@ impl Machine<'_> {
             }
         }
         Ok(Some(hi))
+    }
+
+    /// A crossing of the dew line in `(t0, t1]` of an exact interval (a
+    /// real gas), bisected to the event tolerance and logged; nothing
+    /// stops there (the closed-form law holds on both sides).
+    fn exact_dew_line(&mut self, t0: f64, t1: f64) -> Result<(), SolverError> {
+        if self.real.is_none() || matches!(self.gas, Gas::Delivering(_)) {
+            return Ok(());
+        }
+        let margin = |m: &Self, t: f64| -> Result<f64, SolverError> {
+            let (p, mass) = m.gas_at(t, &[])?;
+            m.dew_margin(t, p, mass)
+        };
+        let inside = self.tally.in_dome;
+        let crossed = |g: f64| if inside { g > 0.0 } else { g <= 0.0 };
+        if !crossed(margin(self, t1)?) {
+            return Ok(());
+        }
+        let (mut lo, mut hi) = (t0, t1);
+        while hi - lo > self.settings.event_tolerance {
+            let mid = 0.5 * (lo + hi);
+            if crossed(margin(self, mid)?) {
+                hi = mid
+            } else {
+                lo = mid
+            }
+        }
+        self.tally.dew_line(hi);
+        Ok(())
     }
 
     /// The plenum-pressure crossings of the sealed valves in `(t0, t1]` of

@@ -48,6 +48,8 @@ pub(crate) enum EventId {
     Valve(usize, ValveEvent),
     /// The cylinder reaches the discharge pressure (ideal discharge).
     DeliveryStarts,
+    /// A real gas's cylinder crosses the dew line, either way.
+    DewLine,
 }
 
 /// The ideal discharge (no valve; `P_c` never exceeds `P_d`): when each
@@ -281,6 +283,21 @@ impl<'f> Machine<'f> {
                 t: temp,
                 crank_deg: Some(self.deg(t)),
             },
+            SolverError::FluidRange {
+                fluid,
+                limit,
+                p,
+                t: temp,
+                quality,
+                ..
+            } => SolverError::FluidRange {
+                fluid,
+                limit,
+                p,
+                t: temp,
+                quality,
+                crank_deg: Some(self.deg(t)),
+            },
             other => other,
         })
     }
@@ -298,6 +315,27 @@ impl<'f> Machine<'f> {
         let c = &self.compressor;
         let v = c.volume(c.omega * t);
         self.at_angle(t, real.at_rho_p(m / v, p)).map(Some)
+    }
+
+    /// How far the cylinder's state `(P, M)` at `t` is from the dew line,
+    /// positive outside the dome (the dome's event function; 1 for the
+    /// perfect gas).
+    ///
+    /// At or above the suction pressure the margin is not evaluated (1):
+    /// the plenums are single-phase, the dome lies below `P_s`, and only
+    /// the function's sign matters to the event (its jump there between
+    /// positive values is no crossing).
+    pub(crate) fn dew_margin(&self, t: f64, p: f64, m: f64) -> Result<f64, SolverError> {
+        let Some(real) = &self.real else {
+            return Ok(1.0);
+        };
+        if p >= self.compressor.p_suction && !self.tally.in_dome {
+            return Ok(1.0);
+        }
+        match self.real_point(t, p, m)? {
+            Some(g) => self.at_angle(t, real.dew_margin(&g)),
+            None => Ok(1.0),
+        }
     }
 
     /// The gas sealed at `(t, P, M)` (a real gas keeps its entropy there).

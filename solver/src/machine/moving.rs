@@ -85,23 +85,36 @@ impl Machine<'_> {
         if self.ideal.is_some() && !matches!(self.gas, Gas::Delivering(_)) {
             act.push(EventId::DeliveryStarts, w(false, false));
         }
+        // The dew line is a kink of the gas's laws: no step spans it. Its
+        // function is watched at the steps' ends only (a state's margin is
+        // a Newton solve; the dome is entered and left once a stroke).
+        if self.real.is_some() && !matches!(self.gas, Gas::Delivering(_)) {
+            act.push(EventId::DewLine, w(true, false));
+        }
         (act, mark)
     }
 
     /// Event function `id` at `(t, y)`.
     fn event(&mut self, id: EventId, t: f64, y: &[f64]) -> Result<f64, SolverError> {
-        let (p, _) = self.gas_at(t, y)?;
-        self.event_with(id, t, y, p)
+        let pm = self.gas_at(t, y)?;
+        self.event_with(id, t, y, pm)
     }
 
-    /// Event function `id` at `(t, y)` with the cylinder at `p`.
-    fn event_with(&mut self, id: EventId, t: f64, y: &[f64], p: f64) -> Result<f64, SolverError> {
+    /// Event function `id` at `(t, y)` with the cylinder at `(P, M)`.
+    fn event_with(
+        &mut self,
+        id: EventId,
+        t: f64,
+        y: &[f64],
+        (p, m): (f64, f64),
+    ) -> Result<f64, SolverError> {
         match id {
             EventId::Valve(k, e) => {
                 let q = self.coords_at(k, y);
                 self.valves[k].event(e, t, &q, p)
             }
             EventId::DeliveryStarts => Ok(self.compressor.p_discharge - p),
+            EventId::DewLine => self.dew_margin(t, p, m),
         }
     }
 
@@ -112,10 +125,10 @@ impl Machine<'_> {
         t: f64,
         y: &[f64],
     ) -> Result<[f64; MAX_EVENTS], SolverError> {
-        let (p, _) = self.gas_at(t, y)?;
+        let pm = self.gas_at(t, y)?;
         let mut g = [f64::NAN; MAX_EVENTS];
         for (gk, id) in g.iter_mut().zip(&list.ids[..list.n]) {
-            *gk = self.event_with(*id, t, y, p)?;
+            *gk = self.event_with(*id, t, y, pm)?;
         }
         Ok(g)
     }
@@ -207,11 +220,11 @@ impl Machine<'_> {
                 dense.dense(*t, &mut y[..dim]);
                 samples.t.push(*t);
                 msamples.t.push(*t);
-                let (p, _) = self.gas_at(*t, &y[..dim])?;
+                let pm = self.gas_at(*t, &y[..dim])?;
                 for (list, s) in [(&act, &mut samples), (&mark, &mut msamples)] {
                     for (id, w) in list.ids[..list.n].iter().zip(&list.watch) {
                         s.g.push(match w.sampled {
-                            true => self.event_with(*id, *t, &y[..dim], p)?,
+                            true => self.event_with(*id, *t, &y[..dim], pm)?,
                             false => f64::NAN,
                         });
                     }

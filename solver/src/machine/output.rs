@@ -50,6 +50,9 @@ pub struct Row {
     pub p_cyl: f64,
     pub m_cyl: f64,
     pub t_cyl: f64,
+    /// The vapour's mass share in the cylinder (1 outside the dome and for
+    /// the perfect gas).
+    pub quality: f64,
     /// The suction valve, then the discharge valve (with the ideal
     /// discharge, only its flow).
     pub valves: [ValveRow; MAX_VALVES],
@@ -163,6 +166,14 @@ pub struct Tally {
     pub p_max: f64,
     /// Each valve's largest |velocity| seen (step ends, samples, events), m/s.
     pub speed: [f64; MAX_VALVES],
+    /// The cylinder's lowest quality (1: it never entered the vapour
+    /// dome), and the times of its first entry into the dome and of its
+    /// last exit, s.
+    pub quality_min: f64,
+    pub dome_entry: Option<f64>,
+    pub dome_exit: Option<f64>,
+    /// Whether the cylinder held the dome's mixture when last observed.
+    pub in_dome: bool,
 }
 
 impl Default for Tally {
@@ -175,16 +186,65 @@ impl Default for Tally {
             p_min: f64::INFINITY,
             p_max: f64::NEG_INFINITY,
             speed: [0.0; MAX_VALVES],
+            quality_min: 1.0,
+            dome_entry: None,
+            dome_exit: None,
+            in_dome: false,
+        }
+    }
+}
+
+/// The cylinder's passage through the vapour dome over a run or a cycle
+/// (docs/model.md, the vapour dome).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dome {
+    /// The lowest quality, 1 when the gas never entered the dome.
+    pub min_quality: f64,
+    /// The crank angles of the first entry and of the last exit, degrees
+    /// (None: never).
+    pub entry_deg: Option<f64>,
+    pub exit_deg: Option<f64>,
+}
+
+impl Default for Dome {
+    fn default() -> Self {
+        Self {
+            min_quality: 1.0,
+            entry_deg: None,
+            exit_deg: None,
         }
     }
 }
 
 impl Tally {
-    /// Zero, keeping whether the energy integrals are on.
+    /// The dome's passage since the last reset, its times as crank angles
+    /// by `deg`.
+    pub fn dome(&self, deg: impl Fn(f64) -> f64) -> Dome {
+        Dome {
+            min_quality: self.quality_min,
+            entry_deg: self.dome_entry.map(&deg),
+            exit_deg: self.dome_exit.map(&deg),
+        }
+    }
+
+    /// Zero, keeping whether the energy integrals are on and which side
+    /// of the dew line the cylinder is on.
     pub fn reset(&mut self) {
         *self = Tally {
             energy: self.energy,
+            in_dome: self.in_dome,
             ..Default::default()
         };
+    }
+
+    /// A crossing of the dew line at `t` (s): into the dome if the
+    /// cylinder was outside it.
+    pub fn dew_line(&mut self, t: f64) {
+        if self.in_dome {
+            self.dome_exit = Some(t);
+        } else {
+            self.dome_entry.get_or_insert(t);
+        }
+        self.in_dome = !self.in_dome;
     }
 }

@@ -43,14 +43,10 @@ impl Machine<'_> {
             p_cyl: p,
             m_cyl: m,
             t_cyl: real.map_or(p * v / (m * c.gas_constant), |g| g.t),
+            quality: real.map_or(1.0, |g| g.quality),
             ..Default::default()
         };
-        let g = CylinderGas {
-            p,
-            m,
-            v,
-            kappa: real.map_or(c.exponent, |g| g.kappa()),
-        };
+        let g = CylinderGas::new(p, m, v, c.exponent, real.as_ref());
         for k in 0..self.valves.len() {
             let q = self.coords_at(k, y);
             r.valves[k] = self.valves[k].row(t, &q, &g)?;
@@ -246,26 +242,8 @@ impl Machine<'_> {
         for i in 0..4 {
             let (p, m) = pm[i];
             let vol = c.volume(c.omega * ts[i]);
-            let (g, real) = match self.real_point(ts[i], p, m)? {
-                Some(g) => (
-                    CylinderGas {
-                        p,
-                        m,
-                        v: vol,
-                        kappa: g.kappa(),
-                    },
-                    Some(g),
-                ),
-                None => (
-                    CylinderGas {
-                        p,
-                        m,
-                        v: vol,
-                        kappa: c.exponent,
-                    },
-                    None,
-                ),
-            };
+            let real = self.real_point(ts[i], p, m)?;
+            let g = CylinderGas::new(p, m, vol, c.exponent, real.as_ref());
             let mdot = v.flow_at(v.throat_lift(&ys[i][o..o + d]), &g);
             let upstream = match real {
                 Some(g) => g.h,
@@ -328,9 +306,10 @@ impl Machine<'_> {
 
     /// Updates the extremes and the valves' peaks with one state.
     pub(crate) fn observe_point(&mut self, t: f64, y: &[f64]) -> Result<(), SolverError> {
-        let (p, _) = self.gas_at(t, y)?;
+        let (p, m) = self.gas_at(t, y)?;
         self.tally.p_min = self.tally.p_min.min(p);
         self.tally.p_max = self.tally.p_max.max(p);
+        self.observe_quality(t, p, m)?;
         for k in 0..self.valves.len() {
             let q = self.coords_at(k, y);
             let v = &mut self.valves[k];
@@ -343,6 +322,52 @@ impl Machine<'_> {
             self.tally.speed[k] = self.tally.speed[k].max(speed.abs());
         }
         Ok(())
+    }
+
+    /// The cylinder's lowest quality over a step in the dome, from its
+    /// samples `(ts, states)` and refined between them (the quality turns
+    /// at a smooth minimum after a rupture, where the vapour let in
+    /// begins to outweigh the expansion).
+    fn quality_minimum(
+        &mut self,
+        t1: f64,
+        ts: &[f64],
+        states: &[&[f64; MAX_DIM]],
+        state_at: crate::machine::output::StateAt,
+    ) -> Result<(), SolverError> {
+        let dim = self.layout.dim;
+        let mut v = [0.0; STEP_SAMPLES + 2];
+        for (i, (t, y)) in ts.iter().zip(states).enumerate() {
+            let (p, m) = self.gas_at(*t, &y[..dim])?;
+            v[i] = -self.observe_quality(*t, p, m)?;
+        }
+        if v[..ts.len()].iter().all(|x| *x <= -1.0) {
+            return Ok(());
+        }
+        // The refinement's evaluations: an error there leaves the samples'
+        // minimum (the error surfaces at the step's own states).
+        let quality = |t: f64| -> f64 {
+            let mut y = [0.0; MAX_DIM];
+            state_at(t.min(t1), &mut y[..dim]);
+            let x = self
+                .gas_at(t, &y[..dim])
+                .and_then(|(p, m)| self.real_point(t, p, m));
+            x.ok().flatten().map_or(-1.0, |g| -g.quality)
+        };
+        let (_, best) = events::maximum(quality, ts, &v[..ts.len()]);
+        self.tally.quality_min = self.tally.quality_min.min(-best);
+        Ok(())
+    }
+
+    /// The cylinder's quality at `(t, P, M)` into its lowest (a real gas).
+    /// Outside the dome (its entry is an event) the quality is 1 unasked.
+    fn observe_quality(&mut self, t: f64, p: f64, m: f64) -> Result<f64, SolverError> {
+        if !self.tally.in_dome {
+            return Ok(1.0);
+        }
+        let x = self.real_point(t, p, m)?.map_or(1.0, |g| g.quality);
+        self.tally.quality_min = self.tally.quality_min.min(x);
+        Ok(x)
     }
 
     /// Peaks of velocity (before an opening's first impact) and lift of
@@ -442,6 +467,9 @@ impl Machine<'_> {
             for y in states {
                 self.tally.p_max = self.tally.p_max.max(y[g]);
             }
+        }
+        if self.tally.in_dome {
+            self.quality_minimum(t1, ts, states, state_at)?;
         }
         Ok(())
     }

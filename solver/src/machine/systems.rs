@@ -50,12 +50,7 @@ impl OdeSystem for Moving<'_, '_> {
             Some(r) => Some(m.at_angle(t, r.at_rho_p(mass / vol, p))?),
             None => None,
         };
-        let g_c = CylinderGas {
-            p,
-            m: mass,
-            v: vol,
-            kappa: real.map_or(c.exponent, |g| g.kappa()),
-        };
+        let g_c = CylinderGas::new(p, mass, vol, c.exponent, real.as_ref());
         let mut flows = [(0.0, 0.0); MAX_VALVES];
         let mut n = 0;
         for (k, v) in m.valves.iter().enumerate() {
@@ -84,6 +79,7 @@ impl OdeSystem for Moving<'_, '_> {
             n += 1;
         }
         let (dm, dp) = match real {
+            Some(gp) if gp.two_phase() => real::mixture_rates(&gp, mass, vol, vrate, &flows[..n]),
             // dP/dt = (dP/drho)_T rho' + (dP/dT)_rho T', rho' = (M' - rho V')/V.
             Some(gp) => {
                 let (dm, dt) = real::temperature_rates(&gp, mass, vrate, &flows[..n]);

@@ -25,6 +25,7 @@ impl Machine<'_> {
         match id {
             EventId::Valve(k, e) => self.valve_event(k, e, t, p_c)?,
             EventId::DeliveryStarts => self.start_delivery(t)?,
+            EventId::DewLine => self.tally.dew_line(t),
         }
         self.pack();
         let y = self.y.clone();
@@ -56,6 +57,7 @@ impl Machine<'_> {
                 self.start_delivery(t)?;
                 self.pack();
             }
+            EventId::DewLine => self.tally.dew_line(t),
         }
         Ok(())
     }

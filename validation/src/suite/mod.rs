@@ -15,6 +15,9 @@
 //!   kinematics.
 //! * [`cycle`]: the compressor cycle's balances, settling, ideal limits,
 //!   cycle 0 against the stroke and the squeeze closed form.
+//! * [`dome`]: the cylinder through the vapour dome: the sealed entropy,
+//!   the closed mixture's first law, the entry angle against an
+//!   independent scan, tables against flashes, a cycle's energy balance.
 //! * `reed`: the reed's clamped-free modes against independently found
 //!   roots, their orthonormality, and the static deflection of the modal
 //!   sum against the cantilever's `P x_p^3/(3 EI)`.
@@ -27,6 +30,7 @@
 mod cavitation;
 mod contact;
 mod cycle;
+mod dome;
 mod film2d;
 mod film_cases;
 mod jfo2d;
@@ -42,6 +46,7 @@ use crate::convergence::Series;
 pub use cavitation::{cavitation_series, sine_squeeze, CAVITY_ELEMENTS};
 pub use contact::RELEASE_CASE;
 pub use cycle::cycle_series;
+pub use dome::dome_series;
 pub use film2d::{film2d_series, FILM2D_REFERENCE_RINGS, FILM2D_RINGS};
 pub use film_cases::{cases, run_case, Case, Quantity, Reference};
 pub use limits::{narrow_land_series, stefan_limit_series};
@@ -87,6 +92,7 @@ pub fn run() -> Result<Report, SolverError> {
     series.extend(jfo2d::jfo2d_series()?);
     series.extend(cycle_series()?);
     series.extend(real_gas_series()?);
+    series.extend(dome_series()?);
     series.extend(reed_series()?);
     series.extend(reed_stroke_series()?);
     let passed = series.iter().all(|s| s.passed);

@@ -11,7 +11,7 @@ use stiction_solver::SolverError;
 
 use crate::closed_form_film::film_for_case;
 use crate::convergence::{Criteria, Series};
-use crate::cycle_run::{quiet_case, run_cycle};
+use crate::cycle_run::{quiet_case, run_cycle, CycleOutcome};
 
 /// Every series of the real gas and the oil.
 pub fn real_gas_series() -> Result<Vec<Series>, SolverError> {
@@ -66,7 +66,9 @@ fn mixture_ends() -> Series {
     )
 }
 
-fn stroke(sets: &[&str], rows: bool) -> Result<(Summary, Vec<Record>), SolverError> {
+/// The stroke of the default case with `sets`, its rows on the grid when
+/// `rows`.
+pub(super) fn stroke(sets: &[&str], rows: bool) -> Result<(Summary, Vec<Record>), SolverError> {
     let mut c = quiet_case(sets)?;
     if rows {
         c.run.output = "grid".into();
@@ -177,6 +179,19 @@ fn closed_phase_entropy() -> Result<Series, SolverError> {
 /// The energy balance of every cycle of the default cycle with R404A.
 fn r404a_cycle_energy() -> Result<Series, SolverError> {
     let o = run_cycle(&quiet_case(&["gas.model=coolprop"])?, &mut |_, _| {})?;
+    energy_balance(
+        o,
+        "r404a-cycle-energy-balance",
+        "R404A cycle: |W_i - (H_out - H_in + dU)| / (H_in + H_out) by cycle",
+    )
+}
+
+/// The energy balance of each cycle of `o`, below 1e-6.
+pub(super) fn energy_balance(
+    o: CycleOutcome,
+    case: &str,
+    quantity: &str,
+) -> Result<Series, SolverError> {
     if let Some(e) = o.error {
         return Err(e);
     }
@@ -186,10 +201,5 @@ fn r404a_cycle_energy() -> Result<Series, SolverError> {
         .iter()
         .map(|m| (m.cycle, 1.0, m.energy_balance_error))
         .collect();
-    Ok(Series::new(
-        "r404a-cycle-energy-balance",
-        "R404A cycle: |W_i - (H_out - H_in + dU)| / (H_in + H_out) by cycle",
-        &data,
-        Criteria::exact(1e-6),
-    ))
+    Ok(Series::new(case, quantity, &data, Criteria::exact(1e-6)))
 }
