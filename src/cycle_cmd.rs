@@ -221,11 +221,12 @@ fn write_cycles(path: &Path, run: &CycleRun) -> Result<(), CliError> {
     w.flush().map_err(write_err(path))
 }
 
-/// `timeseries.csv` and `profiles.csv` of the last cycle, times and
-/// angles from its TDC.
-fn write_last_cycle(out: &Path, case: &Case, run: &CycleRun) -> Result<(), CliError> {
+/// The columns of the cycle's `timeseries.csv` for `case`: the cylinder's
+/// and each valve's, then each reed's tip and modes (suction, then
+/// discharge; `modes` of each, 0 for a plate) and, for a real gas
+/// (`real`), the cylinder's quality.
+pub fn last_cycle_columns(case: &Case) -> Result<(Vec<String>, [usize; 2], bool), CliError> {
     let mut columns = cycle_columns();
-    // Each reed's tip and modes end the rows (suction, then discharge).
     let modes_of = |b: Body| b.reed().map_or(0, |r| r.modes());
     let discharge = match case.discharge_kind()? {
         stiction_solver::case::DischargeKind::Ideal => 0,
@@ -241,6 +242,13 @@ fn write_last_cycle(out: &Path, case: &Case, run: &CycleRun) -> Result<(), CliEr
     if real {
         columns.push("quality".into());
     }
+    Ok((columns, modes, real))
+}
+
+/// `timeseries.csv` and `profiles.csv` of the last cycle, times and
+/// angles from its TDC.
+fn write_last_cycle(out: &Path, case: &Case, run: &CycleRun) -> Result<(), CliError> {
+    let (columns, modes, real) = last_cycle_columns(case)?;
     let mut ts = NumericCsv::create_with_reeds(&out.join("timeseries.csv"), &columns, modes, real)?;
     let deg0 = 360.0 * run.cycles.len().saturating_sub(1) as f64;
     for r in &run.rows {

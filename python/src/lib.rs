@@ -13,16 +13,14 @@ use clap::Parser;
 use numpy::IntoPyArray;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use stiction::cycle_cmd::{cycles_table, run_cycle, summary_values, Ordered};
+use stiction::cycle_cmd::{cycles_table, last_cycle_columns, run_cycle, summary_values, Ordered};
 use stiction::film2d_cmd::{self, Film2dArgs};
 use stiction::film_cmd::{self, FilmArgs};
 use stiction::run_cmd::{load_case, simulate, summary_json};
 use stiction::study::montecarlo::sample_cases;
 use stiction::study::runner::{header, in_pool, rows_in_memory, StudyCase, StudyCommand};
 use stiction::study::sweep::{axis, in_shard, product, Axis};
-use stiction::timeseries::{
-    cycle_columns, CYCLE_PROFILE_COLUMNS, PROFILE_COLUMNS, TIMESERIES_COLUMNS,
-};
+use stiction::timeseries::{CYCLE_PROFILE_COLUMNS, PROFILE_COLUMNS, TIMESERIES_COLUMNS};
 use stiction::CliError;
 use stiction_solver::case::Case;
 use stiction_solver::stroke::Record;
@@ -277,13 +275,15 @@ fn run<'py>(
 }
 
 /// The last cycle's rows as numpy arrays, the columns of the cycle's
-/// timeseries.csv (times and angles from its TDC; `*_film_intact` as bool).
+/// timeseries.csv (times and angles from its TDC; `*_film_intact` as
+/// bool): `names` with each valve's reed `modes` and, with `real`, the
+/// cylinder's quality at the end ([`last_cycle_columns`]).
 fn cycle_series<'py>(
     py: Python<'py>,
     run: &stiction_solver::cycle::CycleRun,
+    (names, modes, real): (Vec<String>, [usize; 2], bool),
 ) -> Vec<(String, Bound<'py, PyAny>)> {
     let deg0 = 360.0 * run.cycles.len().saturating_sub(1) as f64;
-    let names = cycle_columns();
     let mut cols: Vec<Vec<f64>> = vec![Vec::with_capacity(run.rows.len()); names.len()];
     let mut intact: [Vec<bool>; 2] = Default::default();
     for r in &run.rows {
@@ -306,6 +306,15 @@ fn cycle_series<'py>(
                 v.contact_force,
             ]);
             intact[k].push(v.film_intact);
+        }
+        for (v, n) in r.valves.iter().zip(modes) {
+            if n > 0 {
+                row.push(v.tip);
+                row.extend(&v.modes[..n]);
+            }
+        }
+        if real {
+            row.push(r.quality);
         }
         for (c, x) in cols.iter_mut().zip(row) {
             c.push(x);
@@ -394,10 +403,11 @@ fn cycle<'py>(
         serde_json::to_string(&Ordered(&summary_values(&outcome))).map_err(value_error)?;
     let error = outcome.error.as_ref().map(|e| e.to_string());
     let radii = [case.valve.port_radius_m, case.discharge_valve.port_radius_m];
+    let columns = last_cycle_columns(&case).map_err(value_error)?;
     Ok((
         summary,
         cycles_table(&outcome.run),
-        cycle_series(py, &outcome.run),
+        cycle_series(py, &outcome.run, columns),
         cycle_profiles(py, &outcome.run, radii),
         error,
     ))

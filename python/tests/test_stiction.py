@@ -412,3 +412,23 @@ def test_a_reed_run_returns_its_modes_and_matches_the_command_line(cli, tmp_path
     tip = np.array([float(x[-4]) for x in rows[1:]])
     assert np.array_equal(tip, r.timeseries["tip_m"])
     assert r.summary["rupture_deg"] == json.loads((out / "summary.json").read_text())["rupture_deg"]
+
+
+def test_a_cycle_with_reeds_and_a_real_gas_has_the_clis_columns(cli, tmp_path):
+    """The cycle's series from Python carry what the command line's
+    timeseries.csv carries: each reed's tip and modes and a real gas's
+    quality, in the same order and to the same numbers."""
+    sets = {"valve.kind": "reed", "discharge_valve.kind": "reed", "gas.model": "coolprop",
+            "cycle.max_cycles": 2}
+    c = stiction.cycle(set=sets)
+    args = [cli, "cycle", "--out", str(tmp_path)]
+    for k, v in sets.items():
+        args += ["--set", f"{k}={v}"]
+    subprocess.run(args, check=True, capture_output=True)
+    rows = read_table(tmp_path / "timeseries.csv")
+    assert list(c.timeseries) == rows[0]
+    assert rows[0][-1] == "quality" and "discharge_q_3_m" in rows[0]
+    for name in ["suction_tip_m", "discharge_q_1_m", "quality"]:
+        col = rows[0].index(name)
+        expected = np.array([float(r[col]) for r in rows[1:]])
+        assert np.allclose(c.timeseries[name], expected, rtol=1e-9, atol=1e-15), name
