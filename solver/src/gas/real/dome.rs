@@ -11,12 +11,12 @@ use crate::{RangeLimit, SolverError};
 impl RealGas {
     /// The saturation curve, built at the first call.
     pub(super) fn saturation_curve(&mut self) -> Result<&mut SaturationCurve, SolverError> {
-        if self.saturation.is_none() {
-            let curve = SaturationCurve::new(&self.state, self.interpolate)
-                .map_err(|e| fluid_error("gas", e))?;
-            self.saturation = Some(curve);
-        }
-        Ok(self.saturation.as_mut().expect("built above"))
+        let curve = match self.saturation.take() {
+            Some(c) => c,
+            None => SaturationCurve::new(&self.state, self.interpolate)
+                .map_err(|e| fluid_error("gas", e))?,
+        };
+        Ok(self.saturation.insert(curve))
     }
 
     /// The range error of a state at `(p, t)` of quality `x`.
