@@ -325,9 +325,9 @@ impl Machine<'_> {
     }
 
     /// The cylinder's lowest quality over a step in the dome, from its
-    /// samples `(ts, states)` and refined between them (the quality turns
-    /// at a smooth minimum after a rupture, where the vapour let in
-    /// begins to outweigh the expansion).
+    /// samples `(ts, states)` and refined between them (in an open phase
+    /// the quality may turn at a smooth minimum between samples, where the
+    /// vapour let in begins to outweigh the expansion).
     fn quality_minimum(
         &mut self,
         t1: f64,
