@@ -164,3 +164,70 @@ impl RealGas {
         Ok((rho_v / g.rho).ln())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_mixture_ends_at_the_dew_line_the_bubble_line_and_tmin() {
+        let mut g = RealGas::new("R134a", "HEOS").expect("R134a");
+        let p = 0.5e5;
+        let sat = g
+            .saturation_curve()
+            .expect("curve")
+            .at(p)
+            .expect("flash")
+            .expect("in range");
+        let (rho_l, rho_v) = (sat.liquid.rho, sat.vapour.rho);
+        // Lighter than the saturated vapour: a gas, not the mixture.
+        assert!(g
+            .mixture_at_rho_p(0.99 * rho_v, p, false)
+            .unwrap()
+            .is_none());
+        let m = g
+            .mixture_at_rho_p(1.01 * rho_v, p, false)
+            .unwrap()
+            .expect("the mixture");
+        assert!(
+            m.two_phase() && m.quality > 0.98 && m.quality < 1.0,
+            "{}",
+            m.quality
+        );
+        assert!(m.t > 0.0 && (m.p - p).abs() == 0.0);
+        // Denser than the saturated liquid: past the bubble line.
+        let e = g.mixture_at_rho_p(1.01 * rho_l, p, false).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                SolverError::FluidRange {
+                    limit: RangeLimit::PastBubbleLine,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        assert!(e.to_string().contains("past R134a's bubble line"), "{e}");
+        // The isentrope of a state of the mixture, back: the same pressure.
+        let back = g
+            .mixture_on_isentrope(m.rho, m.s, 0.8 * p, true)
+            .unwrap()
+            .expect("the mixture");
+        assert!((back.p / p - 1.0).abs() < 1e-12, "{}", back.p);
+        // Far expanded on that isentrope (1/20 of the density is still
+        // 185 K) the state leaves CoolProp's range, 169.85 K for R134a.
+        let e = g
+            .mixture_on_isentrope(0.002 * m.rho, m.s, p, true)
+            .unwrap_err();
+        assert!(
+            matches!(
+                e,
+                SolverError::FluidRange {
+                    limit: RangeLimit::BelowTmin(_),
+                    ..
+                }
+            ),
+            "{e}"
+        );
+    }
+}
