@@ -11,6 +11,7 @@ use std::path::Path;
 use stiction_solver::film2d::{Film2dParams, Film2dSettings, Jfo2dFilm, Pose};
 use stiction_solver::{JfoScheme, QpMethod};
 
+use super::common::{csv_error, flush};
 use crate::plot::{heat_map, HeatPanel};
 use crate::CliError;
 
@@ -62,13 +63,10 @@ pub fn cavity_maps(dir: &Path, quick: bool) -> Result<(), CliError> {
         }
     }
     let path = dir.join("fig19_jfo_cavity_2d.csv");
-    let csv_err = |source| CliError::Csv {
-        path: path.display().to_string(),
-        source,
-    };
-    let mut w = csv::Writer::from_path(&path).map_err(csv_err)?;
+    let csv_err = csv_error(&path);
+    let mut w = csv::Writer::from_path(&path).map_err(&csv_err)?;
     w.write_record(["t_s", "r_m", "phi_rad", "p_pa", "theta_f"])
-        .map_err(csv_err)?;
+        .map_err(&csv_err)?;
     let mesh = film.solver().mesh();
     for (t, s) in &shots {
         for m in 0..mesh.nodes() {
@@ -80,13 +78,10 @@ pub fn cavity_maps(dir: &Path, quick: bool) -> Result<(), CliError> {
                 format!("{:e}", s.pressure[m]),
                 format!("{:e}", s.theta[m]),
             ])
-            .map_err(csv_err)?;
+            .map_err(&csv_err)?;
         }
     }
-    w.flush().map_err(|source| CliError::Write {
-        path: path.display().to_string(),
-        source,
-    })?;
+    flush(&mut w, &path)?;
     let rings: Vec<f64> = mesh.radii().iter().map(|r| r * 1e3).collect();
     // Per instant: caption, pressure (kPa), film fraction, the cavity.
     type Maps = (String, Vec<f64>, Vec<f64>, Vec<bool>);

@@ -72,6 +72,22 @@ pub(crate) fn heat_fields(p: &Profile, n_phi: usize) -> (Vec<f64>, Vec<f64>, Vec
 }
 
 /// Writes `name.csv`: columns `series`, `x`, `y`, a row per point of each
+/// A CSV error of the figure file `path`.
+pub(crate) fn csv_error(path: &Path) -> impl Fn(csv::Error) -> CliError + '_ {
+    move |source| CliError::Csv {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+/// Flushes the figure file `path`'s writer.
+pub(crate) fn flush(w: &mut csv::Writer<std::fs::File>, path: &Path) -> Result<(), CliError> {
+    w.flush().map_err(|source| CliError::Write {
+        path: path.display().to_string(),
+        source,
+    })
+}
+
 /// named curve.
 pub(crate) fn write_series_csv(
     dir: &Path,
@@ -81,22 +97,16 @@ pub(crate) fn write_series_csv(
     series: &[(String, Vec<(f64, f64)>)],
 ) -> Result<(), CliError> {
     let path = dir.join(format!("{name}.csv"));
-    let csv_err = |source| CliError::Csv {
-        path: path.display().to_string(),
-        source,
-    };
-    let mut w = csv::Writer::from_path(&path).map_err(csv_err)?;
-    w.write_record(["series", x, y]).map_err(csv_err)?;
+    let csv_err = csv_error(&path);
+    let mut w = csv::Writer::from_path(&path).map_err(&csv_err)?;
+    w.write_record(["series", x, y]).map_err(&csv_err)?;
     for (label, pts) in series {
         for (a, b) in pts {
             w.write_record([label.clone(), format!("{a:e}"), format!("{b:e}")])
-                .map_err(csv_err)?;
+                .map_err(&csv_err)?;
         }
     }
-    w.flush().map_err(|source| CliError::Write {
-        path: path.display().to_string(),
-        source,
-    })
+    flush(&mut w, &path)
 }
 
 /// Writes `name.csv` (series, x, y) and the chart.

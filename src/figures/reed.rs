@@ -16,7 +16,7 @@ use stiction_solver::case::Case;
 use stiction_solver::valve::reed::{Reed, ReedKeys};
 
 use super::common::{
-    heat_fields, nearest_record, trace, trace_with_shapes, with, write_series_csv,
+    csv_error, flush, heat_fields, nearest_record, trace, trace_with_shapes, with, write_series_csv,
 };
 use crate::plot::{heat_map, line_chart_legend_below, HeatPanel, Series};
 use crate::CliError;
@@ -121,13 +121,10 @@ fn pressure_maps(dir: &Path, base: &Case, quick: bool, map: Map) -> Result<(), C
     let (t, _) = trace_with_shapes(&case)?;
     let mut panels_data = Vec::new();
     let path = dir.join(format!("{name}.csv"));
-    let csv_err = |source| CliError::Csv {
-        path: path.display().to_string(),
-        source,
-    };
-    let mut w = csv::Writer::from_path(&path).map_err(csv_err)?;
+    let csv_err = csv_error(&path);
+    let mut w = csv::Writer::from_path(&path).map_err(&csv_err)?;
     w.write_record(["crank_deg", "r_m", "phi_rad", "p_pa", "cavitated"])
-        .map_err(csv_err)?;
+        .map_err(&csv_err)?;
     for (deg, p) in &t.profiles {
         for k in 0..p.radii.len() {
             w.write_record([
@@ -137,7 +134,7 @@ fn pressure_maps(dir: &Path, base: &Case, quick: bool, map: Map) -> Result<(), C
                 format!("{:e}", p.pressure[k]),
                 format!("{}", u8::from(p.theta[k] == 0.0)),
             ])
-            .map_err(csv_err)?;
+            .map_err(&csv_err)?;
         }
         let caption = match nearest_record(&t, *deg) {
             Some(r) => format!(
@@ -151,10 +148,7 @@ fn pressure_maps(dir: &Path, base: &Case, quick: bool, map: Map) -> Result<(), C
         let (rings, kpa, cavity) = heat_fields(p, n_phi);
         panels_data.push((caption, rings, kpa, cavity));
     }
-    w.flush().map_err(|source| CliError::Write {
-        path: path.display().to_string(),
-        source,
-    })?;
+    flush(&mut w, &path)?;
     let panels: Vec<HeatPanel> = panels_data
         .iter()
         .map(|(caption, rings, kpa, cavity)| HeatPanel {

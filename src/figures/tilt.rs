@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use stiction_solver::case::Case;
 use stiction_solver::stroke::Summary;
 
-use super::common::{heat_fields, nearest_record, trace, with};
+use super::common::{csv_error, flush, heat_fields, nearest_record, trace, with};
 use crate::plot::{
     heat_map, stacked_chart, HeatPanel, Marker, Panel, Series, SeriesLabelPosition, NO_LEGEND,
 };
@@ -25,20 +25,6 @@ const MAP_TILT: f64 = 1e-3;
 /// Crank angles of Fig. 13, degrees: from the first cavity (29.3 deg in
 /// this run) to just before rupture (35.3 deg).
 const MAP_ANGLES: [f64; 4] = [29.5, 30.5, 32.0, 34.0];
-
-fn csv_error(path: &Path) -> impl Fn(csv::Error) -> CliError + '_ {
-    move |source| CliError::Csv {
-        path: path.display().to_string(),
-        source,
-    }
-}
-
-fn flush(w: &mut csv::Writer<std::fs::File>, path: &Path) -> Result<(), CliError> {
-    w.flush().map_err(|source| CliError::Write {
-        path: path.display().to_string(),
-        source,
-    })
-}
 
 /// The sets of a coupled 2-D run on an `n_r x n_phi` mesh.
 fn fem2d(n_r: usize, n_phi: usize, cavitation: &str, tilt: f64) -> Vec<String> {
