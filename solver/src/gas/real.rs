@@ -110,8 +110,6 @@ pub struct RealGas {
     /// The saturation curve against pressure, built when a state first
     /// enters the dome.
     saturation: Option<SaturationCurve>,
-    /// Whether the saturation's values are interpolated (`gas.interpolate`).
-    interpolate: bool,
     /// The last state found was the mixture (at this pressure): the next
     /// is tried as one first.
     in_dome: Option<f64>,
@@ -160,7 +158,6 @@ impl RealGas {
             recent: [None; RECENT],
             next: 0,
             saturation: None,
-            interpolate: false,
             in_dome: None,
         })
     }
@@ -170,7 +167,6 @@ impl RealGas {
     /// every state from CoolProp.
     pub fn interpolated(mut self, on: bool) -> Self {
         self.table = on.then(EosTable::default);
-        self.interpolate = on;
         self
     }
 

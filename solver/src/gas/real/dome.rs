@@ -9,11 +9,12 @@ use crate::gas::saturation::{Saturation, SaturationCurve};
 use crate::{RangeLimit, SolverError};
 
 impl RealGas {
-    /// The saturation curve, built at the first call.
+    /// The saturation curve, built at the first call (its values
+    /// interpolated when the single-phase states are: `gas.interpolate`).
     pub(super) fn saturation_curve(&mut self) -> Result<&mut SaturationCurve, SolverError> {
         let curve = match self.saturation.take() {
             Some(c) => c,
-            None => SaturationCurve::new(&self.state, self.interpolate)
+            None => SaturationCurve::new(&self.state, self.table.is_some())
                 .map_err(|e| fluid_error("gas", e))?,
         };
         Ok(self.saturation.insert(curve))
