@@ -210,14 +210,18 @@ pub fn distribution_figures(
     lost: Option<&Lost>,
 ) -> Result<(), CliError> {
     let error_col = header.iter().position(|h| h == "error");
-    dome_figures(dir, header, rows, prefix, lost)?;
+    // The samples that ran, for every figure.
+    let ok: Vec<&Vec<String>> = rows
+        .iter()
+        .filter(|r| error_col.is_none_or(|c| r[c].is_empty()))
+        .collect();
+    dome_figures(dir, header, &ok, prefix, lost)?;
     FIGURE_METRICS.par_iter().try_for_each(|(metric, label)| {
         let Some(col) = header.iter().position(|h| h == metric) else {
             return Ok(());
         };
-        let values: Vec<f64> = rows
+        let values: Vec<f64> = ok
             .iter()
-            .filter(|r| error_col.is_none_or(|c| r[c].is_empty()))
             .filter_map(|r| r[col].parse::<f64>().ok())
             .collect();
         distribution_figure(
@@ -235,22 +239,18 @@ pub fn distribution_figures(
 /// shut by a cold film: a non-empty `dome_entry_deg`), the delay's
 /// distribution also over the samples that stayed out of it,
 /// `{prefix}{metric}_outside_dome`, beside the whole one: what the dome's
-/// samples add to the long-delay tail.
+/// samples add to the long-delay tail. `ok` holds the samples that ran.
 fn dome_figures(
     dir: &Path,
     header: &[String],
-    rows: &[Vec<String>],
+    ok: &[&Vec<String>],
     prefix: &str,
     lost: Option<&Lost>,
 ) -> Result<(), CliError> {
     let col = |name: &str| header.iter().position(|h| h == name);
-    let (Some(dome), error_col) = (col("dome_entry_deg"), col("error")) else {
+    let Some(dome) = col("dome_entry_deg") else {
         return Ok(());
     };
-    let ok: Vec<&Vec<String>> = rows
-        .iter()
-        .filter(|r| error_col.is_none_or(|c| r[c].is_empty()))
-        .collect();
     let entered = ok.iter().filter(|r| !r[dome].is_empty()).count();
     if entered == 0 {
         return Ok(());
