@@ -205,6 +205,58 @@ fn the_cavitating_film_under_the_bending_reed_ruptures_before_the_linear_gaps() 
 }
 
 #[test]
+fn a_land_end_that_reaches_the_roughness_pivots_until_the_film_lets_go() {
+    // The full gap at 8 x 32 dips the tip-side land end 2.6 um by 46 deg
+    // (measured); with the roughness 1.4 um under h_0 = 25.4 um it
+    // touches at 40.51 deg, pivots 0.48 ms and is released at 45.59 deg,
+    // before rupture (49.66 deg).
+    let dir = out_dir("land-end");
+    let s = common::summary(
+        "run",
+        &dir,
+        &[
+            "valve.kind=reed",
+            "film.model=fem2d",
+            "film.nr=8",
+            "film.nphi=32",
+            "film.roughness_m=24e-6",
+        ],
+    );
+    let (contact, release, rupture) = (
+        num(&s, "edge_contact_deg"),
+        num(&s, "pivot_release_deg"),
+        num(&s, "rupture_deg"),
+    );
+    assert!((contact - 40.511).abs() < 0.01, "{contact}");
+    assert!(
+        contact < release && release < rupture,
+        "{contact} {release} {rupture}"
+    );
+    assert_eq!(num(&s, "edge_contacts"), 1.0);
+    assert!(num(&s, "pivot_time_s") > 4e-4, "{s}");
+    // While the seat pushes, the tip-side end is held at the roughness
+    // (its gap from the rows' q_n and the reed's own modes).
+    let reed = Reed::new("reed", &ReedKeys::representative(), 8.4e-3).unwrap();
+    let x_c = 0.02 + 8.4e-3;
+    let text = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let (force, q1) = (col("contact_force_n"), col("q_1_m"));
+    let mut held = 0;
+    for line in lines {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap_or(0.0)).collect();
+        assert!(v[force] >= -1e-9, "{line}");
+        if v[force] > 0.0 {
+            let w: f64 = (0..3).map(|k| v[q1 + k] * reed.shape(k, x_c).0).sum();
+            assert!((25.4e-6 + w - 24e-6).abs() < 1e-12, "{w} at {line}");
+            held += 1;
+        }
+    }
+    assert!(held > 50, "{held} rows pivoting");
+}
+
+#[test]
 fn the_cycle_with_two_reeds_reaches_its_periodic_state_with_its_energy_balanced() {
     let dir = out_dir("cycle");
     let (code, out, err) = common::stiction(&[

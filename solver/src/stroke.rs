@@ -370,7 +370,7 @@ fn fill_summary(s: &mut Summary, m: &Machine) -> Result<(), SolverError> {
     s.edge_contacts = first.map_or(0, |o| o.edge_contacts);
     // A run that ends while the plate pivots counts the pivot so far.
     let pivoting = match (v.contact, log.openings.len()) {
-        (Some(Contact::Edge { since }), 1) if v.phase() == Phase::Film => m.t - since,
+        (Some(Contact::Edge { since, .. }), 1) if v.phase() == Phase::Film => m.t - since,
         _ => 0.0,
     };
     s.pivot_time = first.map_or(0.0, |o| o.pivot_time) + pivoting;

@@ -297,6 +297,9 @@ impl Case {
         }
         let r = Reed::new(reed_table, &keys.keys(), outer_radius)?;
         let mut body = ReedBody::new(r);
+        if fem2d {
+            body.over_land(outer_radius, keys.gap == "full");
+        }
         if fem2d && keys.gap == "full" {
             body.bend_over_port(port.port_radius);
         }

@@ -159,15 +159,27 @@ impl Machine<'_> {
     fn edge_impact(&mut self, k: usize, t: f64, p_c: f64) -> Result<(), SolverError> {
         const GRAZING: f64 = 1e-6;
         let v = &mut self.valves[k];
-        let rim = v.rim();
         let mut q = v.q;
-        let (approach, scale) = rim.normal_velocity(&q);
-        rim.impact(&mut q);
-        rim.constrain(&mut q);
+        let end = v.reed().and_then(|r| r.thinner_end(&q)).unwrap_or(0);
+        let (approach, scale) = match v.land_end(end) {
+            Some(l) => {
+                let a = l.normal_velocity(&q);
+                l.impact(&mut q);
+                l.constrain(&mut q);
+                a
+            }
+            None => {
+                let rim = v.rim();
+                let a = rim.normal_velocity(&q);
+                rim.impact(&mut q);
+                rim.constrain(&mut q);
+                a
+            }
+        };
         v.q = q;
         let above = v.above_stop(&q);
-        v.contact = Some(Contact::Edge { since: t });
-        let force = v.held(t, &q, p_c, above)?.force;
+        v.contact = Some(Contact::Edge { since: t, end });
+        let force = v.contact_force(t, &q, p_c, above)?;
         if force < 0.0 {
             v.contact = None;
         }

@@ -7,6 +7,7 @@
 //! coordinates, and the rates under the port's load; everything else (the
 //! film, the gas, the events, the phases) is the same for every body.
 
+use super::contact::LandEnd;
 use super::reed::{Reed, MAX_MODES};
 use super::Coords;
 use crate::machine::output::{ReedShape, SHAPE_POINTS};
@@ -66,6 +67,11 @@ pub struct ReedBody {
     curtain: [f64; MAX_MODES],
     /// The port radius `R_i`, m (0 until [`Self::bend_over_port`]).
     port_radius: f64,
+    /// On a 2-D film: `w(x_c) = sum_n a_n q_n` at the land's two ends on
+    /// its centre line, `x_c = x_p - R_o` and `x_p + R_o`, as the film sees
+    /// the gap there (the full gap: `a_n = phi_n(x_c)`; the linear one:
+    /// `phi_n(x_p) -+ R_o phi_n'(x_p)`); None on a level film.
+    ends: Option<[[f64; MAX_MODES]; 2]>,
 }
 
 impl ReedBody {
@@ -88,6 +94,7 @@ impl ReedBody {
             port_integral: [0.0; MAX_MODES],
             curtain: [0.0; MAX_MODES],
             port_radius: 0.0,
+            ends: None,
             reed,
         };
         let mut flexibility = 0.0;
@@ -127,6 +134,71 @@ impl ReedBody {
             };
             self.curtain[k] = r_i * round(r_i);
             self.port_integral[k] = rule.points(0.0, r_i).map(|(r, w)| w * r * round(r)).sum();
+        }
+    }
+
+    /// The reed over a land of outer radius `r_o` (m) on a 2-D film, with
+    /// the full gap `h_0 + w(x)` (`full`) or the one linearised about the
+    /// port: the land's ends, where its edge touches the seat (docs/model.md,
+    /// the reed valve: edge contact).
+    pub fn over_land(&mut self, r_o: f64, full: bool) {
+        let x_p = self.reed.keys.port_position;
+        let mut ends = [[0.0; MAX_MODES]; 2];
+        for k in 0..self.n {
+            let (at, slope) = (self.at_port[k], self.slope_at_port[k]);
+            for (e, sign) in [-1.0, 1.0].into_iter().enumerate() {
+                ends[e][k] = match full {
+                    true => self.reed.shape(k, x_p + sign * r_o).0,
+                    false => at + sign * r_o * slope,
+                };
+            }
+        }
+        self.ends = Some(ends);
+    }
+
+    /// The deflection at the land's end `e` (0: toward the clamp, 1:
+    /// toward the tip) and its rate, as the film sees it; None on a level
+    /// film.
+    pub fn at_end(&self, q: &[f64], e: usize) -> Option<(f64, f64)> {
+        self.ends.map(|a| self.sum(&a[e], q))
+    }
+
+    /// The land's end nearer the seat at `q` (None on a level film).
+    pub fn thinner_end(&self, q: &[f64]) -> Option<usize> {
+        let (w0, w1) = (self.at_end(q, 0)?.0, self.at_end(q, 1)?.0);
+        Some(usize::from(w1 < w0))
+    }
+
+    /// The edge of the land's end `e`, for its contact mechanics (None on
+    /// a level film): over a film of rest thickness `h_0` touching at the
+    /// contact gap `h_r` (m).
+    pub fn land_end(&self, e: usize, h_0: f64, h_r: f64) -> Option<LandEnd> {
+        let a = self.ends?[e];
+        let mut static_shape = [0.0; MAX_MODES];
+        let mut norm = 0.0;
+        for k in 0..self.n {
+            static_shape[k] = a[k] / self.omega[k].powi(2);
+            norm += a[k] * static_shape[k];
+        }
+        static_shape.iter_mut().for_each(|d| *d /= norm);
+        Some(LandEnd {
+            shape: a,
+            static_shape,
+            modes: self.n,
+            mass: self.mass,
+            initial_gap: h_0,
+            contact_gap: h_r,
+        })
+    }
+
+    /// The reed's lowest point over the seat after rupture, where it lands:
+    /// with the full gap the lower of the land's ends (the reed is not
+    /// level over the land), else the port's centre (the level
+    /// approximation), m.
+    pub fn seat_lift(&self, q: &[f64]) -> f64 {
+        match (self.full_gap, self.thinner_end(q)) {
+            (true, Some(e)) => self.at_end(q, e).map_or(0.0, |(w, _)| w),
+            _ => self.port(q).0,
         }
     }
 
@@ -439,14 +511,20 @@ impl ReedBody {
     }
 
     /// A landing on the seat along the whole reed: every modal rate `q_n'
-    /// -> -e q_n'` and the port projected onto the seat, `w(x_p) = 0`
+    /// -> -e q_n'` and the point that lands projected onto the seat (the
+    /// port, `w(x_p) = 0`, or with the full gap the lower land end)
     /// (docs/model.md, the reed valve: a point impulse at the port alone
     /// would leave the higher modes ringing).
     pub fn impact(&self, q: &mut Coords, restitution: f64) {
         for k in 0..self.n {
             q[2 * k + 1] *= -restitution;
         }
-        self.project_port(q, 0.0);
+        // With the full gap it lands at the lower of the land's ends.
+        let end = self.thinner_end(q).filter(|_| self.full_gap);
+        match end.and_then(|e| self.land_end(e, 0.0, 0.0)) {
+            Some(edge) => edge.place(q, 0.0),
+            None => self.project_port(q, 0.0),
+        }
     }
 
     /// Checks a trial state's coordinates (finite).

@@ -1,8 +1,14 @@
-//! Contacts of a tilting plate in its film phase (docs/model.md, edge
-//! contact): the thin edge's gap, the impact without rebound when it
-//! reaches the roughness `h_r`, and the plate pivoting on the contact point
+//! Contacts of a tilting plate or a reed in its film phase (docs/model.md,
+//! edge contact): the thin edge's gap, the impact without rebound when it
+//! reaches the roughness `h_r`, and the body pivoting on the contact point
 //! under a contact force `lambda >= 0`; and the plate held at its rest
 //! lift while it still turns.
+//!
+//! A reed ([`LandEnd`]) touches at the thinner end `x_c` of the land's
+//! centre line: the constraint `h_0 + w(x_c) = h_r` is linear in the modal
+//! coordinates, `w(x_c) = a . q` with `a_n = phi_n(x_c)`, and the modal
+//! mass is `m_r` for every mode, so the point impulse and the contact
+//! force act along `a`.
 //!
 //! Coordinates `q = (z, v, a_x, w_x, a_y, w_y)` ([`super::Coords`]); the
 //! centre gap is `h_v = h_0 + z`, the rim's thinnest point is at
@@ -10,13 +16,15 @@
 //! `g = h_r` has the gradient `(1, c)` in `(z, a)`, so the contact force
 //! acts as `+lambda` on `z` and `+lambda c` on `a`.
 
+use super::reed::MAX_MODES;
 use super::Coords;
 
 /// What holds a tilting plate in its film phase, and since when (s).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Contact {
-    /// Pivoting on the thin edge: `h_v - R_o |a| = h_r`.
-    Edge { since: f64 },
+    /// Pivoting on the thin edge: `h_v - R_o |a| = h_r` (a reed: on its
+    /// land's end `end`, 0 toward the clamp, 1 toward the tip).
+    Edge { since: f64, end: usize },
     /// Held at its rest lift `z = floor` (`z' = 0`) while it turns: it
     /// came down onto its rest with the tilt still moving and the film at
     /// rest would push it open at once (without the hold it would hop off
@@ -150,6 +158,96 @@ impl Rim {
     }
 }
 
+/// A reed's land end `x_c` in its film phase: `w(x_c) = a . q`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LandEnd {
+    /// `a_n`, the film's `w(x_c)` per unit `q_n`.
+    pub shape: [f64; MAX_MODES],
+    /// The modal coordinates of the static shape of a point load at `x_c`
+    /// with a unit deflection there, `(a_n / omega_n^2) / sum_k a_k^2 /
+    /// omega_k^2`: how a position is moved onto the constraint.
+    pub static_shape: [f64; MAX_MODES],
+    pub modes: usize,
+    /// `m_r`, kg.
+    pub mass: f64,
+    /// Film thickness `h_0` at rest, m.
+    pub initial_gap: f64,
+    /// The gap at contact, `film.roughness_m`, m.
+    pub contact_gap: f64,
+}
+
+impl LandEnd {
+    /// `(a . q, a . q')` of `(q_1, q_1', ...)`, and `|a|^2`.
+    fn dot(&self, q: &[f64]) -> (f64, f64, f64) {
+        (0..self.modes).fold((0.0, 0.0, 0.0), |(w, r, n), k| {
+            let a = self.shape[k];
+            (w + a * q[2 * k], r + a * q[2 * k + 1], n + a * a)
+        })
+    }
+
+    /// The gap above the contact gap, `h_0 + w(x_c) - h_r`, m.
+    pub fn clearance(&self, q: &[f64]) -> f64 {
+        self.initial_gap + self.dot(q).0 - self.contact_gap
+    }
+
+    /// Moves `w(x_c)` to `w` along the static shape (the rates kept).
+    pub fn place(&self, q: &mut Coords, w: f64) {
+        let d = w - self.dot(q).0;
+        for k in 0..self.modes {
+            q[2 * k] += d * self.static_shape[k];
+        }
+    }
+
+    /// Puts the reed on the constraint: `w(x_c) = h_r - h_0` and its rate
+    /// zero (the rate's defect removed along `a`, as an impulse would).
+    pub fn constrain(&self, q: &mut Coords) {
+        self.place(q, self.contact_gap - self.initial_gap);
+        let (_, rate, norm) = self.dot(q);
+        for k in 0..self.modes {
+            q[2 * k + 1] -= rate * self.shape[k] / norm;
+        }
+    }
+
+    /// The contact point's normal velocity `a . q'` and the scale of the
+    /// velocities it is a sum of, `sum |a_n q_n'|`, m/s.
+    pub fn normal_velocity(&self, q: &[f64]) -> (f64, f64) {
+        let scale = (0..self.modes)
+            .map(|k| (self.shape[k] * q[2 * k + 1]).abs())
+            .sum();
+        (self.dot(q).1, scale)
+    }
+
+    /// The impact without rebound at `x_c`: the point impulse `P` that
+    /// stops it, `q_n' += P a_n / m_r`, `P = -m_r (a . q') / |a|^2`;
+    /// returns `P`, N s (positive: the seat pushes).
+    pub fn impact(&self, q: &mut Coords) -> f64 {
+        let (_, rate, norm) = self.dot(q);
+        let impulse = -self.mass * rate / norm;
+        for k in 0..self.modes {
+            q[2 * k + 1] += impulse * self.shape[k] / self.mass;
+        }
+        impulse
+    }
+
+    /// The pivot: the rates `out` of the reed free of the seat (`(q_n',
+    /// q_n'')`, as the reed's equations give them) become those that hold
+    /// `a . q'' = 0` under the contact force `lambda` at `x_c`,
+    /// `q_n'' += lambda a_n / m_r`, `lambda = -m_r (a . q'') / |a|^2`;
+    /// returns `lambda`, N.
+    pub fn pivot(&self, out: &mut [f64]) -> f64 {
+        let (mut along, mut norm) = (0.0, 0.0);
+        for k in 0..self.modes {
+            along += self.shape[k] * out[2 * k + 1];
+            norm += self.shape[k] * self.shape[k];
+        }
+        let force = -self.mass * along / norm;
+        for k in 0..self.modes {
+            out[2 * k + 1] += force * self.shape[k] / self.mass;
+        }
+        force
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -183,6 +281,97 @@ mod tests {
         assert!((r.mass * (q[1] - before[1]) - p).abs() < 1e-15);
         assert!((r.inertia * (q[3] - before[3]) - p * c[0]).abs() < 1e-18);
         assert!((r.inertia * (q[5] - before[5]) - p * c[1]).abs() < 1e-18);
+    }
+
+    fn reed(full: bool) -> (crate::valve::ReedBody, f64) {
+        use crate::valve::reed::{Reed, ReedKeys};
+        let r_o = 8.4e-3;
+        let keys = ReedKeys::representative();
+        let mut b = crate::valve::ReedBody::new(Reed::new("reed", &keys, r_o).unwrap());
+        b.over_land(r_o, full);
+        if full {
+            b.bend_over_port(r_o / 1.2);
+        }
+        (b, r_o)
+    }
+
+    /// A bent reed: the tip dipping, the port up, every mode moving.
+    fn bent() -> Coords {
+        super::super::coords(&[3e-5, -0.2, 2e-5, 0.3, 1e-6, -0.1])
+    }
+
+    /// The land's ends are where the film sees the reed: its deflection at
+    /// `x_p -+ R_o` with the full gap, the linear gap's there otherwise.
+    #[test]
+    fn the_land_ends_are_the_films_gap_at_the_lands_edge() {
+        let q = bent();
+        for full in [true, false] {
+            let (b, r_o) = reed(full);
+            let x_p = b.reed.keys.port_position;
+            for (e, sign) in [(0, -1.0), (1, 1.0)] {
+                let w = b.at_end(&q, e).unwrap().0;
+                let expect = match full {
+                    true => b.deflection(&q, x_p + sign * r_o),
+                    false => b.port(&q).0 + sign * r_o * b.slope(&q).0,
+                };
+                assert!((w - expect).abs() < 1e-18, "{full} {e}: {w} {expect}");
+            }
+        }
+        // This shape dips toward the tip: the tip-side end is the thinner.
+        assert_eq!(reed(true).0.thinner_end(&q), Some(1));
+    }
+
+    /// The point impulse stops the land end and moves each mode by
+    /// `P a_n / m_r`; the constraint puts the end at the contact gap at
+    /// rest; the pivot's contact force holds `a . q'' = 0`.
+    #[test]
+    fn a_land_end_lands_without_rebound_and_pivots_under_its_force() {
+        let (b, _) = reed(true);
+        let edge = b.land_end(1, 25.4e-6, 5e-7).unwrap();
+        let mut q = bent();
+        let before = q;
+        let p = edge.impact(&mut q);
+        let (rate, _) = edge.normal_velocity(&q);
+        assert!(rate.abs() < 1e-16, "{rate}");
+        for k in 0..3 {
+            let dv = q[2 * k + 1] - before[2 * k + 1];
+            assert!((dv * edge.mass - p * edge.shape[k]).abs() < 1e-18, "{k}");
+        }
+        edge.constrain(&mut q);
+        assert!(edge.clearance(&q).abs() < 1e-19, "{}", edge.clearance(&q));
+        assert!(edge.normal_velocity(&q).0.abs() < 1e-16);
+        // The free rates of some load, then the pivot's.
+        let free = [q[1], 30.0, q[3], -4000.0, q[5], 2.5e4];
+        let mut out = free;
+        let force = edge.pivot(&mut out);
+        let along: f64 = (0..3).map(|k| edge.shape[k] * out[2 * k + 1]).sum();
+        assert!(along.abs() < 1e-9, "{along}");
+        for k in 0..3 {
+            let dv = out[2 * k + 1] - free[2 * k + 1];
+            assert!(
+                (dv * edge.mass - force * edge.shape[k]).abs() < 1e-12,
+                "{k}"
+            );
+        }
+    }
+
+    /// With the full gap a reed lands at its lower land end: the seat
+    /// event's lift is that end's, and the impact projects it onto the
+    /// seat (reversing every mode).
+    #[test]
+    fn a_bent_reed_lands_on_its_lower_land_end() {
+        let (b, _) = reed(true);
+        let mut q = bent();
+        let w = b.at_end(&q, 1).unwrap().0;
+        assert_eq!(b.seat_lift(&q), w);
+        b.impact(&mut q, 0.3);
+        assert!(b.at_end(&q, 1).unwrap().0.abs() < 1e-19);
+        assert!(b.at_end(&q, 0).unwrap().0 > 0.0);
+        // On the level approximation it lands at the port.
+        let (level, _) = reed(false);
+        let mut q = bent();
+        level.impact(&mut q, 0.3);
+        assert!(level.port(&q).0.abs() < 1e-19);
     }
 
     /// The pivot's accelerations keep the constraint's second derivative

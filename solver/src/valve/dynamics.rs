@@ -80,7 +80,9 @@ impl Valve<'_> {
         out: &mut [f64],
     ) -> Result<(), SolverError> {
         if let Body::Reed(_) = self.body {
-            return self.reed_rates(t, crank_deg, y, p_c, above_stop, out);
+            return self
+                .reed_rates(t, crank_deg, y, p_c, above_stop, out)
+                .map(|_| ());
         }
         let d = self.data;
         let f_k = d.spring_force_branch(y[0], above_stop);
@@ -120,9 +122,37 @@ impl Valve<'_> {
     /// A reed's rates: its modes under the port's load, the film's on the
     /// level approximation at the port's lift (film phase) or the gas
     /// force `C_F A_p (P_port - P_back)` (free), docs/model.md, the reed
-    /// valve.
+    /// valve; pivoting on a land end, with the contact force that holds
+    /// it there, which is returned (N; 0 off the seat).
     #[allow(clippy::too_many_arguments)] // as `rates`
-    fn reed_rates(
+    pub(super) fn reed_rates(
+        &mut self,
+        t: f64,
+        crank_deg: f64,
+        y: &[f64],
+        p_c: f64,
+        above_stop: bool,
+        out: &mut [f64],
+    ) -> Result<f64, SolverError> {
+        let edge = match self.contact {
+            Some(super::contact::Contact::Edge { end, .. }) if self.phase == Phase::Film => {
+                self.land_end(end)
+            }
+            _ => None,
+        };
+        let Some(edge) = edge else {
+            self.free_reed_rates(t, crank_deg, y, p_c, above_stop, out)?;
+            return Ok(0.0);
+        };
+        let mut q = coords(y);
+        edge.constrain(&mut q);
+        self.free_reed_rates(t, crank_deg, &q[..y.len()], p_c, above_stop, out)?;
+        Ok(edge.pivot(out))
+    }
+
+    /// A reed's rates off the seat ([`Self::reed_rates`]).
+    #[allow(clippy::too_many_arguments)] // as `rates`
+    fn free_reed_rates(
         &mut self,
         t: f64,
         crank_deg: f64,
@@ -289,7 +319,7 @@ impl Valve<'_> {
             if self.pivoting() {
                 let q = super::coords(q);
                 let above = self.above_stop(&q);
-                r.contact_force = self.held(t, &q, p_c, above)?.force;
+                r.contact_force = self.contact_force(t, &q, p_c, above)?;
             }
             if self.bent() {
                 if let Some(s) = self.bent_loads(q, p_c)? {

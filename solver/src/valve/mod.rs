@@ -8,9 +8,9 @@
 //!   of a squeezed film) while the net force holds it closed;
 //! * *film*: moving on the intact film, `(z, v)` (and both tilts on a 2-D
 //!   film); rupture, a return to the rest (the film absorbs the impact)
-//!   and the spring stop are its events; a tilted plate whose thin edge
-//!   reaches the seat pivots on it until the contact force would turn
-//!   negative ([`contact`]);
+//!   and the spring stop are its events; a tilted plate whose thin edge,
+//!   or a reed whose land's end, reaches the seat pivots on it until the
+//!   contact force would turn negative ([`contact`]);
 //! * *free*: ruptured and off its seat, `(z, v)` under the gas force;
 //!   impacts with restitution, the stop, the plenum-pressure crossing and
 //!   the throat's full opening are its events;
@@ -25,6 +25,7 @@ pub(crate) mod branches;
 pub mod contact;
 pub mod coupling;
 mod dynamics;
+mod edge;
 pub mod hardware;
 mod opening;
 pub mod reed;
@@ -487,7 +488,7 @@ impl<'f> Valve<'f> {
     pub fn events(&self) -> &'static [ValveEvent] {
         use contact::Contact as C;
         use ValveEvent::*;
-        let edge = self.tilting();
+        let edge = self.has_edge();
         match (self.phase, self.lifted, edge, self.contact) {
             (Phase::Film, _, _, Some(C::Floor { .. })) => &[Rupture, Release, Edge, Crossing],
             (Phase::Film, true, _, Some(C::Edge { .. })) => {
@@ -520,7 +521,7 @@ impl<'f> Valve<'f> {
         Ok(match e {
             Rupture => self.zeta_margin_at(q, p_c)?,
             Edge => {
-                let g = self.rim().clearance(&coords(q));
+                let g = self.edge_clearance(q);
                 // On the contact to round-off (a restart there): exactly
                 // zero, so that the event is watched by its slope.
                 match g.abs() <= 8.0 * f64::EPSILON * self.initial_gap {
@@ -531,7 +532,7 @@ impl<'f> Valve<'f> {
             Release => {
                 let q = coords(q);
                 let above = self.above_stop(&q);
-                self.held(t, &q, p_c, above)?.force
+                self.contact_force(t, &q, p_c, above)?
             }
             Floor => self.on_seat_exactly(self.port(q).0 - self.floor),
             Stop => match &self.body {
@@ -540,7 +541,10 @@ impl<'f> Valve<'f> {
             },
             LiftOff => -self.port(q).1,
             Crossing => back - port,
-            Seat => self.on_seat_exactly(self.port(q).0),
+            Seat => match &self.body {
+                Body::Plate => q[0],
+                Body::Reed(r) => self.on_seat_exactly(r.seat_lift(q)),
+            },
             Plenum => self.plenum.pressure - p_c,
             FullThroat => {
                 crate::cylinder::full_throat_lift(self.data.port_radius) - self.throat_lift(q)
@@ -559,71 +563,6 @@ impl<'f> Valve<'f> {
             Body::Reed(_) if g.abs() <= 64.0 * f64::EPSILON * self.initial_gap => 0.0,
             _ => g,
         }
-    }
-
-    /// The plate's rim and inertia, for its edge contact.
-    pub fn rim(&self) -> contact::Rim {
-        contact::Rim {
-            mass: self.data.mass,
-            inertia: self.tilt.inertia,
-            radius: self.data.outer_radius(),
-            initial_gap: self.initial_gap,
-            contact_gap: self.tilt.contact_gap,
-        }
-    }
-
-    /// Whether the plate pivots on its thin edge.
-    pub fn pivoting(&self) -> bool {
-        self.phase == Phase::Film && matches!(self.contact, Some(contact::Contact::Edge { .. }))
-    }
-
-    /// Ends the contact at `t`: a pivot on the edge by a release (the
-    /// contact force through zero) or otherwise (logged), or the hold at
-    /// the rest lift.
-    pub(crate) fn end_contact(&mut self, t: f64, released: bool) {
-        if let Some(contact::Contact::Edge { since }) = self.contact {
-            self.log.pivot_ended(since, t, released);
-        }
-        self.contact = None;
-    }
-
-    /// The coordinates a held plate has at the state's `q`: the lift and
-    /// its rate on the contact's constraint (else `q` as it is).
-    pub(crate) fn settle(&self, q: &mut Coords) {
-        match self.contact {
-            _ if self.phase != Phase::Film => {}
-            Some(contact::Contact::Edge { .. }) => self.rim().constrain(q),
-            Some(contact::Contact::Floor { floor }) => {
-                q[0] = floor;
-                q[1] = 0.0;
-            }
-            None => {}
-        }
-    }
-
-    /// The accelerations and the contact force of a held plate at time
-    /// `t` and coordinates `q` on its constraint, the cylinder at `p_c`,
-    /// the spring on the branch `above_stop` (a free plate is taken as
-    /// pivoting: the force its edge would need).
-    pub(crate) fn held(
-        &mut self,
-        t: f64,
-        q: &Coords,
-        p_c: f64,
-        above_stop: bool,
-    ) -> Result<contact::Pivoting, SolverError> {
-        let d = self.data;
-        let pose = self.pose(q, p_c);
-        let l = self.film_loads(t, &pose)?;
-        let k_t = self.tilt.stiffness;
-        let loads = contact::Loads {
-            lift: l.force.f_film - d.spring_force_branch(q[0], above_stop) - d.preload,
-            tilt: [l.moment_x - k_t * q[2], l.moment_y - k_t * q[4]],
-        };
-        Ok(match self.contact {
-            Some(contact::Contact::Floor { .. }) => self.rim().turn(loads),
-            _ => self.rim().pivot(q, loads),
-        })
     }
 
     /// The film gap at lift `z`, checked.
