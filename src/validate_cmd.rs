@@ -96,7 +96,7 @@ const FAMILIES: [(&str, &str, &str); 11] = [
     (
         "The reed on its film",
         "reed_stroke",
-        "The reed in the stroke. One mode on the level film (no structural damping, no stop) against stiction run of its equivalent plate (mass m_r/phi_1(x_p)^2, stiffness m_r omega_1^2/phi_1(x_p)^2, one stage) as run.rtol tightens (N = -log10 rtol): the two integrations agree to their error and, at 1e-10, to the event tolerance (1e-10 s = 1.05e-6 deg), so no order is claimed there. The 2-D film with the gap linearised about the port and with the full gap h_0 + w(x) under the bending reed: the rupture's change from n_r = N to 2N (order 2), and the change of their difference (it converges: the full gap ruptures 1.76 deg before the linear one, the curvature's difference, not the mesh's).",
+        "The reed in the stroke. One mode on the level film (no structural damping, no stop) against stiction run of its equivalent plate (mass m_r/phi_1(x_p)^2, stiffness m_r omega_1^2/phi_1(x_p)^2, one stage) as run.rtol tightens (N = -log10 rtol): the two integrations agree to their error and, at 1e-10, to the event tolerance (1e-10 s = 1.05e-6 deg), so no order is claimed there. The 2-D film with the gap linearised about the port and with the full gap h_0 + w(x) under the bending reed: the rupture's change from n_r = N to 2N (order 2), the same with the mass-conserving jfo film under the bending reed (its cavity ruptures the film at 34.4 deg, 17 deg before the full film), and the change of their difference (it converges: the full gap ruptures 1.76 deg before the linear one, the curvature's difference, not the mesh's).",
     ),
     (
         "Real refrigerants and the vapour dome",

@@ -178,17 +178,18 @@ fn on_the_2d_film_the_full_gap_bulges_over_the_port_and_its_curvature_converges(
 
 #[test]
 fn the_cavitating_film_under_the_bending_reed_ruptures_before_the_linear_gaps() {
-    // reynolds at 8 x 32: 34.196 deg with the full gap, 34.377 with the
-    // linear one (measured; 16 x 64: 34.37 and 34.61). The cavity makes
-    // the film rupture 17 deg before the full film's 51.6.
-    let at = |gap: &str| {
+    // At 8 x 32 (measured): reynolds 34.196 deg with the full gap, 34.377
+    // with the linear one; the mass-conserving jfo 34.218 and 34.389 (16 x
+    // 64: 34.37, 34.61; jfo 34.39, 34.62). The cavity makes the film
+    // rupture 17 deg before the full film's 51.6.
+    let at = |gap: &str, cavitation: &str| {
         let s = summary(
             "run",
-            &format!("reynolds-{gap}"),
+            &format!("{cavitation}-{gap}"),
             &[
                 "valve.kind=reed",
                 "film.model=fem2d",
-                "film.cavitation=reynolds",
+                &format!("film.cavitation={cavitation}"),
                 "film.qp=active-set",
                 &format!("reed.gap={gap}"),
                 "film.nr=8",
@@ -198,10 +199,25 @@ fn the_cavitating_film_under_the_bending_reed_ruptures_before_the_linear_gaps() 
         );
         (num(&s, "rupture_deg"), num(&s, "mass_balance_error"))
     };
-    let (full, linear) = (at("full"), at("linear"));
+    let (full, linear) = (at("full", "reynolds"), at("linear", "reynolds"));
     assert!((full.0 - 34.196).abs() < 0.01, "{full:?}");
     assert!(linear.0 - full.0 > 0.15, "{full:?} {linear:?}");
     assert!(full.1 < 1e-12);
+    // The jfo film keeps the oil the reynolds film loses and ruptures
+    // 0.01-0.02 deg later; the gaps differ by the curvature's 0.171 deg
+    // with jfo and 0.181 with reynolds (measured).
+    let (jfo_full, jfo_linear) = (at("full", "jfo"), at("linear", "jfo"));
+    assert!((jfo_full.0 - 34.218).abs() < 0.01, "{jfo_full:?}");
+    assert!(
+        (jfo_full.0 - full.0 - 0.022).abs() < 0.01,
+        "{jfo_full:?} {full:?}"
+    );
+    let (d_jfo, d_reynolds) = (jfo_linear.0 - jfo_full.0, linear.0 - full.0);
+    assert!(
+        (d_jfo - 0.171).abs() < 0.005 && (d_reynolds - 0.181).abs() < 0.005,
+        "{d_jfo} {d_reynolds}"
+    );
+    assert!(jfo_full.1 < 1e-12);
 }
 
 #[test]
@@ -337,10 +353,6 @@ fn bad_reed_input_is_refused_before_anything_is_written() {
             "valve.inertia_kg_m2 = 1e-7 is the plate's",
         ),
         ("reed.gap=curved", "reed.gap must be \"full\" or \"linear\""),
-        (
-            "film.model=fem2d film.cavitation=jfo",
-            "is built for the full and the reynolds 2-D film in this version",
-        ),
         (
             "reed.gap=linear",
             "reed.gap = \"linear\" is the gap of the 2-D film",

@@ -280,14 +280,6 @@ impl Case {
                     self.film.model
                 )))
             }
-            ("full", true) if self.film.cavitation == "jfo" => {
-                return Err(SolverError::Case(format!(
-                    "{kind} with {reed_table}.gap = \"full\" (the gap h_0 + w(x) under the \
-                     bending reed) is built for the full and the reynolds 2-D film in this \
-                     version, got film.cavitation = \"jfo\": set {reed_table}.gap = \"linear\" \
-                     (the mass-conserving film at the pose w(x_p), w'(x_p))"
-                )))
-            }
             ("full", true) => {}
             (other, _) => {
                 return Err(SolverError::Case(format!(

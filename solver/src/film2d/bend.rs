@@ -25,6 +25,38 @@ pub const MAX_BEND_MODES: usize = 12;
 /// `(phi_n(x), phi_n'(x))` of every mode.
 pub type Shapes<'a> = &'a dyn Fn(f64) -> ([f64; MAX_BEND_MODES], [f64; MAX_BEND_MODES]);
 
+/// A bent reed over the film: its rest gap `h_0` (m), its modal
+/// coordinates `q` (m) and rates `rate` (m/s), the pressures on the port
+/// side `p_s` and behind the reed `p_c` (Pa).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BentState<'a> {
+    pub h_0: f64,
+    pub q: &'a [f64],
+    pub rate: &'a [f64],
+    pub p_s: f64,
+    pub p_c: f64,
+}
+
+impl BentState<'_> {
+    /// The tilting plate's pose the reed has at the port, `(h_0 + w(x_p),
+    /// w'(x_p), 0)` with the port's `phi_n(x_p)` `at` and slopes `slope`
+    /// (the pose's rates zero).
+    pub(super) fn pose(&self, at: &[f64], slope: &[f64]) -> Pose {
+        let (mut w, mut dw) = (0.0, 0.0);
+        for (k, q) in self.q.iter().enumerate() {
+            w += q * at[k];
+            dw += q * slope[k];
+        }
+        Pose {
+            gap: self.h_0 + w,
+            tilt_x: dw,
+            p_suction: self.p_s,
+            p_cylinder: self.p_c,
+            ..Default::default()
+        }
+    }
+}
+
 /// The modes on the film's mesh, computed once.
 #[derive(Debug, Clone)]
 pub(super) struct Bend {
@@ -44,6 +76,23 @@ pub(super) struct Bend {
     /// boundary nodes, m.
     pub residual: Vec<f64>,
     pub residual_bc: Vec<f64>,
+}
+
+impl Bend {
+    /// `Q_n = int (p - P_c) phi_n dA + (P_s - P_c) int_port phi_n dA` of
+    /// the nodal pressures `pressure`, N.
+    fn modal_loads(&self, pressure: &[f64], p_s: f64, p_c: f64) -> [f64; MAX_BEND_MODES] {
+        let mut q = [0.0; MAX_BEND_MODES];
+        for (k, qk) in q.iter_mut().enumerate().take(self.modes) {
+            *qk = self.weight[k]
+                .iter()
+                .zip(pressure)
+                .map(|(w, p)| w * (p - p_c))
+                .sum::<f64>()
+                + self.port[k] * (p_s - p_c);
+        }
+        q
+    }
 }
 
 /// The loads of the film under the bent reed: affine in the modal rates.
@@ -180,54 +229,40 @@ impl Film2dSolver {
         self.bend.is_some()
     }
 
-    /// The loads on the reed of modal coordinates `q` (m) over a film of
-    /// rest thickness `h_0` (m) at the port and cylinder pressures `p_s`,
-    /// `p_c` (Pa): static, and their rate derivatives; the pressure field
-    /// at the modal rates `rate` (m/s).
-    pub fn solve_bent(
-        &mut self,
-        h_0: f64,
-        q: &[f64],
-        rate: &[f64],
+    /// The reed's generalised loads of the nodal pressures `pressure`
+    /// (every node, ring by ring), `Q_n = int (p - P_c) phi_n dA + (P_s -
+    /// P_c) int_port phi_n dA`, N (zero without the modes).
+    pub(super) fn modal_loads(
+        &self,
+        pressure: &[f64],
         p_s: f64,
         p_c: f64,
-    ) -> Result<BentSolution, SolverError> {
+    ) -> [f64; MAX_BEND_MODES] {
+        match self.bend.as_deref() {
+            Some(bend) => bend.modal_loads(pressure, p_s, p_c),
+            None => [0.0; MAX_BEND_MODES],
+        }
+    }
+
+    /// The loads on the reed `s`: static, and their rate derivatives; the
+    /// pressure field at its modal rates.
+    pub fn solve_bent(&mut self, s: &BentState) -> Result<BentSolution, SolverError> {
         let Some(mut bend) = self.bend.take() else {
-            return Err(SolverError::Case(
-                "the 2-D film has no reed modes (set_bend)".into(),
-            ));
+            return Err(no_modes());
         };
-        let result = self.solve_with_bend(&mut bend, h_0, q, rate, p_s, p_c);
+        let result = self.solve_with_bend(&mut bend, s);
         self.bend = Some(bend);
         result
     }
 
-    /// Assembles the film under the reed of modal coordinates `q` (m) over
-    /// the rest film `h_0` (m), pressures `p_s`, `p_c` (Pa): the tilting
-    /// plate's pose `(h_0 + w(x_p), w'(x_p), 0)` with the curvature's
-    /// residual at every quadrature point and edge node; an error if the
-    /// reed reaches the seat anywhere on the land.
-    fn assemble_bent(
-        &mut self,
-        bend: &mut Bend,
-        h_0: f64,
-        q: &[f64],
-        p_s: f64,
-        p_c: f64,
-    ) -> Result<Pose, SolverError> {
-        let modes = bend.modes;
-        let (mut w, mut dw) = (0.0, 0.0);
-        for k in 0..modes {
-            w += q[k] * bend.at[k];
-            dw += q[k] * bend.slope[k];
-        }
-        let pose = Pose {
-            gap: h_0 + w,
-            tilt_x: dw,
-            p_suction: p_s,
-            p_cylinder: p_c,
-            ..Default::default()
-        };
+    /// Assembles the film under the reed `s`: the tilting plate's pose
+    /// `(h_0 + w(x_p), w'(x_p), 0)` with the curvature's residual at every
+    /// quadrature point and edge node; an error if the reed reaches the
+    /// seat anywhere on the land.
+    fn assemble_bent(&mut self, bend: &mut Bend, s: &BentState) -> Result<Pose, SolverError> {
+        let (modes, q) = (bend.modes, s.q);
+        let pose = s.pose(&bend.at[..modes], &bend.slope[..modes]);
+        let dw = pose.tilt_x;
         for (r, psi) in bend.residual.iter_mut().zip(&bend.psi) {
             *r = (0..modes).map(|k| q[k] * psi[k]).sum();
         }
@@ -276,26 +311,20 @@ impl Film2dSolver {
     /// `p_cav` (Pa), the QP by `method` warm-started from `active`: the
     /// loads at those rates (not affine in them: `damping` is zero and
     /// `affine` false) with the cavitated fraction of the land.
-    #[allow(clippy::too_many_arguments)] // the reed's state, pressures and QP
     pub fn solve_bent_reynolds(
         &mut self,
-        h_0: f64,
-        q: &[f64],
-        rate: &[f64],
-        p_s: f64,
-        p_c: f64,
+        s: &BentState,
         p_cav: f64,
         method: crate::film::qp::QpMethod,
         active: &mut Vec<bool>,
     ) -> Result<BentSolution, SolverError> {
         let Some(mut bend) = self.bend.take() else {
-            return Err(SolverError::Case(
-                "the 2-D film has no reed modes (set_bend)".into(),
-            ));
+            return Err(no_modes());
         };
         super::check_p_cav(p_cav)?;
+        let (rate, p_s, p_c) = (s.rate, s.p_s, s.p_c);
         self.bc_floor = p_cav;
-        let assembled = self.assemble_bent(&mut bend, h_0, q, p_s, p_c);
+        let assembled = self.assemble_bent(&mut bend, s);
         self.bc_floor = f64::NEG_INFINITY;
         let result = assembled.and_then(|_| {
             let (n, n_phi) = (self.n, self.mesh.n_phi());
@@ -308,19 +337,13 @@ impl Film2dSolver {
             let (pressure, cavitated, _) = self.cavitating_pressure(&f, p_cav, method, active)?;
             let nodes = self.mesh.nodes();
             let land: f64 = self.load[0].iter().sum();
-            let mut statics = [0.0; MAX_BEND_MODES];
             let (mut force, mut moment_x) = (self.params.port_area() * (p_s - p_c), 0.0);
             for node in 0..nodes {
                 let dp = pressure[node] - p_c;
                 force += self.load[0][node] * dp;
                 moment_x += self.load[1][node] * dp;
-                for (k, sk) in statics.iter_mut().enumerate().take(bend.modes) {
-                    *sk += bend.weight[k][node] * dp;
-                }
             }
-            for (k, sk) in statics.iter_mut().enumerate().take(bend.modes) {
-                *sk += bend.port[k] * (p_s - p_c);
-            }
+            let statics = bend.modal_loads(&pressure, p_s, p_c);
             let p_min = pressure.iter().copied().fold(f64::INFINITY, f64::min);
             Ok(BentSolution {
                 statics,
@@ -339,18 +362,13 @@ impl Film2dSolver {
         result
     }
 
-    #[allow(clippy::too_many_arguments)] // the reed's state and the pressures
     fn solve_with_bend(
         &mut self,
         bend: &mut Bend,
-        h_0: f64,
-        q: &[f64],
-        rate: &[f64],
-        p_s: f64,
-        p_c: f64,
+        s: &BentState,
     ) -> Result<BentSolution, SolverError> {
-        let modes = bend.modes;
-        self.assemble_bent(bend, h_0, q, p_s, p_c)?;
+        let (modes, rate, p_s, p_c) = (bend.modes, s.rate, s.p_s, s.p_c);
+        self.assemble_bent(bend, s)?;
         let factored = self.factorize(None);
         factored?;
         let (n, n_phi) = (self.n, self.mesh.n_phi());
@@ -428,6 +446,10 @@ impl Film2dSolver {
     }
 }
 
+fn no_modes() -> SolverError {
+    SolverError::Case("the 2-D film has no reed modes (set_bend)".into())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -462,7 +484,13 @@ mod tests {
         let mut bent = solver();
         bent.set_bend(&shapes, x_p, 1)?;
         let (h0, q, rate) = (25.4e-6, 3e-6, -2e-3);
-        let s = bent.solve_bent(h0, &[q], &[rate], 2e5, 1.2e5)?;
+        let s = bent.solve_bent(&BentState {
+            h_0: h0,
+            q: &[q],
+            rate: &[rate],
+            p_s: 2e5,
+            p_c: 1.2e5,
+        })?;
         let plate = solver().solve(&Pose {
             gap: h0 + q,
             tilt_x: 40.0 * q,

@@ -33,12 +33,15 @@ use std::f64::consts::PI;
 
 use stiction_mesh::quadrature::GaussLegendre;
 
-use super::{Film2dParams, Film2dSettings, Film2dSolver, Pose};
+use super::{BentState, Film2dParams, Film2dSettings, Film2dSolver, Pose, MAX_BEND_MODES};
 use crate::error::check;
 use crate::film::jfo::{JfoHistory, JfoScheme, StepWeights, NO_NEIGHBOUR};
 use crate::film::qp::QpMethod;
 use crate::film::step_cache::StepCache;
 use crate::SolverError;
+
+#[path = "jfo_bend.rs"]
+mod bent;
 
 /// A film fraction below zero by more than this is a lost positivity.
 const THETA_ROUND_OFF: f64 = 1e-12;
@@ -74,6 +77,9 @@ pub struct Jfo2dSolution {
     pub local_error: Option<f64>,
     pub theta_min: f64,
     pub qp_iterations: u32,
+    /// Under a bent reed: its generalised loads `Q_n = int (p - P_c)
+    /// phi_n dA + (P_s - P_c) int_port phi_n dA`, N (0 otherwise).
+    pub modal: [f64; MAX_BEND_MODES],
 }
 
 /// The pose-independent geometry of the operator.
@@ -192,9 +198,64 @@ pub struct Jfo2dFilm {
     lambda: Vec<f64>,
     active: Vec<bool>,
     mass_pending: Vec<f64>,
-    /// The two latest steps by length and pose `(gap, a_x, a_y, p_s,
-    /// p_c)`; the front one is committed.
-    steps: StepCache<(f64, [f64; 5]), Jfo2dSolution>,
+    /// The two latest steps by length and shape (`(gap, a_x, a_y, p_s,
+    /// p_c)`, then a bent reed's modal coordinates); the front one is
+    /// committed.
+    steps: StepCache<(f64, StepKey), Jfo2dSolution>,
+    /// A bending reed's shapes at the operator's points.
+    bend: Option<Box<bent::BentCells>>,
+}
+
+/// A step's shape: a pose's `(gap, a_x, a_y, p_s, p_c)` and a bent reed's
+/// modal coordinates (0 for a rigid valve).
+type StepKey = [f64; 5 + MAX_BEND_MODES];
+
+/// What the film lies under: a rigid valve at its pose, or a bent reed
+/// (the film bent with [`Jfo2dFilm::set_bend`]).
+#[derive(Debug, Clone, Copy)]
+pub enum FilmGap<'a> {
+    Pose(&'a Pose),
+    Bent(&'a BentState<'a>),
+}
+
+impl<'a> From<&'a Pose> for FilmGap<'a> {
+    fn from(p: &'a Pose) -> Self {
+        FilmGap::Pose(p)
+    }
+}
+
+impl<'a> From<&'a BentState<'a>> for FilmGap<'a> {
+    fn from(s: &'a BentState<'a>) -> Self {
+        FilmGap::Bent(s)
+    }
+}
+
+impl FilmGap<'_> {
+    fn key(&self) -> StepKey {
+        match self {
+            FilmGap::Pose(p) => pose_key(p),
+            FilmGap::Bent(s) => {
+                let mut k = [0.0; 5 + MAX_BEND_MODES];
+                k[0] = s.h_0;
+                k[3] = s.p_s;
+                k[4] = s.p_c;
+                k[5..5 + s.q.len()].copy_from_slice(s.q);
+                k
+            }
+        }
+    }
+}
+
+fn pose_key(pose: &Pose) -> StepKey {
+    let mut k = [0.0; 5 + MAX_BEND_MODES];
+    k[..5].copy_from_slice(&[
+        pose.gap,
+        pose.tilt_x,
+        pose.tilt_y,
+        pose.p_suction,
+        pose.p_cylinder,
+    ]);
+    k
 }
 
 const NONE: usize = usize::MAX;
@@ -258,6 +319,7 @@ impl Jfo2dFilm {
             active: vec![false; n],
             mass_pending: vec![0.0; n],
             steps: StepCache::default(),
+            bend: None,
             solver,
         })
     }
@@ -277,15 +339,12 @@ impl Jfo2dFilm {
     /// `p_cav`).
     fn assemble(&mut self, pose: &Pose) -> Result<(), SolverError> {
         pose.validate(self.solver.params.r_outer)?;
-        let g = &self.geometry;
-        let (n_r, n_phi) = (g.radii.len() - 1, g.n_phi);
+        let (n_r, n_phi) = (self.geometry.radii.len() - 1, self.geometry.n_phi);
         let c12 = 1.0 / (12.0 * self.solver.params.viscosity);
         let h = pose.gap;
-        self.solver.values.iter_mut().for_each(|v| *v = 0.0);
-        self.rim.iter_mut().for_each(|v| *v = [0.0; 2]);
-        self.rim_volume = 0.0;
-        let values = &mut self.solver.values;
+        self.reset_operator();
         for j in 0..n_phi {
+            let g = &self.geometry;
             let gk = g.strip_powers(j, pose);
             for hat in &g.rim_hat {
                 self.rim_volume += h * g.dphi * hat[2] + gk[1] * hat[3];
@@ -293,46 +352,72 @@ impl Jfo2dFilm {
             for (ring, hat) in g.hat.iter().enumerate() {
                 self.volume[ring * n_phi + j] = h * g.dphi * hat[2] + gk[1] * hat[3];
             }
-            // Radial cells: e joins ring e and e + 1.
-            for (e, rk) in g.radial.iter().enumerate() {
-                let t = c12 * cube(h, std::array::from_fn(|k| gk[k] * rk[k]));
-                let inner = (e >= 1).then(|| (e - 1) * n_phi + j);
-                let outer = (e + 1 < n_r).then(|| e * n_phi + j);
-                match (inner, outer) {
-                    (Some(a), Some(b)) => {
-                        values[self.slots[a][0]] += t;
-                        values[self.slots[b][0]] += t;
-                        values[self.slots[a][1]] -= t;
-                    }
-                    (None, Some(b)) => {
-                        values[self.slots[b][0]] += t;
-                        self.rim[b][0] += t;
-                    }
-                    (Some(a), None) => {
-                        values[self.slots[a][0]] += t;
-                        self.rim[a][1] += t;
-                    }
-                    (None, None) => {}
-                }
+            for e in 0..n_r {
+                let rk = self.geometry.radial[e];
+                self.add_radial(e, j, c12 * cube(h, std::array::from_fn(|k| gk[k] * rk[k])));
             }
             // Angular faces of the interior rings.
-            let (c, s) = g.face_trig[j];
+            let (c, s) = self.geometry.face_trig[j];
             let gf = pose.tilt_x * c + pose.tilt_y * s;
-            for (k, hat) in g.hat.iter().enumerate() {
+            for ring in 0..n_r - 1 {
+                let hat = self.geometry.hat[ring];
                 let x = [hat[0], gf * hat[1], gf * gf * hat[2], gf.powi(3) * hat[3]];
-                let t = c12 * cube(h, x) / g.dphi;
-                let m = k * n_phi + j;
-                let next = k * n_phi + (j + 1) % n_phi;
-                values[self.slots[m][0]] += t;
-                values[self.slots[next][0]] += t;
-                values[self.slots[m][2]] -= t;
+                self.add_angular(ring, j, c12 * cube(h, x) / self.geometry.dphi);
             }
         }
+        self.boundary_pressures_floored(pose);
+        Ok(())
+    }
 
+    /// Zeroes the operator's values, the rim conductances and the rims'
+    /// volume before an assembly.
+    fn reset_operator(&mut self) {
+        self.solver.values.iter_mut().for_each(|v| *v = 0.0);
+        self.rim.iter_mut().for_each(|v| *v = [0.0; 2]);
+        self.rim_volume = 0.0;
+    }
+
+    /// Adds the conductance `t` of radial cell `e` (joining rings `e` and
+    /// `e + 1`) on strip `j`.
+    fn add_radial(&mut self, e: usize, j: usize, t: f64) {
+        let (n_r, n_phi) = (self.geometry.radii.len() - 1, self.geometry.n_phi);
+        let values = &mut self.solver.values;
+        let inner = (e >= 1).then(|| (e - 1) * n_phi + j);
+        let outer = (e + 1 < n_r).then(|| e * n_phi + j);
+        match (inner, outer) {
+            (Some(a), Some(b)) => {
+                values[self.slots[a][0]] += t;
+                values[self.slots[b][0]] += t;
+                values[self.slots[a][1]] -= t;
+            }
+            (None, Some(b)) => {
+                values[self.slots[b][0]] += t;
+                self.rim[b][0] += t;
+            }
+            (Some(a), None) => {
+                values[self.slots[a][0]] += t;
+                self.rim[a][1] += t;
+            }
+            (None, None) => {}
+        }
+    }
+
+    /// Adds the conductance `t` of interior ring `ring`'s angular face
+    /// `phi_{j+1/2}`.
+    fn add_angular(&mut self, ring: usize, j: usize, t: f64) {
+        let n_phi = self.geometry.n_phi;
+        let (m, next) = (ring * n_phi + j, ring * n_phi + (j + 1) % n_phi);
+        let values = &mut self.solver.values;
+        values[self.slots[m][0]] += t;
+        values[self.slots[next][0]] += t;
+        values[self.slots[m][2]] -= t;
+    }
+
+    /// The Dirichlet pressures at `pose`, floored at `p_cav`.
+    fn boundary_pressures_floored(&mut self, pose: &Pose) {
         self.solver.bc_floor = self.p_cav;
         self.solver.boundary_pressures(pose);
         self.solver.bc_floor = f64::NEG_INFINITY;
-        Ok(())
     }
 
     /// `q += -sum_D T_iD (p_D - p_cav)`: the Dirichlet terms.
@@ -413,7 +498,12 @@ impl Jfo2dFilm {
                 cavitated += g;
             }
         }
+        let modal = match self.bend {
+            Some(_) => s.modal_loads(&pressure, pose.p_suction, pose.p_cylinder),
+            None => [0.0; MAX_BEND_MODES],
+        };
         Jfo2dSolution {
+            modal,
             p_min: pressure.iter().copied().fold(f64::INFINITY, f64::min),
             force: s.params.port_area() * (pose.p_suction - pose.p_cylinder) + loads[0],
             moment_x: loads[1],
@@ -435,8 +525,47 @@ impl Jfo2dFilm {
     /// The film at rest as `reynolds` sees it at `pose` (its rates the
     /// squeeze `V'`): the quasi-static solve at the start of a history and
     /// for a film without a time.
-    pub fn solve_quasi_static(&mut self, pose: &Pose) -> Result<Jfo2dSolution, SolverError> {
-        self.assemble(pose)?;
+    pub fn solve_quasi_static<'a>(
+        &mut self,
+        at: impl Into<FilmGap<'a>>,
+    ) -> Result<Jfo2dSolution, SolverError> {
+        let at = at.into();
+        let pose = self.assemble_at(at)?;
+        if let FilmGap::Bent(b) = at {
+            let mut q = std::mem::take(&mut self.q);
+            self.bent_rate_terms(b.rate, &mut q);
+            self.q = q;
+        } else {
+            self.pose_rate_terms(&pose);
+        }
+        self.add_boundary_terms();
+        let iterations = self.solve_qp()?;
+        let n = self.q.len();
+        let mut sol = self.finish(&pose, &vec![1.0; n], iterations);
+        sol.oil_volume = self.volume.iter().sum::<f64>() + self.rim_volume;
+        Ok(sol)
+    }
+
+    /// Assembles the operator under `at`; returns the pose (a bent reed's
+    /// at the port).
+    fn assemble_at(&mut self, at: FilmGap) -> Result<Pose, SolverError> {
+        match at {
+            FilmGap::Pose(p) => {
+                if self.bend.is_some() {
+                    return Err(SolverError::Case(
+                        "the 2-D jfo film bends with a reed: it takes the reed's shape, not a pose"
+                            .into(),
+                    ));
+                }
+                self.assemble(p)?;
+                Ok(*p)
+            }
+            FilmGap::Bent(s) => self.assemble_bent(s),
+        }
+    }
+
+    /// The squeeze term of a pose's rates at the interior nodes.
+    fn pose_rate_terms(&mut self, pose: &Pose) {
         let g = &self.geometry;
         let n_phi = g.n_phi;
         for (m, q) in self.q.iter_mut().enumerate() {
@@ -449,17 +578,11 @@ impl Jfo2dFilm {
             let tilt_rate = chord * (pose.tilt_rate_x * c + pose.tilt_rate_y * s);
             *q = pose.gap_rate * g.dphi * hat[2] + tilt_rate * hat[3];
         }
-        self.add_boundary_terms();
-        let iterations = self.solve_qp()?;
-        let n = self.q.len();
-        let mut sol = self.finish(pose, &vec![1.0; n], iterations);
-        sol.oil_volume = self.volume.iter().sum::<f64>() + self.rim_volume;
-        Ok(sol)
     }
 
     /// Sets the committed contents to a full film at `pose`, no step before.
-    pub fn reset_full_film(&mut self, pose: &Pose) -> Result<(), SolverError> {
-        self.assemble(pose)?;
+    pub fn reset_full_film<'a>(&mut self, at: impl Into<FilmGap<'a>>) -> Result<(), SolverError> {
+        self.assemble_at(at.into())?;
         self.history.reset(&self.volume);
         self.steps.clear();
         self.active.iter_mut().for_each(|a| *a = false);
@@ -471,27 +594,23 @@ impl Jfo2dFilm {
     /// rates are not used: the step sees the change of the volumes): BDF2
     /// once a step has been committed, Euler for the first and for a BDF2
     /// step that would leave `theta_f < 0`. [`Self::commit`] accepts it.
-    pub fn step(&mut self, pose: &Pose, dt: f64) -> Result<&Jfo2dSolution, SolverError> {
+    pub fn step<'a>(
+        &mut self,
+        at: impl Into<FilmGap<'a>>,
+        dt: f64,
+    ) -> Result<&Jfo2dSolution, SolverError> {
         check("time step dt (s)", dt, "finite and > 0", |v| v > 0.0)?;
-        let key = (
-            dt,
-            [
-                pose.gap,
-                pose.tilt_x,
-                pose.tilt_y,
-                pose.p_suction,
-                pose.p_cylinder,
-            ],
-        );
+        let at = at.into();
+        let key = (dt, at.key());
         if self.steps.touch(&key) {
             return self.steps.front_solution().ok_or_else(|| {
                 SolverError::Qp("the 2-D jfo film's step cache lost a step it holds".into())
             });
         }
-        self.assemble(pose)?;
-        let mut sol = self.step_with(pose, self.history.weights(dt, false))?;
+        let pose = self.assemble_at(at)?;
+        let mut sol = self.step_with(&pose, self.history.weights(dt, false))?;
         if sol.theta_min < -THETA_ROUND_OFF {
-            sol = self.step_with(pose, self.history.weights(dt, true))?;
+            sol = self.step_with(&pose, self.history.weights(dt, true))?;
             sol.positivity_fallback = true;
         }
         Ok(self
@@ -504,8 +623,12 @@ impl Jfo2dFilm {
     /// [`crate::film::cavitation::CavitatingFilm::step_error`]; here the
     /// estimate comes with the step (its cost is small beside the
     /// factorisation's).
-    pub fn step_error(&mut self, pose: &Pose, dt: f64) -> Result<Option<(f64, u8)>, SolverError> {
-        let s = self.step(pose, dt)?;
+    pub fn step_error<'a>(
+        &mut self,
+        at: impl Into<FilmGap<'a>>,
+        dt: f64,
+    ) -> Result<Option<(f64, u8)>, SolverError> {
+        let s = self.step(at, dt)?;
         Ok(s.local_error.map(|e| (e, s.step_order)))
     }
 

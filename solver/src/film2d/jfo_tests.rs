@@ -166,3 +166,141 @@ fn a_full_film_holds_the_gap_times_the_whole_land() -> Result<(), SolverError> {
     }
     Ok(())
 }
+
+/// A reed mode with no curvature, `phi(x) = 1 + 40 (x - x_p)`: the bent
+/// film is the tilting plate's at the pose `(h_0 + q, 40 q)` (its
+/// conductances and volumes by quadrature against the closed forms), step
+/// for step through the cavity's opening and re-forming, and its modal
+/// load is `F phi(x_p) + M_x phi'(x_p)`.
+#[test]
+fn a_straight_mode_bends_the_film_as_the_tilting_plate() -> Result<(), SolverError> {
+    let x_p = 0.02;
+    let shapes = |x: f64| {
+        let mut phi = [0.0; MAX_BEND_MODES];
+        let mut dphi = [0.0; MAX_BEND_MODES];
+        phi[0] = 1.0 + 40.0 * (x - x_p);
+        dphi[0] = 40.0;
+        (phi, dphi)
+    };
+    let (mut bent, mut plate) = (film(8, 32, JfoScheme::Bdf2)?, film(8, 32, JfoScheme::Bdf2)?);
+    bent.set_bend(&shapes, x_p, 1)?;
+    let q = |t: f64| gap(t) - H0;
+    let reed = |t: f64| ([q(t)], [0.0]);
+    let at = |t: f64| Pose {
+        gap: gap(t),
+        tilt_x: 40.0 * q(t),
+        p_suction: P,
+        p_cylinder: P,
+        ..Default::default()
+    };
+    let (q0, r0) = reed(0.0);
+    bent.reset_full_film(&BentState {
+        q: &q0,
+        rate: &r0,
+        ..r0_state()
+    })?;
+    plate.reset_full_film(&at(0.0))?;
+    let dt = 1e-2 / 100.0;
+    let (mut worst, mut cavitated) = (0.0f64, false);
+    for k in 1..=100 {
+        let t = k as f64 * dt;
+        let (qk, rk) = reed(t);
+        let b = bent
+            .step(
+                &BentState {
+                    q: &qk,
+                    rate: &rk,
+                    ..r0_state()
+                },
+                dt,
+            )?
+            .clone();
+        let p = plate.step(&at(t), dt)?.clone();
+        bent.commit();
+        plate.commit();
+        let scale = p.force.abs().max(1e-3);
+        worst = worst
+            .max((b.force - p.force).abs() / scale)
+            .max((b.modal[0] - (p.force + 40.0 * p.moment_x)).abs() / scale)
+            .max((b.oil_volume / p.oil_volume - 1.0).abs());
+        for (tb, tp) in b.theta.iter().zip(&p.theta) {
+            worst = worst.max((tb - tp).abs());
+        }
+        cavitated |= p.cavitated_area_fraction > 0.1;
+    }
+    assert!(cavitated);
+    // Measured 2.3e-10 at 8 x 32: the 3-point rule's error in the angle
+    // over strips of 0.2 rad (of order dphi^6; 2.6e-11 with 4 points).
+    assert!(worst < 1e-9, "{worst}");
+    Ok(())
+}
+
+/// A bent reed of three clamped-free modes, the land's ends moving apart:
+/// the operator stays an M-matrix (`theta_f` in `[0, 1]`) and the oil
+/// balances the rims' flow to round-off every step.
+#[test]
+fn a_bending_reed_keeps_the_film_fraction_in_range_and_balances_the_oil() -> Result<(), SolverError>
+{
+    use crate::valve::reed::{Reed, ReedKeys};
+    let reed = Reed::new("reed", &ReedKeys::representative(), 8.4e-3)?;
+    let shapes = |x: f64| {
+        let (mut phi, mut dphi) = ([0.0; MAX_BEND_MODES], [0.0; MAX_BEND_MODES]);
+        for k in 0..3 {
+            (phi[k], dphi[k]) = reed.shape(k, x);
+        }
+        (phi, dphi)
+    };
+    let mut f = film(8, 32, JfoScheme::Bdf2)?;
+    f.set_bend(&shapes, 0.02, 3)?;
+    let w = 2.0 * PI * 100.0;
+    let q = |t: f64| {
+        [
+            12e-6 * (w * t).sin(),
+            4e-6 * (w * t).sin(),
+            -2e-6 * (2.0 * w * t).sin(),
+        ]
+    };
+    let state = |q: &[f64; 3]| (*q, [0.0; 3]);
+    let (q0, r0) = state(&q(0.0));
+    f.reset_full_film(&BentState {
+        q: &q0,
+        rate: &r0,
+        ..r0_state()
+    })?;
+    let dt = 1e-2 / 100.0;
+    let (mut worst, mut theta_min, mut cavitated) = (0.0f64, 1.0f64, 0.0f64);
+    for k in 1..=100 {
+        let (qk, rk) = state(&q(k as f64 * dt));
+        let s = f
+            .step(
+                &BentState {
+                    q: &qk,
+                    rate: &rk,
+                    ..r0_state()
+                },
+                dt,
+            )?
+            .clone();
+        f.commit();
+        worst = worst.max(s.balance_error.abs() / s.oil_volume);
+        theta_min = theta_min.min(s.theta_min);
+        cavitated = cavitated.max(s.cavitated_area_fraction);
+        assert!(s.p_min >= P_CAV - 1e-9 * P, "{}", s.p_min);
+    }
+    // Measured: 2.8e-15, theta_f down to 0.31 on 87 % of the land.
+    assert!(cavitated > 0.1, "{cavitated}");
+    assert!(theta_min >= -1e-12, "{theta_min}");
+    assert!(worst < 1e-12, "{worst}");
+    Ok(())
+}
+
+/// The reed's pressures and rest film of these tests, no shape.
+fn r0_state() -> BentState<'static> {
+    BentState {
+        h_0: H0,
+        q: &[],
+        rate: &[],
+        p_s: P,
+        p_c: P,
+    }
+}

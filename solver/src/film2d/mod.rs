@@ -17,7 +17,8 @@
 //! * [`Film2dSolver::solve_bent`]: the film under a bending reed, the gap
 //!   `h_0 + w(x)` exact at the quadrature points (`bend`);
 //! * [`Jfo2dFilm`]: the mass-conserving film, on an M-matrix operator (P1
-//!   radially, two-point fluxes across the angular faces);
+//!   radially, two-point fluxes across the angular faces), under a tilting
+//!   plate or a bending reed ([`FilmGap`]);
 //! * [`Film2dSolver`]: the mesh, the sparsity pattern and the symbolic
 //!   factorisation (geometric nested dissection) made once; every pose
 //!   reuses them and the solver's workspaces;
@@ -34,9 +35,9 @@ mod solver;
 mod split;
 pub mod squeeze;
 
-pub use bend::{BentSolution, Shapes, MAX_BEND_MODES};
+pub use bend::{BentSolution, BentState, Shapes, MAX_BEND_MODES};
 pub use cavitation::Cavitating2dSolution;
-pub use jfo::{Jfo2dFilm, Jfo2dSolution};
+pub use jfo::{FilmGap, Jfo2dFilm, Jfo2dSolution};
 pub use ordering::{nested_dissection, Ordering2d};
 pub use solver::{Film2dSettings, Film2dSolution, Film2dSolver};
 

@@ -13,7 +13,7 @@ use crate::machine::output::{Sink, Span, StateAt, STEP_SAMPLES};
 use crate::machine::systems::Moving;
 use crate::machine::{EventId, Machine};
 use crate::valve::branches::Branches;
-use crate::valve::coupling::{FilmForceModel, Pose};
+use crate::valve::coupling::History;
 use crate::valve::{Phase, ValveEvent};
 use crate::SolverError;
 
@@ -307,12 +307,11 @@ impl Machine<'_> {
             return Ok(SystemError::NONE);
         }
         let (mut worst, mut power) = (0.0f64, f64::INFINITY);
-        self.each_film(t, y, true, |f, pose| {
-            if let Some((e, order)) = f.step_error(t, pose)? {
+        self.each_film(t, y, true, History::StepError, |e| {
+            if let Some((e, order)) = e {
                 worst = worst.max(e);
                 power = power.min(f64::from(order) + 1.0);
             }
-            Ok(())
         })?;
         // A step of order q has a local error ~ h^(q + 1): BDF2's h^3,
         // Euler's h^2 (of several films, the lowest power: the most
@@ -326,18 +325,19 @@ impl Machine<'_> {
     /// Commits the films with a history (jfo) of the valves on their films
     /// at an accepted state.
     fn commit_films(&mut self, t: f64, y: &[f64]) -> Result<(), SolverError> {
-        self.each_film(t, y, false, |f, pose| f.commit(t, pose))
+        self.each_film(t, y, false, History::Commit, |_| {})
     }
 
-    /// `each(film, pose)` for the film of every valve in its film phase
-    /// (with `history_only`, of those whose film has a history) at the
-    /// state `(t, y)`.
+    /// `op` on the film of every valve in its film phase (with
+    /// `history_only`, of those whose film has a history) at the state
+    /// `(t, y)`, its answer to `each`.
     fn each_film(
         &mut self,
         t: f64,
         y: &[f64],
         history_only: bool,
-        mut each: impl FnMut(&mut dyn FilmForceModel, &Pose) -> Result<(), SolverError>,
+        op: History,
+        mut each: impl FnMut(Option<(f64, u8)>),
     ) -> Result<(), SolverError> {
         let (p, _) = self.gas_at(t, y)?;
         for k in 0..self.valves.len() {
@@ -346,11 +346,7 @@ impl Machine<'_> {
                 continue;
             }
             let q = self.coords_at(k, y);
-            let v = &mut self.valves[k];
-            let pose = v.pose(&q, p);
-            if let Some(f) = v.film.as_mut() {
-                each(&mut **f, &pose)?;
-            }
+            each(self.valves[k].film_history_at(t, &q, p, op)?);
         }
         Ok(())
     }

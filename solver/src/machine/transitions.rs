@@ -8,6 +8,7 @@ use crate::cylinder::gas::{Delivery, Gas, Sealed};
 use crate::machine::output::{OutputMode, Sink};
 use crate::machine::{EventId, Machine};
 use crate::valve::contact::Contact;
+use crate::valve::coupling::History;
 use crate::valve::{coords, Body, FilmReform, Phase, ValveEvent, MAX_COORDS, RESEAT_SPEED};
 use crate::SolverError;
 
@@ -287,10 +288,8 @@ impl Machine<'_> {
             (true, FilmReform::Squeeze { roughness }) => {
                 v.floor = roughness - v.initial_gap;
                 let gap = v.initial_gap;
-                let pose = v.pose(&v.q, p_c);
-                if let Some(f) = v.film.as_mut() {
-                    f.reset(t, &pose)?;
-                }
+                let q = v.q;
+                v.film_history_at(t, &q, p_c, History::Reset)?;
                 // Held shut (W > 0) it squeezes the film before it lifts;
                 // pushed open at once it lifts off on landing.
                 v.phase = Phase::Resting;
@@ -314,10 +313,8 @@ impl Machine<'_> {
             Phase::Resting => {
                 let gap = v.initial_gap + v.port(&v.q).0;
                 // At rest: the rates are zero.
-                let pose = v.pose(&v.q, p_c);
-                if let Some(f) = v.film.as_mut() {
-                    f.reset(t, &pose)?;
-                }
+                let q = v.q;
+                v.film_history_at(t, &q, p_c, History::Reset)?;
                 v.phase = Phase::Film;
                 v.lifted = true;
                 v.log.lift_off(t, cycle, Some(gap), v.last_crossing);

@@ -3,6 +3,7 @@
 //! under the bent reed, its rupture margin and its pressure profile; the
 //! rest of the phase machine is every body's ([`super::Valve`]).
 
+use super::coupling::{BentState, FilmForceModel, History};
 use super::{coupling, reed, Body, RuptureCriterion, Valve};
 use crate::SolverError;
 
@@ -25,33 +26,40 @@ impl Valve<'_> {
     }
 
     /// The bent film's loads on the reed at `q` with the cylinder at
-    /// `p_c` (None unless [`Self::bent`]).
+    /// `p_c` (None unless [`Self::bent`]), at time `t` of a trial state
+    /// (a film with a history steps to it) or at rest without a time.
     pub(crate) fn bent_loads(
         &mut self,
+        t: Option<f64>,
         q: &[f64],
         p_c: f64,
     ) -> Result<Option<crate::film2d::BentSolution>, SolverError> {
-        self.bent_film(q, p_c, false)
+        self.bent_film(q, p_c, |f, s| f.bent_loads(t, s))
     }
 
-    /// The bent film at `q` (`full`: the full film whatever the
-    /// cavitation model, for its damping).
-    fn bent_film(
+    /// `each(film, reed)` on the bent film with the reed at `q` and the
+    /// cylinder at `p_c` (None unless [`Self::bent`]).
+    fn bent_film<T>(
         &mut self,
         q: &[f64],
         p_c: f64,
-        full: bool,
-    ) -> Result<Option<crate::film2d::BentSolution>, SolverError> {
+        each: impl FnOnce(&mut dyn FilmForceModel, &BentState) -> Result<Option<T>, SolverError>,
+    ) -> Result<Option<T>, SolverError> {
         if !self.bent() {
             return Ok(None);
         }
         let (pos, rate, n) = self.modal_split(q);
-        let (port, back) = self.pressures(p_c);
-        let h_0 = self.initial_gap;
-        match (self.film.as_mut(), full) {
-            (Some(f), true) => f.bent_full_film(h_0, &pos[..n], port, back),
-            (Some(f), false) => f.bent_loads(h_0, &pos[..n], &rate[..n], port, back),
-            (None, _) => Ok(None),
+        let (p_s, p_c) = self.pressures(p_c);
+        let s = BentState {
+            h_0: self.initial_gap,
+            q: &pos[..n],
+            rate: &rate[..n],
+            p_s,
+            p_c,
+        };
+        match self.film.as_mut() {
+            Some(f) => each(&mut **f, &s),
+            None => Ok(None),
         }
     }
 
@@ -64,18 +72,37 @@ impl Valve<'_> {
         p_c: f64,
     ) -> Result<Option<coupling::Profile>, SolverError> {
         if self.bent() {
-            let (pos, rate, n) = self.modal_split(q);
-            let (port, back) = self.pressures(p_c);
-            let h_0 = self.initial_gap;
-            return match self.film.as_mut() {
-                Some(f) => f.bent_profile(h_0, &pos[..n], &rate[..n], port, back),
-                None => Ok(None),
-            };
+            return self.bent_film(q, p_c, |f, s| f.bent_profile(s));
         }
         let pose = self.pose(q, p_c);
         match self.film.as_mut() {
             Some(f) => f.profile_at(&pose),
             None => Ok(None),
+        }
+    }
+
+    /// `op` on the history of the valve's film (`jfo`) at time `t` with
+    /// the valve at `q` and the cylinder at `p_c`: under the bent reed, or
+    /// at the valve's pose (the step's error and order for
+    /// `History::StepError`).
+    pub(crate) fn film_history_at(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        p_c: f64,
+        op: History,
+    ) -> Result<Option<(f64, u8)>, SolverError> {
+        if self.bent() {
+            return self.bent_film(q, p_c, |f, s| f.bent_history(t, s, op));
+        }
+        let pose = self.pose(q, p_c);
+        let Some(f) = self.film.as_mut() else {
+            return Ok(None);
+        };
+        match op {
+            History::Reset => f.reset(t, &pose).map(|_| None),
+            History::StepError => f.step_error(t, &pose),
+            History::Commit => f.commit(t, &pose).map(|_| None),
         }
     }
 
@@ -89,7 +116,7 @@ impl Valve<'_> {
             RuptureCriterion::DampingRatio(zr) if self.bent() => zr,
             _ => return self.zeta_margin(&pose),
         };
-        let Some(s) = self.bent_film(q, p_c, true)? else {
+        let Some(s) = self.bent_film(q, p_c, |f, s| f.bent_full_film(s))? else {
             return self.zeta_margin(&pose);
         };
         let Some(r) = self.reed() else {

@@ -163,7 +163,7 @@ impl Valve<'_> {
     ) -> Result<(), SolverError> {
         if self.phase == Phase::Film && self.bent() {
             self.gap(self.port(y).0)?;
-            let Some(s) = self.bent_loads(y, p_c)? else {
+            let Some(s) = self.bent_loads(Some(t), y, p_c)? else {
                 return Ok(());
             };
             if let Body::Reed(r) = &self.body {
@@ -239,12 +239,18 @@ impl Valve<'_> {
         }
         self.gap(self.port(y).0)?;
         if self.bent() {
-            // A cavitating film is not affine in the rates: its columns
-            // are left to differences.
-            if let Some(s) = self.bent_loads(y, p_c)?.filter(|s| s.affine) {
-                if let Body::Reed(r) = &self.body {
-                    r.modal_rate_columns(&s.damping, off, n, jac, known);
-                }
+            // A step of a film with a history sees the volumes at the
+            // shape, not the rates; a cavitating film is not affine in the
+            // rates: its columns are left to differences.
+            let damping = match self.film_history() {
+                true => Some([[0.0; crate::film2d::MAX_BEND_MODES]; crate::film2d::MAX_BEND_MODES]),
+                false => self
+                    .bent_loads(None, y, p_c)?
+                    .filter(|s| s.affine)
+                    .map(|s| s.damping),
+            };
+            if let (Some(c), Body::Reed(r)) = (damping, &self.body) {
+                r.modal_rate_columns(&c, off, n, jac, known);
             }
             return Ok(());
         }
@@ -322,7 +328,7 @@ impl Valve<'_> {
                 r.contact_force = self.contact_force(t, &q, p_c, above)?;
             }
             if self.bent() {
-                if let Some(s) = self.bent_loads(q, p_c)? {
+                if let Some(s) = self.bent_loads(Some(t), q, p_c)? {
                     let n = self.reed().map_or(0, |r| r.modes());
                     let rates: Vec<f64> = (0..n).map(|k| q[2 * k + 1]).collect();
                     r.f_gas = s.force_and_moment(&rates).0;

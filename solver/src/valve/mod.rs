@@ -448,7 +448,7 @@ impl<'f> Valve<'f> {
         let rest = self.rest_coords(self.port(q).0, q);
         if on_film && self.bent() {
             // The first mode's load at rest, as a force at the port.
-            if let (Some(s), Some(r)) = (self.bent_loads(&rest, p_c)?, self.reed()) {
+            if let (Some(s), Some(r)) = (self.bent_loads(None, &rest, p_c)?, self.reed()) {
                 return Ok(s.statics[0] / r.port_shape() - self.spring_force(&rest));
             }
         }

@@ -182,6 +182,21 @@ pub fn reed_stroke_series() -> Result<Vec<Series>, SolverError> {
             ruptures[g].push((nr, r));
         }
     }
+    // The mass-conserving film under the bending reed, the full gap.
+    let mut jfo = Vec::new();
+    for (nr, nphi) in [(8, 32), (16, 64), (32, 128)] {
+        let s = stroke(&[
+            "valve.kind=reed".into(),
+            "film.model=fem2d".into(),
+            "film.cavitation=jfo".into(),
+            format!("film.nr={nr}"),
+            format!("film.nphi={nphi}"),
+        ])?;
+        let r = s
+            .rupture_deg
+            .ok_or_else(|| SolverError::Case("the reed's jfo film did not rupture".into()))?;
+        jfo.push((nr, r));
+    }
     let changes = |r: &[(usize, f64)]| -> Vec<(usize, f64, f64)> {
         r.windows(2)
             .map(|w| (w[0].0, 1.0 / w[0].0 as f64, (w[1].1 - w[0].1).abs()))
@@ -189,6 +204,7 @@ pub fn reed_stroke_series() -> Result<Vec<Series>, SolverError> {
     };
     let mesh = changes(&ruptures[0]);
     let full = changes(&ruptures[1]);
+    let jfo = changes(&jfo);
     // The full gap against the linear one: the difference's change from
     // one mesh to the next (it converges: it is the curvature's).
     let difference: Vec<(usize, f64)> = ruptures[0]
@@ -230,6 +246,12 @@ pub fn reed_stroke_series() -> Result<Vec<Series>, SolverError> {
             "reed-stroke fem2d-full (N=n_r, n_phi=4 n_r)",
             "|rupture(N) - rupture(2N)| (deg)",
             &full,
+            Criteria::fitted(1.5),
+        ),
+        Series::new(
+            "reed-stroke fem2d-full jfo (N=n_r, n_phi=4 n_r)",
+            "|rupture(N) - rupture(2N)| (deg)",
+            &jfo,
             Criteria::fitted(1.5),
         ),
         Series::new(

@@ -17,9 +17,10 @@
 use crate::film::jfo::JfoScheme;
 use crate::film::qp::QpMethod;
 use crate::film2d::{
-    BentSolution, Film2dParams, Film2dSettings, Film2dSolver, Jfo2dFilm, Jfo2dSolution, Shapes,
+    BentSolution, BentState, Film2dParams, Film2dSettings, Film2dSolver, FilmGap, Jfo2dFilm,
+    Jfo2dSolution, Shapes, MAX_BEND_MODES,
 };
-use crate::valve::coupling::{FilmForce, FilmForceModel, FilmLoads, Pose, Profile};
+use crate::valve::coupling::{FilmForce, FilmForceModel, FilmLoads, History, Pose, Profile};
 use crate::SolverError;
 
 /// The full film at the last pose: `Q_0` and `C`.
@@ -97,6 +98,23 @@ fn jfo_loads(s: &Jfo2dSolution) -> FilmLoads {
     cavitating_loads(s.force, s.moment_x, s.moment_y, s.cavitated_area_fraction)
 }
 
+/// The loads on a bent reed of a `jfo` solution (not affine in the rates:
+/// a step sees the volumes; its pressure field is the committed film's).
+fn jfo_bent(s: &Jfo2dSolution) -> BentSolution {
+    BentSolution {
+        statics: s.modal,
+        damping: [[0.0; MAX_BEND_MODES]; MAX_BEND_MODES],
+        force: s.force,
+        moment_x: s.moment_x,
+        force_rate: [0.0; MAX_BEND_MODES],
+        moment_rate: [0.0; MAX_BEND_MODES],
+        pressure: Vec::new(),
+        p_min: s.p_min,
+        affine: false,
+        cavity_fraction: s.cavitated_area_fraction,
+    }
+}
+
 /// A cavitating profile's film fraction: 0 on the cavity (the pressure at
 /// `p_cav`, within the QP's 1e-9 of the pressure range), 1 in the film.
 fn cavity_theta(pressure: &[f64], p_cav: f64) -> Vec<f64> {
@@ -118,7 +136,50 @@ fn key(pose: &Pose) -> [f64; 5] {
     ]
 }
 
+impl Jfo2d {
+    /// The film at time `t` under `at`: a step from the last commit (the
+    /// committed film at it).
+    fn at(&mut self, t: f64, at: FilmGap) -> Result<&Jfo2dSolution, SolverError> {
+        let dt = t - self.t_commit;
+        if dt <= 0.0 {
+            return Ok(&self.committed);
+        }
+        self.film.step(at, dt)
+    }
+}
+
 impl Fem2dFilm {
+    /// `op` on the `jfo` film's history at time `t` under `at` (nothing
+    /// without a history).
+    fn history(
+        &mut self,
+        t: f64,
+        at: FilmGap,
+        op: History,
+    ) -> Result<Option<(f64, u8)>, SolverError> {
+        let Some(j) = self.jfo.as_mut() else {
+            return Ok(None);
+        };
+        let dt = t - j.t_commit;
+        match op {
+            History::Reset => {
+                j.film.reset_full_film(at)?;
+                j.committed = j.film.solve_quasi_static(at)?;
+                j.t_commit = t;
+            }
+            // The step the commit at the same state takes (the film caches it).
+            History::StepError if dt > 0.0 => return j.film.step_error(at, dt),
+            History::StepError => {}
+            History::Commit if dt > 0.0 => {
+                j.committed = j.film.step(at, dt)?.clone();
+                j.film.commit();
+                j.t_commit = t;
+            }
+            History::Commit => {}
+        }
+        Ok(None)
+    }
+
     /// The film with `cavitation` on `settings`' mesh.
     pub fn new(
         params: Film2dParams,
@@ -254,14 +315,10 @@ impl FilmForceModel for Fem2dFilm {
     /// Without a history the loads do not depend on the time; `jfo`: a
     /// step from the last commit to `t` (the committed loads at it).
     fn loads_at(&mut self, t: f64, pose: &Pose) -> Result<FilmLoads, SolverError> {
-        let Some(j) = self.jfo.as_mut() else {
-            return self.loads(pose);
-        };
-        let dt = t - j.t_commit;
-        if dt <= 0.0 {
-            return Ok(jfo_loads(&j.committed));
+        match self.jfo.as_mut() {
+            Some(j) => Ok(jfo_loads(j.at(t, pose.into())?)),
+            None => self.loads(pose),
         }
-        Ok(jfo_loads(j.film.step(pose, dt)?))
     }
 
     fn has_history(&self) -> bool {
@@ -269,38 +326,15 @@ impl FilmForceModel for Fem2dFilm {
     }
 
     fn step_error(&mut self, t: f64, pose: &Pose) -> Result<Option<(f64, u8)>, SolverError> {
-        let Some(j) = self.jfo.as_mut() else {
-            return Ok(None);
-        };
-        let dt = t - j.t_commit;
-        if dt <= 0.0 {
-            return Ok(None);
-        }
-        // The step the commit at the same pose takes (the film caches it).
-        j.film.step_error(pose, dt)
+        self.history(t, pose.into(), History::StepError)
     }
 
     fn commit(&mut self, t: f64, pose: &Pose) -> Result<(), SolverError> {
-        let Some(j) = self.jfo.as_mut() else {
-            return Ok(());
-        };
-        let dt = t - j.t_commit;
-        if dt > 0.0 {
-            j.committed = j.film.step(pose, dt)?.clone();
-            j.film.commit();
-            j.t_commit = t;
-        }
-        Ok(())
+        self.history(t, pose.into(), History::Commit).map(|_| ())
     }
 
     fn reset(&mut self, t: f64, pose: &Pose) -> Result<(), SolverError> {
-        let Some(j) = self.jfo.as_mut() else {
-            return Ok(());
-        };
-        j.film.reset_full_film(pose)?;
-        j.committed = j.film.solve_quasi_static(pose)?;
-        j.t_commit = t;
-        Ok(())
+        self.history(t, pose.into(), History::Reset).map(|_| ())
     }
 
     /// Full film: `Q_0 - C qdot`, with `f_gas` the static force `F_0` (gas
@@ -345,92 +379,84 @@ impl FilmForceModel for Fem2dFilm {
     }
 
     fn set_bend(&mut self, shapes: Shapes, x_p: f64, modes: usize) -> Result<bool, SolverError> {
-        if self.jfo.is_some() {
-            return Err(SolverError::Case(
-                "the full gap under a bending reed is built for the full and the reynolds 2-D \
-                 film; with film.cavitation = \"jfo\" set reed.gap = \"linear\""
-                    .into(),
-            ));
-        }
+        // The full film bends for the rupture criterion's modal damping.
         self.solver.set_bend(shapes, x_p, modes)?;
+        if let Some(j) = self.jfo.as_mut() {
+            j.film.set_bend(shapes, x_p, modes)?;
+        }
         self.bent_cache = None;
         Ok(true)
     }
 
     fn bent_loads(
         &mut self,
-        h_0: f64,
-        q: &[f64],
-        rate: &[f64],
-        p_s: f64,
-        p_c: f64,
+        t: Option<f64>,
+        s: &BentState,
     ) -> Result<Option<BentSolution>, SolverError> {
         if !self.solver.bent() {
             return Ok(None);
         }
+        if let Some(j) = self.jfo.as_mut() {
+            let sol = match t {
+                Some(t) => jfo_bent(j.at(t, s.into())?),
+                None => jfo_bent(&j.film.solve_quasi_static(s)?),
+            };
+            return Ok(Some(sol));
+        }
         let Some(cav) = self.cavitation.as_mut() else {
-            return self.bent_full_film(h_0, q, p_s, p_c);
+            return self.bent_full_film(s);
         };
         // The cavitating film's loads at the rates (the rupture criterion
         // reads the full film's damping, `bent_full_film`).
-        let s = self.solver.solve_bent_reynolds(
-            h_0,
-            q,
-            rate,
-            p_s,
-            p_c,
-            cav.p_cav,
-            cav.method,
-            &mut cav.active,
-        )?;
+        let s = self
+            .solver
+            .solve_bent_reynolds(s, cav.p_cav, cav.method, &mut cav.active)?;
         Ok(Some(s))
     }
 
-    fn bent_full_film(
-        &mut self,
-        h_0: f64,
-        q: &[f64],
-        p_s: f64,
-        p_c: f64,
-    ) -> Result<Option<BentSolution>, SolverError> {
+    fn bent_full_film(&mut self, s: &BentState) -> Result<Option<BentSolution>, SolverError> {
         if !self.solver.bent() {
             return Ok(None);
         }
-        let mut key = vec![h_0, p_s, p_c];
-        key.extend_from_slice(q);
-        if let Some((k, s)) = &self.bent_cache {
+        let mut key = vec![s.h_0, s.p_s, s.p_c];
+        key.extend_from_slice(s.q);
+        if let Some((k, cached)) = &self.bent_cache {
             if *k == key {
-                return Ok(Some(s.clone()));
+                return Ok(Some(cached.clone()));
             }
         }
         let rest = [0.0; crate::film2d::MAX_BEND_MODES];
-        let s = self.solver.solve_bent(h_0, q, &rest[..q.len()], p_s, p_c)?;
-        self.bent_cache = Some((key, s.clone()));
-        Ok(Some(s))
+        let sol = self.solver.solve_bent(&BentState {
+            rate: &rest[..s.q.len()],
+            ..*s
+        })?;
+        self.bent_cache = Some((key, sol.clone()));
+        Ok(Some(sol))
     }
 
-    fn bent_profile(
-        &mut self,
-        h_0: f64,
-        q: &[f64],
-        rate: &[f64],
-        p_s: f64,
-        p_c: f64,
-    ) -> Result<Option<Profile>, SolverError> {
+    fn bent_profile(&mut self, s: &BentState) -> Result<Option<Profile>, SolverError> {
         if !self.solver.bent() {
             return Ok(None);
+        }
+        if let Some(j) = self
+            .jfo
+            .as_ref()
+            .filter(|j| !j.committed.pressure.is_empty())
+        {
+            let (p, theta) = (j.committed.pressure.clone(), j.committed.theta.clone());
+            return Ok(Some(self.nodal_profile(p, theta)));
         }
         let (pressure, theta) = match self.cavitation.as_ref().map(|c| c.p_cav) {
             // The full film's pressure at these rates (the cached solve's
             // is at its own).
             None => {
-                let p = self.solver.solve_bent(h_0, q, rate, p_s, p_c)?.pressure;
+                let p = self.solver.solve_bent(s)?.pressure;
                 let n = p.len();
                 (p, vec![1.0; n])
             }
             Some(p_cav) => {
-                let p = match self.bent_loads(h_0, q, rate, p_s, p_c)? {
-                    Some(s) => s.pressure,
+                let p = match self.bent_loads(None, s)? {
+                    Some(sol) => sol.pressure,
                     None => return Ok(None),
                 };
                 let theta = cavity_theta(&p, p_cav);
@@ -438,6 +464,15 @@ impl FilmForceModel for Fem2dFilm {
             }
         };
         Ok(Some(self.nodal_profile(pressure, theta)))
+    }
+
+    fn bent_history(
+        &mut self,
+        t: f64,
+        s: &BentState,
+        op: History,
+    ) -> Result<Option<(f64, u8)>, SolverError> {
+        self.history(t, s.into(), op)
     }
 
     fn damping_matrix(&mut self, pose: &Pose) -> Result<[[f64; 3]; 3], SolverError> {

@@ -8,7 +8,7 @@
 mod fem;
 pub mod fem2d;
 
-pub use crate::film2d::Pose;
+pub use crate::film2d::{BentState, Pose};
 use crate::SolverError;
 pub use fem::FemFilm;
 
@@ -56,6 +56,18 @@ pub struct FilmLoads {
     pub force: FilmForce,
     pub moment_x: f64,
     pub moment_y: f64,
+}
+
+/// What an accepted or a trial state does to a film with a history
+/// (`jfo`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum History {
+    /// Restarts it: a full film at rest.
+    Reset,
+    /// The local error of the step to the state (not committed).
+    StepError,
+    /// Accepts the step to the state.
+    Commit,
 }
 
 /// What the valve dynamics need from a film model.
@@ -184,45 +196,47 @@ pub trait FilmForceModel {
         Ok(false)
     }
 
-    /// The loads on a bent reed of modal coordinates `q` (m) over a film
-    /// of rest thickness `h_0` (m), the pressures `p_s` on the port side
-    /// and `p_c` on the back (Pa), affine in the modal rates `rate` (which
-    /// set the returned pressure field only); None: the film does not bend.
+    /// The loads on the bent reed `s` (the full film's affine in its modal
+    /// rates, which set the returned pressure field only; a cavitating
+    /// film's at those rates), at time `t` of a trial state for a film
+    /// with a history (a step from its last commit, as
+    /// [`loads_at`](Self::loads_at)), or without a time (`None`: the film
+    /// at rest as `reynolds` sees it); None: the film does not bend.
     fn bent_loads(
         &mut self,
-        _h_0: f64,
-        _q: &[f64],
-        _rate: &[f64],
-        _p_s: f64,
-        _p_c: f64,
+        _t: Option<f64>,
+        _s: &BentState,
     ) -> Result<Option<crate::film2d::BentSolution>, SolverError> {
         Ok(None)
     }
 
-    /// The full film under a bent reed (whatever the cavitation model),
-    /// for its modal damping: the rupture criterion's; None: the film does
-    /// not bend.
+    /// The full film under the bent reed `s` (whatever the cavitation
+    /// model; its rates ignored), for its modal damping: the rupture
+    /// criterion's; None: the film does not bend.
     fn bent_full_film(
         &mut self,
-        _h_0: f64,
-        _q: &[f64],
-        _p_s: f64,
-        _p_c: f64,
+        _s: &BentState,
     ) -> Result<Option<crate::film2d::BentSolution>, SolverError> {
         Ok(None)
     }
 
-    /// The pressure profile under a bent reed (as
-    /// [`bent_loads`](Self::bent_loads), the pressures at the modal rates);
-    /// None: the film does not bend.
-    fn bent_profile(
+    /// The pressure profile under the bent reed `s` (as
+    /// [`bent_loads`](Self::bent_loads) at its rates; a film with a
+    /// history: the last commit's); None: the film does not bend.
+    fn bent_profile(&mut self, _s: &BentState) -> Result<Option<Profile>, SolverError> {
+        Ok(None)
+    }
+
+    /// `op` on the history of the film under the bent reed `s` at time
+    /// `t`, as [`reset`](Self::reset), [`step_error`](Self::step_error)
+    /// and [`commit`](Self::commit) at a pose (the error and its order for
+    /// `StepError`, else None).
+    fn bent_history(
         &mut self,
-        _h_0: f64,
-        _q: &[f64],
-        _rate: &[f64],
-        _p_s: f64,
-        _p_c: f64,
-    ) -> Result<Option<Profile>, SolverError> {
+        _t: f64,
+        _s: &BentState,
+        _op: History,
+    ) -> Result<Option<(f64, u8)>, SolverError> {
         Ok(None)
     }
 
