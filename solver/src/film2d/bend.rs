@@ -450,6 +450,17 @@ fn no_modes() -> SolverError {
     SolverError::Case("the 2-D film has no reed modes (set_bend)".into())
 }
 
+/// A mode with no curvature for the tests, `phi(x) = 1 + 40 (x - x_p)`:
+/// its shape and slope at `x`.
+#[cfg(test)]
+pub(super) fn straight_mode(x_p: f64, x: f64) -> ([f64; MAX_BEND_MODES], [f64; MAX_BEND_MODES]) {
+    let mut phi = [0.0; MAX_BEND_MODES];
+    let mut dphi = [0.0; MAX_BEND_MODES];
+    phi[0] = 1.0 + 40.0 * (x - x_p);
+    dphi[0] = 40.0;
+    (phi, dphi)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -474,13 +485,7 @@ mod tests {
     fn a_straight_mode_is_the_tilting_plates_film() -> Result<(), SolverError> {
         // phi(x) = 1 + 40 (x - x_p): no curvature, the residual is zero.
         let x_p = 0.02;
-        let shapes = |x: f64| {
-            let mut phi = [0.0; MAX_BEND_MODES];
-            let mut dphi = [0.0; MAX_BEND_MODES];
-            phi[0] = 1.0 + 40.0 * (x - x_p);
-            dphi[0] = 40.0;
-            (phi, dphi)
-        };
+        let shapes = |x: f64| straight_mode(x_p, x);
         let mut bent = solver();
         bent.set_bend(&shapes, x_p, 1)?;
         let (h0, q, rate) = (25.4e-6, 3e-6, -2e-3);

@@ -175,17 +175,10 @@ fn a_full_film_holds_the_gap_times_the_whole_land() -> Result<(), SolverError> {
 #[test]
 fn a_straight_mode_bends_the_film_as_the_tilting_plate() -> Result<(), SolverError> {
     let x_p = 0.02;
-    let shapes = |x: f64| {
-        let mut phi = [0.0; MAX_BEND_MODES];
-        let mut dphi = [0.0; MAX_BEND_MODES];
-        phi[0] = 1.0 + 40.0 * (x - x_p);
-        dphi[0] = 40.0;
-        (phi, dphi)
-    };
+    let shapes = |x: f64| crate::film2d::bend::straight_mode(x_p, x);
     let (mut bent, mut plate) = (film(8, 32, JfoScheme::Bdf2)?, film(8, 32, JfoScheme::Bdf2)?);
     bent.set_bend(&shapes, x_p, 1)?;
     let q = |t: f64| gap(t) - H0;
-    let reed = |t: f64| ([q(t)], [0.0]);
     let at = |t: f64| Pose {
         gap: gap(t),
         tilt_x: 40.0 * q(t),
@@ -193,10 +186,9 @@ fn a_straight_mode_bends_the_film_as_the_tilting_plate() -> Result<(), SolverErr
         p_cylinder: P,
         ..Default::default()
     };
-    let (q0, r0) = reed(0.0);
     bent.reset_full_film(&BentState {
-        q: &q0,
-        rate: &r0,
+        q: &[q(0.0)],
+        rate: &[0.0],
         ..r0_state()
     })?;
     plate.reset_full_film(&at(0.0))?;
@@ -204,17 +196,7 @@ fn a_straight_mode_bends_the_film_as_the_tilting_plate() -> Result<(), SolverErr
     let (mut worst, mut cavitated) = (0.0f64, false);
     for k in 1..=100 {
         let t = k as f64 * dt;
-        let (qk, rk) = reed(t);
-        let b = bent
-            .step(
-                &BentState {
-                    q: &qk,
-                    rate: &rk,
-                    ..r0_state()
-                },
-                dt,
-            )?
-            .clone();
+        let b = step_reed(&mut bent, &[q(t)], dt)?;
         let p = plate.step(&at(t), dt)?.clone();
         bent.commit();
         plate.commit();
@@ -260,27 +242,15 @@ fn a_bending_reed_keeps_the_film_fraction_in_range_and_balances_the_oil() -> Res
             -2e-6 * (2.0 * w * t).sin(),
         ]
     };
-    let state = |q: &[f64; 3]| (*q, [0.0; 3]);
-    let (q0, r0) = state(&q(0.0));
     f.reset_full_film(&BentState {
-        q: &q0,
-        rate: &r0,
+        q: &q(0.0),
+        rate: &[0.0; 3],
         ..r0_state()
     })?;
     let dt = 1e-2 / 100.0;
     let (mut worst, mut theta_min, mut cavitated) = (0.0f64, 1.0f64, 0.0f64);
     for k in 1..=100 {
-        let (qk, rk) = state(&q(k as f64 * dt));
-        let s = f
-            .step(
-                &BentState {
-                    q: &qk,
-                    rate: &rk,
-                    ..r0_state()
-                },
-                dt,
-            )?
-            .clone();
+        let s = step_reed(&mut f, &q(k as f64 * dt), dt)?;
         f.commit();
         worst = worst.max(s.balance_error.abs() / s.oil_volume);
         theta_min = theta_min.min(s.theta_min);
@@ -292,6 +262,18 @@ fn a_bending_reed_keeps_the_film_fraction_in_range_and_balances_the_oil() -> Res
     assert!(theta_min >= -1e-12, "{theta_min}");
     assert!(worst < 1e-12, "{worst}");
     Ok(())
+}
+
+/// A step of `dt` to the reed at modal coordinates `q` (the rates are
+/// not a step's).
+fn step_reed(f: &mut Jfo2dFilm, q: &[f64], dt: f64) -> Result<Jfo2dSolution, SolverError> {
+    let rate = [0.0; MAX_BEND_MODES];
+    let s = BentState {
+        q,
+        rate: &rate[..q.len()],
+        ..r0_state()
+    };
+    Ok(f.step(&s, dt)?.clone())
 }
 
 /// The reed's pressures and rest film of these tests, no shape.

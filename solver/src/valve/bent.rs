@@ -93,16 +93,12 @@ impl Valve<'_> {
         op: History,
     ) -> Result<Option<(f64, u8)>, SolverError> {
         if self.bent() {
-            return self.bent_film(q, p_c, |f, s| f.bent_history(t, s, op));
+            return self.bent_film(q, p_c, |f, s| f.history(t, s.into(), op));
         }
         let pose = self.pose(q, p_c);
-        let Some(f) = self.film.as_mut() else {
-            return Ok(None);
-        };
-        match op {
-            History::Reset => f.reset(t, &pose).map(|_| None),
-            History::StepError => f.step_error(t, &pose),
-            History::Commit => f.commit(t, &pose).map(|_| None),
+        match self.film.as_mut() {
+            Some(f) => f.history(t, (&pose).into(), op),
+            None => Ok(None),
         }
     }
 

@@ -156,6 +156,12 @@ impl ReedBody {
         self.ends = Some(ends);
     }
 
+    /// Whether the reed lies over a land of its 2-D film (its ends set by
+    /// [`Self::over_land`]).
+    pub fn over_a_land(&self) -> bool {
+        self.ends.is_some()
+    }
+
     /// The deflection at the land's end `e` (0: toward the clamp, 1:
     /// toward the tip) and its rate, as the film sees it; None on a level
     /// film.

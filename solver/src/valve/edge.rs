@@ -23,7 +23,7 @@ impl Valve<'_> {
     pub fn has_edge(&self) -> bool {
         match &self.body {
             Body::Plate => self.tilting(),
-            Body::Reed(r) => r.at_end(&[0.0; MAX_COORDS], 0).is_some() && self.film_tilts(),
+            Body::Reed(r) => r.over_a_land() && self.film_tilts(),
         }
     }
 

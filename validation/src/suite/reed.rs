@@ -164,15 +164,18 @@ pub fn reed_stroke_series() -> Result<Vec<Series>, SolverError> {
             (a.volumetric_efficiency - b.volumetric_efficiency).abs(),
         ));
     }
-    // The rupture on the 2-D film, the gap linearised and full, n_r = 8,
-    // 16, 32 (n_phi = 4 n_r).
-    let mut ruptures = [Vec::new(), Vec::new()];
-    for (g, gap) in ["linear", "full"].iter().enumerate() {
+    // The rupture on the 2-D film, the gap linearised and full, and the
+    // mass-conserving film under the full gap, n_r = 8, 16, 32 (n_phi = 4
+    // n_r).
+    let mut ruptures = [Vec::new(), Vec::new(), Vec::new()];
+    let films = [("linear", "none"), ("full", "none"), ("full", "jfo")];
+    for (g, (gap, cavitation)) in films.iter().enumerate() {
         for (nr, nphi) in [(8, 32), (16, 64), (32, 128)] {
             let s = stroke(&[
                 "valve.kind=reed".into(),
                 "film.model=fem2d".into(),
                 format!("reed.gap={gap}"),
+                format!("film.cavitation={cavitation}"),
                 format!("film.nr={nr}"),
                 format!("film.nphi={nphi}"),
             ])?;
@@ -182,21 +185,6 @@ pub fn reed_stroke_series() -> Result<Vec<Series>, SolverError> {
             ruptures[g].push((nr, r));
         }
     }
-    // The mass-conserving film under the bending reed, the full gap.
-    let mut jfo = Vec::new();
-    for (nr, nphi) in [(8, 32), (16, 64), (32, 128)] {
-        let s = stroke(&[
-            "valve.kind=reed".into(),
-            "film.model=fem2d".into(),
-            "film.cavitation=jfo".into(),
-            format!("film.nr={nr}"),
-            format!("film.nphi={nphi}"),
-        ])?;
-        let r = s
-            .rupture_deg
-            .ok_or_else(|| SolverError::Case("the reed's jfo film did not rupture".into()))?;
-        jfo.push((nr, r));
-    }
     let changes = |r: &[(usize, f64)]| -> Vec<(usize, f64, f64)> {
         r.windows(2)
             .map(|w| (w[0].0, 1.0 / w[0].0 as f64, (w[1].1 - w[0].1).abs()))
@@ -204,7 +192,7 @@ pub fn reed_stroke_series() -> Result<Vec<Series>, SolverError> {
     };
     let mesh = changes(&ruptures[0]);
     let full = changes(&ruptures[1]);
-    let jfo = changes(&jfo);
+    let jfo = changes(&ruptures[2]);
     // The full gap against the linear one: the difference's change from
     // one mesh to the next (it converges: it is the curvature's).
     let difference: Vec<(usize, f64)> = ruptures[0]

@@ -2,7 +2,7 @@
 //! (`film.model = "fem"`): full, `reynolds` or `jfo`, with the full film's
 //! force scaled exactly from one solve on a flat seat.
 
-use super::{FilmForce, FilmForceModel, FilmLoads, Pose, Profile};
+use super::{FilmForce, FilmForceModel, FilmGap, FilmLoads, History, Pose, Profile};
 use crate::film::cavitation::{CavitatingFilm, CavitationModel};
 use crate::film::jfo::JfoScheme;
 use crate::film::qp::QpSettings;
@@ -289,19 +289,6 @@ impl FilmForceModel for FemFilm {
         self.jfo.is_some()
     }
 
-    fn step_error(&mut self, t: f64, pose: &Pose) -> Result<Option<(f64, u8)>, SolverError> {
-        let (gap, p_s, p_c) = (pose.gap, pose.p_suction, pose.p_cylinder);
-        let (Some(h), Some(c)) = (self.jfo, self.cavitating.as_mut()) else {
-            return Ok(None);
-        };
-        let dt = t - h.t_commit;
-        if dt <= 0.0 {
-            return Ok(None);
-        }
-        // The step the commit at the same state takes (the film caches it).
-        c.step_error(&FilmState::new(gap, 0.0, p_s, p_c), dt)
-    }
-
     fn force_at(
         &mut self,
         t: f64,
@@ -321,30 +308,38 @@ impl FilmForceModel for FemFilm {
         Ok(cavitating_force(s))
     }
 
-    fn commit(&mut self, t: f64, pose: &Pose) -> Result<(), SolverError> {
-        let (gap, p_s, p_c) = (pose.gap, pose.p_suction, pose.p_cylinder);
+    fn history(
+        &mut self,
+        t: f64,
+        at: FilmGap,
+        op: History,
+    ) -> Result<Option<(f64, u8)>, SolverError> {
+        let FilmGap::Pose(pose) = at else {
+            return Err(SolverError::Case(
+                "the axisymmetric film does not bend under a reed".into(),
+            ));
+        };
+        let state = FilmState::new(pose.gap, 0.0, pose.p_suction, pose.p_cylinder);
         let (Some(h), Some(c)) = (self.jfo.as_mut(), self.cavitating.as_mut()) else {
-            return Ok(());
+            return Ok(None);
         };
         let dt = t - h.t_commit;
-        if dt > 0.0 {
-            h.force = cavitating_force(c.step_jfo(&FilmState::new(gap, 0.0, p_s, p_c), dt)?);
-            c.commit();
-            h.t_commit = t;
+        match op {
+            History::Reset => {
+                c.reset_full_film(pose.gap)?;
+                h.force = cavitating_force(&c.solve_reynolds(&state)?);
+                h.t_commit = t;
+            }
+            // The step the commit at the same state takes (the film caches it).
+            History::StepError if dt > 0.0 => return c.step_error(&state, dt),
+            History::Commit if dt > 0.0 => {
+                h.force = cavitating_force(c.step_jfo(&state, dt)?);
+                c.commit();
+                h.t_commit = t;
+            }
+            History::StepError | History::Commit => {}
         }
-        Ok(())
-    }
-
-    fn reset(&mut self, t: f64, pose: &Pose) -> Result<(), SolverError> {
-        let (gap, p_s, p_c) = (pose.gap, pose.p_suction, pose.p_cylinder);
-        let (Some(h), Some(c)) = (self.jfo.as_mut(), self.cavitating.as_mut()) else {
-            return Ok(());
-        };
-        c.reset_full_film(gap)?;
-        let s = c.solve_reynolds(&FilmState::new(gap, 0.0, p_s, p_c))?;
-        h.force = cavitating_force(&s);
-        h.t_commit = t;
-        Ok(())
+        Ok(None)
     }
 
     fn squeeze_loads_at(&mut self, t: f64, pose: &Pose) -> Result<FilmLoads, SolverError> {

@@ -149,37 +149,6 @@ impl Jfo2d {
 }
 
 impl Fem2dFilm {
-    /// `op` on the `jfo` film's history at time `t` under `at` (nothing
-    /// without a history).
-    fn history(
-        &mut self,
-        t: f64,
-        at: FilmGap,
-        op: History,
-    ) -> Result<Option<(f64, u8)>, SolverError> {
-        let Some(j) = self.jfo.as_mut() else {
-            return Ok(None);
-        };
-        let dt = t - j.t_commit;
-        match op {
-            History::Reset => {
-                j.film.reset_full_film(at)?;
-                j.committed = j.film.solve_quasi_static(at)?;
-                j.t_commit = t;
-            }
-            // The step the commit at the same state takes (the film caches it).
-            History::StepError if dt > 0.0 => return j.film.step_error(at, dt),
-            History::StepError => {}
-            History::Commit if dt > 0.0 => {
-                j.committed = j.film.step(at, dt)?.clone();
-                j.film.commit();
-                j.t_commit = t;
-            }
-            History::Commit => {}
-        }
-        Ok(None)
-    }
-
     /// The film with `cavitation` on `settings`' mesh.
     pub fn new(
         params: Film2dParams,
@@ -325,16 +294,33 @@ impl FilmForceModel for Fem2dFilm {
         self.jfo.is_some()
     }
 
-    fn step_error(&mut self, t: f64, pose: &Pose) -> Result<Option<(f64, u8)>, SolverError> {
-        self.history(t, pose.into(), History::StepError)
-    }
-
-    fn commit(&mut self, t: f64, pose: &Pose) -> Result<(), SolverError> {
-        self.history(t, pose.into(), History::Commit).map(|_| ())
-    }
-
-    fn reset(&mut self, t: f64, pose: &Pose) -> Result<(), SolverError> {
-        self.history(t, pose.into(), History::Reset).map(|_| ())
+    fn history(
+        &mut self,
+        t: f64,
+        at: FilmGap,
+        op: History,
+    ) -> Result<Option<(f64, u8)>, SolverError> {
+        let Some(j) = self.jfo.as_mut() else {
+            return Ok(None);
+        };
+        let dt = t - j.t_commit;
+        match op {
+            History::Reset => {
+                j.film.reset_full_film(at)?;
+                j.committed = j.film.solve_quasi_static(at)?;
+                j.t_commit = t;
+            }
+            // The step the commit at the same state takes (the film caches it).
+            History::StepError if dt > 0.0 => return j.film.step_error(at, dt),
+            History::StepError => {}
+            History::Commit if dt > 0.0 => {
+                j.committed = j.film.step(at, dt)?.clone();
+                j.film.commit();
+                j.t_commit = t;
+            }
+            History::Commit => {}
+        }
+        Ok(None)
     }
 
     /// Full film: `Q_0 - C qdot`, with `f_gas` the static force `F_0` (gas
@@ -464,15 +450,6 @@ impl FilmForceModel for Fem2dFilm {
             }
         };
         Ok(Some(self.nodal_profile(pressure, theta)))
-    }
-
-    fn bent_history(
-        &mut self,
-        t: f64,
-        s: &BentState,
-        op: History,
-    ) -> Result<Option<(f64, u8)>, SolverError> {
-        self.history(t, s.into(), op)
     }
 
     fn damping_matrix(&mut self, pose: &Pose) -> Result<[[f64; 3]; 3], SolverError> {

@@ -8,7 +8,7 @@
 mod fem;
 pub mod fem2d;
 
-pub use crate::film2d::{BentState, Pose};
+pub use crate::film2d::{BentState, FilmGap, Pose};
 use crate::SolverError;
 pub use fem::FemFilm;
 
@@ -59,7 +59,7 @@ pub struct FilmLoads {
 }
 
 /// What an accepted or a trial state does to a film with a history
-/// (`jfo`).
+/// (`jfo`), [`FilmForceModel::history`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum History {
     /// Restarts it: a full film at rest.
@@ -108,13 +108,6 @@ pub trait FilmForceModel {
         self.force(gap, gap_rate, p_s, p_c)
     }
 
-    /// Commits the film state at an accepted time and pose (no-op for
-    /// models without history).
-    fn commit(&mut self, t: f64, pose: &Pose) -> Result<(), SolverError> {
-        let _ = (t, pose);
-        Ok(())
-    }
-
     /// `dF/dhdot` at a state when the model knows it exactly (the full film:
     /// `-c(h)`, by linearity), else None (the integrator differences it).
     fn rate_derivative(
@@ -133,19 +126,22 @@ pub trait FilmForceModel {
         false
     }
 
-    /// The local error of the film's own time step from the committed time
-    /// to `t` at the given state, relative to the full film's contents, and
-    /// the step's order (its local error `~ dt^(order + 1)`) (`jfo`; None
-    /// without a history, or while it is too short for an estimate).
-    fn step_error(&mut self, t: f64, pose: &Pose) -> Result<Option<(f64, u8)>, SolverError> {
-        let _ = (t, pose);
+    /// `op` on the film's history (`jfo`; nothing for a model without one)
+    /// at time `t` under `at` (a valve's pose, or a bent reed on a film
+    /// that bends): `Reset` restarts it, a full film at rest; `StepError`
+    /// gives the local error of the film's own step from the committed
+    /// time to `t`, relative to the full film's contents, and the step's
+    /// order (its local error `~ dt^(order + 1)`; None while the history
+    /// is too short for an estimate); `Commit` accepts that step. Only
+    /// `StepError` answers (else None).
+    fn history(
+        &mut self,
+        t: f64,
+        at: FilmGap,
+        op: History,
+    ) -> Result<Option<(f64, u8)>, SolverError> {
+        let _ = (t, at, op);
         Ok(None)
-    }
-
-    /// Restarts the history: a full film at rest at `pose` at time `t`.
-    fn reset(&mut self, t: f64, pose: &Pose) -> Result<(), SolverError> {
-        let _ = (t, pose);
-        Ok(())
     }
 
     /// Whether the valve can tilt on this film (the 2-D film): then its
@@ -224,19 +220,6 @@ pub trait FilmForceModel {
     /// [`bent_loads`](Self::bent_loads) at its rates; a film with a
     /// history: the last commit's); None: the film does not bend.
     fn bent_profile(&mut self, _s: &BentState) -> Result<Option<Profile>, SolverError> {
-        Ok(None)
-    }
-
-    /// `op` on the history of the film under the bent reed `s` at time
-    /// `t`, as [`reset`](Self::reset), [`step_error`](Self::step_error)
-    /// and [`commit`](Self::commit) at a pose (the error and its order for
-    /// `StepError`, else None).
-    fn bent_history(
-        &mut self,
-        _t: f64,
-        _s: &BentState,
-        _op: History,
-    ) -> Result<Option<(f64, u8)>, SolverError> {
         Ok(None)
     }
 
