@@ -222,7 +222,7 @@ fn the_cavitating_film_under_the_bending_reed_ruptures_before_the_linear_gaps() 
 
 #[test]
 fn a_land_end_that_reaches_the_roughness_pivots_until_the_film_lets_go() {
-    // The full gap at 8 x 32 dips the tip-side land end 2.6 um by 46 deg
+    // The full gap at 8 x 32 dips the tip-side land end 2.53 um by 46 deg
     // (measured); with the roughness 1.4 um under h_0 = 25.4 um it
     // touches at 40.51 deg, pivots 0.48 ms and is released at 45.59 deg,
     // before rupture (49.66 deg).
