@@ -118,6 +118,10 @@ pub fn summary_values(o: &CycleOutcome) -> Vec<(String, Value)> {
     let mut out = vec![
         ("cycles".to_string(), Value::from(r.cycles.len())),
         ("periodic".to_string(), Value::Bool(r.periodic)),
+        (
+            "period_cycles".to_string(),
+            r.period.map_or(Value::Null, Value::from),
+        ),
         ("residual".to_string(), num(r.residual)),
     ];
     out.extend(metric_values(r.cycles.last()));
@@ -299,7 +303,14 @@ pub fn run(args: &CycleArgs) -> Result<ExitCode, CliError> {
     if args.plot {
         crate::plot::print_written(&args.out, &crate::cycle_plots::FIGURES);
     }
-    if !run.periodic {
+    if run.period == Some(2) {
+        eprintln!(
+            "warning: the cycle alternates between two cycles (a period-2 steady state): the TDC \
+             state repeats every second cycle to cycle.tolerance = {:e} while consecutive cycles \
+             differ by {:.2e}; the summary is the last cycle's, cycles.csv has both",
+            case.cycle.tolerance, run.residual
+        );
+    } else if !run.periodic {
         eprintln!(
             "warning: no periodic steady state after cycle.max_cycles = {} cycles (residual {:.2e} > \
              cycle.tolerance = {:e}); raise cycle.max_cycles",
@@ -322,7 +333,11 @@ fn print_summary(o: &CycleOutcome, case: &Case, out: &Path) {
     println!(
         "  cycles {}, periodic {} (residual {:.2e}, tolerance {:e})",
         r.cycles.len(),
-        if r.periodic { "yes" } else { "no" },
+        match r.period {
+            Some(1) => "yes",
+            Some(_) => "no: it alternates (period 2)",
+            None => "no",
+        },
         r.residual,
         case.cycle.tolerance
     );

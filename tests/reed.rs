@@ -297,6 +297,63 @@ fn the_cycle_with_two_reeds_reaches_its_periodic_state_with_its_energy_balanced(
 }
 
 #[test]
+fn two_reeds_landing_on_squeezed_2d_films_settle_into_alternating_cycles() {
+    // Measured: from cycle 3 on the machine alternates between a cycle of
+    // 13 + 13 impacts (eta_v 0.83931) and one of 11 + 8 (eta_v 0.83493):
+    // consecutive TDC states differ by 9.67e-3 while every second one
+    // repeats; the run stops at cycle 6 and says so (50 cycles otherwise).
+    let dir = out_dir("period-2");
+    let (code, out, err) = common::stiction(&[
+        "cycle",
+        "--out",
+        dir.to_str().unwrap(),
+        "--set",
+        "valve.kind=reed",
+        "--set",
+        "discharge_valve.kind=reed",
+        "--set",
+        "film.model=fem2d",
+        "--set",
+        "film.nr=8",
+        "--set",
+        "film.nphi=32",
+        "--set",
+        "film.cavitation=reynolds",
+        "--set",
+        "cycle.film_reform=squeeze",
+        "--set",
+        "run.rtol=1e-5",
+        "--set",
+        "cycle.tolerance=1e-4",
+        "--set",
+        "run.output=none",
+    ]);
+    assert_eq!(code, 0, "{out}\n{err}");
+    assert!(err.contains("period-2 steady state"), "{err}");
+    assert!(out.contains("it alternates (period 2)"), "{out}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["periodic"], false, "{s}");
+    assert_eq!(s["period_cycles"], 2, "{s}");
+    assert!(num(&s, "cycles") < 10.0, "{s}");
+    assert!(num(&s, "residual") > 1e-3, "{s}");
+    // The last three cycles: the first and the last alike, the middle not.
+    let text = std::fs::read_to_string(dir.join("cycles.csv")).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = head
+        .iter()
+        .position(|h| *h == "volumetric_efficiency")
+        .unwrap();
+    let eta: Vec<f64> = lines
+        .map(|l| l.split(',').nth(col).unwrap().parse().unwrap())
+        .collect();
+    let n = eta.len();
+    assert!((eta[n - 1] - eta[n - 3]).abs() < 1e-5, "{eta:?}");
+    assert!((eta[n - 1] - eta[n - 2]).abs() > 1e-3, "{eta:?}");
+}
+
+#[test]
 fn bad_reed_input_is_refused_before_anything_is_written() {
     for (set, message) in [
         (

@@ -103,6 +103,11 @@ pub struct CycleRun {
     pub cycles: Vec<CycleMetrics>,
     /// Whether the last cycle repeated its start to `cycle.tolerance`.
     pub periodic: bool,
+    /// The period of the steady state found, in cycles: 1 (periodic), 2
+    /// (the machine alternates between two cycles: the TDC state repeats
+    /// every second cycle to `cycle.tolerance` while consecutive ones
+    /// differ), None while neither holds.
+    pub period: Option<usize>,
     /// The last cycle's residual.
     pub residual: f64,
     /// The last cycle's rows (times and angles from the run's start) and
@@ -241,6 +246,9 @@ impl<'a> Cycle<'a> {
         let mut sink = Sink::new(&mut on_row, &mut on_profile, mode);
         sink.grid_dt = grid;
         let mut start = TdcState::of(&m)?;
+        // The start of the cycle before, against which an alternation
+        // (period 2) shows.
+        let mut before: Option<TdcState> = None;
         let mut tallies = Vec::new();
         // Rows are wanted of the last cycle only, and which one that is shows
         // at its end: with films without a history each cycle runs without
@@ -265,7 +273,17 @@ impl<'a> Cycle<'a> {
                     one_cycle(m, &mut sink, k, period, wanted, &start)
                 };
                 let (mut ledger, mut residual, mut end) = once(&mut m, quiet)?;
-                let last = residual <= tolerance || k + 1 == max_cycles;
+                // A period-2 state: every second TDC state repeats while
+                // consecutive ones differ a hundred times more (an
+                // alternating approach to a periodic state, `x_k ~ c^k`
+                // with `-1 < c < 0`, has `r_2 / r = (1 - |c|) / |c|`:
+                // above 1e-2 unless `c < -0.99`).
+                let alternates = residual > tolerance
+                    && before.as_ref().is_some_and(|b| {
+                        let r_2 = b.residual(&end, &m.tally.speed, &m);
+                        r_2 <= tolerance && r_2 <= 1e-2 * residual
+                    });
+                let last = residual <= tolerance || alternates || k + 1 == max_cycles;
                 if let (true, Some(s)) = (last, snapshot) {
                     m.restore(s);
                     (ledger, residual, end) = once(&mut m, mode)?;
@@ -274,9 +292,14 @@ impl<'a> Cycle<'a> {
                 out.residual = residual;
                 out.origin = t0;
                 progress(k, residual);
-                start = end;
+                before = Some(std::mem::replace(&mut start, end));
                 if residual <= tolerance {
                     out.periodic = true;
+                    out.period = Some(1);
+                    break;
+                }
+                if alternates {
+                    out.period = Some(2);
                     break;
                 }
             }
