@@ -164,13 +164,19 @@ pub fn reed_stroke_series() -> Result<Vec<Series>, SolverError> {
             (a.volumetric_efficiency - b.volumetric_efficiency).abs(),
         ));
     }
-    // The rupture on the 2-D film, the gap linearised and full, and the
-    // mass-conserving film under the full gap, n_r = 8, 16, 32 (n_phi = 4
-    // n_r).
+    // The rupture on the 2-D film, the gap linearised and full, n_r = 8,
+    // 16, 32, and the mass-conserving film under the full gap, n_r = 4, 8,
+    // 16 (its 32 x 128 stroke alone takes a minute; 34.427 deg there,
+    // measured, continues the series at order 2.3) (n_phi = 4 n_r).
     let mut ruptures = [Vec::new(), Vec::new(), Vec::new()];
-    let films = [("linear", "none"), ("full", "none"), ("full", "jfo")];
-    for (g, (gap, cavitation)) in films.iter().enumerate() {
-        for (nr, nphi) in [(8, 32), (16, 64), (32, 128)] {
+    let films = [
+        ("linear", "none", 8),
+        ("full", "none", 8),
+        ("full", "jfo", 4),
+    ];
+    for (g, (gap, cavitation, coarsest)) in films.iter().enumerate() {
+        for nr in [*coarsest, 2 * coarsest, 4 * coarsest] {
+            let nphi = 4 * nr;
             let s = stroke(&[
                 "valve.kind=reed".into(),
                 "film.model=fem2d".into(),
