@@ -22,6 +22,21 @@ fn num(v: &serde_json::Value, k: &str) -> f64 {
         .unwrap_or_else(|| panic!("{k} missing in {v}"))
 }
 
+/// Runs `stiction cycle` with the overrides `sets` into a fresh folder
+/// named `name`: its stdout, stderr and summary.json (it must succeed).
+fn cycle(name: &str, sets: &[&str]) -> (PathBuf, String, String, serde_json::Value) {
+    let dir = out_dir(name);
+    let mut args = vec!["cycle", "--out", dir.to_str().unwrap()];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    let (code, out, err) = common::stiction(&args);
+    assert_eq!(code, 0, "{out}\n{err}");
+    let s =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    (dir, out, err, s)
+}
+
 #[test]
 fn one_mode_on_the_level_film_is_the_equivalent_plate() {
     // N = 1, no structural damping, no stop: the plate of mass m_r /
@@ -274,21 +289,14 @@ fn a_land_end_that_reaches_the_roughness_pivots_until_the_film_lets_go() {
 
 #[test]
 fn the_cycle_with_two_reeds_reaches_its_periodic_state_with_its_energy_balanced() {
-    let dir = out_dir("cycle");
-    let (code, out, err) = common::stiction(&[
+    let (_, _, _, s) = cycle(
         "cycle",
-        "--out",
-        dir.to_str().unwrap(),
-        "--set",
-        "valve.kind=reed",
-        "--set",
-        "discharge_valve.kind=reed",
-        "--set",
-        "run.output=none",
-    ]);
-    assert_eq!(code, 0, "{out}\n{err}");
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+        &[
+            "valve.kind=reed",
+            "discharge_valve.kind=reed",
+            "run.output=none",
+        ],
+    );
     assert_eq!(s["periodic"], true, "{s}");
     // Measured 5.4e-10 (the plate cycle's 4.6e-8).
     assert!(num(&s, "energy_balance_error").abs() < 1e-8, "{s}");
@@ -302,37 +310,23 @@ fn two_reeds_landing_on_squeezed_2d_films_settle_into_alternating_cycles() {
     // 13 + 13 impacts (eta_v 0.83931) and one of 11 + 8 (eta_v 0.83493):
     // consecutive TDC states differ by 9.67e-3 while every second one
     // repeats; the run stops at cycle 6 and says so (50 cycles otherwise).
-    let dir = out_dir("period-2");
-    let (code, out, err) = common::stiction(&[
-        "cycle",
-        "--out",
-        dir.to_str().unwrap(),
-        "--set",
-        "valve.kind=reed",
-        "--set",
-        "discharge_valve.kind=reed",
-        "--set",
-        "film.model=fem2d",
-        "--set",
-        "film.nr=8",
-        "--set",
-        "film.nphi=32",
-        "--set",
-        "film.cavitation=reynolds",
-        "--set",
-        "cycle.film_reform=squeeze",
-        "--set",
-        "run.rtol=1e-5",
-        "--set",
-        "cycle.tolerance=1e-4",
-        "--set",
-        "run.output=none",
-    ]);
-    assert_eq!(code, 0, "{out}\n{err}");
+    let (dir, out, err, s) = cycle(
+        "period-2",
+        &[
+            "valve.kind=reed",
+            "discharge_valve.kind=reed",
+            "film.model=fem2d",
+            "film.nr=8",
+            "film.nphi=32",
+            "film.cavitation=reynolds",
+            "cycle.film_reform=squeeze",
+            "run.rtol=1e-5",
+            "cycle.tolerance=1e-4",
+            "run.output=none",
+        ],
+    );
     assert!(err.contains("period-2 steady state"), "{err}");
     assert!(out.contains("it alternates (period 2)"), "{out}");
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["periodic"], false, "{s}");
     assert_eq!(s["period_cycles"], 2, "{s}");
     assert!(num(&s, "cycles") < 10.0, "{s}");
